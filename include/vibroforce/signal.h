@@ -1,0 +1,103 @@
+/* signal.h - closed-form functions of the time tau since a phase began.
+ *
+ * Every phase of the 1-D model (MODEL.md sections 3-4, the paper's eqs 15-21)
+ * is a linear ODE  m y'' + c y' + k y = F0 + Fc cos(omega tau) + Fs sin(omega tau)
+ * whose solution, and every quantity built from it (velocity, contact force
+ * k x + b v, friction margins), has the one form
+ *
+ *   y(tau) = e^{-alpha tau} (C c_q(tau) + D s_q(tau))          homogeneous mode
+ *          + p0 + p1 tau + p2 tau^2                             polynomial
+ *          + P cos(omega tau) + Q sin(omega tau)                sinusoid
+ *
+ * with q = alpha^2 - wn2, c_q = cos(beta tau), s_q = sin(beta tau) / beta for
+ * q = -beta^2 < 0 (underdamped), c_q = 1, s_q = tau at q = 0 (critical) and
+ * c_q = cosh(gamma tau), s_q = sinh(gamma tau) / gamma for q = gamma^2 > 0
+ * (overdamped). c_q and s_q are entire functions of q, evaluated by their
+ * power series near q tau^2 = 0, so a signal is continuous across critical
+ * damping b^2 = 4 k M to rounding: no regime switch, no division by beta.
+ *
+ * The first-crossing locator brackets with rigorous derivative bounds
+ * (a Taylor polynomial plus a bound on the third derivative), so it cannot
+ * step over a pair of close roots, and refines by safeguarded Newton.
+ */
+#ifndef VIBROFORCE_SIGNAL_H
+#define VIBROFORCE_SIGNAL_H
+
+#include "vibroforce/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct vf_signal {
+    double alpha_1_s;   /* decay rate of the mode, c / (2 m) */
+    double wn2_1_s2;    /* undamped natural frequency squared, k / m (0: no spring) */
+    double C, D;        /* mode coefficients: y_mode(0) = C, y_mode'(0) = D - alpha C */
+    double p0, p1, p2;  /* polynomial coefficients */
+    double P, Q;        /* sinusoid coefficients */
+    double omega_rad_s; /* sinusoid angular frequency */
+    double mag;         /* size of the terms the coefficients were computed
+                           from: sets the rounding level (see first_crossing) */
+} vf_signal;
+
+/* A zero signal whose mode has rate alpha and wn2, sinusoid frequency omega. */
+void vf_signal_zero(vf_signal *s, double alpha_1_s, double wn2_1_s2,
+                    double omega_rad_s);
+
+/* y and its derivatives up to order nder (<= 4) at tau: out[0..nder]. */
+void vf_signal_eval(const vf_signal *s, double tau_s, int nder, double *out);
+double vf_signal_value(const vf_signal *s, double tau_s);
+
+/* out = d/dtau in (out may alias in). */
+void vf_signal_deriv(const vf_signal *in, vf_signal *out);
+
+/* y += a * x. The modes must match (same alpha, wn2) unless one of them is
+ * zero; the sinusoid frequencies likewise. Returns VF_ERR_INVALID_INPUT if
+ * they do not. */
+vf_status vf_signal_axpy(double a, const vf_signal *x, vf_signal *y);
+
+/* Adds A cos(theta) + B sin(theta) with theta = theta0 + omega tau, i.e. a
+ * sinusoid given in absolute motor angle, and a constant c. */
+void vf_signal_add_angle_sinusoid(vf_signal *s, double A_cos, double B_sin,
+                                  double theta0_rad, double c);
+
+/* out(u) = in(tau0 + u): the same function with its origin moved to tau0. */
+void vf_signal_shift(const vf_signal *in, double tau0_s, vf_signal *out);
+
+/* Exact integral of y over [tau0, tau1]. Needs wn2 > 0 if the mode is not
+ * zero (every contact phase has k > 0). */
+double vf_signal_integral(const vf_signal *s, double tau0_s, double tau1_s);
+
+/* A rigorous bound on |d^n y / dtau^n| over [tau0, tau1], tau0 >= 0. */
+double vf_signal_deriv_bound(const vf_signal *s, int n, double tau0_s,
+                             double tau1_s);
+
+/* First tau in (0, tau_max] at which sign * y(tau) drops below zero, given
+ * that sign * y >= 0 just after tau = 0 (up to rounding, see below).
+ * Returns 1 and *tau_root (located to a few ulp) if there is one, 0 if
+ * sign * y stays >= 0 on the whole interval. Dips shallower than the
+ * rounding level of y (32 eps times the larger of its terms and `mag`,
+ * the size of what its coefficients were computed from) are not
+ * crossings. */
+int vf_signal_first_crossing(const vf_signal *s, double sign, double tau_max_s,
+                             double *tau_root_s);
+
+/* Minimum and maximum of y over [tau0, tau1] from its endpoints and the
+ * roots of y' (all of them, located in turn). Any output may be NULL. */
+void vf_signal_range(const vf_signal *s, double tau0_s, double tau1_s,
+                     double *min, double *max, double *tau_min_s,
+                     double *tau_max_s);
+
+/* Solution of m y'' + c y' + k y = F0 + Fc cos(omega tau) + Fs sin(omega tau)
+ * with y(0) = y0, y'(0) = v0. Requires m > 0, c >= 0, k >= 0, and c = 0
+ * whenever k = 0 (free motion). VF_ERR_RESONANCE if c = 0 and k = m omega^2
+ * with a nonzero sinusoid. */
+vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
+                        double Fs, double omega_rad_s, double y0, double v0,
+                        vf_signal *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

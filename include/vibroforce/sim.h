@@ -1,0 +1,95 @@
+/* sim.h - event-driven simulation of the hybrid 1-D pushing model
+ * (MODEL.md section 3; the paper's eqs 8-14): Coulomb stick-slip of the
+ * platform (and of a free object), a Kelvin-Voigt manipulator that only
+ * pushes, contact that opens and closes. Between mode switches every
+ * quantity is a closed form (vf_signal); each switch is located as the
+ * first crossing of its event function, to a few ulp.
+ */
+#ifndef VIBROFORCE_SIM_H
+#define VIBROFORCE_SIM_H
+
+#include "vibroforce/params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vf_target {
+    VF_TARGET_WALL = 0,   /* the object cannot move: x_O = 0 */
+    VF_TARGET_OBJECT = 1, /* a free object of mass M_O with its own friction */
+    VF_TARGET_NONE = 2    /* no object in reach: the free platform */
+} vf_target;
+
+typedef enum vf_mode {
+    VF_MODE_REVERSE = -1,
+    VF_MODE_STICK = 0,
+    VF_MODE_FORWARD = 1
+} vf_mode;
+
+typedef enum vf_sim_event {
+    VF_EV_SAMPLE = 0,        /* not an event: a uniform trace sample */
+    VF_EV_PLATFORM_STOP,     /* a platform slip ended (v = 0) */
+    VF_EV_PLATFORM_BREAK,    /* static friction on the platform broke */
+    VF_EV_OBJECT_STOP,
+    VF_EV_OBJECT_BREAK,
+    VF_EV_CONTACT_LOSS,      /* k d + b d' fell to 0: the manipulator lets go */
+    VF_EV_CONTACT_MADE,      /* the tip reached the object (an impact if d' > 0) */
+    VF_EV_START              /* the initial state, t = 0 */
+} vf_sim_event;
+
+typedef struct vf_sim_options {
+    vf_target target;
+    double gap_m;            /* clearance to the object at t = 0 (>= 0) */
+    long cycles;             /* actuation cycles to simulate (default 2000) */
+    long tail_cycles;        /* the summary covers the last N (default 10) */
+    int samples_per_cycle;   /* uniform trace rows per cycle (default 64; 0: events only) */
+    long max_events_per_cycle; /* chattering guard (default 10000) */
+} vf_sim_options;
+
+void vf_sim_options_default(vf_sim_options *o);
+
+/* One trace row: the state just after an event, or a uniform sample. */
+typedef struct vf_sim_row {
+    double t_s, theta_rad;
+    double x_platform_m, v_platform_m_s;
+    double x_object_m, v_object_m_s;
+    double deformation_m;    /* x_platform - x_object */
+    double force_n;          /* manipulator force on the object, >= 0 */
+    int platform_mode, object_mode; /* vf_mode */
+    int contact;             /* 1 while the manipulator transmits force */
+    vf_sim_event event;
+    long cycle;              /* 0-based actuation cycle */
+} vf_sim_row;
+
+/* Called for each row in time order; a nonzero return stops the run with
+ * VF_ERR_INTERRUPTED. */
+typedef int (*vf_sim_callback)(void *user, const vf_sim_row *row);
+
+typedef struct vf_sim_summary {
+    double force_mean_n;     /* exact time mean over the tail */
+    double force_min_n, force_max_n;
+    long contact_losses;     /* whole run */
+    long contacts_made;      /* whole run */
+    long tail_contacts_made;
+    double impacts_per_s;    /* contacts made per second over the tail */
+    long cycles;             /* simulated */
+    long tail_cycles;
+    long events;             /* mode switches, whole run */
+    double drift_per_cycle_m;/* platform displacement per cycle over the tail */
+    double x_platform_end_m;
+} vf_sim_summary;
+
+/* Runs from rest at t = 0 (theta = 0) with the platform gap_m behind the
+ * object. `row_cb` may be NULL; it gets event rows and, if
+ * samples_per_cycle > 0, uniform samples. */
+vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
+                      vf_sim_callback row_cb, void *user,
+                      vf_sim_summary *out);
+
+const char *vf_sim_event_str(vf_sim_event e);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

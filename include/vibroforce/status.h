@@ -1,0 +1,56 @@
+/* status.h - the one result code of every vibroforce call.
+ *
+ * Convention (after NLopt): VF_OK is 0, failures are negative. A steady
+ * state that fails a physical check (MODEL.md section 5) is a failure code
+ * naming that check, never a number that looks like a result.
+ */
+#ifndef VIBROFORCE_STATUS_H
+#define VIBROFORCE_STATUS_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vf_status {
+    VF_OK = 0,                    /* computed and, where it applies, certified */
+
+    /* input */
+    VF_ERR_INVALID_INPUT = -1,    /* a parameter is non-finite or out of its domain */
+    VF_ERR_LIFTOFF = -2,          /* omega >= omega_liftoff: the platform would hop */
+    VF_ERR_RESONANCE = -3,        /* b = 0 and k = M omega^2: no periodic particular solution */
+    VF_ERR_NO_MEMORY = -4,        /* an allocation failed */
+    VF_ERR_IO = -5,               /* a file could not be read or written */
+
+    /* steady state (MODEL section 5): which check failed */
+    VF_ERR_NOT_CONVERGED = -10,   /* residuals of (22)-(27) not at solver tolerance */
+    VF_ERR_BELOW_ONSET = -11,     /* omega at or below the locomotion onset: no steady push */
+    VF_ERR_DETACHES = -12,        /* x1 <= 0 or k x + b v <= 0 somewhere: contact lost */
+    VF_ERR_PHASE_ORDER = -13,     /* not theta1 < theta2 < theta3 < theta1 + 2 pi */
+    VF_ERR_VELOCITY_SIGN = -14,   /* v changes sign inside the forward or reverse phase */
+    VF_ERR_STICK_VIOLATED = -15,  /* static friction cannot hold during the stick interval */
+    VF_ERR_NO_REVERSE_SLIP = -16, /* at theta2 the platform would stick, not reverse */
+    VF_ERR_FALLING_SIDE = -17,    /* (23) solved on its falling side: friction was broken earlier */
+
+    /* inverse questions */
+    VF_ERR_FORCE_UNREACHABLE = -20, /* no speed below lift-off gives that mean force */
+    VF_ERR_FORCE_BELOW_ONSET = -21, /* the force would need a speed below the onset */
+    VF_ERR_NO_PERMISSIBLE_K = -22,  /* no stiffness keeps the manipulator attached */
+    VF_ERR_INFEASIBLE = -23,        /* a design problem has no point meeting every constraint */
+    VF_ERR_NO_LOCOMOTION = -24,     /* net locomotion would need a speed at or above lift-off */
+
+    /* simulation */
+    VF_ERR_EVENT_LIMIT = -30,     /* too many mode switches in one cycle (chattering) */
+    VF_ERR_INTERRUPTED = -31      /* a caller-supplied callback asked to stop */
+} vf_status;
+
+/* Short machine token, e.g. "ok", "below_onset": used in CSV and JSON. */
+const char *vf_status_str(vf_status status);
+
+/* One sentence for people. */
+const char *vf_status_message(vf_status status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,20 @@
+/* solvers.h - the C interface of the adapters in solvers/: everything that
+ * needs Ceres (C++) or NLopt is reached through these functions. No C++
+ * type or exception crosses this line. Not installed. */
+#ifndef VIBROFORCE_SOLVERS_H
+#define VIBROFORCE_SOLVERS_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* "2.1.0" */
+const char *vf_ceres_version(void);
+/* 1 if this Ceres was built with SuiteSparse (and it is linked) */
+int vf_ceres_has_suitesparse(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

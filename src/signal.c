@@ -1,0 +1,507 @@
+/* signal.c - closed-form phase functions (see signal.h), the homogeneous,
+ * constant and sinusoidal parts of the solutions of eqs 15 and 19 in every
+ * damping regime, with exact derivatives, integrals and derivative bounds,
+ * and the certified first-crossing locator that finds every mode switch.
+ */
+#include "vibroforce/signal.h"
+
+#include <float.h>
+#include <math.h>
+
+#include "internal.h"
+
+static double mode_q(double alpha, double wn2) { return alpha * alpha - wn2; }
+
+static int has_mode(const vf_signal *s) { return s->C != 0.0 || s->D != 0.0; }
+
+static int has_sinusoid(const vf_signal *s)
+{
+    return s->P != 0.0 || s->Q != 0.0;
+}
+
+/* e^{-alpha tau} c_q(tau) and e^{-alpha tau} s_q(tau). Near q tau^2 = 0 the
+ * power series (11 terms: the tail is below 1e-18 for |q tau^2| < 1); away
+ * from it trig or, for q > 0, two decaying exponentials so that nothing
+ * overflows however large gamma tau is. alpha - gamma = wn2 / (alpha + gamma)
+ * avoids the cancellation of a heavily overdamped slow root. */
+static void mode_basis(double alpha, double wn2, double tau, double *ec,
+                       double *es)
+{
+    const double q = mode_q(alpha, wn2);
+    const double z = q * tau * tau;
+    if (fabs(z) < 1.0) {
+        double c = 1.0, s = 1.0;
+        for (int n = 10; n >= 1; --n) {
+            c = 1.0 + z * c / ((2.0 * n - 1.0) * (2.0 * n));
+            s = 1.0 + z * s / ((2.0 * n) * (2.0 * n + 1.0));
+        }
+        const double e = exp(-alpha * tau);
+        *ec = e * c;
+        *es = e * tau * s;
+    } else if (q < 0.0) {
+        const double beta = sqrt(-q);
+        const double e = exp(-alpha * tau);
+        *ec = e * cos(beta * tau);
+        *es = e * sin(beta * tau) / beta;
+    } else {
+        const double gamma = sqrt(q);
+        const double slow = wn2 / (alpha + gamma);
+        const double e1 = exp(-slow * tau);
+        const double e2 = exp(-(alpha + gamma) * tau);
+        *ec = 0.5 * (e1 + e2);
+        *es = 0.5 * (e1 - e2) / gamma;
+    }
+}
+
+void vf_signal_zero(vf_signal *s, double alpha_1_s, double wn2_1_s2,
+                    double omega_rad_s)
+{
+    s->alpha_1_s = alpha_1_s;
+    s->wn2_1_s2 = wn2_1_s2;
+    s->C = s->D = 0.0;
+    s->p0 = s->p1 = s->p2 = 0.0;
+    s->P = s->Q = 0.0;
+    s->omega_rad_s = omega_rad_s;
+    s->mag = 0.0;
+}
+
+/* A bound on how fast any part of s can change, 1/s: differentiating
+ * multiplies the size of the terms (and their rounding) by at most this. */
+static double rate_bound(const vf_signal *s)
+{
+    const double q = mode_q(s->alpha_1_s, s->wn2_1_s2);
+    return fabs(s->alpha_1_s) + sqrt(fabs(q)) + sqrt(fabs(s->wn2_1_s2)) +
+           fabs(s->omega_rad_s);
+}
+
+void vf_signal_eval(const vf_signal *s, double tau, int nder, double *out)
+{
+    const int mode = has_mode(s);
+    const int sinus = has_sinusoid(s);
+    double ec = 0.0, es = 0.0, cw = 1.0, sw = 0.0;
+    if (mode)
+        mode_basis(s->alpha_1_s, s->wn2_1_s2, tau, &ec, &es);
+    if (sinus) {
+        cw = cos(s->omega_rad_s * tau);
+        sw = sin(s->omega_rad_s * tau);
+    }
+    const double a = s->alpha_1_s, q = mode_q(s->alpha_1_s, s->wn2_1_s2);
+    const double w = s->omega_rad_s;
+    double C = s->C, D = s->D, p0 = s->p0, p1 = s->p1, p2 = s->p2;
+    double P = s->P, Q = s->Q;
+    for (int n = 0; n <= nder; ++n) {
+        double y = p0 + tau * (p1 + tau * p2);
+        if (mode)
+            y += C * ec + D * es;
+        if (sinus)
+            y += P * cw + Q * sw;
+        out[n] = y;
+        const double Cn = D - a * C, Dn = q * C - a * D;
+        C = Cn;
+        D = Dn;
+        p0 = p1;
+        p1 = 2.0 * p2;
+        p2 = 0.0;
+        const double Pn = w * Q, Qn = -w * P;
+        P = Pn;
+        Q = Qn;
+    }
+}
+
+double vf_signal_value(const vf_signal *s, double tau)
+{
+    double y;
+    vf_signal_eval(s, tau, 0, &y);
+    return y;
+}
+
+void vf_signal_deriv(const vf_signal *in, vf_signal *out)
+{
+    const double a = in->alpha_1_s, q = mode_q(in->alpha_1_s, in->wn2_1_s2);
+    const double w = in->omega_rad_s;
+    const double C = in->C, D = in->D, p1 = in->p1, p2 = in->p2;
+    const double P = in->P, Q = in->Q;
+    out->alpha_1_s = in->alpha_1_s;
+    out->wn2_1_s2 = in->wn2_1_s2;
+    out->omega_rad_s = in->omega_rad_s;
+    out->C = D - a * C;
+    out->D = q * C - a * D;
+    out->p0 = p1;
+    out->p1 = 2.0 * p2;
+    out->p2 = 0.0;
+    out->P = w * Q;
+    out->Q = -w * P;
+    out->mag = in->mag * rate_bound(in);
+}
+
+vf_status vf_signal_axpy(double a, const vf_signal *x, vf_signal *y)
+{
+    if (has_mode(x)) {
+        if (has_mode(y) && (y->alpha_1_s != x->alpha_1_s ||
+                            y->wn2_1_s2 != x->wn2_1_s2))
+            return VF_ERR_INVALID_INPUT;
+        y->alpha_1_s = x->alpha_1_s;
+        y->wn2_1_s2 = x->wn2_1_s2;
+        y->C += a * x->C;
+        y->D += a * x->D;
+    }
+    if (has_sinusoid(x)) {
+        if (has_sinusoid(y) && y->omega_rad_s != x->omega_rad_s)
+            return VF_ERR_INVALID_INPUT;
+        y->omega_rad_s = x->omega_rad_s;
+        y->P += a * x->P;
+        y->Q += a * x->Q;
+    }
+    y->p0 += a * x->p0;
+    y->p1 += a * x->p1;
+    y->p2 += a * x->p2;
+    y->mag += fabs(a) * x->mag;
+    return VF_OK;
+}
+
+void vf_signal_add_angle_sinusoid(vf_signal *s, double A_cos, double B_sin,
+                                  double theta0, double c)
+{
+    const double c0 = cos(theta0), s0 = sin(theta0);
+    s->P += A_cos * c0 + B_sin * s0;
+    s->Q += -A_cos * s0 + B_sin * c0;
+    s->p0 += c;
+    s->mag += fabs(A_cos) + fabs(B_sin) + fabs(c);
+}
+
+void vf_signal_shift(const vf_signal *in, double t0, vf_signal *out)
+{
+    vf_signal r = *in;
+    if (has_mode(in)) {
+        double ec, es;
+        mode_basis(in->alpha_1_s, in->wn2_1_s2, t0, &ec, &es);
+        const double q = mode_q(in->alpha_1_s, in->wn2_1_s2);
+        r.C = in->C * ec + in->D * es;
+        r.D = q * in->C * es + in->D * ec;
+    }
+    r.p0 = in->p0 + t0 * (in->p1 + t0 * in->p2);
+    r.p1 = in->p1 + 2.0 * in->p2 * t0;
+    r.p2 = in->p2;
+    if (has_sinusoid(in)) {
+        const double c0 = cos(in->omega_rad_s * t0);
+        const double s0 = sin(in->omega_rad_s * t0);
+        r.P = in->P * c0 + in->Q * s0;
+        r.Q = in->Q * c0 - in->P * s0;
+    }
+    *out = r;
+}
+
+double vf_signal_integral(const vf_signal *s, double t0, double t1)
+{
+    double sum = 0.0;
+    if (has_mode(s)) {
+        /* Antiderivative mode (C', D'): the derivative map sends it to (C, D). */
+        const double a = s->alpha_1_s;
+        const double Ci = -(s->D + a * s->C) / s->wn2_1_s2;
+        const double Di = s->C + a * Ci;
+        double ec0, es0, ec1, es1;
+        mode_basis(s->alpha_1_s, s->wn2_1_s2, t0, &ec0, &es0);
+        mode_basis(s->alpha_1_s, s->wn2_1_s2, t1, &ec1, &es1);
+        sum += Ci * (ec1 - ec0) + Di * (es1 - es0);
+    }
+    const double d = t1 - t0;
+    /* t1^n - t0^n written with d = t1 - t0 to keep short intervals exact */
+    sum += s->p0 * d + s->p1 * 0.5 * d * (t1 + t0) +
+           s->p2 * d * (t1 * t1 + t1 * t0 + t0 * t0) / 3.0;
+    if (has_sinusoid(s)) {
+        const double w = s->omega_rad_s;
+        if (w == 0.0) {
+            sum += s->P * d;
+        } else {
+            const double mid = 0.5 * w * (t1 + t0), half = 0.5 * w * d;
+            const double dsin = 2.0 * cos(mid) * sin(half);  /* sin wt1 - sin wt0 */
+            const double dcos = -2.0 * sin(mid) * sin(half); /* cos wt1 - cos wt0 */
+            sum += (s->P * dsin - s->Q * dcos) / w;
+        }
+    }
+    return sum;
+}
+
+double vf_signal_deriv_bound(const vf_signal *s, int n, double t0, double t1)
+{
+    double bound = 0.0;
+    if (has_mode(s)) {
+        const double a = s->alpha_1_s, q = mode_q(s->alpha_1_s, s->wn2_1_s2);
+        double C = s->C, D = s->D;
+        for (int i = 0; i < n; ++i) {
+            const double Cn = D - a * C, Dn = q * C - a * D;
+            C = Cn;
+            D = Dn;
+        }
+        /* |e^{-a t} c_q| and |e^{-a t} s_q| on [t0, t1]: for q <= 0,
+         * |c_q| <= 1 and |s_q| <= min(t, 1/beta); for q > 0 the product
+         * e^{-a t} cosh(gamma t) decreases (a >= gamma) and
+         * sinh(gamma t)/gamma <= cosh(gamma t) min(t, 1/gamma). */
+        double bc, bs;
+        if (q > 0.0) {
+            double ec, es;
+            mode_basis(s->alpha_1_s, s->wn2_1_s2, t0, &ec, &es);
+            bc = ec;
+            bs = ec * fmin(t1, 1.0 / sqrt(q));
+        } else {
+            bc = exp(-a * t0);
+            bs = (q < 0.0) ? bc * fmin(t1, 1.0 / sqrt(-q)) : bc * t1;
+        }
+        bound += fabs(C) * bc + fabs(D) * bs;
+    }
+    const double at = fmax(fabs(t0), fabs(t1));
+    switch (n) {
+    case 0:
+        bound += fabs(s->p0) + fabs(s->p1) * at + fabs(s->p2) * at * at;
+        break;
+    case 1:
+        bound += fabs(s->p1) + 2.0 * fabs(s->p2) * at;
+        break;
+    case 2:
+        bound += 2.0 * fabs(s->p2);
+        break;
+    default:
+        break;
+    }
+    if (has_sinusoid(s))
+        bound += hypot(s->P, s->Q) * pow(s->omega_rad_s, n);
+    return bound;
+}
+
+/* Minimum over t in [0, h] of g0 + g1 t + g2 t^2 / 2 - B3 t^3 / 6: a lower
+ * bound of any function with these Taylor terms and |f'''| <= B3. */
+static double cubic_lower_min(double g0, double g1, double g2, double B3,
+                              double h)
+{
+    double best = g0;
+    const double ph = g0 + h * (g1 + h * (0.5 * g2 - h * B3 / 6.0));
+    if (ph < best)
+        best = ph;
+    double t[2];
+    int nt = 0;
+    if (B3 > 0.0) {
+        /* P'(t) = g1 + g2 t - (B3 / 2) t^2 */
+        const double disc = g2 * g2 + 2.0 * B3 * g1;
+        if (disc >= 0.0) {
+            const double sq = sqrt(disc);
+            t[nt++] = (g2 - sq) / B3;
+            t[nt++] = (g2 + sq) / B3;
+        }
+    } else if (g2 != 0.0) {
+        t[nt++] = -g1 / g2;
+    }
+    for (int i = 0; i < nt; ++i) {
+        if (t[i] > 0.0 && t[i] < h) {
+            const double ti = t[i];
+            const double p = g0 + ti * (g1 + ti * (0.5 * g2 - ti * B3 / 6.0));
+            if (p < best)
+                best = p;
+        }
+    }
+    return best;
+}
+
+/* Largest step that can hold no more than an eighth of an oscillation. */
+static double max_step(const vf_signal *s, double tau_max)
+{
+    double h = tau_max;
+    if (has_sinusoid(s) && s->omega_rad_s > 0.0)
+        h = fmin(h, 2.0 * VF_PI / (8.0 * s->omega_rad_s));
+    const double q = mode_q(s->alpha_1_s, s->wn2_1_s2);
+    if (has_mode(s) && q < 0.0)
+        h = fmin(h, 2.0 * VF_PI / (8.0 * sqrt(-q)));
+    return h;
+}
+
+/* Zero of sign*y in [a, b] with fa = sign*y(a) > 0 > fb: Newton steps kept
+ * inside the bracket, bisection when Newton leaves it. Returns the iterate
+ * with the smallest |y|. */
+static double refine_root(const vf_signal *s, double sign, double a, double b,
+                          double fa, double fb)
+{
+    double best = (fa < -fb) ? a : b, fbest = fmin(fa, -fb);
+    double x = a + (b - a) * fa / (fa - fb);
+    for (int it = 0; it < 200; ++it) {
+        double y[2];
+        vf_signal_eval(s, x, 1, y);
+        const double f = sign * y[0], df = sign * y[1];
+        if (fabs(f) < fbest) {
+            fbest = fabs(f);
+            best = x;
+        }
+        if (f == 0.0)
+            return x;
+        if (f > 0.0) {
+            a = x;
+            fa = f;
+        } else {
+            b = x;
+            fb = f;
+        }
+        if (b - a <= 4.0 * DBL_EPSILON * fabs(b))
+            break;
+        double xn = (df != 0.0) ? x - f / df : NAN;
+        if (!(xn > a && xn < b))
+            xn = 0.5 * (a + b);
+        if (fabs(xn - x) <= 2.0 * DBL_EPSILON * fabs(x)) {
+            /* Newton has converged; one bisection-free step confirms */
+            break;
+        }
+        x = xn;
+    }
+    return best;
+}
+
+int vf_signal_first_crossing(const vf_signal *s, double sign, double tau_max,
+                             double *tau_root)
+{
+    if (!(tau_max > 0.0))
+        return 0;
+    const double scale = vf_signal_deriv_bound(s, 0, 0.0, tau_max);
+    if (scale == 0.0)
+        return 0;
+    const double noise = 32.0 * DBL_EPSILON * fmax(scale, s->mag);
+    const double hmax = max_step(s, tau_max);
+    const double hmin = 64.0 * DBL_EPSILON * tau_max;
+    double g[4];
+    vf_signal_eval(s, 0.0, 2, g);
+    double g0 = sign * g[0], g1 = sign * g[1], g2 = sign * g[2];
+    if (g0 < -noise) {
+        *tau_root = 0.0;
+        return 1;
+    }
+    double tau = 0.0, h = hmax;
+    while (tau < tau_max) {
+        if (h > tau_max - tau)
+            h = tau_max - tau;
+        const double t1 = tau + h;
+        const double B3 = vf_signal_deriv_bound(s, 3, tau, t1);
+        int advance = cubic_lower_min(g0, g1, g2, B3, h) >= -noise;
+        if (!advance) {
+            double gr[2];
+            vf_signal_eval(s, t1, 0, gr);
+            const double fr = sign * gr[0];
+            if (fr < -noise) {
+                const double B2 = vf_signal_deriv_bound(s, 2, tau, t1);
+                /* sign*y' < 0 throughout: exactly one crossing, refine it */
+                if (g1 + B2 * h < 0.0 || h <= hmin) {
+                    *tau_root = (g0 <= 0.0) ? tau
+                                            : refine_root(s, sign, tau, t1, g0, fr);
+                    return 1;
+                }
+            } else if (h <= hmin) {
+                advance = 1; /* a tangency below the rounding level */
+            }
+        }
+        if (advance) {
+            tau = t1;
+            if (tau >= tau_max)
+                break;
+            vf_signal_eval(s, tau, 2, g);
+            g0 = sign * g[0];
+            g1 = sign * g[1];
+            g2 = sign * g[2];
+            h = fmin(2.0 * h, hmax);
+        } else {
+            h *= 0.5;
+        }
+    }
+    return 0;
+}
+
+void vf_signal_range(const vf_signal *s, double t0, double t1, double *min,
+                     double *max, double *tau_min, double *tau_max)
+{
+    double y0 = vf_signal_value(s, t0), y1 = vf_signal_value(s, t1);
+    double mn = y0, mx = y0, amn = t0, amx = t0;
+    if (y1 < mn) {
+        mn = y1;
+        amn = t1;
+    }
+    if (y1 > mx) {
+        mx = y1;
+        amx = t1;
+    }
+    vf_signal d;
+    vf_signal_deriv(s, &d);
+    const double len = t1 - t0;
+    const double dnoise = 32.0 * DBL_EPSILON * fmax(vf_signal_deriv_bound(&d, 0, t0, t1), d.mag);
+    double u = 0.0;
+    for (int iter = 0; iter < 100000 && u < len; ++iter) {
+        vf_signal du;
+        vf_signal_shift(&d, t0 + u, &du);
+        double dd[3];
+        vf_signal_eval(&du, 0.0, 2, dd);
+        /* which way y' leaves u: the first derivative above rounding */
+        double sign = 0.0;
+        for (int i = 0; i < 3 && sign == 0.0; ++i) {
+            if (fabs(dd[i]) > dnoise * (i == 0 ? 1.0 : 0.0) && dd[i] != 0.0)
+                sign = (dd[i] > 0.0) ? 1.0 : -1.0;
+        }
+        if (sign == 0.0)
+            break;
+        double r;
+        if (!vf_signal_first_crossing(&du, sign, len - u, &r))
+            break;
+        if (r <= 0.0)
+            r = 64.0 * DBL_EPSILON * (len > 0.0 ? len : 1.0);
+        u += r;
+        if (u >= len)
+            break;
+        const double yv = vf_signal_value(s, t0 + u);
+        if (yv < mn) {
+            mn = yv;
+            amn = t0 + u;
+        }
+        if (yv > mx) {
+            mx = yv;
+            amx = t0 + u;
+        }
+    }
+    if (min)
+        *min = mn;
+    if (max)
+        *max = mx;
+    if (tau_min)
+        *tau_min = amn;
+    if (tau_max)
+        *tau_max = amx;
+}
+
+vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
+                        double Fs, double omega, double y0, double v0,
+                        vf_signal *out)
+{
+    if (!(m > 0.0) || !(c >= 0.0) || !(k >= 0.0) || (k == 0.0 && c != 0.0) ||
+        !isfinite(F0) || !isfinite(Fc) || !isfinite(Fs) || !isfinite(omega) ||
+        !isfinite(y0) || !isfinite(v0))
+        return VF_ERR_INVALID_INPUT;
+    vf_signal_zero(out, c / (2.0 * m), k / m, omega);
+    /* particular: constant (or, without a spring, the uniform acceleration) */
+    if (k > 0.0)
+        out->p0 = F0 / k;
+    else
+        out->p2 = F0 / (2.0 * m);
+    /* particular sinusoid: (k - m w^2 + i c w) Y = F */
+    if (Fc != 0.0 || Fs != 0.0) {
+        const double K = k - m * omega * omega, Cw = c * omega;
+        const double det = K * K + Cw * Cw;
+        if (!(det > 0.0) || !isfinite(det))
+            return VF_ERR_RESONANCE;
+        out->P = (K * Fc - Cw * Fs) / det;
+        out->Q = (K * Fs + Cw * Fc) / det;
+    }
+    /* homogeneous part takes up the initial conditions */
+    const double h0 = y0 - (out->p0 + out->P);
+    const double hd0 = v0 - (out->p1 + omega * out->Q);
+    out->mag = fabs(y0) + fabs(out->p0) + fabs(out->P) + fabs(out->Q) +
+               (fabs(v0) + fabs(F0) / m) / (rate_bound(out) + 1e-300);
+    if (k > 0.0) {
+        out->C = h0;
+        out->D = hd0 + out->alpha_1_s * h0;
+    } else {
+        out->p0 += h0;
+        out->p1 += hd0;
+    }
+    return VF_OK;
+}

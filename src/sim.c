@@ -1,0 +1,496 @@
+/* sim.c - event-driven hybrid simulation (sim.h) of eqs 8-14 of the paper
+ * as restated in MODEL.md section 3.
+ *
+ * A phase is a stretch with fixed modes (platform and object each stuck,
+ * slipping forward or back; contact on or off). In every phase the
+ * positions are closed forms:
+ *   - free platform:  M x'' = A sin th - s mu (W + A cos th)           (8a, 11, 12)
+ *   - free object:    M_O x'' = -s_O mu M_O g                          (8b)
+ *   - contact, one body stuck: a damped oscillator in d = x_M - x_O
+ *     with the moving body's mass                                      (13a or 13b, 14)
+ *   - contact, both slipping: the deformation d with the reduced mass
+ *     M M_O / (M + M_O) and the centre of mass as a free body          (13a + 13b)
+ * Each possible switch is an event function that is >= 0 while nothing
+ * happens; the earliest first crossing ends the phase. Phases are also cut
+ * at every cycle boundary, which keeps angles in [0, 2 pi) and makes the
+ * per-cycle bookkeeping exact.
+ */
+#include "vibroforce/sim.h"
+
+#include <float.h>
+#include <math.h>
+
+#include "internal.h"
+#include "vibroforce/signal.h"
+
+void vf_sim_options_default(vf_sim_options *o)
+{
+    o->target = VF_TARGET_WALL;
+    o->gap_m = 0.0;
+    o->cycles = 2000;
+    o->tail_cycles = 10;
+    o->samples_per_cycle = 64;
+    o->max_events_per_cycle = 10000;
+}
+
+const char *vf_sim_event_str(vf_sim_event e)
+{
+    switch (e) {
+    case VF_EV_SAMPLE: return "sample";
+    case VF_EV_PLATFORM_STOP: return "platform_stop";
+    case VF_EV_PLATFORM_BREAK: return "platform_break";
+    case VF_EV_OBJECT_STOP: return "object_stop";
+    case VF_EV_OBJECT_BREAK: return "object_break";
+    case VF_EV_CONTACT_LOSS: return "contact_loss";
+    case VF_EV_CONTACT_MADE: return "contact_made";
+    case VF_EV_START: return "start";
+    }
+    return "?";
+}
+
+typedef struct {
+    double M, MO, k, b, mu, g, w, A, W, muMOg;
+    double ratio; /* M_O / (M + M_O) */
+    double mred;  /* M M_O / (M + M_O) */
+    vf_target target;
+} model;
+
+typedef struct {
+    double xM, vM, xO, vO;
+    int mM, mO, contact;
+} state;
+
+enum ev_kind {
+    EK_HORIZON,
+    EK_PSTOP,
+    EK_PBREAK_F,
+    EK_PBREAK_R,
+    EK_OSTOP,
+    EK_OBREAK,
+    EK_LOSS,
+    EK_MAKE,
+    EK_REENGAGE,
+    EK_GEOM
+};
+
+static void constant(vf_signal *s, double value, double w)
+{
+    vf_signal_zero(s, 0.0, 0.0, w);
+    s->p0 = value;
+}
+
+/* Drive terms of a platform slip in direction s, in cos/sin of w tau:
+ * A sin(phi0 + w tau) - s mu A cos(phi0 + w tau). */
+static void drive(const model *m, double s, double phi0, double *Fc, double *Fs)
+{
+    const double c0 = cos(phi0), s0 = sin(phi0);
+    *Fc = m->A * (s0 - s * m->mu * c0);
+    *Fs = m->A * (c0 + s * m->mu * s0);
+}
+
+static vf_status build_phase(const model *m, const state *st, double phi0,
+                             vf_signal *xM, vf_signal *xO)
+{
+    const double sM = st->mM, sO = st->mO, w = m->w;
+    double Fc = 0.0, Fs = 0.0;
+    if (st->mM)
+        drive(m, sM, phi0, &Fc, &Fs);
+    vf_status rc = VF_OK;
+    if (m->target == VF_TARGET_NONE || !st->contact) {
+        if (st->mM)
+            rc = vf_oscillator(m->M, 0.0, 0.0, -sM * m->mu * m->W, Fc, Fs, w,
+                               st->xM, st->vM, xM);
+        else
+            constant(xM, st->xM, w);
+        if (rc != VF_OK)
+            return rc;
+        if (m->target == VF_TARGET_OBJECT && st->mO)
+            rc = vf_oscillator(m->MO, 0.0, 0.0, -sO * m->muMOg, 0.0, 0.0, w,
+                               st->xO, st->vO, xO);
+        else
+            constant(xO, st->xO, w);
+        return rc;
+    }
+    const double d0 = st->xM - st->xO, dd0 = st->vM - st->vO;
+    vf_signal d;
+    if (m->target == VF_TARGET_WALL || (st->mM && !st->mO)) {
+        if (!st->mM) {
+            constant(xM, st->xM, w);
+            constant(xO, st->xO, w);
+            return VF_OK;
+        }
+        rc = vf_oscillator(m->M, m->b, m->k, -sM * m->mu * m->W, Fc, Fs, w,
+                           d0, dd0, &d);
+        *xM = d;
+        xM->p0 += st->xO;
+        constant(xO, st->xO, w);
+        return rc;
+    }
+    if (!st->mM && !st->mO) {
+        constant(xM, st->xM, w);
+        constant(xO, st->xO, w);
+        return VF_OK;
+    }
+    if (!st->mM) {
+        /* platform fixed, object moving: M_O d'' + b d' + k d = s_O mu M_O g */
+        rc = vf_oscillator(m->MO, m->b, m->k, sO * m->muMOg, 0.0, 0.0, w, d0,
+                           dd0, &d);
+        constant(xM, st->xM, w);
+        vf_signal_zero(xO, d.alpha_1_s, d.wn2_1_s2, w);
+        xO->p0 = st->xM;
+        vf_signal_axpy(-1.0, &d, xO);
+        return rc;
+    }
+    /* both slipping: deformation with the reduced mass, centre of mass free */
+    rc = vf_oscillator(m->mred, m->b, m->k,
+                       m->ratio * (-sM * m->mu * m->W) + m->mred * sO * m->mu * m->g,
+                       m->ratio * Fc, m->ratio * Fs, w, d0, dd0, &d);
+    if (rc != VF_OK)
+        return rc;
+    const double Mt = m->M + m->MO;
+    vf_signal X;
+    rc = vf_oscillator(Mt, 0.0, 0.0, -sM * m->mu * m->W - sO * m->muMOg, Fc, Fs,
+                       w, (m->M * st->xM + m->MO * st->xO) / Mt,
+                       (m->M * st->vM + m->MO * st->vO) / Mt, &X);
+    if (rc != VF_OK)
+        return rc;
+    *xM = X;
+    *xO = X;
+    vf_signal_axpy(m->ratio, &d, xM);
+    vf_signal_axpy(-(1.0 - m->ratio), &d, xO);
+    return VF_OK;
+}
+
+static double contact_force(const model *m, const state *st)
+{
+    if (!st->contact)
+        return 0.0;
+    const double F = m->k * (st->xM - st->xO) + m->b * (st->vM - st->vO);
+    return F > 0.0 ? F : 0.0;
+}
+
+/* Mode of a platform at rest: stuck while |A sin th - F| <= mu N. */
+static int classify_platform(const model *m, double theta, double F)
+{
+    const double N = m->W + m->A * cos(theta);
+    const double net = m->A * sin(theta) - F;
+    if (net > m->mu * N)
+        return 1;
+    if (net < -m->mu * N)
+        return -1;
+    return 0;
+}
+
+static int classify_object(const model *m, double F)
+{
+    if (m->target != VF_TARGET_OBJECT)
+        return 0;
+    return F > m->muMOg ? 1 : 0;
+}
+
+typedef struct {
+    vf_signal g;
+    int kind;
+} watch;
+
+/* The event functions of the current phase, each >= 0 until it fires. */
+static int build_watches(const model *m, const state *st, double phi0,
+                         const vf_signal *xM, const vf_signal *xO, watch *wl)
+{
+    int n = 0;
+    vf_signal vM, vO, d, F;
+    vf_signal_deriv(xM, &vM);
+    vf_signal_deriv(xO, &vO);
+    d = *xM;
+    vf_signal_axpy(-1.0, xO, &d);
+    /* F = k d + b d' (the candidate force, whether or not it acts) */
+    vf_signal_deriv(&d, &F);
+    {
+        vf_signal t = F;
+        vf_signal_zero(&F, d.alpha_1_s, d.wn2_1_s2, m->w);
+        vf_signal_axpy(m->b, &t, &F);
+        vf_signal_axpy(m->k, &d, &F);
+    }
+    const int has_contact = m->target != VF_TARGET_NONE;
+    if (st->mM) {
+        wl[n].g = vM;
+        if (st->mM < 0) {
+            vf_signal_zero(&wl[n].g, vM.alpha_1_s, vM.wn2_1_s2, m->w);
+            vf_signal_axpy(-1.0, &vM, &wl[n].g);
+        }
+        wl[n++].kind = EK_PSTOP;
+    }
+    if (m->target == VF_TARGET_OBJECT && st->mO) {
+        wl[n].g = vO;
+        if (st->mO < 0) {
+            vf_signal_zero(&wl[n].g, vO.alpha_1_s, vO.wn2_1_s2, m->w);
+            vf_signal_axpy(-1.0, &vO, &wl[n].g);
+        }
+        wl[n++].kind = EK_OSTOP;
+    }
+    if (has_contact && st->contact) {
+        wl[n].g = F;
+        wl[n++].kind = EK_LOSS;
+    }
+    if (!st->mM) {
+        /* mu W + mu A cos th - A sin th + F >= 0 and mu W + mu A cos th + A sin th - F >= 0 */
+        vf_signal_zero(&wl[n].g, d.alpha_1_s, d.wn2_1_s2, m->w);
+        if (st->contact)
+            vf_signal_axpy(1.0, &F, &wl[n].g);
+        vf_signal_add_angle_sinusoid(&wl[n].g, m->mu * m->A, -m->A, phi0, m->mu * m->W);
+        wl[n++].kind = EK_PBREAK_F;
+        vf_signal_zero(&wl[n].g, d.alpha_1_s, d.wn2_1_s2, m->w);
+        if (st->contact)
+            vf_signal_axpy(-1.0, &F, &wl[n].g);
+        vf_signal_add_angle_sinusoid(&wl[n].g, m->mu * m->A, m->A, phi0, m->mu * m->W);
+        wl[n++].kind = EK_PBREAK_R;
+    }
+    if (m->target == VF_TARGET_OBJECT && !st->mO && st->contact) {
+        vf_signal_zero(&wl[n].g, F.alpha_1_s, F.wn2_1_s2, m->w);
+        wl[n].g.p0 = m->muMOg;
+        vf_signal_axpy(-1.0, &F, &wl[n].g);
+        wl[n++].kind = EK_OBREAK;
+    }
+    if (has_contact && !st->contact) {
+        const double d0 = st->xM - st->xO;
+        if (d0 > 0.0) {
+            /* inside the object but the force law would pull: wait for
+             * k d + b d' to turn positive, or for d to fall through 0 */
+            vf_signal_zero(&wl[n].g, F.alpha_1_s, F.wn2_1_s2, m->w);
+            vf_signal_axpy(-1.0, &F, &wl[n].g);
+            wl[n++].kind = EK_REENGAGE;
+            wl[n].g = d;
+            wl[n++].kind = EK_GEOM;
+        } else {
+            vf_signal_zero(&wl[n].g, d.alpha_1_s, d.wn2_1_s2, m->w);
+            vf_signal_axpy(-1.0, &d, &wl[n].g);
+            wl[n++].kind = EK_MAKE;
+        }
+    }
+    return n;
+}
+
+static void fill_row(const model *m, const state *st, long cycle, double phi,
+                     vf_sim_event ev, vf_sim_row *row)
+{
+    row->theta_rad = cycle * VF_TWO_PI + phi;
+    row->t_s = row->theta_rad / m->w;
+    row->x_platform_m = st->xM;
+    row->v_platform_m_s = st->vM;
+    row->x_object_m = st->xO;
+    row->v_object_m_s = st->vO;
+    row->deformation_m = (m->target == VF_TARGET_NONE) ? 0.0 : st->xM - st->xO;
+    row->force_n = contact_force(m, st);
+    row->platform_mode = st->mM;
+    row->object_mode = st->mO;
+    row->contact = st->contact;
+    row->event = ev;
+    row->cycle = cycle;
+}
+
+static void state_at(const vf_signal *xM, const vf_signal *xO, double tau,
+                     state *st)
+{
+    double y[2];
+    vf_signal_eval(xM, tau, 1, y);
+    st->xM = y[0];
+    st->vM = y[1];
+    vf_signal_eval(xO, tau, 1, y);
+    st->xO = y[0];
+    st->vO = y[1];
+}
+
+vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
+                      vf_sim_callback cb, void *user, vf_sim_summary *out)
+{
+    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
+    if (rc != VF_OK)
+        return rc;
+    if (!(o->gap_m >= 0.0) || !isfinite(o->gap_m) || o->cycles < 1 ||
+        o->tail_cycles < 1 || o->tail_cycles > o->cycles ||
+        o->samples_per_cycle < 0 || o->samples_per_cycle > 1000000 ||
+        o->max_events_per_cycle < 1 ||
+        (o->target == VF_TARGET_OBJECT && !(p->object_mass_kg > 0.0)) ||
+        (o->target != VF_TARGET_WALL && o->target != VF_TARGET_OBJECT &&
+         o->target != VF_TARGET_NONE))
+        return VF_ERR_INVALID_INPUT;
+
+    model m;
+    m.M = p->M_kg;
+    m.MO = p->object_mass_kg;
+    m.k = p->k_n_per_m;
+    m.b = p->b_n_s_per_m;
+    m.mu = p->mu;
+    m.g = p->g_m_s2;
+    m.w = p->omega_rad_s;
+    m.A = vf_drive_amplitude_n(p);
+    m.W = vf_weight_n(p);
+    m.muMOg = p->mu * p->object_mass_kg * p->g_m_s2;
+    m.ratio = m.MO / (m.M + m.MO);
+    m.mred = m.M * m.MO / (m.M + m.MO);
+    m.target = o->target;
+
+    const double T = VF_TWO_PI / m.w;
+    state st = {-o->gap_m, 0.0, 0.0, 0.0, 0, 0, 0};
+    st.mM = classify_platform(&m, 0.0, 0.0);
+
+    vf_sim_summary sum = {0};
+    sum.force_min_n = INFINITY;
+    sum.force_max_n = -INFINITY;
+    sum.cycles = o->cycles;
+    sum.tail_cycles = o->tail_cycles;
+    const long tail_start = o->cycles - o->tail_cycles;
+    double force_integral = 0.0, x_tail_start = st.xM;
+
+    vf_sim_row row;
+    if (cb) {
+        fill_row(&m, &st, 0, 0.0, VF_EV_START, &row);
+        if (cb(user, &row))
+            return VF_ERR_INTERRUPTED;
+    }
+    const int spc = o->samples_per_cycle;
+    int sample_i = 0;
+    long cycle = 0, events_this_cycle = 0, zero_run = 0;
+    double phi = 0.0;
+    watch wl[8];
+    while (cycle < o->cycles) {
+        vf_signal xM, xO;
+        if ((rc = build_phase(&m, &st, phi, &xM, &xO)) != VF_OK)
+            return rc;
+        const int nw = build_watches(&m, &st, phi, &xM, &xO, wl);
+        const double tau_h = (VF_TWO_PI - phi) / m.w;
+        double tau = tau_h;
+        int kind = EK_HORIZON;
+        for (int i = 0; i < nw; ++i) {
+            double r;
+            if (vf_signal_first_crossing(&wl[i].g, 1.0, tau, &r) && r < tau) {
+                tau = r;
+                kind = wl[i].kind;
+            }
+        }
+        const int in_tail = cycle >= tail_start;
+        /* the force over this phase: k d + b d' while in contact, else 0 */
+        if (in_tail) {
+            double fmin = 0.0, fmax = 0.0;
+            if (st.contact) {
+                vf_signal d = xM, dd, F;
+                vf_signal_axpy(-1.0, &xO, &d);
+                vf_signal_deriv(&d, &dd);
+                vf_signal_zero(&F, d.alpha_1_s, d.wn2_1_s2, m.w);
+                vf_signal_axpy(m.k, &d, &F);
+                vf_signal_axpy(m.b, &dd, &F);
+                force_integral += vf_signal_integral(&F, 0.0, tau);
+                vf_signal_range(&F, 0.0, tau, &fmin, &fmax, NULL, NULL);
+                if (fmin < 0.0)
+                    fmin = 0.0;
+            }
+            if (fmin < sum.force_min_n)
+                sum.force_min_n = fmin;
+            if (fmax > sum.force_max_n)
+                sum.force_max_n = fmax;
+        }
+        /* uniform samples inside [phi, phi + w tau) */
+        if (cb && spc > 0) {
+            const double phi_end = phi + m.w * tau;
+            while (sample_i < spc) {
+                const double phis = sample_i * (VF_TWO_PI / spc);
+                if (!(phis < phi_end) && kind != EK_HORIZON)
+                    break;
+                state ss = st;
+                state_at(&xM, &xO, (phis - phi) / m.w, &ss);
+                fill_row(&m, &ss, cycle, phis, VF_EV_SAMPLE, &row);
+                if (cb(user, &row))
+                    return VF_ERR_INTERRUPTED;
+                ++sample_i;
+            }
+        }
+        state_at(&xM, &xO, tau, &st);
+        if (kind == EK_HORIZON) {
+            ++cycle;
+            phi = 0.0;
+            sample_i = 0;
+            events_this_cycle = 0;
+            zero_run = 0;
+            if (cycle == tail_start)
+                x_tail_start = st.xM;
+            continue;
+        }
+        phi += m.w * tau;
+        if (phi >= VF_TWO_PI) /* rounding at the very end of a cycle */
+            phi = nextafter(VF_TWO_PI, 0.0);
+        zero_run = (tau <= 1e-12 * T) ? zero_run + 1 : 0;
+        if (zero_run > 64 || ++events_this_cycle > o->max_events_per_cycle)
+            return VF_ERR_EVENT_LIMIT;
+        const double theta = phi;
+        vf_sim_event ev = VF_EV_SAMPLE;
+        switch (kind) {
+        case EK_PSTOP:
+            st.vM = 0.0;
+            st.mM = classify_platform(&m, theta, contact_force(&m, &st));
+            ev = VF_EV_PLATFORM_STOP;
+            break;
+        case EK_PBREAK_F:
+        case EK_PBREAK_R:
+            st.vM = 0.0;
+            st.mM = (kind == EK_PBREAK_F) ? 1 : -1;
+            ev = VF_EV_PLATFORM_BREAK;
+            break;
+        case EK_OSTOP:
+            st.vO = 0.0;
+            st.mO = classify_object(&m, contact_force(&m, &st));
+            ev = VF_EV_OBJECT_STOP;
+            break;
+        case EK_OBREAK:
+            st.vO = 0.0;
+            st.mO = 1;
+            ev = VF_EV_OBJECT_BREAK;
+            break;
+        case EK_LOSS:
+            st.contact = 0;
+            ++sum.contact_losses;
+            ev = VF_EV_CONTACT_LOSS;
+            break;
+        case EK_MAKE:
+        case EK_REENGAGE:
+            st.contact = 1;
+            ++sum.contacts_made;
+            if (in_tail)
+                ++sum.tail_contacts_made;
+            ev = VF_EV_CONTACT_MADE;
+            break;
+        default: /* EK_GEOM: only which function to watch changes */
+            break;
+        }
+        /* a change of force can break a body that was stuck */
+        if (kind != EK_PBREAK_F && kind != EK_PBREAK_R && kind != EK_PSTOP &&
+            st.mM == 0) {
+            const int c = classify_platform(&m, theta, contact_force(&m, &st));
+            if (c)
+                st.mM = c;
+        }
+        if (kind != EK_OBREAK && kind != EK_OSTOP && st.mO == 0 &&
+            classify_object(&m, contact_force(&m, &st)))
+            st.mO = 1;
+        /* touching at rest relative to the object (d = d' = 0, the --gap 0
+         * start) and now moving into it: the force law acts from here on */
+        if (m.target != VF_TARGET_NONE && !st.contact && st.xM - st.xO == 0.0 &&
+            st.vM - st.vO == 0.0 && (st.mM > 0 || st.mO < 0))
+            st.contact = 1;
+        if (ev != VF_EV_SAMPLE) {
+            ++sum.events;
+            if (cb) {
+                fill_row(&m, &st, cycle, phi, ev, &row);
+                if (cb(user, &row))
+                    return VF_ERR_INTERRUPTED;
+            }
+        }
+    }
+    const double tail_time = o->tail_cycles * T;
+    sum.force_mean_n = force_integral / tail_time;
+    sum.impacts_per_s = sum.tail_contacts_made / tail_time;
+    sum.drift_per_cycle_m = (st.xM - x_tail_start) / o->tail_cycles;
+    sum.x_platform_end_m = st.xM;
+    if (out)
+        *out = sum;
+    return VF_OK;
+}

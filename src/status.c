@@ -1,0 +1,66 @@
+/* status.c - names and messages of the vf_status codes (status.h). */
+#include "vibroforce/status.h"
+
+#include <stdio.h>
+
+#include "internal.h"
+
+typedef struct {
+    vf_status code;
+    const char *token;
+    const char *message;
+} status_row;
+
+static const status_row rows[] = {
+    {VF_OK, "ok", "computed and certified"},
+    {VF_ERR_INVALID_INPUT, "invalid_input", "a parameter is non-finite or outside its domain"},
+    {VF_ERR_LIFTOFF, "liftoff", "the motor speed is at or above lift-off: the platform would hop"},
+    {VF_ERR_RESONANCE, "resonance", "undamped manipulator driven exactly at its natural frequency"},
+    {VF_ERR_NO_MEMORY, "no_memory", "out of memory"},
+    {VF_ERR_IO, "io_error", "a file could not be read or written"},
+    {VF_ERR_NOT_CONVERGED, "not_converged", "the steady-state equations (22)-(27) were not solved to tolerance"},
+    {VF_ERR_BELOW_ONSET, "below_onset", "the speed is at or below the locomotion onset: the platform cannot sustain a push"},
+    {VF_ERR_DETACHES, "detaches", "the manipulator would lose contact (minimum deformation or force <= 0)"},
+    {VF_ERR_PHASE_ORDER, "phase_order", "the phase angles are not ordered theta1 < theta2 < theta3 < theta1 + 2 pi"},
+    {VF_ERR_VELOCITY_SIGN, "velocity_sign", "the velocity changes sign inside a slip phase: not the assumed cycle"},
+    {VF_ERR_STICK_VIOLATED, "stick_violated", "static friction cannot hold the platform during the stick interval"},
+    {VF_ERR_NO_REVERSE_SLIP, "no_reverse_slip", "at theta2 the platform sticks instead of slipping back"},
+    {VF_ERR_FALLING_SIDE, "falling_side", "slip onset (23) solved on its falling side"},
+    {VF_ERR_FORCE_UNREACHABLE, "force_unreachable", "no speed below lift-off gives that mean force"},
+    {VF_ERR_FORCE_BELOW_ONSET, "force_below_onset", "that mean force would need a speed below the locomotion onset"},
+    {VF_ERR_NO_PERMISSIBLE_K, "no_permissible_k", "no stiffness keeps the manipulator attached at this speed"},
+    {VF_ERR_INFEASIBLE, "infeasible", "no design meets every constraint"},
+    {VF_ERR_NO_LOCOMOTION, "no_locomotion", "net locomotion would need a speed at or above lift-off"},
+    {VF_ERR_EVENT_LIMIT, "event_limit", "too many mode switches in one cycle (chattering)"},
+    {VF_ERR_INTERRUPTED, "interrupted", "stopped by the caller"},
+};
+
+static const status_row *find(vf_status s)
+{
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0]; ++i)
+        if (rows[i].code == s)
+            return &rows[i];
+    return NULL;
+}
+
+const char *vf_status_str(vf_status s)
+{
+    const status_row *r = find(s);
+    return r ? r->token : "unknown_status";
+}
+
+const char *vf_status_message(vf_status s)
+{
+    const status_row *r = find(s);
+    return r ? r->message : "unknown status code";
+}
+
+void vf_msg(char *buf, size_t size, const char *fmt, ...)
+{
+    if (!buf || size == 0)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, size, fmt, ap);
+    va_end(ap);
+}

@@ -1,0 +1,26 @@
+cmocka_dep = dependency('cmocka')
+cvode_dep = cc.find_library('sundials_cvode')
+nvec_dep = cc.find_library('sundials_nvecserial')
+
+ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
+  include_directories: inc,
+  dependencies: [cvode_dep, nvec_dep, m_dep])
+
+test_deps = [vibroforce_dep, cmocka_dep, m_dep]
+test_env = ['CMOCKA_MESSAGE_OUTPUT=stdout']
+
+foreach t : ['signal', 'sim', 'onset']
+  exe = executable('test_' + t, 'test_' + t + '.c',
+    include_directories: [inc, include_directories('.')],
+    link_with: ref_lib,
+    dependencies: test_deps + [cvode_dep, nvec_dep])
+  test(t, exe, env: test_env, timeout: 300)
+endforeach
+
+executable('vibroforce-bench', 'bench/bench.c',
+  dependencies: [vibroforce_dep, thread_dep],
+  install: false)
+
+test('cli', find_program('bash'),
+  args: [files('cli_test.sh'), vibroforce_exe.full_path()],
+  depends: vibroforce_exe, timeout: 300)

@@ -1,0 +1,168 @@
+/* test_onset.c - eqs 6 and 7, lift-off and the locomotion onset
+ * (onset.c, MODEL.md section 2) against independent evidence: eq 6
+ * minimised numerically, CVODE integration of the free slip, and the exact
+ * scaling of every critical speed with sqrt(W_eff / 2 m r). */
+#include <string.h>
+
+#include "reference/hybrid_ref.h"
+#include "testutil.h"
+#include "vibroforce/onset.h"
+
+#define PI 3.14159265358979323846
+
+static vf_params table1(void)
+{
+    vf_params p;
+    vf_params_default(&p);
+    return p;
+}
+
+/* eq 7 is the minimum of eq 6, and sits at pi/2 + atan(mu). */
+static void test_eq7_is_min_of_eq6(void **st)
+{
+    (void)st;
+    const double mus[] = {0.2, 0.5, 1.3};
+    for (int c = 0; c < 3; ++c) {
+        vf_params p = table1();
+        p.mu = mus[c];
+        const double MO = 0.0035;
+        double best = INFINITY, thbest = 0;
+        for (int i = 1; i < 200000; ++i) {
+            const double th = PI * 2.0 * i / 200000.0, w = vf_omega_c_rad_s(&p, MO, th);
+            if (!isnan(w) && w < best) {
+                best = w;
+                thbest = th;
+            }
+        }
+        assert_close(vf_omega_c_min_rad_s(&p, MO), best, 1e-9, 0);
+        assert_close(thbest, 0.5 * PI + atan(p.mu), 1e-4, 1.0);
+        vf_onset on;
+        assert_int_equal(vf_onset_compute(&p, MO, &on), VF_OK);
+        assert_close(on.theta_c_min_rad, 0.5 * PI + atan(p.mu), 1e-15, 1.0);
+    }
+}
+
+/* The onset as defined (forward slip ends exactly on the reverse-slip
+ * threshold) checked with CVODE: the reverse margin at the slip end changes
+ * sign across omega_onset (1 -/+ 1e-8) and is ~0 at it. */
+static double margin(double rho, double mu)
+{
+    const double R = rho * sqrt(1.0 + mu * mu);
+    const double ths = atan(mu) + asin(mu / R);
+    const double the = ref_free_slip_end(rho, mu, ths, 1e-13);
+    return rho * (sin(the) + mu * cos(the)) + mu;
+}
+
+static void test_onset_vs_cvode(void **st)
+{
+    (void)st;
+    const double mus[] = {0.5, 0.3, 0.8};
+    const double MOs[] = {0.0, 0.0, 0.002};
+    for (int c = 0; c < 3; ++c) {
+        vf_params p = table1();
+        p.mu = mus[c];
+        vf_onset on;
+        assert_int_equal(vf_onset_compute(&p, MOs[c], &on), VF_OK);
+        const double rho = on.drive_ratio_onset;
+        assert_true(margin(rho * (1.0 - 1e-8), p.mu) > 0.0);
+        assert_true(margin(rho * (1.0 + 1e-8), p.mu) < 0.0);
+        assert_close(margin(rho, p.mu), 0.0, 1e-9, 1.0);
+        /* and omega from rho */
+        const double Weff = (p.M_kg + MOs[c] + 2.0 * p.m_kg) * p.g_m_s2;
+        assert_close(on.omega_onset_rad_s, sqrt(rho * Weff / (2.0 * p.m_kg * p.r_m)), 1e-15, 0);
+        assert_true(on.omega_c_min_rad_s < on.omega_onset_rad_s);
+        assert_true(on.omega_onset_rad_s < on.omega_liftoff_rad_s);
+    }
+}
+
+/* Every critical speed scales exactly as sqrt((M + M_O + 2m) g / (2 m r)):
+ * doubling M + M_O + 2m scales omega_onset by sqrt(2) (the slip angles
+ * depend on A / W_eff only). */
+static void test_onset_scaling(void **st)
+{
+    (void)st;
+    vf_params p = table1();
+    vf_onset a, b;
+    assert_int_equal(vf_onset_compute(&p, 0.0, &a), VF_OK);
+    vf_params q = p;
+    q.r_m = p.r_m / 2.0;
+    q.M_kg = 2.0 * p.M_kg + 2.0 * p.m_kg; /* W_eff doubles with m fixed */
+    q.m_kg = p.m_kg;
+    const double scale = sqrt((q.M_kg + 2.0 * q.m_kg) / (p.M_kg + 2.0 * p.m_kg) * 2.0);
+    assert_int_equal(vf_onset_compute(&q, 0.0, &b), VF_OK);
+    assert_close(b.omega_onset_rad_s, a.omega_onset_rad_s * scale, 1e-10, 0);
+    assert_close(b.omega_c_min_rad_s, a.omega_c_min_rad_s * scale, 1e-14, 0);
+    assert_close(b.drive_ratio_onset, a.drive_ratio_onset, 1e-10, 0);
+}
+
+static void test_liftoff_and_heavy_object(void **st)
+{
+    (void)st;
+    vf_params p = table1();
+    vf_onset on;
+    assert_int_equal(vf_onset_compute(&p, 0.0, &on), VF_OK);
+    assert_close(on.omega_liftoff_rad_s, sqrt((0.12 + 0.00042) * 9.81 / (2 * 0.00021 * 0.00177)), 1e-15, 0);
+    /* an object so heavy that locomotion would need the platform to hop */
+    assert_int_equal(vf_onset_compute(&p, 0.2, &on), VF_ERR_NO_LOCOMOTION);
+    assert_true(isnan(on.omega_onset_rad_s));
+    /* omega_c_min (Fig. 5) grows with the object's mass */
+    double prev = 0.0;
+    for (int i = 0; i <= 10; ++i) {
+        const double w = vf_omega_c_min_rad_s(&p, 0.01 * i);
+        assert_true(w > prev);
+        prev = w;
+    }
+    p.mu = 0.0;
+    assert_int_equal(vf_onset_compute(&p, 0.0, &on), VF_ERR_INVALID_INPUT);
+}
+
+static void test_params_validation(void **st)
+{
+    (void)st;
+    vf_params p = table1();
+    vf_param_field f;
+    char msg[256];
+    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg), VF_OK);
+    struct {
+        double *field;
+        double value;
+        vf_param_field expect;
+    } cases[] = {
+        {&p.M_kg, -0.1, VF_PARAM_M},          {&p.m_kg, 0.0, VF_PARAM_m},
+        {&p.r_m, -1e-3, VF_PARAM_r},          {&p.mu, NAN, VF_PARAM_mu},
+        {&p.mu, -0.1, VF_PARAM_mu},           {&p.g_m_s2, INFINITY, VF_PARAM_g},
+        {&p.k_n_per_m, 0.0, VF_PARAM_k},      {&p.b_n_s_per_m, -1.0, VF_PARAM_b},
+        {&p.object_mass_kg, -1e-3, VF_PARAM_OBJECT_MASS}, {&p.omega_rad_s, 0.0, VF_PARAM_OMEGA},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        vf_params_default(&p);
+        *cases[i].field = cases[i].value;
+        assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg),
+                         VF_ERR_INVALID_INPUT);
+        assert_int_equal(f, cases[i].expect);
+    }
+    vf_params_default(&p);
+    const double lift = vf_omega_liftoff_rad_s(&p);
+    p.omega_rad_s = lift;
+    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg), VF_ERR_LIFTOFF);
+    assert_int_equal(f, VF_PARAM_OMEGA);
+    assert_non_null(strstr(msg, "lift-off"));
+    p.omega_rad_s = lift * (1.0 - 1e-12);
+    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg), VF_OK);
+    /* a field outside the mask is not checked */
+    p.k_n_per_m = -1.0;
+    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k), &f, msg, sizeof msg),
+                     VF_OK);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_eq7_is_min_of_eq6),
+        cmocka_unit_test(test_onset_vs_cvode),
+        cmocka_unit_test(test_onset_scaling),
+        cmocka_unit_test(test_liftoff_and_heavy_object),
+        cmocka_unit_test(test_params_validation),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
