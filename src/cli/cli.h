@@ -1,0 +1,130 @@
+/* cli.h - what every vibroforce subcommand shares: exit codes, error
+ * messages, strict number parsing, the parameter flags and --params INI
+ * file (MODEL.md section 1) with the origin of every value, and JSON output.
+ */
+#ifndef VIBROFORCE_CLI_H
+#define VIBROFORCE_CLI_H
+
+#include <getopt.h>
+#include <stdio.h>
+
+#include "vibroforce/params.h"
+#include "vibroforce/status.h"
+
+enum {
+    EXIT_OK_ = 0,
+    EXIT_RUNTIME = 1,    /* an I/O failure or a computation that could not run */
+    EXIT_BAD_INPUT = 2,  /* bad flags, files or values */
+    EXIT_NOT_OK = 3,     /* computed, but the status is not "ok" */
+    EXIT_SIGINT = 130,
+    EXIT_SIGTERM = 143
+};
+
+/* "vibroforce: <message>" on stderr, one line. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Strict parse of a finite double: the whole string, no overflow, no NaN
+ * or infinity. 0 on success; otherwise -1 and a reason in why. */
+int cli_parse_double(const char *text, double *out, char *why, size_t n);
+/* Strict parse of a long in [lo, hi]. */
+int cli_parse_long(const char *text, long lo, long hi, long *out, char *why,
+                   size_t n);
+/* Parses the argument of flag `flag`; on failure prints the error. */
+int cli_flag_double(const char *flag, const char *text, double *out);
+int cli_flag_long(const char *flag, const char *text, long lo, long hi, long *out);
+
+/* Parameters with the origin of each value: "--k", "p.ini:4" or "default". */
+typedef struct cli_params {
+    vf_params p;
+    char origin[VF_PARAM_COUNT][300];
+    int set[VF_PARAM_COUNT];          /* given by a flag or the file */
+    const char *params_path;
+    int flag_set[VF_PARAM_COUNT];
+    double flag_value[VF_PARAM_COUNT];
+} cli_params;
+
+/* getopt_long option codes of the shared flags */
+enum {
+    OPT_PARAMS = 1000,
+    OPT_PARAM_FIRST, /* OPT_PARAM_FIRST + vf_param_field */
+    OPT_PARAM_LAST = OPT_PARAM_FIRST + VF_PARAM_COUNT - 1,
+    OPT_JSON,
+    OPT_HELP,
+    OPT_COMMAND_FIRST = 1100 /* each command numbers its own from here */
+};
+
+#define CLI_PARAM_OPTIONS                                                  \
+    {"params", required_argument, 0, OPT_PARAMS},                          \
+    {"M", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_M},             \
+    {"m", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_m},             \
+    {"r", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_r},             \
+    {"mu", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_mu},           \
+    {"g", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_g},             \
+    {"k", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_k},             \
+    {"b", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_b},             \
+    {"object-mass", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OBJECT_MASS}, \
+    {"omega", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OMEGA},     \
+    {"json", no_argument, 0, OPT_JSON},                                    \
+    {"help", no_argument, 0, OPT_HELP}
+
+/* Help text lines for the shared flags. */
+extern const char cli_params_help[];
+
+void cli_params_init(cli_params *cp);
+/* Handles a shared option: 1 handled, 0 not a shared option, -1 bad value
+ * (already reported). */
+int cli_params_option(cli_params *cp, int opt, const char *arg);
+/* Defaults, then the --params file, then the flags; then validates the
+ * fields in `mask` and every field the user set. 0 ok, otherwise prints
+ * the error and returns -1. */
+int cli_params_finish(cli_params *cp, unsigned mask);
+/* Handles --help (prints `help` and the shared flags), --json, the
+ * parameter flags and getopt errors. */
+enum { CLI_UNHANDLED = 0, CLI_HANDLED = 1, CLI_EXIT_HELP = 2, CLI_EXIT_BAD = -1 };
+int cli_common_option(cli_params *cp, int c, const char *arg, int *json,
+                      const char *help);
+/* Rejects positional arguments left after the options. */
+int cli_no_positionals(int argc, char **argv, const char *cmd);
+
+/* Reports a missing required parameter (flag or file) and returns -1 if
+ * any of `required` is unset. */
+int cli_params_require(const cli_params *cp, unsigned required);
+/* Prints "<origin>: <name>: <msg>" for a field. */
+void cli_param_error(const cli_params *cp, vf_param_field f, const char *msg);
+
+/* The getopt loop shared by all commands: unknown options and missing
+ * arguments are reported with the command name. Returns the option code,
+ * -1 at the end, '?' on error (already reported). */
+int cli_getopt(int argc, char **argv, const struct option *opts,
+               const char *cmd);
+
+/* Minimal JSON writer: one object on one line. */
+typedef struct cli_json {
+    FILE *f;
+    int n;
+} cli_json;
+void cli_json_begin(cli_json *j, FILE *f);
+void cli_json_num(cli_json *j, const char *key, double v); /* NaN/inf -> null */
+void cli_json_int(cli_json *j, const char *key, long v);
+void cli_json_str(cli_json *j, const char *key, const char *v);
+void cli_json_bool(cli_json *j, const char *key, int v);
+void cli_json_end(cli_json *j);
+
+/* Exit code for a computed status. */
+int cli_exit_for(vf_status s);
+
+/* GNU-style --version text. */
+void cli_print_version(FILE *f);
+
+/* Subcommands */
+int cmd_simulate(int argc, char **argv);
+int cmd_onset(int argc, char **argv);
+int cmd_steady(int argc, char **argv);
+int cmd_kc(int argc, char **argv);
+int cmd_omega(int argc, char **argv);
+int cmd_flexure(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
+int cmd_design(int argc, char **argv);
+
+#endif

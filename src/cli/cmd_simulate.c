@@ -1,0 +1,184 @@
+/* cmd_simulate.c - `vibroforce simulate`: the event-driven hybrid model
+ * (sim.h; MODEL.md section 3) from rest, an optional trace CSV, and a
+ * summary of the last --tail-cycles cycles. */
+#include <stdio.h>
+#include <string.h>
+
+#include "../atomic_file.h"
+#include "cli.h"
+#include "vibroforce/sim.h"
+
+static const char help[] =
+    "Usage: vibroforce simulate [OPTION]...\n"
+    "Simulate the platform pushing through the manipulator, event by event:\n"
+    "Coulomb stick-slip, contact that opens and closes and never pulls. Starts at\n"
+    "rest at theta = 0 with the tip --gap metres from the object.\n\n"
+    "      --target T            wall (default), object (free, mass --object-mass)\n"
+    "                            or none (free platform)\n"
+    "      --gap G               clearance at t = 0, m (default 0: touching, undeformed)\n"
+    "      --cycles N            actuation cycles to simulate (default 2000)\n"
+    "      --tail-cycles N       summary over the last N cycles (default 10)\n"
+    "      --samples-per-cycle N uniform trace rows per cycle (default 64; 0: events only)\n"
+    "      --out FILE.csv        write the trace (t_s, theta_rad, x_platform_m, ...);\n"
+    "                            without it no trace is written\n\n";
+
+enum { OPT_TARGET = OPT_COMMAND_FIRST, OPT_GAP, OPT_CYCLES, OPT_TAIL, OPT_SPC, OPT_OUT };
+
+static int write_row(void *user, const vf_sim_row *r)
+{
+    FILE *f = user;
+    fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%d\n", r->t_s,
+            r->theta_rad, r->x_platform_m, r->v_platform_m_s, r->x_object_m,
+            r->v_object_m_s, r->deformation_m, r->force_n, r->platform_mode,
+            r->object_mode, r->contact);
+    return ferror(f) ? 1 : 0;
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        CLI_PARAM_OPTIONS,
+        {"target", required_argument, 0, OPT_TARGET},
+        {"gap", required_argument, 0, OPT_GAP},
+        {"cycles", required_argument, 0, OPT_CYCLES},
+        {"tail-cycles", required_argument, 0, OPT_TAIL},
+        {"samples-per-cycle", required_argument, 0, OPT_SPC},
+        {"out", required_argument, 0, OPT_OUT},
+        {0, 0, 0, 0}};
+    cli_params cp;
+    cli_params_init(&cp);
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    const char *out_path = NULL;
+    int json = 0, c;
+    long v;
+    while ((c = cli_getopt(argc, argv, opts, "simulate")) != -1) {
+        const int h = cli_common_option(&cp, c, optarg, &json, help);
+        if (h == CLI_EXIT_HELP)
+            return 0;
+        if (h == CLI_EXIT_BAD)
+            return EXIT_BAD_INPUT;
+        if (h == CLI_HANDLED)
+            continue;
+        switch (c) {
+        case OPT_TARGET:
+            if (strcmp(optarg, "wall") == 0)
+                o.target = VF_TARGET_WALL;
+            else if (strcmp(optarg, "object") == 0)
+                o.target = VF_TARGET_OBJECT;
+            else if (strcmp(optarg, "none") == 0)
+                o.target = VF_TARGET_NONE;
+            else {
+                cli_error("--target: '%s' is not one of wall, object, none", optarg);
+                return EXIT_BAD_INPUT;
+            }
+            break;
+        case OPT_GAP:
+            if (cli_flag_double("gap", optarg, &o.gap_m) != 0)
+                return EXIT_BAD_INPUT;
+            if (o.gap_m < 0.0) {
+                cli_error("--gap: must be >= 0 m, got %s", optarg);
+                return EXIT_BAD_INPUT;
+            }
+            break;
+        case OPT_CYCLES:
+            if (cli_flag_long("cycles", optarg, 1, 100000000, &v) != 0)
+                return EXIT_BAD_INPUT;
+            o.cycles = v;
+            break;
+        case OPT_TAIL:
+            if (cli_flag_long("tail-cycles", optarg, 1, 100000000, &v) != 0)
+                return EXIT_BAD_INPUT;
+            o.tail_cycles = v;
+            break;
+        case OPT_SPC:
+            if (cli_flag_long("samples-per-cycle", optarg, 0, 1000000, &v) != 0)
+                return EXIT_BAD_INPUT;
+            o.samples_per_cycle = (int)v;
+            break;
+        case OPT_OUT:
+            out_path = optarg;
+            break;
+        default:
+            return EXIT_BAD_INPUT;
+        }
+    }
+    if (cli_no_positionals(argc, argv, "simulate") != 0)
+        return EXIT_BAD_INPUT;
+    if (cli_params_finish(&cp, VF_PARAM_ALL) != 0)
+        return EXIT_BAD_INPUT;
+    if (o.target == VF_TARGET_OBJECT && !(cp.p.object_mass_kg > 0.0)) {
+        cli_param_error(&cp, VF_PARAM_OBJECT_MASS, "must be > 0 kg for --target object");
+        return EXIT_BAD_INPUT;
+    }
+    if (o.tail_cycles > o.cycles) {
+        cli_error("--tail-cycles: %ld is more than --cycles %ld", o.tail_cycles, o.cycles);
+        return EXIT_BAD_INPUT;
+    }
+    vf_atomic_file af;
+    char err[4200];
+    if (out_path) {
+        if (vf_atomic_open(&af, out_path, err, sizeof err) != 0) {
+            cli_error("simulate: %s", err);
+            return EXIT_BAD_INPUT;
+        }
+        const vf_params *p = &cp.p;
+        fprintf(af.f,
+                "# vibroforce %s simulate: target=%s gap_m=%.17g cycles=%ld samples_per_cycle=%d\n"
+                "# M_kg=%.17g m_kg=%.17g r_m=%.17g mu=%.17g g_m_s2=%.17g k_n_per_m=%.17g "
+                "b_n_s_per_m=%.17g object_mass_kg=%.17g omega_rad_s=%.17g\n"
+                "# platform_mode, object_mode: -1 reverse slip, 0 stick, 1 forward slip; "
+                "contact: 1 while the manipulator transmits force. Rows at every mode "
+                "switch and at uniform samples.\n"
+                "t_s,theta_rad,x_platform_m,v_platform_m_s,x_object_m,v_object_m_s,"
+                "deformation_m,force_n,platform_mode,object_mode,contact\n",
+                VF_VERSION,
+                o.target == VF_TARGET_WALL ? "wall" : (o.target == VF_TARGET_OBJECT ? "object" : "none"),
+                o.gap_m, o.cycles, o.samples_per_cycle, p->M_kg, p->m_kg, p->r_m, p->mu,
+                p->g_m_s2, p->k_n_per_m, p->b_n_s_per_m, p->object_mass_kg, p->omega_rad_s);
+    }
+    vf_sim_summary s;
+    const vf_status st = vf_simulate(&cp.p, &o, out_path ? write_row : NULL,
+                                     out_path ? af.f : NULL, &s);
+    if (out_path) {
+        if (st != VF_OK) {
+            vf_atomic_abort(&af);
+        } else if (vf_atomic_commit(&af, err, sizeof err) != 0) {
+            cli_error("simulate: %s", err);
+            return EXIT_RUNTIME;
+        }
+    }
+    if (st != VF_OK) {
+        cli_error("simulate: %s (%s)", vf_status_message(st), vf_status_str(st));
+        return cli_exit_for(st);
+    }
+    if (json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", vf_status_str(st));
+        cli_json_num(&j, "force_mean_n", s.force_mean_n);
+        cli_json_num(&j, "force_min_n", s.force_min_n);
+        cli_json_num(&j, "force_max_n", s.force_max_n);
+        cli_json_int(&j, "contact_losses", s.contact_losses);
+        cli_json_int(&j, "cycles", s.cycles);
+        cli_json_int(&j, "events", s.events);
+        cli_json_int(&j, "tail_cycles", s.tail_cycles);
+        cli_json_int(&j, "contacts_made", s.contacts_made);
+        cli_json_num(&j, "impacts_per_s", s.impacts_per_s);
+        cli_json_num(&j, "drift_per_cycle_m", s.drift_per_cycle_m);
+        cli_json_end(&j);
+    } else {
+        printf("simulated %ld cycles (%.6g s) against %s; summary of the last %ld cycles:\n",
+               s.cycles, s.cycles * 2.0 * 3.14159265358979323846 / cp.p.omega_rad_s,
+               o.target == VF_TARGET_WALL ? "a wall" : (o.target == VF_TARGET_OBJECT ? "a free object" : "nothing (free platform)"),
+               s.tail_cycles);
+        printf("  force mean       %.10g N\n", s.force_mean_n);
+        printf("  force min / max  %.10g / %.10g N\n", s.force_min_n, s.force_max_n);
+        printf("  impacts          %.6g per second (%ld contacts made in the tail)\n",
+               s.impacts_per_s, s.tail_contacts_made);
+        printf("  platform drift   %.6g m per cycle\n", s.drift_per_cycle_m);
+        printf("whole run: %ld contact losses, %ld contacts made, %ld mode switches\n",
+               s.contact_losses, s.contacts_made, s.events);
+    }
+    return 0;
+}

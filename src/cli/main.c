@@ -1,0 +1,58 @@
+/* main.c - the vibroforce command: dispatches to one subcommand per design
+ * question (simulate, onset, steady, kc, omega, flexure, sweep, merge,
+ * design). Library calls never print; the commands decide what to print
+ * and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
+ * status, 1 an I/O failure). */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+typedef struct {
+    const char *name;
+    int (*run)(int, char **);
+    const char *summary;
+} command;
+
+static const command commands[] = {
+    {"simulate", cmd_simulate, "event-driven simulation of the hybrid model; trace to CSV"},
+    {"onset", cmd_onset, "omega_c_min (eq 7), the locomotion onset and lift-off"},
+};
+static const int ncommands = sizeof commands / sizeof commands[0];
+
+static void usage(FILE *f)
+{
+    fputs("Usage: vibroforce COMMAND [OPTION]...\n"
+          "Design the manipulator of a microrobot driven by two vibrating motors\n"
+          "(Vartholomeos and Papadopoulos, IEEE Trans. Robotics 2008).\n\n"
+          "Commands:\n",
+          f);
+    for (int i = 0; i < ncommands; ++i)
+        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fputs("\n  vibroforce COMMAND --help   options of one command\n"
+          "  vibroforce --version        versions of vibroforce and its libraries\n\n"
+          "Exit status: 0 ok, 1 I/O failure, 2 bad input, 3 a computed result\n"
+          "whose status is not ok (not converged, not physical, ...).\n",
+          f);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_BAD_INPUT;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        cli_print_version(stdout);
+        return 0;
+    }
+    for (int i = 0; i < ncommands; ++i)
+        if (strcmp(argv[1], commands[i].name) == 0)
+            return commands[i].run(argc - 1, argv + 1);
+    cli_error("unknown command '%s' (see vibroforce --help)", argv[1]);
+    return EXIT_BAD_INPUT;
+}

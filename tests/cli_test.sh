@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# cli_test.sh - the command-line contract: every bad input exits non-zero
+# with one line naming what is wrong and where, and creates no output file;
+# good runs write what they promise. Usage: cli_test.sh PATH/TO/vibroforce
+set -u
+V="$1"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0
+n=0
+
+# expect RC PATTERN -- ARGS...: exit code RC, stderr matching PATTERN,
+# exactly one line on stderr, and no $T/out.csv left behind
+expect() {
+    local rc="$1" pat="$2"
+    shift 3
+    n=$((n + 1))
+    rm -f "$T"/out.csv*
+    "$V" "$@" >"$T/stdout" 2>"$T/stderr"
+    local got=$?
+    local lines
+    lines=$(wc -l <"$T/stderr")
+    if [ "$got" != "$rc" ] || ! grep -qE -- "$pat" "$T/stderr" || [ "$lines" != 1 ] ||
+        ls "$T"/out.csv* >/dev/null 2>&1; then
+        echo "FAIL: vibroforce $* -> rc $got (want $rc), stderr:"
+        sed 's/^/    /' "$T/stderr"
+        echo "    (want /$pat/ on one line, no output file)"
+        fail=1
+    fi
+}
+
+# expect_ok ARGS...: exit 0
+expect_ok() {
+    n=$((n + 1))
+    if ! "$V" "$@" >"$T/stdout" 2>"$T/stderr"; then
+        echo "FAIL: vibroforce $* exited $?:"
+        sed 's/^/    /' "$T/stderr"
+        fail=1
+    fi
+}
+
+printf '[platform]\nM = 0.12\nmu = abc\n' >"$T/abc.ini"
+printf '[platform]\nM = 0.12\nmu = 1e999\n' >"$T/huge.ini"
+printf '[platform]\nM = 0.12\nfoo = 3\n' >"$T/key.ini"
+printf '[platform]\nM = 0.12\n[motors]\nspeed = 3\n' >"$T/section.ini"
+printf '[platform]\nM = 0.12\n[motors]\n' >"$T/emptysection.ini"
+printf '[platform]\nM = 0.12\nthis is not a key value line\n' >"$T/junk.ini"
+printf '[platform]\nM = -0.12\n' >"$T/negmass.ini"
+printf '[platform]\nmu = nan\n' >"$T/nanmu.ini"
+printf '[manipulator]\nb = -1\n' >"$T/negb.ini"
+printf '[platform]\nomega = 1300\n' >"$T/lift.ini"
+printf '[platform]\nM = 0.12\nM = 0.13\n' >"$T/dup.ini"
+printf '[manipulator]\nk = 150\nb = 0.01\n[platform]\nomega = 1050\n' >"$T/good.ini"
+
+O=(--out "$T/out.csv" --cycles 20)
+expect 2 "cannot open params file '$T/nope.ini': No such file" -- simulate --params "$T/nope.ini" "${O[@]}"
+expect 2 "abc.ini:3: .*mu.*'abc' is not a number" -- simulate --params "$T/abc.ini" "${O[@]}"
+expect 2 "huge.ini:3: .*mu.*out of range" -- simulate --params "$T/huge.ini" "${O[@]}"
+expect 2 "key.ini:3: unknown key 'foo' in section \[platform\]" -- simulate --params "$T/key.ini" "${O[@]}"
+expect 2 "section.ini:3: unknown section \[motors\]" -- simulate --params "$T/section.ini" "${O[@]}"
+expect 2 "emptysection.ini:3: unknown section \[motors\]" -- simulate --params "$T/emptysection.ini" "${O[@]}"
+expect 2 "junk.ini:3: expected 'key = value'" -- simulate --params "$T/junk.ini" "${O[@]}"
+expect 2 "dup.ini:3: key 'M' given twice" -- simulate --params "$T/dup.ini" "${O[@]}"
+expect 2 "negmass.ini:2: \[platform\] M: must be > 0 kg" -- simulate --params "$T/negmass.ini" "${O[@]}"
+expect 2 "nanmu.ini:2: .*mu.*not a finite number" -- simulate --params "$T/nanmu.ini" "${O[@]}"
+expect 2 "negb.ini:2: \[manipulator\] b: must be >= 0" -- simulate --params "$T/negb.ini" "${O[@]}"
+expect 2 "lift.ini:2: \[platform\] omega: .*lift-off \(omega_liftoff = 1260.58" -- simulate --params "$T/lift.ini" "${O[@]}"
+expect 2 "^vibroforce: --mu: 'abc' is not a number" -- simulate --mu abc "${O[@]}"
+expect 2 "^vibroforce: --mu: '1e999' is out of range" -- simulate --mu 1e999 "${O[@]}"
+expect 2 "^vibroforce: --M: must be > 0 kg, got -0.1" -- simulate --M -0.1 "${O[@]}"
+expect 2 "^vibroforce: --m: must be > 0 kg" -- simulate --m 0 "${O[@]}"
+expect 2 "^vibroforce: --object-mass: must be >= 0 kg" -- simulate --object-mass -1 "${O[@]}"
+expect 2 "^vibroforce: --mu: 'NaN' is not a finite number" -- simulate --mu NaN "${O[@]}"
+expect 2 "^vibroforce: --b: must be >= 0 N s/m, got -1" -- simulate --b -1 "${O[@]}"
+expect 2 "^vibroforce: --omega: 1300 rad/s is at or above lift-off \(omega_liftoff = 1260.58" -- simulate --omega 1300 "${O[@]}"
+expect 2 "lift-off" -- onset --omega 1300 --k 150 --b 0.01 --json
+expect 2 "unknown option '--bogus'" -- simulate --bogus "${O[@]}"
+expect 2 "option '--k' needs a value" -- simulate "${O[@]}" --k
+expect 2 "--target: 'floor' is not one of wall, object, none" -- simulate --target floor "${O[@]}"
+expect 2 "--gap: must be >= 0 m" -- simulate --gap -1e-3 "${O[@]}"
+expect 2 "--cycles: '0' is outside" -- simulate --cycles 0 --out "$T/out.csv"
+expect 2 "cannot create output file '$T/missing/dir/x.csv'" -- simulate --k 150 --b 0.01 --omega 1050 --cycles 5 --tail-cycles 5 --out "$T/missing/dir/x.csv"
+expect 2 "unknown command 'simulat'" -- simulat
+expect 2 "unexpected argument 'extra'" -- onset extra
+
+# onset --omega at lift-off is checked only where omega matters: here not
+rm -f "$T/out.csv"
+expect_ok onset --mu 0.3 --json
+grep -q '"omega_onset_rad_s": 822.7' "$T/stdout" || { echo "FAIL: onset --mu 0.3"; cat "$T/stdout"; fail=1; }
+for key in omega_c_min_rad_s omega_onset_rad_s omega_liftoff_rad_s; do
+    grep -q "\"$key\": " "$T/stdout" || { echo "FAIL: onset --json lacks $key"; fail=1; }
+done
+
+# a trace is written only with --out, atomically, with the promised columns
+expect_ok simulate --params "$T/good.ini" --cycles 30 --samples-per-cycle 8 --out "$T/trace.csv"
+header=$(grep -v '^#' "$T/trace.csv" | head -1)
+want="t_s,theta_rad,x_platform_m,v_platform_m_s,x_object_m,v_object_m_s,deformation_m,force_n,platform_mode,object_mode,contact"
+[ "$header" = "$want" ] || { echo "FAIL: trace header '$header'"; fail=1; }
+rows=$(grep -vc '^#' "$T/trace.csv")
+[ "$rows" -gt 240 ] || { echo "FAIL: trace has $rows lines"; fail=1; }
+ls "$T"/trace.csv.tmp* >/dev/null 2>&1 && { echo "FAIL: temporary trace left behind"; fail=1; }
+before=$(ls "$T" | wc -l)
+expect_ok simulate --params "$T/good.ini" --cycles 30
+[ "$(ls "$T" | wc -l)" = "$before" ] || { echo "FAIL: simulate without --out wrote a file"; fail=1; }
+expect_ok simulate --params "$T/good.ini" --cycles 30 --json
+for key in force_mean_n force_min_n force_max_n contact_losses cycles events; do
+    grep -q "\"$key\": " "$T/stdout" || { echo "FAIL: simulate --json lacks $key"; fail=1; }
+done
+
+expect_ok --help
+expect_ok --version
+grep -q "Ceres 2" "$T/stdout" || { echo "FAIL: --version"; fail=1; }
+for c in simulate onset; do
+    expect_ok "$c" --help
+    grep -q "^Usage: vibroforce $c" "$T/stdout" || { echo "FAIL: $c --help"; fail=1; }
+done
+
+[ $fail = 0 ] && echo "cli: $n checks passed"
+exit $fail
