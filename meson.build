@@ -43,10 +43,15 @@ lib_sources = files(
   'src/onset.c',
   'src/sim.c',
   'src/atomic_file.c',
+  'src/steady_eqs.c',
+  'src/steady.c',
+  'src/inverse.c',
+  'src/flexure.c',
 )
 
 solver_sources = files(
   'solvers/version.cc',
+  'solvers/ceres_lsq.cc',
 )
 
 libvibroforce = library('vibroforce',

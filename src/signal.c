@@ -19,23 +19,38 @@ static int has_sinusoid(const vf_signal *s)
     return s->P != 0.0 || s->Q != 0.0;
 }
 
+/* 1/(2n)! and 1/(2n+1)!, n = 0..10: the Taylor coefficients of c_q and
+ * s_q / tau in z = q tau^2 */
+static const double inv_even_fact[11] = {
+    1.0, 1.0 / 2, 1.0 / 24, 1.0 / 720, 1.0 / 40320, 1.0 / 3628800,
+    1.0 / 479001600, 1.0 / 87178291200.0, 1.0 / 20922789888000.0,
+    1.0 / 6402373705728000.0, 1.0 / 2432902008176640000.0};
+static const double inv_odd_fact[11] = {
+    1.0, 1.0 / 6, 1.0 / 120, 1.0 / 5040, 1.0 / 362880, 1.0 / 39916800,
+    1.0 / 6227020800.0, 1.0 / 1307674368000.0, 1.0 / 355687428096000.0,
+    1.0 / 121645100408832000.0, 1.0 / 51090942171709440000.0};
+
 /* e^{-alpha tau} c_q(tau) and e^{-alpha tau} s_q(tau). Near q tau^2 = 0 the
- * power series (11 terms: the tail is below 1e-18 for |q tau^2| < 1); away
- * from it trig or, for q > 0, two decaying exponentials so that nothing
- * overflows however large gamma tau is. alpha - gamma = wn2 / (alpha + gamma)
- * avoids the cancellation of a heavily overdamped slow root. */
+ * power series, with as many terms as |z| needs for the tail to stay below
+ * 1e-17 (z^N/(2N)! for the last term dropped: N = 4 for |z| < 1e-3, 6 for
+ * |z| < 0.05, 10 below 1); away from it trig or, for q > 0, two decaying
+ * exponentials so that nothing overflows however large gamma tau is.
+ * alpha - gamma = wn2 / (alpha + gamma) avoids the cancellation of a
+ * heavily overdamped slow root. */
 static void mode_basis(double alpha, double wn2, double tau, double *ec,
                        double *es)
 {
     const double q = mode_q(alpha, wn2);
     const double z = q * tau * tau;
-    if (fabs(z) < 1.0) {
-        double c = 1.0, s = 1.0;
-        for (int n = 10; n >= 1; --n) {
-            c = 1.0 + z * c / ((2.0 * n - 1.0) * (2.0 * n));
-            s = 1.0 + z * s / ((2.0 * n) * (2.0 * n + 1.0));
+    const double az = fabs(z);
+    if (az < 1.0) {
+        const int nt = az < 1e-3 ? 4 : (az < 0.05 ? 6 : 10);
+        double c = inv_even_fact[nt], s = inv_odd_fact[nt];
+        for (int n = nt - 1; n >= 0; --n) {
+            c = inv_even_fact[n] + z * c;
+            s = inv_odd_fact[n] + z * s;
         }
-        const double e = exp(-alpha * tau);
+        const double e = (alpha != 0.0) ? exp(-alpha * tau) : 1.0;
         *ec = e * c;
         *es = e * tau * s;
     } else if (q < 0.0) {
@@ -51,6 +66,11 @@ static void mode_basis(double alpha, double wn2, double tau, double *ec,
         *ec = 0.5 * (e1 + e2);
         *es = 0.5 * (e1 - e2) / gamma;
     }
+}
+
+void vf_signal_mode_basis(const vf_signal *s, double tau, double *ec, double *es)
+{
+    mode_basis(s->alpha_1_s, s->wn2_1_s2, tau, ec, es);
 }
 
 void vf_signal_zero(vf_signal *s, double alpha_1_s, double wn2_1_s2,
@@ -263,8 +283,12 @@ double vf_signal_deriv_bound(const vf_signal *s, int n, double t0, double t1)
     default:
         break;
     }
-    if (has_sinusoid(s))
-        bound += hypot(s->P, s->Q) * pow(s->omega_rad_s, n);
+    if (has_sinusoid(s)) {
+        double wn = 1.0;
+        for (int i = 0; i < n; ++i)
+            wn *= s->omega_rad_s;
+        bound += sqrt(s->P * s->P + s->Q * s->Q) * wn;
+    }
     return bound;
 }
 

@@ -107,10 +107,52 @@ for key in force_mean_n force_min_n force_max_n contact_losses cycles events; do
     grep -q "\"$key\": " "$T/stdout" || { echo "FAIL: simulate --json lacks $key"; fail=1; }
 done
 
+# steady, kc, omega, flexure
+expect_ok steady --k 150 --b 0.01 --omega 1050 --json
+for key in status x1_m x2_m x3_m theta1_rad theta2_rad theta3_rad force_mean_n force_mean_eq30_n \
+    force_min_n force_max_n ripple residual_norm iterations; do
+    grep -q "\"$key\": " "$T/stdout" || { echo "FAIL: steady --json lacks $key"; fail=1; }
+done
+grep -q '"status": "ok"' "$T/stdout" || { echo "FAIL: steady needle not ok"; fail=1; }
+grep -q '"force_mean_n": 0.02021316' "$T/stdout" || { echo "FAIL: steady needle force"; cat "$T/stdout"; fail=1; }
+n=$((n + 1)); "$V" steady --k 150 --b 0.01 --omega 947 --json >"$T/stdout" 2>"$T/stderr"; rc=$?
+[ $rc = 3 ] && grep -q '"status": "below_onset"' "$T/stdout" || { echo "FAIL: steady below onset rc $rc"; cat "$T/stdout"; fail=1; }
+n=$((n + 1)); "$V" steady --k 50000 --b 0.01 --omega 1050 >"$T/stdout" 2>"$T/stderr"; rc=$?
+[ $rc = 3 ] && grep -q "detaches" "$T/stdout" || { echo "FAIL: steady stiff rc $rc"; cat "$T/stdout"; fail=1; }
+expect 2 "missing required flag --omega" -- steady --k 150 --b 0.01
+expect 2 "missing required flag --k" -- steady --b 0.01 --omega 1050
+expect 2 "^vibroforce: --k: must be > 0 N/m, got -150" -- steady --k -150 --b 0.01 --omega 1050
+expect 2 "^vibroforce: --omega: .*lift-off" -- steady --k 150 --b 0.01 --omega 1261
+expect_ok steady --params "$T/good.ini"
+expect_ok kc --omega 1050 --b 0.01 --json
+grep -qE '"status": "ok", "k_c_n_per_m": 1166[0-9]' "$T/stdout" || { echo "FAIL: kc"; cat "$T/stdout"; fail=1; }
+n=$((n + 1)); "$V" kc --omega 900 --b 0.01 --json >"$T/stdout" 2>"$T/stderr"; rc=$?
+[ $rc = 3 ] && grep -q '"status": "below_onset"' "$T/stdout" || { echo "FAIL: kc below onset"; fail=1; }
+expect 2 "missing required flag --b" -- kc --omega 1050
+expect_ok omega --force 0.03 --k 150 --b 0.01 --json
+grep -qE '"status": "ok", "omega_rad_s": 1071\.85' "$T/stdout" || { echo "FAIL: omega"; cat "$T/stdout"; fail=1; }
+n=$((n + 1)); "$V" omega --force 0.5 --k 150 --b 0.01 --json >"$T/stdout" 2>"$T/stderr"; rc=$?
+[ $rc = 3 ] && grep -q '"status": "force_unreachable"' "$T/stdout" || { echo "FAIL: omega unreachable"; fail=1; }
+expect 2 "^vibroforce: --force: must be > 0 N, got -1" -- omega --force -1 --k 150 --b 0.01
+expect 2 "^vibroforce: --force: must be > 0 N, got 0" -- omega --force 0 --k 150 --b 0.01
+expect 2 "^vibroforce: --force: 'x' is not a number" -- omega --force x --k 150 --b 0.01
+expect 2 "missing required flag --force" -- omega --k 150 --b 0.01
+expect_ok flexure --E 70e9 --length 0.015 --thickness 100e-6 --width 8e-3 --json
+grep -q '"k_n_per_m": 41.48148148' "$T/stdout" || { echo "FAIL: flexure Table III"; cat "$T/stdout"; fail=1; }
+expect_ok flexure --E 70e9 --length 0.015 --width 8e-3 --k 130 --force-max 0.1 --yield 2.4e8 --json
+for key in k_n_per_m E_pa length_m thickness_m width_m stress_pa safety_factor; do
+    grep -q "\"$key\": " "$T/stdout" || { echo "FAIL: flexure --json lacks $key"; fail=1; }
+done
+expect 2 "leave out exactly one.*missing: --thickness, --width" -- flexure --E 70e9 --length 0.015 --k 130
+expect 2 "^vibroforce: --k: with all four" -- flexure --E 70e9 --length 0.015 --thickness 1e-4 --width 8e-3 --k 130
+expect 2 "flexure: missing --width" -- flexure --E 70e9 --length 0.015 --thickness 1e-4
+expect 2 "^vibroforce: --width: must be > 0" -- flexure --E 70e9 --length 0.015 --thickness 1e-4 --width -8e-3
+expect 2 "^vibroforce: --yield: needs --force-max" -- flexure --E 70e9 --length 0.015 --thickness 1e-4 --width 8e-3 --yield 2e8
+
 expect_ok --help
 expect_ok --version
 grep -q "Ceres 2" "$T/stdout" || { echo "FAIL: --version"; fail=1; }
-for c in simulate onset; do
+for c in simulate onset steady kc omega flexure; do
     expect_ok "$c" --help
     grep -q "^Usage: vibroforce $c" "$T/stdout" || { echo "FAIL: $c --help"; fail=1; }
 done

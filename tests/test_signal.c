@@ -222,6 +222,49 @@ static void test_first_crossing_close_pair(void **st)
     assert_int_equal(vf_signal_first_crossing(&s, 1.0, 10.0 / w, &r), 0);
 }
 
+/* Three roots inside one step of the locator (a fast-decaying mode on a
+ * sinusoid and a line, roots ~0.034, 0.385, 0.708 in (0, pi/4)): a sign
+ * change across the step does not make the crossing found the first one;
+ * only the monotonicity certificate does. */
+static void test_first_crossing_three_in_one_step(void **st)
+{
+    (void)st;
+    const double lam = 66.6, A = 1.0;
+    vf_signal g;
+    vf_signal_zero(&g, 0.5 * lam, 0.0, 1.0); /* mode (1, -lam/2): e^{-lam t} */
+    g.C = A;
+    g.D = -0.5 * lam * A;
+    g.p0 = -0.113;
+    g.p1 = -2.0;
+    g.Q = 2.356;
+    const double span = 3.14159265358979 / 4.0;
+    /* the first root by a dense scan and bisection */
+    double a = 0.0, b = 0.0, prev = vf_signal_value(&g, 0.0);
+    assert_true(prev > 0.0 && vf_signal_value(&g, span) < 0.0);
+    int changes = 0;
+    for (int i = 1; i <= 100000; ++i) {
+        const double t = span * i / 100000, y = vf_signal_value(&g, t);
+        if ((y > 0) != (prev > 0)) {
+            if (changes++ == 0) {
+                a = span * (i - 1) / 100000;
+                b = t;
+            }
+        }
+        prev = y;
+    }
+    assert_int_equal(changes, 3);
+    for (int it = 0; it < 200; ++it) {
+        const double m = 0.5 * (a + b);
+        if (vf_signal_value(&g, m) > 0)
+            a = m;
+        else
+            b = m;
+    }
+    double r;
+    assert_int_equal(vf_signal_first_crossing(&g, 1.0, span, &r), 1);
+    assert_close(r, 0.5 * (a + b), 1e-12, 0);
+}
+
 /* Every phase signal's first zero of v against a dense scan of the same
  * closed form: the locator never skips a root. */
 static void test_first_crossing_matches_scan(void **st)
@@ -335,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_paper_form_agrees),
         cmocka_unit_test(test_first_crossing_close_pair),
         cmocka_unit_test(test_first_crossing_matches_scan),
+        cmocka_unit_test(test_first_crossing_three_in_one_step),
         cmocka_unit_test(test_deriv_bound_is_a_bound),
         cmocka_unit_test(test_range_matches_scan),
         cmocka_unit_test(test_resonance_and_bad_input),

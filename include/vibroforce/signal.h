@@ -44,6 +44,12 @@ typedef struct vf_signal {
 void vf_signal_zero(vf_signal *s, double alpha_1_s, double wn2_1_s2,
                     double omega_rad_s);
 
+/* The two mode functions at tau: e^{-alpha tau} c_q(tau), e^{-alpha tau}
+ * s_q(tau). With them, the mode with any coefficients (C, D) is
+ * C ec + D es and d/dtau maps (C, D) to (D - alpha C, q C - alpha D). */
+void vf_signal_mode_basis(const vf_signal *s, double tau_s, double *ec,
+                          double *es);
+
 /* y and its derivatives up to order nder (<= 4) at tau: out[0..nder]. */
 void vf_signal_eval(const vf_signal *s, double tau_s, int nder, double *out);
 double vf_signal_value(const vf_signal *s, double tau_s);

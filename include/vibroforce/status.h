@@ -30,6 +30,8 @@ typedef enum vf_status {
     VF_ERR_STICK_VIOLATED = -15,  /* static friction cannot hold during the stick interval */
     VF_ERR_NO_REVERSE_SLIP = -16, /* at theta2 the platform would stick, not reverse */
     VF_ERR_FALLING_SIDE = -17,    /* (23) solved on its falling side: friction was broken earlier */
+    VF_ERR_NO_STICK = -18,        /* theta3 >= theta1 + 2 pi: the platform never sticks, so the
+                                     assumed cycle (Fig. 10) does not exist */
 
     /* inverse questions */
     VF_ERR_FORCE_UNREACHABLE = -20, /* no speed below lift-off gives that mean force */

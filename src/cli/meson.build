@@ -4,6 +4,9 @@ cli_sources = files(
   'ini_file.c',
   'cmd_onset.c',
   'cmd_simulate.c',
+  'cmd_steady.c',
+  'cmd_flexure.c',
+  'steady_out.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,

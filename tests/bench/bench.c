@@ -5,12 +5,21 @@
  *
  *   sim_cycles_per_s       needle k = 150 N/m, b = 0.01 N s/m, omega = 1050, wall, no trace
  *   sim_pin_cycles_per_s   stiff pin k = 2.5e6 N/m, b = 200 N s/m, omega = 1050, wall
+ *   steady_cold_points_per_s   certified steady states per second, independent
+ *                          points (k 10..2000 N/m, b 1e-3..0.1 N s/m, omega
+ *                          1000..1250 rad/s, pseudo-random), default guesses
+ *   steady_warm_points_per_s   certified points per second of a 1000-point k
+ *                          sweep (10..5000 N/m at omega 1100, b 0.01), each
+ *                          started from its neighbour
  */
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 
 #include "vibroforce/sim.h"
+#include "vibroforce/steady.h"
+#include <math.h>
+#include <stdint.h>
 
 static double now_s(void)
 {
@@ -58,6 +67,63 @@ static void bench_sim(int quick)
     report("sim_pin_cycles_per_s", sim_rate(2.5e6, 200.0, 1050.0, n / 4));
 }
 
+/* deterministic uniform numbers in [0, 1) (xorshift64*) */
+static double uniform(uint64_t *s)
+{
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return (double)((*s * 2685821657736338717ull) >> 11) * 0x1.0p-53;
+}
+
+static void bench_steady(int quick)
+{
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    vf_steady_options o;
+    vf_steady_options_default(&o);
+    vf_params p;
+    vf_params_default(&p);
+    vf_steady s, prev;
+    p.k_n_per_m = 150.0; /* builds the workspace's guess table, once */
+    p.b_n_s_per_m = 0.01;
+    p.omega_rad_s = 1100.0;
+    vf_steady_solve(ws, &p, &o, &s);
+
+    const int n = quick ? 2000 : 40000;
+    uint64_t seed = 0x9e3779b97f4a7c15ull;
+    long ok = 0;
+    double t0 = now_s();
+    for (int i = 0; i < n; ++i) {
+        p.k_n_per_m = 10.0 * pow(200.0, uniform(&seed));
+        p.b_n_s_per_m = 1e-3 * pow(100.0, uniform(&seed));
+        p.omega_rad_s = 1000.0 + 250.0 * uniform(&seed);
+        ok += vf_steady_solve(ws, &p, &o, &s) == VF_OK;
+    }
+    report("steady_cold_points_per_s", ok / (now_s() - t0));
+    report("steady_cold_certified_fraction", (double)ok / n);
+
+    const int reps = quick ? 2 : 40;
+    ok = 0;
+    p.b_n_s_per_m = 0.01;
+    p.omega_rad_s = 1100.0;
+    t0 = now_s();
+    for (int r = 0; r < reps; ++r) {
+        int have = 0;
+        for (int i = 0; i < 1000; ++i) {
+            p.k_n_per_m = 10.0 * pow(500.0, i / 999.0);
+            const vf_status st = have ? vf_steady_solve_from(ws, &p, &o, &prev, &s)
+                                      : vf_steady_solve(ws, &p, &o, &s);
+            if (st == VF_OK) {
+                ++ok;
+                prev = s;
+                have = 1;
+            }
+        }
+    }
+    report("steady_warm_points_per_s", ok / (now_s() - t0));
+    vf_steady_workspace_free(ws);
+}
+
 typedef struct {
     const char *name;
     void (*run)(int quick);
@@ -65,6 +131,7 @@ typedef struct {
 
 static const bench benches[] = {
     {"sim", bench_sim},
+    {"steady", bench_steady},
 };
 
 int main(int argc, char **argv)
@@ -81,7 +148,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--help") == 0) {
             puts("Usage: vibroforce-bench [--json] [--quick] [--only NAME]\n"
                  "Throughput of vibroforce's hot paths on this machine.\n"
-                 "Benchmarks: sim");
+                 "Benchmarks: sim steady");
             return 0;
         } else {
             fprintf(stderr, "vibroforce-bench: unknown argument '%s'\n", argv[i]);

@@ -1,0 +1,63 @@
+/* inverse.h - the design questions of MODEL.md sections 5-6: the critical
+ * stiffness k_c (Fig. 11; the permissible range is 0 < k < k_c) and the
+ * motor speed whose certified steady state has a target mean force
+ * (eq 31, Fig. 15).
+ */
+#ifndef VIBROFORCE_INVERSE_H
+#define VIBROFORCE_INVERSE_H
+
+#include "vibroforce/steady.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct vf_kc {
+    vf_status status;
+    double k_c_n_per_m;      /* largest k with a certified steady state */
+    vf_status beyond;        /* the check that fails just above k_c */
+    vf_steady at_kc;         /* the certified state at k_c */
+} vf_kc;
+
+/* k_c at p->omega_rad_s and p->b_n_s_per_m (p->k_n_per_m is ignored), to
+ * 1e-10 relative. VF_ERR_BELOW_ONSET at or below the locomotion onset,
+ * VF_ERR_NO_PERMISSIBLE_K if not even a very soft manipulator stays
+ * attached. Continuation from a soft manipulator upward, then bisection
+ * on the certification itself. */
+vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
+                        const vf_steady_options *o, vf_kc *out);
+
+/* Certified mean force over the speed range (onset, lift-off) at fixed
+ * k and b, computed once and reused for any number of target forces. */
+#define VF_OMEGA_SCAN_N 64
+typedef struct vf_omega_scan {
+    vf_params p;
+    int n;
+    double omega_rad_s[VF_OMEGA_SCAN_N];
+    vf_steady state[VF_OMEGA_SCAN_N];
+} vf_omega_scan;
+
+vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
+                                const vf_steady_options *o, vf_omega_scan *scan);
+
+typedef struct vf_omega_result {
+    vf_status status;
+    double omega_rad_s;
+    vf_steady state;  /* certified steady state at omega */
+    int iterations;   /* of the 7-unknown Ceres solve */
+} vf_omega_result;
+
+/* The lowest speed whose certified steady state has mean force F (eq 31
+ * solved by Ceres with omega as the seventh unknown). Statuses:
+ * VF_ERR_FORCE_UNREACHABLE above every certified force below lift-off,
+ * VF_ERR_FORCE_BELOW_ONSET below every certified force when those start at
+ * the onset, VF_ERR_DETACHES when lower speeds would need k < k_c. */
+vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
+                             const vf_steady_options *o, double force_n,
+                             vf_omega_result *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

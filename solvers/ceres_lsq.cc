@@ -1,0 +1,137 @@
+// ceres_lsq.cc - Ceres behind the C interface of lsq.h.
+//
+// The residuals of the steady-state conditions (22)-(27) and of eq 31 are
+// written once, in C (src/steady_eqs.c), with exact closed-form Jacobians:
+// the closed forms are differentiated analytically through the phase
+// sensitivities (signal.h), so no C++ template copy of the model is needed
+// for automatic differentiation and the Jacobian is exact, not a finite
+// difference. These adapters only hand that C function to Ceres.
+//
+// Per-point solves (sweeps of millions of points) use ceres::TinySolver,
+// made for tiny dense problems: fixed-size Eigen storage, allocated once
+// with the handle. The seven-unknown system of eq 31 uses the full
+// ceres::Solver with DENSE_QR, which factorises J itself rather than J'J.
+#include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
+
+#include <new>
+
+#include "lsq.h"
+
+namespace {
+
+struct Tiny6Function {
+    typedef double Scalar;
+    enum { NUM_RESIDUALS = 6, NUM_PARAMETERS = 6 };
+    vf_lsq_fn f;
+    void *user;
+    bool operator()(const double *x, double *r, double *J) const
+    {
+        return f(user, x, r, J) != 0;
+    }
+};
+
+typedef ceres::TinySolver<Tiny6Function> Tiny6Solver;
+
+class CFunctionCost : public ceres::CostFunction {
+  public:
+    CFunctionCost(int n, vf_lsq_fn f, void *user) : n_(n), f_(f), user_(user)
+    {
+        set_num_residuals(n);
+        mutable_parameter_block_sizes()->push_back(n);
+    }
+    bool Evaluate(double const *const *parameters, double *residuals,
+                  double **jacobians) const override
+    {
+        if (!jacobians || !jacobians[0])
+            return f_(user_, parameters[0], residuals, nullptr) != 0;
+        // Ceres wants row-major J[i * n + j]; the C contract is column-major
+        double J[64];
+        if (!f_(user_, parameters[0], residuals, J))
+            return false;
+        for (int i = 0; i < n_; ++i)
+            for (int j = 0; j < n_; ++j)
+                jacobians[0][i * n_ + j] = J[i + n_ * j];
+        return true;
+    }
+
+  private:
+    int n_;
+    vf_lsq_fn f_;
+    void *user_;
+};
+
+} // namespace
+
+struct vf_tiny6 {
+    Tiny6Solver solver;
+};
+
+extern "C" vf_tiny6 *vf_tiny6_new(void)
+{
+    return new (std::nothrow) vf_tiny6();
+}
+
+extern "C" void vf_tiny6_free(vf_tiny6 *s)
+{
+    delete s;
+}
+
+extern "C" void vf_tiny6_solve(vf_tiny6 *s, vf_lsq_fn f, void *user, double x[6],
+                               const vf_lsq_options *o, vf_lsq_summary *out)
+{
+    Tiny6Function fn{f, user};
+    Tiny6Solver &solver = s->solver;
+    solver.options.max_num_iterations = o->max_iterations;
+    solver.options.cost_threshold = o->cost_threshold;
+    solver.options.parameter_tolerance = o->parameter_tolerance;
+    solver.options.gradient_tolerance = o->gradient_tolerance;
+    solver.options.initial_trust_region_radius = o->initial_trust_region_radius;
+    // absolute in this Ceres version; a stall is caught by the caller's
+    // residual check, so let the other tests stop the iteration
+    solver.options.function_tolerance = 0.0;
+    Tiny6Solver::Parameters p;
+    for (int i = 0; i < 6; ++i)
+        p[i] = x[i];
+    const Tiny6Solver::Summary &sum = solver.Solve(fn, &p);
+    for (int i = 0; i < 6; ++i)
+        x[i] = p[i];
+    out->iterations = sum.iterations;
+    out->initial_cost = sum.initial_cost;
+    out->final_cost = sum.final_cost;
+    out->converged = sum.status != Tiny6Solver::HIT_MAX_ITERATIONS;
+}
+
+extern "C" void vf_ceres_solve(int n, vf_lsq_fn f, void *user, double *x,
+                               const vf_lsq_options *o, vf_lsq_summary *out)
+{
+    out->iterations = 0;
+    out->initial_cost = out->final_cost = -1.0;
+    out->converged = 0;
+    if (n < 1 || n > 8)
+        return;
+    try {
+        ceres::Problem::Options po;
+        po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+        ceres::Problem problem(po);
+        problem.AddResidualBlock(new CFunctionCost(n, f, user), nullptr, x);
+        ceres::Solver::Options so;
+        so.linear_solver_type = ceres::DENSE_QR;
+        so.max_num_iterations = o->max_iterations;
+        so.function_tolerance = 1e-18;
+        so.gradient_tolerance = o->gradient_tolerance;
+        so.parameter_tolerance = o->parameter_tolerance;
+        so.initial_trust_region_radius = o->initial_trust_region_radius;
+        so.minimizer_progress_to_stdout = false;
+        so.logging_type = ceres::SILENT;
+        so.num_threads = 1;
+        ceres::Solver::Summary sum;
+        ceres::Solve(so, &problem, &sum);
+        out->iterations = static_cast<int>(sum.iterations.size());
+        out->initial_cost = sum.initial_cost;
+        out->final_cost = sum.final_cost;
+        out->converged = sum.termination_type == ceres::CONVERGENCE;
+    } catch (...) {
+        out->converged = 0;
+    }
+}

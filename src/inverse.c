@@ -1,0 +1,214 @@
+/* inverse.c - k_c (MODEL.md section 5, Fig. 11) and the speed for a target
+ * mean force (eq 31, Fig. 15); see inverse.h.
+ *
+ * k_c: the permissible range is found by continuation in k from a soft
+ * manipulator (k = 1 N/m, where the spring force hardly varies and the
+ * steady state is certified in the whole speed range above the onset)
+ * upward in steps of 25 %, each solve warm-started from the previous one,
+ * until the certification first fails; then bisection in log k between
+ * the last certified and the first rejected stiffness until they agree to
+ * 1e-10. Since each bisection solve starts from the certified neighbour,
+ * it follows the same branch of solutions to the boundary, where the
+ * minimum deformation x1 (or, with damping, the minimum of k x + b v)
+ * falls to zero.
+ *
+ * omega for a force: the certified mean force is computed on a grid of
+ * speeds between the onset and lift-off (continuation along the grid); the
+ * first bracket of the target starts Ceres on the augmented system
+ * (22)-(27) + (31) with omega as the seventh unknown, and the result is
+ * certified again at the speed found.
+ */
+#include "vibroforce/inverse.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "../solvers/lsq.h"
+#include "steady_eqs.h"
+
+/* One step of the k_c search: solve at k from the certified neighbour and
+ * move the bracket [k_ok, k_bad] accordingly. Returns 1 if certified. */
+typedef struct {
+    vf_steady_workspace *ws;
+    const vf_steady_options *o;
+    vf_params p;
+    vf_steady ok;
+    double k_ok, k_bad;
+    vf_status bad_status;
+} kc_search;
+
+static int kc_try(kc_search *s, double k)
+{
+    vf_steady trial;
+    s->p.k_n_per_m = k;
+    if (vf_steady_solve_from(s->ws, &s->p, s->o, &s->ok, &trial) == VF_OK) {
+        s->k_ok = k;
+        s->ok = trial;
+        return 1;
+    }
+    s->k_bad = k;
+    s->bad_status = trial.status;
+    return 0;
+}
+
+vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p0,
+                        const vf_steady_options *o, vf_kc *out)
+{
+    memset(out, 0, sizeof *out);
+    out->k_c_n_per_m = NAN;
+    out->beyond = VF_OK;
+    vf_params p = *p0;
+    p.k_n_per_m = 1.0;
+    vf_status rc = vf_params_validate(&p, VF_PARAM_ALL, NULL, NULL, 0);
+    if (rc != VF_OK)
+        return out->status = rc;
+    if (!(p.omega_rad_s > vf_steady_onset_rad_s(ws, &p)))
+        return out->status = VF_ERR_BELOW_ONSET;
+    /* a soft start that is certified */
+    kc_search ks = {ws, o, p, {0}, 1.0, NAN, VF_OK};
+    rc = vf_steady_solve(ws, &ks.p, o, &ks.ok);
+    for (int i = 0; rc != VF_OK && i < 6; ++i) {
+        ks.k_ok /= 10.0;
+        ks.p.k_n_per_m = ks.k_ok;
+        rc = vf_steady_solve(ws, &ks.p, o, &ks.ok);
+    }
+    if (rc != VF_OK) {
+        out->beyond = rc;
+        return out->status = VF_ERR_NO_PERMISSIBLE_K;
+    }
+    /* march up in steps of 25 % */
+    while (ks.k_ok < 1e9 && kc_try(&ks, ks.k_ok * 1.25))
+        ;
+    if (isnan(ks.k_bad)) {
+        /* attached up to 1e9 N/m: no finite k_c */
+        out->k_c_n_per_m = INFINITY;
+        out->at_kc = ks.ok;
+        return out->status = VF_OK;
+    }
+    /* bisect in log k */
+    while (ks.k_bad / ks.k_ok - 1.0 > 1e-10)
+        kc_try(&ks, sqrt(ks.k_ok * ks.k_bad));
+    const double k_ok = ks.k_ok;
+    const vf_status bad_status = ks.bad_status;
+    const vf_steady ok = ks.ok;
+    out->k_c_n_per_m = k_ok;
+    out->beyond = bad_status;
+    out->at_kc = ok;
+    return out->status = VF_OK;
+}
+
+vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
+                                const vf_steady_options *o, vf_omega_scan *scan)
+{
+    scan->p = *p;
+    scan->n = 0;
+    vf_params q = *p;
+    q.omega_rad_s = 0.5 * vf_omega_liftoff_rad_s(p);
+    vf_status rc = vf_params_validate(&q, VF_PARAM_ALL, NULL, NULL, 0);
+    if (rc != VF_OK)
+        return rc;
+    const double lo = vf_steady_onset_rad_s(ws, &q), hi = vf_omega_liftoff_rad_s(&q);
+    if (!(lo < hi))
+        return VF_ERR_NO_LOCOMOTION;
+    const int n = VF_OMEGA_SCAN_N;
+    vf_steady prev;
+    int have = 0;
+    for (int i = 0; i < n; ++i) {
+        /* denser near the onset, where the force rises fastest */
+        const double u = (i + 0.5) / n;
+        q.omega_rad_s = lo + (hi - lo) * u * u * (3.0 - 2.0 * u) * 0.999 + (hi - lo) * 1e-6;
+        scan->omega_rad_s[i] = q.omega_rad_s;
+        vf_steady *s = &scan->state[i];
+        if (have)
+            vf_steady_solve_from(ws, &q, o, &prev, s);
+        else
+            vf_steady_solve(ws, &q, o, s);
+        if (s->status == VF_OK) {
+            prev = *s;
+            have = 1;
+        }
+    }
+    scan->n = n;
+    return VF_OK;
+}
+
+typedef struct {
+    const vf_params *p;
+    double F, wref;
+} aug_ctx;
+
+static int aug_cb(void *user, const double *z, double *r, double *J)
+{
+    const aug_ctx *c = user;
+    return vf_steady_residuals7(c->p, c->F, c->wref, z, r, J);
+}
+
+vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
+                             const vf_steady_options *o, double F,
+                             vf_omega_result *out)
+{
+    memset(out, 0, sizeof *out);
+    out->omega_rad_s = NAN;
+    out->state.status = VF_ERR_NOT_CONVERGED;
+    if (!(F > 0.0) || !isfinite(F) || scan->n < 2)
+        return out->status = VF_ERR_INVALID_INPUT;
+    int first_ok = -1, last_ok = -1;
+    double fmax = -INFINITY;
+    for (int i = 0; i < scan->n; ++i) {
+        const vf_steady *s = &scan->state[i];
+        if (s->status != VF_OK)
+            continue;
+        if (first_ok < 0)
+            first_ok = i;
+        last_ok = i;
+        fmax = fmax > s->force_mean_n ? fmax : s->force_mean_n;
+    }
+    if (first_ok < 0)
+        return out->status = VF_ERR_DETACHES;
+    /* the first bracket between consecutive certified speeds */
+    int lo = -1;
+    for (int i = first_ok; i < last_ok; ++i) {
+        const vf_steady *a = &scan->state[i], *b = &scan->state[i + 1];
+        if (a->status == VF_OK && b->status == VF_OK &&
+            (a->force_mean_n - F) * (b->force_mean_n - F) <= 0.0) {
+            lo = i;
+            break;
+        }
+    }
+    if (lo < 0) {
+        if (F > fmax)
+            return out->status = VF_ERR_FORCE_UNREACHABLE;
+        if (F < scan->state[first_ok].force_mean_n)
+            return out->status = first_ok == 0 ? VF_ERR_FORCE_BELOW_ONSET : VF_ERR_DETACHES;
+        return out->status = VF_ERR_NOT_CONVERGED; /* crossed only across a rejected speed */
+    }
+    const vf_steady *a = &scan->state[lo], *b = &scan->state[lo + 1];
+    const double wa = scan->omega_rad_s[lo], wb = scan->omega_rad_s[lo + 1];
+    const double fr = (F - a->force_mean_n) / (b->force_mean_n - a->force_mean_n);
+    const vf_steady *g = fr < 0.5 ? a : b;
+    vf_params q = scan->p;
+    const double L = vf_steady_length_scale(&q), wref = g->omega_rad_s;
+    double z[7] = {g->x1_m / L, g->x2_m / L, g->x3_m / L, g->theta1_rad,
+                   g->theta2_rad, g->theta3_rad, (wa + fr * (wb - wa)) / wref};
+    aug_ctx ctx = {&scan->p, F, wref};
+    vf_lsq_options lo_;
+    lo_.max_iterations = 100;
+    lo_.cost_threshold = 0.0;
+    lo_.parameter_tolerance = 1e-15;
+    lo_.gradient_tolerance = 1e-30;
+    lo_.initial_trust_region_radius = 1e8;
+    vf_lsq_summary sum;
+    vf_ceres_solve(7, aug_cb, &ctx, z, &lo_, &sum);
+    out->iterations = sum.iterations;
+    q.omega_rad_s = z[6] * wref;
+    out->omega_rad_s = q.omega_rad_s;
+    const double xs[3] = {z[0] * L, z[1] * L, z[2] * L}, ths[3] = {z[3], z[4], z[5]};
+    vf_steady_certify(&q, o, xs, ths, &out->state);
+    out->state.iterations = sum.iterations;
+    if (out->state.status != VF_OK)
+        return out->status = out->state.status;
+    if (!(fabs(out->state.force_mean_n / F - 1.0) <= 1e-9))
+        return out->status = VF_ERR_NOT_CONVERGED;
+    (void)ws;
+    return out->status = VF_OK;
+}

@@ -1,0 +1,496 @@
+/* test_steady.c - steady state, k_c, speed for a force and flexure
+ * (steady.c, steady_eqs.c, inverse.c, flexure.c; MODEL.md sections 5-7)
+ * against independent evidence: the cycle the hybrid simulator settles
+ * into from rest, CVODE's integration of the same model, finite
+ * differences of the residuals, and roots of (22)-(27) that are not the
+ * physical cycle. */
+#include <string.h>
+
+#include "../solvers/lsq.h"
+#include "../src/steady_eqs.h"
+#include "reference/hybrid_ref.h"
+#include "testutil.h"
+#include "vibroforce/flexure.h"
+#include "vibroforce/inverse.h"
+#include "vibroforce/phase.h"
+#include "vibroforce/sim.h"
+
+#define PI 3.14159265358979323846
+
+static vf_steady_workspace *ws;
+static vf_steady_options opt;
+
+static int setup(void **st)
+{
+    (void)st;
+    ws = vf_steady_workspace_new();
+    vf_steady_options_default(&opt);
+    return ws ? 0 : -1;
+}
+
+static int teardown(void **st)
+{
+    (void)st;
+    vf_steady_workspace_free(ws);
+    return 0;
+}
+
+static vf_params pt(double k, double b, double w, double mu)
+{
+    vf_params p;
+    vf_params_default(&p);
+    p.k_n_per_m = k;
+    p.b_n_s_per_m = b;
+    p.omega_rad_s = w;
+    p.mu = mu;
+    return p;
+}
+
+/* ---- exact Jacobians against central differences ----------------------- */
+
+static void check_jacobian(const vf_params *p, const double *z0, int n)
+{
+    double J[49], r0[7], rp[7], rm[7], z[7];
+    const double Ft = 0.03, wref = p->omega_rad_s;
+    if (n == 6)
+        assert_true(vf_steady_residuals6(p, z0, r0, J));
+    else
+        assert_true(vf_steady_residuals7(p, Ft, wref, z0, r0, J));
+    for (int j = 0; j < n; ++j) {
+        const double h = 1e-6 * fmax(fabs(z0[j]), 1.0);
+        memcpy(z, z0, n * sizeof z[0]);
+        z[j] = z0[j] + h;
+        if (n == 6)
+            vf_steady_residuals6(p, z, rp, NULL);
+        else
+            vf_steady_residuals7(p, Ft, wref, z, rp, NULL);
+        z[j] = z0[j] - h;
+        if (n == 6)
+            vf_steady_residuals6(p, z, rm, NULL);
+        else
+            vf_steady_residuals7(p, Ft, wref, z, rm, NULL);
+        double colnorm = 0.0;
+        for (int i = 0; i < n; ++i)
+            colnorm = fmax(colnorm, fabs(J[i + n * j]));
+        for (int i = 0; i < n; ++i) {
+            const double fd = (rp[i] - rm[i]) / (2.0 * h);
+            if (!(fabs(fd - J[i + n * j]) <= 1e-6 * colnorm + 1e-9)) {
+                print_error("n=%d dr%d/dz%d: exact %.10g, central difference %.10g\n", n, i, j,
+                            J[i + n * j], fd);
+                fail();
+            }
+        }
+    }
+}
+
+static void test_jacobians_exact(void **st)
+{
+    (void)st;
+    const double cases[][4] = {{300, 0.02, 1120, 0.5}, {150, 200, 1100, 0.5},
+                               {2000, 0.5, 1000, 0.3}, {49.0, 4.848, 1150, 0.8}};
+    for (int c = 0; c < 4; ++c) {
+        const vf_params p = pt(cases[c][0], cases[c][1], cases[c][2], cases[c][3]);
+        const double L = vf_steady_length_scale(&p);
+        /* not at a root: the derivatives must hold everywhere */
+        const double z[7] = {1.8e-4 / L, 1.86e-4 / L, 1.79e-4 / L, 1.13, 3.9, 6.2, 1.01};
+        check_jacobian(&p, z, 6);
+        check_jacobian(&p, z, 7);
+    }
+}
+
+/* ---- the simulator settles into the certified cycle ---------------------- */
+
+typedef struct {
+    double th[3], x[3], cur_th[2], cur_x[2];
+    int stage, n;
+} cycle_log;
+
+static int log_cycle(void *user, const vf_sim_row *r)
+{
+    cycle_log *c = user;
+    if (r->event == VF_EV_PLATFORM_BREAK && r->platform_mode == 1) {
+        c->cur_th[0] = r->theta_rad;
+        c->cur_x[0] = r->deformation_m;
+        c->stage = 1;
+    } else if (r->event == VF_EV_PLATFORM_STOP && r->platform_mode == -1 && c->stage == 1) {
+        c->cur_th[1] = r->theta_rad;
+        c->cur_x[1] = r->deformation_m;
+        c->stage = 2;
+    } else if (r->event == VF_EV_PLATFORM_STOP && r->platform_mode == 0 && c->stage == 2) {
+        c->th[0] = c->cur_th[0];
+        c->th[1] = c->cur_th[1];
+        c->th[2] = r->theta_rad;
+        c->x[0] = c->cur_x[0];
+        c->x[1] = c->cur_x[1];
+        c->x[2] = r->deformation_m;
+        c->stage = 0;
+        c->n++;
+    } else if (r->event != VF_EV_SAMPLE && r->event != VF_EV_START) {
+        c->stage = 0;
+    }
+    return 0;
+}
+
+static void check_vs_sim(double k, double b, double w, double mu, long cycles, vf_damping regime)
+{
+    const vf_params p = pt(k, b, w, mu);
+    assert_int_equal(vf_damping_of(&p), regime);
+    vf_steady s;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    o.cycles = cycles;
+    o.tail_cycles = 1;
+    o.samples_per_cycle = 0;
+    cycle_log c;
+    memset(&c, 0, sizeof c);
+    vf_sim_summary sum;
+    assert_int_equal(vf_simulate(&p, &o, log_cycle, &c, &sum), VF_OK);
+    assert_true(c.n > 10);
+    const double shift = 2.0 * PI * floor(c.th[0] / (2.0 * PI));
+    assert_close(c.x[0], s.x1_m, 1e-7, 0);
+    assert_close(c.x[1], s.x2_m, 1e-7, 0);
+    assert_close(c.x[2], s.x3_m, 1e-7, 0);
+    assert_close(c.th[0] - shift, s.theta1_rad, 1e-7, 1.0);
+    assert_close(c.th[1] - shift, s.theta2_rad, 1e-7, 1.0);
+    assert_close(c.th[2] - shift, s.theta3_rad, 1e-7, 1.0);
+    /* the last cycle's exact mean force */
+    assert_close(sum.force_mean_n, s.force_mean_n, 1e-7, 0);
+    /* and the summary's min and max over that cycle */
+    assert_close(sum.force_min_n, s.force_min_n, 1e-7, 0);
+    assert_close(sum.force_max_n, s.force_max_n, 1e-7, 0);
+}
+
+static void test_vs_sim_section9(void **st)
+{
+    (void)st;
+    check_vs_sim(300.0, 0.02, 1120.0, 0.5, 2000, VF_UNDERDAMPED);
+}
+
+static void test_vs_sim_needle(void **st)
+{
+    (void)st;
+    check_vs_sim(150.0, 0.01, 1050.0, 0.5, 4000, VF_UNDERDAMPED);
+}
+
+static void test_vs_sim_overdamped(void **st)
+{
+    (void)st;
+    check_vs_sim(200.0, 10.0, 1150.0, 0.5, 4000, VF_OVERDAMPED);
+    /* b^2 = 49 against 4 k M = 48: 2 % above critical damping */
+    check_vs_sim(100.0, 7.0, 1100.0, 0.5, 8000, VF_OVERDAMPED);
+}
+
+static void test_vs_sim_other_mu(void **st)
+{
+    (void)st;
+    check_vs_sim(100.0, 0.01, 1000.0, 0.3, 4000, VF_UNDERDAMPED);
+    check_vs_sim(100.0, 0.5, 1200.0, 0.8, 8000, VF_UNDERDAMPED);
+}
+
+static void test_vs_sim_near_kc(void **st)
+{
+    (void)st;
+    vf_params p = pt(0.0, 0.01, 1050.0, 0.5);
+    vf_kc kc;
+    assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc), VF_OK);
+    check_vs_sim(0.97 * kc.k_c_n_per_m, 0.01, 1050.0, 0.5, 1000, VF_UNDERDAMPED);
+    check_vs_sim(0.995 * kc.k_c_n_per_m, 0.01, 1050.0, 0.5, 1000, VF_UNDERDAMPED);
+}
+
+/* CVODE, sharing no code with the closed forms, settles to the same force */
+static void test_vs_cvode(void **st)
+{
+    (void)st;
+    const vf_params p = pt(300.0, 0.02, 1120.0, 0.5);
+    vf_steady s;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+    ref_summary r;
+    ref_simulate(&p, REF_WALL, 0.0, 2000, 10, 1e-12, NULL, NULL, &r);
+    assert_true(r.ok);
+    assert_close(r.force_mean_n, s.force_mean_n, 1e-7, 0);
+}
+
+/* MODEL.md section 9's point (a sanity check of the reading of the model;
+ * the tests above are the independent evidence). */
+static void test_section9_sanity(void **st)
+{
+    (void)st;
+    const vf_params p = pt(300.0, 0.02, 1120.0, 0.5);
+    vf_steady s;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+    assert_close(s.x1_m, 1.807468e-4, 1e-6, 0);
+    assert_close(s.x2_m, 1.856802e-4, 1e-6, 0);
+    assert_close(s.theta1_rad, 1.13053, 5e-6, 1.0);
+    assert_close(s.theta2_rad, 3.93018, 5e-6, 1.0);
+    assert_close(s.theta3_rad, 6.28177, 5e-6, 1.0);
+    assert_close(s.force_mean_n, 54.79001e-3, 1e-7, 0);
+    assert_true(s.residual_norm <= opt.residual_tol);
+    /* eq 30 (the mean of the phase means) differs from the period mean */
+    assert_true(fabs(s.force_mean_eq30_n - s.force_mean_n) > 1e-5);
+}
+
+/* ---- roots of (22)-(27) that are not the cycle --------------------------- */
+
+static int residual_cb(void *user, const double *z, double *r, double *J)
+{
+    return vf_steady_residuals6((const vf_params *)user, z, r, J);
+}
+
+/* (22)-(27) have roots that are not the cycle: all three angles equal
+ * (every phase of length zero, any x1), or a zero-length forward phase.
+ * Ceres converges to them from naive guesses with residuals ~1e-13; the
+ * certification must reject them, and the library's own guesses must not
+ * land there. */
+static void test_degenerate_roots_rejected(void **st)
+{
+    (void)st;
+    const vf_params p = pt(300.0, 0.02, 1120.0, 0.5);
+    const double L = vf_steady_length_scale(&p);
+    const double naive[][6] = {{1e-4 / L, 1e-4 / L, 1e-4 / L, 1.0, 2.0, 3.0},
+                               {1.8e-4 / L, 1.8e-4 / L, 1.8e-4 / L, 1.1, 1.2, 6.0},
+                               {0, 0, 0, 0, 0, 0}};
+    vf_tiny6 *t = vf_tiny6_new();
+    vf_lsq_options lo = {100, 0.5e-26, 1e-15, 0.0, 1e4};
+    for (int g = 0; g < 3; ++g) {
+        double z[6], r[6], n2 = 0.0;
+        memcpy(z, naive[g], sizeof z);
+        vf_lsq_summary sum;
+        vf_tiny6_solve(t, residual_cb, (void *)&p, z, &lo, &sum);
+        vf_steady_residuals6(&p, z, r, NULL);
+        for (int i = 0; i < 6; ++i)
+            n2 += r[i] * r[i];
+        assert_true(sqrt(n2) < 1e-11);                  /* a root ... */
+        assert_true(fabs(z[4] - z[3]) < 1e-6);          /* ... with theta2 = theta1 */
+        const double xs[3] = {z[0] * L, z[1] * L, z[2] * L}, ths[3] = {z[3], z[4], z[5]};
+        vf_steady s;
+        assert_int_equal(vf_steady_certify(&p, &opt, xs, ths, &s), VF_ERR_PHASE_ORDER);
+    }
+    vf_tiny6_free(t);
+    /* the trivial family written down directly: any x1, theta1 from (23) */
+    const double A = vf_drive_amplitude_n(&p), W = vf_weight_n(&p), mu = p.mu;
+    const double x1 = 1.234e-4;
+    const double th1 = atan(mu) + asin((p.k_n_per_m * x1 + mu * W) / (A * sqrt(1 + mu * mu)));
+    const double xs[3] = {x1, x1, x1}, ths[3] = {th1, th1, th1};
+    vf_steady s;
+    assert_int_equal(vf_steady_certify(&p, &opt, xs, ths, &s), VF_ERR_PHASE_ORDER);
+    assert_true(s.residual_norm < 1e-12);
+    /* the library's solve finds the physical cycle */
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+    assert_true(s.theta2_rad - s.theta1_rad > 2.0);
+}
+
+static void test_failure_statuses(void **st)
+{
+    (void)st;
+    vf_steady s;
+    vf_params p = pt(150.0, 0.01, 947.0, 0.5); /* the paper's Fig. 16 speed */
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_BELOW_ONSET);
+    assert_true(isnan(s.force_mean_n));
+    p.omega_rad_s = 1300.0;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_LIFTOFF);
+    p.omega_rad_s = 1050.0;
+    p.k_n_per_m = -1.0;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_INVALID_INPUT);
+    /* well above k_c: detaches, and the simulator indeed bounces */
+    p = pt(20000.0, 0.01, 1050.0, 0.5);
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_DETACHES);
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    o.cycles = 2000;
+    o.tail_cycles = 100;
+    o.samples_per_cycle = 0;
+    vf_sim_summary sum;
+    vf_simulate(&p, &o, NULL, NULL, &sum);
+    assert_true(sum.tail_contacts_made > 0 && sum.force_min_n == 0.0);
+    /* low friction, high speed: the platform never sticks (the simulator
+     * shows forward and reverse slips back to back) */
+    p = pt(10.0, 0.01, 1200.0, 0.3);
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_NO_STICK);
+    /* a perturbed true root is not at tolerance */
+    p = pt(300.0, 0.02, 1120.0, 0.5);
+    vf_steady_solve(ws, &p, &opt, &s);
+    const double xs[3] = {s.x1_m, s.x2_m, s.x3_m * (1 + 1e-6)};
+    const double ths[3] = {s.theta1_rad, s.theta2_rad, s.theta3_rad};
+    vf_steady s2;
+    assert_int_equal(vf_steady_certify(&p, &opt, xs, ths, &s2), VF_ERR_NOT_CONVERGED);
+    /* the same root shifted by a whole cycle is the same cycle */
+    const double ths2[3] = {s.theta1_rad + 2 * PI, s.theta2_rad + 2 * PI, s.theta3_rad + 2 * PI};
+    const double xs2[3] = {s.x1_m, s.x2_m, s.x3_m};
+    assert_int_equal(vf_steady_certify(&p, &opt, xs2, ths2, &s2), VF_OK);
+    assert_close(s2.theta1_rad, s.theta1_rad, 1e-12, 1.0);
+}
+
+/* A root the soft-spring guess converges to with heavy damping: at
+ * theta2 static friction could hold, so the platform would stick there
+ * instead of slipping back. Rejected as no_reverse_slip; with every guess
+ * no certified cycle is found either, and the simulator indeed loses
+ * contact every cycle. */
+static void test_no_reverse_slip(void **st)
+{
+    (void)st;
+    vf_params p = pt(1.0, 20.0, 978.68369851405816, 0.5);
+    vf_steady_options o = opt;
+    o.guesses = VF_GUESS_SOFT;
+    vf_steady s;
+    assert_int_equal(vf_steady_solve(ws, &p, &o, &s), VF_ERR_NO_REVERSE_SLIP);
+    assert_true(s.residual_norm <= opt.residual_tol); /* a root of (22)-(27) */
+    assert_true(vf_steady_solve(ws, &p, &opt, &s) != VF_OK);
+    vf_sim_options so;
+    vf_sim_options_default(&so);
+    so.cycles = 3000;
+    so.tail_cycles = 100;
+    so.samples_per_cycle = 0;
+    vf_sim_summary sum;
+    vf_simulate(&p, &so, NULL, NULL, &sum);
+    assert_true(sum.tail_contacts_made >= 90);
+}
+
+static void test_warm_equals_cold(void **st)
+{
+    (void)st;
+    vf_params p = pt(150.0, 0.01, 1050.0, 0.5);
+    vf_steady cold, warm, prev;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &prev), VF_OK);
+    for (int i = 1; i <= 20; ++i) {
+        p.k_n_per_m = 150.0 * pow(1.1, i);
+        assert_int_equal(vf_steady_solve_from(ws, &p, &opt, &prev, &warm), VF_OK);
+        assert_int_equal(vf_steady_solve(ws, &p, &opt, &cold), VF_OK);
+        assert_close(warm.x1_m, cold.x1_m, 1e-10, 0);
+        assert_close(warm.force_mean_n, cold.force_mean_n, 1e-11, 0);
+        assert_true(warm.iterations <= 4); /* continuation: Gauss-Newton from a neighbour */
+        prev = warm;
+    }
+}
+
+/* ---- k_c ------------------------------------------------------------------ */
+
+static void test_kc(void **st)
+{
+    (void)st;
+    vf_params p = pt(0.0, 0.01, 1050.0, 0.5);
+    vf_kc kc;
+    assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc), VF_OK);
+    const double kcv = kc.k_c_n_per_m;
+    vf_steady s;
+    p.k_n_per_m = kcv * (1.0 - 1e-9);
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+    p.k_n_per_m = kcv * (1.0 + 1e-9);
+    assert_true(vf_steady_solve_from(ws, &p, &opt, &kc.at_kc, &s) != VF_OK);
+    /* at k_c the minimum deformation has fallen to 0 (MODEL section 5):
+     * with damping it is the force k x + b v that touches 0 first, late in
+     * the reverse slip, while x1 is a few 1e-12 m: zero on the scale of the
+     * slip x2 - x1 (~4 um) */
+    const double slip = kc.at_kc.x2_m - kc.at_kc.x1_m;
+    assert_true(slip > 1e-6);
+    assert_true(fabs(kc.at_kc.x1_m) < 1e-5 * slip);
+    assert_true(fabs(kc.at_kc.force_min_n) < 1e-9 * kc.at_kc.force_mean_n);
+    assert_int_equal(kc.beyond, VF_ERR_DETACHES);
+    /* independent: the simulator stays attached just below, bounces above */
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    o.cycles = 3000;
+    o.tail_cycles = 500;
+    o.samples_per_cycle = 0;
+    vf_sim_summary sum;
+    p.k_n_per_m = 0.95 * kcv;
+    vf_simulate(&p, &o, NULL, NULL, &sum);
+    assert_true(sum.force_min_n > 0.0 && sum.tail_contacts_made == 0);
+    p.k_n_per_m = 1.1 * kcv;
+    vf_simulate(&p, &o, NULL, NULL, &sum);
+    assert_true(sum.tail_contacts_made > 0);
+    /* k_c grows with the speed (Fig. 11's permissible range widens) */
+    p.omega_rad_s = 1150.0;
+    vf_kc kc2;
+    assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc2), VF_OK);
+    assert_true(kc2.k_c_n_per_m > kcv);
+    /* none below the onset */
+    p.omega_rad_s = 900.0;
+    assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc), VF_ERR_BELOW_ONSET);
+}
+
+/* ---- speed for a target force (eq 31) --------------------------------------- */
+
+static void test_omega_for_force(void **st)
+{
+    (void)st;
+    vf_params p = pt(150.0, 0.01, 0.0, 0.5);
+    static vf_omega_scan scan;
+    assert_int_equal(vf_omega_scan_compute(ws, &p, &opt, &scan), VF_OK);
+    const double targets[] = {0.005, 0.03, 0.1};
+    for (int i = 0; i < 3; ++i) {
+        vf_omega_result r;
+        assert_int_equal(vf_omega_for_force(ws, &scan, &opt, targets[i], &r), VF_OK);
+        /* an independent cold solve of the six conditions at that speed */
+        vf_params q = p;
+        q.omega_rad_s = r.omega_rad_s;
+        vf_steady s;
+        assert_int_equal(vf_steady_solve(ws, &q, &opt, &s), VF_OK);
+        assert_close(s.force_mean_n, targets[i], 1e-9, 0);
+        /* and the simulator's settled mean force */
+        vf_sim_options o;
+        vf_sim_options_default(&o);
+        o.cycles = 6000;
+        o.tail_cycles = 1;
+        o.samples_per_cycle = 0;
+        vf_sim_summary sum;
+        vf_simulate(&q, &o, NULL, NULL, &sum);
+        assert_close(sum.force_mean_n, targets[i], 1e-7, 0);
+    }
+    vf_omega_result r;
+    assert_int_equal(vf_omega_for_force(ws, &scan, &opt, 0.5, &r), VF_ERR_FORCE_UNREACHABLE);
+    assert_int_equal(vf_omega_for_force(ws, &scan, &opt, -1.0, &r), VF_ERR_INVALID_INPUT);
+    /* k_c falls to 0 at the onset, so the smallest force a manipulator can
+     * push with steadily is where k = k_c(omega): below it, it detaches */
+    p.k_n_per_m = 5000.0;
+    vf_omega_scan_compute(ws, &p, &opt, &scan);
+    assert_int_equal(vf_omega_for_force(ws, &scan, &opt, 1e-4, &r), VF_ERR_DETACHES);
+}
+
+/* ---- flexure (eqs 32-35) -------------------------------------------------------- */
+
+static void test_flexure(void **st)
+{
+    (void)st;
+    vf_flexure f = {70e9, 0.015, 100e-6, 8e-3, NAN};
+    assert_int_equal(vf_flexure_solve(&f, VF_FLEX_NONE), VF_OK);
+    /* Table III: 70e9 * 8e-3 * (1e-4)^3 / (4 * 0.015^3) = 5.6e-4 / 1.35e-5 */
+    assert_close(f.k_n_per_m, 5.6e-4 / 1.35e-5, 1e-15, 0);
+    /* each inversion recovers the value it replaced */
+    const vf_flexure ref = f;
+    for (int u = VF_FLEX_E; u <= VF_FLEX_WIDTH; ++u) {
+        vf_flexure g = ref;
+        double *slot = u == VF_FLEX_E ? &g.E_pa : u == VF_FLEX_LENGTH ? &g.length_m
+                       : u == VF_FLEX_THICKNESS ? &g.thickness_m : &g.width_m;
+        const double want = *slot;
+        *slot = NAN;
+        assert_int_equal(vf_flexure_solve(&g, (vf_flexure_unknown)u), VF_OK);
+        assert_close(*slot, want, 1e-14, 0);
+    }
+    /* the stress of eq 32's beam: 6 P l / (B t^2) */
+    assert_close(vf_flexure_tip_stress_pa(&ref, 0.3), 6 * 0.3 * 0.015 / (8e-3 * 1e-8), 1e-15, 0);
+    vf_flexure bad = {70e9, -0.015, 100e-6, 8e-3, NAN};
+    assert_int_equal(vf_flexure_solve(&bad, VF_FLEX_NONE), VF_ERR_INVALID_INPUT);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_jacobians_exact),
+        cmocka_unit_test(test_vs_sim_section9),
+        cmocka_unit_test(test_vs_sim_needle),
+        cmocka_unit_test(test_vs_sim_overdamped),
+        cmocka_unit_test(test_vs_sim_other_mu),
+        cmocka_unit_test(test_vs_sim_near_kc),
+        cmocka_unit_test(test_vs_cvode),
+        cmocka_unit_test(test_section9_sanity),
+        cmocka_unit_test(test_degenerate_roots_rejected),
+        cmocka_unit_test(test_failure_statuses),
+        cmocka_unit_test(test_no_reverse_slip),
+        cmocka_unit_test(test_warm_equals_cold),
+        cmocka_unit_test(test_kc),
+        cmocka_unit_test(test_omega_for_force),
+        cmocka_unit_test(test_flexure),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
