@@ -14,6 +14,7 @@ cc = meson.get_compiler('c')
 cxx = meson.get_compiler('cpp')
 
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language: 'c')
+add_project_arguments('-DVF_VERSION="' + meson.project_version() + '"', language: ['c', 'cpp'])
 
 m_dep = cc.find_library('m')
 thread_dep = dependency('threads')
@@ -47,6 +48,8 @@ lib_sources = files(
   'src/steady.c',
   'src/inverse.c',
   'src/flexure.c',
+  'src/grid.c',
+  'src/study.c',
 )
 
 solver_sources = files(

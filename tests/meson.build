@@ -9,7 +9,7 @@ ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
 test_deps = [vibroforce_dep, cmocka_dep, m_dep]
 test_env = ['CMOCKA_MESSAGE_OUTPUT=stdout']
 
-foreach t : ['signal', 'sim', 'onset', 'steady']
+foreach t : ['signal', 'sim', 'onset', 'steady', 'grid']
   exe = executable('test_' + t, 'test_' + t + '.c',
     include_directories: [inc, include_directories('.')],
     link_with: ref_lib,
@@ -18,9 +18,14 @@ foreach t : ['signal', 'sim', 'onset', 'steady']
 endforeach
 
 executable('vibroforce-bench', 'bench/bench.c',
+  c_args: ['-DVF_CLI_PATH="' + vibroforce_exe.full_path() + '"'],
   dependencies: [vibroforce_dep, thread_dep],
   install: false)
 
 test('cli', find_program('bash'),
   args: [files('cli_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 300)
+
+test('sweep', find_program('bash'),
+  args: [files('sweep_test.sh'), vibroforce_exe.full_path()],
+  depends: vibroforce_exe, timeout: 600)

@@ -86,6 +86,15 @@ int cli_common_option(cli_params *cp, int c, const char *arg, int *json,
 /* Rejects positional arguments left after the options. */
 int cli_no_positionals(int argc, char **argv, const char *cmd);
 
+/* The two halves of cli_params_finish. */
+int cli_params_load(cli_params *cp);
+int cli_params_check(cli_params *cp, unsigned mask);
+
+/* The INI handler of the [platform] / [manipulator] / [object] keys, for
+ * files that hold them among other sections (user: a cli_params). */
+int cli_params_ini_key(void *user, const char *section, const char *key,
+                       const char *value, const char *where, char *err, size_t n);
+
 /* Reports a missing required parameter (flag or file) and returns -1 if
  * any of `required` is unset. */
 int cli_params_require(const cli_params *cp, unsigned required);

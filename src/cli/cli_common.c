@@ -154,7 +154,7 @@ static double *field_ptr(vf_params *p, vf_param_field f)
 static const char *const platform_keys[] = {"M", "m", "r", "mu", "g", "omega", NULL};
 static const char *const manipulator_keys[] = {"k", "b", NULL};
 static const char *const object_keys[] = {"mass", NULL};
-static const cli_ini_section param_sections[] = {
+const cli_ini_section cli_param_sections[3] = {
     {"platform", platform_keys},
     {"manipulator", manipulator_keys},
     {"object", object_keys},
@@ -170,8 +170,8 @@ static vf_param_field field_of(const char *section, const char *key)
     return VF_PARAM_NONE;
 }
 
-static int param_key(void *user, const char *section, const char *key,
-                     const char *value, const char *where, char *err, size_t n)
+int cli_params_ini_key(void *user, const char *section, const char *key,
+                       const char *value, const char *where, char *err, size_t n)
 {
     cli_params *cp = user;
     const vf_param_field f = field_of(section, key);
@@ -197,11 +197,11 @@ void cli_param_error(const cli_params *cp, vf_param_field f, const char *msg)
         cli_error("%s: %s", o, msg);
 }
 
-int cli_params_finish(cli_params *cp, unsigned mask)
+int cli_params_load(cli_params *cp)
 {
     if (cp->params_path) {
         char err[1024];
-        if (cli_ini_load("params file", cp->params_path, param_sections, 3, param_key,
+        if (cli_ini_load("params file", cp->params_path, cli_param_sections, 3, cli_params_ini_key,
                          cp, err, sizeof err) != 0) {
             cli_error("%s", err);
             return -1;
@@ -214,6 +214,11 @@ int cli_params_finish(cli_params *cp, unsigned mask)
         cp->set[f] = 1;
         snprintf(cp->origin[f], sizeof cp->origin[f], "--%s", vf_param_name((vf_param_field)f));
     }
+    return 0;
+}
+
+int cli_params_check(cli_params *cp, unsigned mask)
+{
     /* a value the user gave is checked even where this command ignores it:
      * an omega above lift-off is refused by every command */
     for (int f = 0; f < VF_PARAM_COUNT; ++f)
@@ -229,6 +234,11 @@ int cli_params_finish(cli_params *cp, unsigned mask)
         return -1;
     }
     return 0;
+}
+
+int cli_params_finish(cli_params *cp, unsigned mask)
+{
+    return cli_params_load(cp) != 0 ? -1 : cli_params_check(cp, mask);
 }
 
 int cli_common_option(cli_params *cp, int c, const char *arg, int *json,

@@ -20,13 +20,22 @@ static const char help[] =
     "      --tail-cycles N       summary over the last N cycles (default 10)\n"
     "      --samples-per-cycle N uniform trace rows per cycle (default 64; 0: events only)\n"
     "      --out FILE.csv        write the trace (t_s, theta_rad, x_platform_m, ...);\n"
-    "                            without it no trace is written\n\n";
+    "                            without it no trace is written\n"
+    "      --trace-cycles N      write only the rows of the last N cycles\n\n";
 
-enum { OPT_TARGET = OPT_COMMAND_FIRST, OPT_GAP, OPT_CYCLES, OPT_TAIL, OPT_SPC, OPT_OUT };
+enum { OPT_TARGET = OPT_COMMAND_FIRST, OPT_GAP, OPT_CYCLES, OPT_TAIL, OPT_SPC, OPT_OUT, OPT_TRACE_CYCLES };
+
+typedef struct {
+    FILE *f;
+    long from_cycle;
+} trace_out;
 
 static int write_row(void *user, const vf_sim_row *r)
 {
-    FILE *f = user;
+    const trace_out *t = user;
+    FILE *f = t->f;
+    if (r->cycle < t->from_cycle)
+        return 0;
     fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%d\n", r->t_s,
             r->theta_rad, r->x_platform_m, r->v_platform_m_s, r->x_object_m,
             r->v_object_m_s, r->deformation_m, r->force_n, r->platform_mode,
@@ -44,6 +53,7 @@ int cmd_simulate(int argc, char **argv)
         {"tail-cycles", required_argument, 0, OPT_TAIL},
         {"samples-per-cycle", required_argument, 0, OPT_SPC},
         {"out", required_argument, 0, OPT_OUT},
+        {"trace-cycles", required_argument, 0, OPT_TRACE_CYCLES},
         {0, 0, 0, 0}};
     cli_params cp;
     cli_params_init(&cp);
@@ -51,7 +61,7 @@ int cmd_simulate(int argc, char **argv)
     vf_sim_options_default(&o);
     const char *out_path = NULL;
     int json = 0, c;
-    long v;
+    long v, trace_cycles = -1;
     while ((c = cli_getopt(argc, argv, opts, "simulate")) != -1) {
         const int h = cli_common_option(&cp, c, optarg, &json, help);
         if (h == CLI_EXIT_HELP)
@@ -99,6 +109,10 @@ int cmd_simulate(int argc, char **argv)
         case OPT_OUT:
             out_path = optarg;
             break;
+        case OPT_TRACE_CYCLES:
+            if (cli_flag_long("trace-cycles", optarg, 1, 100000000, &trace_cycles) != 0)
+                return EXIT_BAD_INPUT;
+            break;
         default:
             return EXIT_BAD_INPUT;
         }
@@ -138,8 +152,8 @@ int cmd_simulate(int argc, char **argv)
                 p->g_m_s2, p->k_n_per_m, p->b_n_s_per_m, p->object_mass_kg, p->omega_rad_s);
     }
     vf_sim_summary s;
-    const vf_status st = vf_simulate(&cp.p, &o, out_path ? write_row : NULL,
-                                     out_path ? af.f : NULL, &s);
+    trace_out to = {out_path ? af.f : NULL, trace_cycles > 0 ? o.cycles - trace_cycles : 0};
+    const vf_status st = vf_simulate(&cp.p, &o, out_path ? write_row : NULL, &to, &s);
     if (out_path) {
         if (st != VF_OK) {
             vf_atomic_abort(&af);

@@ -21,6 +21,8 @@ static const command commands[] = {
     {"kc", cmd_kc, "critical stiffness k_c: the permissible range 0 < k < k_c"},
     {"omega", cmd_omega, "motor speed for a target mean force (eq 31)"},
     {"flexure", cmd_flexure, "aluminium flexure stiffness and sizing (eqs 32-35)"},
+    {"sweep", cmd_sweep, "(k, omega, b) studies to CSV: threads, resume, shards"},
+    {"merge", cmd_merge, "join the shards of one study into the single-run file"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];
 

@@ -7,9 +7,11 @@ cli_sources = files(
   'cmd_steady.c',
   'cmd_flexure.c',
   'steady_out.c',
+  'cmd_sweep.c',
+  'sweep_run.c',
+  'cmd_merge.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,
-  c_args: ['-DVF_VERSION="' + meson.project_version() + '"'],
-  dependencies: [vibroforce_dep, inih_dep, nlopt_dep],
+  dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
   install: true)

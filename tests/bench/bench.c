@@ -11,10 +11,19 @@
  *   steady_warm_points_per_s   certified points per second of a 1000-point k
  *                          sweep (10..5000 N/m at omega 1100, b 0.01), each
  *                          started from its neighbour
+ *   sweep_1e6_wall_s, sweep_1e6_points_per_s, sweep_1e6_peak_rss_mb
+ *                          `vibroforce sweep` of 100 k (10..5000 N/m, log) x
+ *                          100 omega (1000..1250 rad/s) x 100 b (1e-3..1 N s/m,
+ *                          log) on all cores, CSV written to a temporary
+ *                          folder; peak RSS of the sweep process (the only child)
  */
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <stdlib.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "vibroforce/sim.h"
 #include "vibroforce/steady.h"
@@ -124,6 +133,42 @@ static void bench_steady(int quick)
     vf_steady_workspace_free(ws);
 }
 
+/* the real command, end to end: a child process, timed, with its peak RSS */
+static void bench_sweep(int quick)
+{
+    char dir[] = "/tmp/vibroforce-bench-XXXXXX";
+    if (!mkdtemp(dir))
+        return;
+    char out[256];
+    snprintf(out, sizeof out, "%s/sweep.csv", dir);
+    const char *nk = quick ? "20" : "100";
+    char kax[64], wax[64], bax[64];
+    snprintf(kax, sizeof kax, "log:10:5000:%s", nk);
+    snprintf(wax, sizeof wax, "lin:1000:1250:%s", nk);
+    snprintf(bax, sizeof bax, "log:0.001:1:%s", nk);
+    const double t0 = now_s();
+    const pid_t pid = fork();
+    if (pid == 0) {
+        execl(VF_CLI_PATH, "vibroforce", "sweep", "--quantity", "steady", "--k", kax, "--omega",
+              wax, "--b", bax, "--out", out, "--quiet", (char *)NULL);
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage ru;
+    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0 || getrusage(RUSAGE_CHILDREN, &ru) != 0) {
+        fprintf(stderr, "vibroforce-bench: the sweep failed\n");
+        return;
+    }
+    const double wall = now_s() - t0;
+    const double points = quick ? 8000.0 : 1e6;
+    report(quick ? "sweep_8e3_wall_s" : "sweep_1e6_wall_s", wall);
+    report(quick ? "sweep_8e3_points_per_s" : "sweep_1e6_points_per_s", points / wall);
+    report(quick ? "sweep_8e3_peak_rss_mb" : "sweep_1e6_peak_rss_mb", ru.ru_maxrss / 1024.0);
+    unlink(out);
+    rmdir(dir);
+}
+
 typedef struct {
     const char *name;
     void (*run)(int quick);
@@ -132,6 +177,7 @@ typedef struct {
 static const bench benches[] = {
     {"sim", bench_sim},
     {"steady", bench_steady},
+    {"sweep", bench_sweep},
 };
 
 int main(int argc, char **argv)
@@ -148,7 +194,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--help") == 0) {
             puts("Usage: vibroforce-bench [--json] [--quick] [--only NAME]\n"
                  "Throughput of vibroforce's hot paths on this machine.\n"
-                 "Benchmarks: sim steady");
+                 "Benchmarks: sim steady sweep");
             return 0;
         } else {
             fprintf(stderr, "vibroforce-bench: unknown argument '%s'\n", argv[i]);

@@ -1,0 +1,94 @@
+/* study.h - a parameter study: which quantity, over which grid, with which
+ * model and solver settings, and how each point becomes one CSV row.
+ *
+ * Quantities and their axes, innermost (the continuation chain) first:
+ *   steady  k x omega x b       steady state (steady.h); chains along k
+ *   kc      omega x b           critical stiffness (inverse.h)
+ *   omega   force x k x b       speed for a mean force (eq 31); chains
+ *                               along force share one speed scan
+ *   onset   object-mass         omega_c_min, onset, lift-off (onset.h)
+ * An axis a quantity uses but the study does not give is the single value
+ * of the model parameter. Point i has axis indices i0 + n0 (i1 + n1 i2).
+ * A chain is computed from its first point on, each point starting from
+ * the last certified one before it, so its rows depend on the grid alone:
+ * the same bytes whatever the number of threads or shards.
+ */
+#ifndef VIBROFORCE_STUDY_H
+#define VIBROFORCE_STUDY_H
+
+#include <stddef.h>
+
+#include "vibroforce/grid.h"
+#include "vibroforce/steady.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vf_quantity {
+    VF_Q_STEADY = 0,
+    VF_Q_KC,
+    VF_Q_OMEGA,
+    VF_Q_ONSET
+} vf_quantity;
+
+enum {
+    VF_AX_K = 0,
+    VF_AX_OMEGA,
+    VF_AX_B,
+    VF_AX_OBJECT_MASS,
+    VF_AX_FORCE,
+    VF_AX_COUNT
+};
+
+typedef struct vf_study {
+    char name[128];
+    vf_quantity quantity;
+    vf_params params;          /* the model; axes override their fields */
+    vf_steady_options opts;
+    vf_axis axis[VF_AX_COUNT];
+    int axis_set[VF_AX_COUNT]; /* given by the study (file or flags) */
+    /* filled by vf_study_check */
+    int order[3], naxes;       /* the quantity's axes, innermost first */
+    long points, chain_length, chains;
+} vf_study;
+
+const char *vf_quantity_str(vf_quantity q);
+/* 0 on success */
+int vf_quantity_parse(const char *s, vf_quantity *q);
+/* "k", "omega", "b", "object-mass", "force" */
+const char *vf_study_axis_name(int axis);
+
+/* Completes and validates a study: axes the quantity does not use are an
+ * error, missing ones take the parameter's value, every value must be in
+ * its domain (omega below lift-off, k > 0, ...), at most 10^9 points.
+ * On failure VF_ERR_INVALID_INPUT or VF_ERR_LIFTOFF with the axis in
+ * *bad_axis (-1 if about the study as a whole) and a message in err. */
+vf_status vf_study_check(vf_study *s, int *bad_axis, char *err, size_t n);
+
+/* The CSV header: '#' comment lines (tool version, study, grid, model,
+ * solver, a study id that identifies them) and the column line. Returns
+ * its length; writes at most n bytes (NUL-terminated). */
+size_t vf_study_header(const vf_study *s, char *buf, size_t n);
+
+/* The id written in the header (FNV-1a of the description). */
+unsigned long long vf_study_id(const vf_study *s);
+
+/* Growable text that chains append their rows to. */
+typedef struct vf_text {
+    char *data;
+    size_t len, cap;
+} vf_text;
+void vf_text_free(vf_text *t);
+
+/* Computes chain c (0 <= c < chains) and appends its rows, one line each
+ * ending in '\n', to out. Every point gets a row whatever its status;
+ * VF_ERR_NO_MEMORY is the only failure. */
+vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
+                             vf_text *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

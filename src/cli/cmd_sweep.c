@@ -1,0 +1,280 @@
+/* cmd_sweep.c - `vibroforce sweep`: a study (study.h) from an INI study
+ * file and/or flags, run to CSV by sweep_run.c. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "ini_file.h"
+#include "sweep_run.h"
+
+static const char help[] =
+    "Usage: vibroforce sweep [--study FILE.ini] [OPTION]... --out FILE.csv\n"
+    "Run a parameter study to CSV: one row per grid point, each with its status.\n\n"
+    "      --study FILE       INI study: [study] name quantity, [grid] k omega b\n"
+    "                         object-mass force, [solver] residual_tol max_iterations,\n"
+    "                         and the model sections [platform] [manipulator] [object]\n"
+    "      --quantity Q       steady (k x omega x b), kc (omega x b), omega\n"
+    "                         (force x k x b) or onset (object-mass)\n"
+    "      --k, --omega, --b, --object-mass, --force GRID\n"
+    "                         an axis: a value, a list a,b,c, lin:START:STOP:N or\n"
+    "                         log:START:STOP:N (flags override the study file)\n"
+    "      --out FILE.csv     the result; it appears only when complete, rows are\n"
+    "                         written to FILE.csv.partial meanwhile\n"
+    "      --resume           continue FILE.csv.partial after an interruption\n"
+    "      --threads N        worker threads (default: all cores); the output is\n"
+    "                         byte-identical for every N\n"
+    "      --shard I/N        compute the I-th of N disjoint parts (join them with\n"
+    "                         vibroforce merge)\n"
+    "      --name NAME        the study's name when there is no --study file\n"
+    "      --quiet            no progress on stderr\n"
+    "      --params FILE, --M, --m, --r, --mu, --g   the model, as elsewhere\n"
+    "      --help             show this help\n\n"
+    "Interrupting (SIGINT, SIGTERM) finishes the rows in flight and exits 130 / 143;\n"
+    "--resume then gives the same bytes as an uninterrupted run.\n";
+
+enum {
+    OPT_STUDY = OPT_COMMAND_FIRST,
+    OPT_QUANTITY,
+    OPT_AXIS_FIRST, /* + VF_AX_* */
+    OPT_AXIS_LAST = OPT_AXIS_FIRST + VF_AX_COUNT - 1,
+    OPT_OUT,
+    OPT_RESUME,
+    OPT_THREADS,
+    OPT_SHARD,
+    OPT_NAME,
+    OPT_QUIET
+};
+
+typedef struct {
+    vf_study *s;
+    cli_params *cp;
+    char axis_origin[VF_AX_COUNT][600];
+    char quantity_origin[600];
+    int quantity_set;
+} study_load;
+
+static const char *const study_keys[] = {"name", "quantity", "description", NULL};
+static const char *const grid_keys[] = {"k", "omega", "b", "object-mass", "force", NULL};
+static const char *const solver_keys[] = {"residual_tol", "max_iterations", NULL};
+
+static int study_key(void *user, const char *section, const char *key, const char *value,
+                     const char *where, char *err, size_t n)
+{
+    study_load *L = user;
+    if (strcmp(section, "study") == 0) {
+        if (strcmp(key, "name") == 0) {
+            snprintf(L->s->name, sizeof L->s->name, "%s", value);
+        } else if (strcmp(key, "quantity") == 0) {
+            if (vf_quantity_parse(value, &L->s->quantity) != 0) {
+                snprintf(err, n, "'%s' is not one of steady, kc, omega, onset", value);
+                return -1;
+            }
+            L->quantity_set = 1;
+            snprintf(L->quantity_origin, sizeof L->quantity_origin, "%s: [study] quantity", where);
+        }
+        return 0; /* description: for people */
+    }
+    if (strcmp(section, "grid") == 0) {
+        for (int a = 0; a < VF_AX_COUNT; ++a)
+            if (strcmp(key, vf_study_axis_name(a)) == 0) {
+                if (vf_axis_parse(value, &L->s->axis[a], err, n) != VF_OK)
+                    return -1;
+                L->s->axis_set[a] = 1;
+                snprintf(L->axis_origin[a], sizeof L->axis_origin[a], "%s: [grid] %s", where, key);
+            }
+        return 0;
+    }
+    if (strcmp(section, "solver") == 0) {
+        double v;
+        if (cli_parse_double(value, &v, err, n) != 0)
+            return -1;
+        if (strcmp(key, "residual_tol") == 0) {
+            if (!(v > 0.0 && v < 1.0)) {
+                snprintf(err, n, "must be in (0, 1), got %s", value);
+                return -1;
+            }
+            L->s->opts.residual_tol = v;
+        } else {
+            if (!(v >= 1.0 && v <= 10000.0 && v == floor(v))) {
+                snprintf(err, n, "must be an integer in [1, 10000], got %s", value);
+                return -1;
+            }
+            L->s->opts.max_iterations = (int)v;
+        }
+        return 0;
+    }
+    return cli_params_ini_key(L->cp, section, key, value, where, err, n);
+}
+
+extern const cli_ini_section cli_param_sections[3];
+
+int cmd_sweep(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"params", required_argument, 0, OPT_PARAMS},
+        {"M", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_M},
+        {"m", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_m},
+        {"r", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_r},
+        {"mu", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_mu},
+        {"g", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_g},
+        {"study", required_argument, 0, OPT_STUDY},
+        {"quantity", required_argument, 0, OPT_QUANTITY},
+        {"k", required_argument, 0, OPT_AXIS_FIRST + VF_AX_K},
+        {"omega", required_argument, 0, OPT_AXIS_FIRST + VF_AX_OMEGA},
+        {"b", required_argument, 0, OPT_AXIS_FIRST + VF_AX_B},
+        {"object-mass", required_argument, 0, OPT_AXIS_FIRST + VF_AX_OBJECT_MASS},
+        {"force", required_argument, 0, OPT_AXIS_FIRST + VF_AX_FORCE},
+        {"out", required_argument, 0, OPT_OUT},
+        {"resume", no_argument, 0, OPT_RESUME},
+        {"threads", required_argument, 0, OPT_THREADS},
+        {"shard", required_argument, 0, OPT_SHARD},
+        {"name", required_argument, 0, OPT_NAME},
+        {"quiet", no_argument, 0, OPT_QUIET},
+        {"help", no_argument, 0, OPT_HELP},
+        {0, 0, 0, 0}};
+    cli_params cp;
+    cli_params_init(&cp);
+    vf_study *s = calloc(1, sizeof *s);
+    study_load L;
+    memset(&L, 0, sizeof L);
+    L.s = s;
+    L.cp = &cp;
+    if (!s) {
+        cli_error("sweep: out of memory");
+        return EXIT_RUNTIME;
+    }
+    vf_steady_options_default(&s->opts);
+    snprintf(s->name, sizeof s->name, "cli");
+    const char *study_path = NULL, *axis_text[VF_AX_COUNT] = {0}, *quantity_text = NULL,
+               *name = NULL;
+    sweep_run_options ro = {NULL, 0, 0, 0, 1, 1};
+    long v;
+    int c, rc = EXIT_BAD_INPUT;
+    while ((c = cli_getopt(argc, argv, opts, "sweep")) != -1) {
+        if (c == '?')
+            goto done;
+        if (c == OPT_HELP) {
+            fputs(help, stdout);
+            rc = 0;
+            goto done;
+        }
+        const int h = cli_params_option(&cp, c, optarg);
+        if (h < 0)
+            goto done;
+        if (h > 0)
+            continue;
+        if (c >= OPT_AXIS_FIRST && c <= OPT_AXIS_LAST) {
+            axis_text[c - OPT_AXIS_FIRST] = optarg;
+            continue;
+        }
+        switch (c) {
+        case OPT_STUDY: study_path = optarg; break;
+        case OPT_QUANTITY: quantity_text = optarg; break;
+        case OPT_OUT: ro.out = optarg; break;
+        case OPT_RESUME: ro.resume = 1; break;
+        case OPT_QUIET: ro.quiet = 1; break;
+        case OPT_NAME: name = optarg; break;
+        case OPT_THREADS:
+            if (cli_flag_long("threads", optarg, 1, 4096, &v) != 0)
+                goto done;
+            ro.threads = (int)v;
+            break;
+        case OPT_SHARD: {
+            char *e1, *e2;
+            const long i = strtol(optarg, &e1, 10);
+            const long nsh = (*e1 == '/') ? strtol(e1 + 1, &e2, 10) : 0;
+            if (*e1 != '/' || e2 == e1 + 1 || *e2 != '\0' || nsh < 1 || i < 1 || i > nsh) {
+                cli_error("--shard: '%s' is not I/N with 1 <= I <= N", optarg);
+                goto done;
+            }
+            ro.shard_i = i;
+            ro.shard_n = nsh;
+            break;
+        }
+        default:
+            goto done;
+        }
+    }
+    if (cli_no_positionals(argc, argv, "sweep") != 0)
+        goto done;
+    if (!ro.out) {
+        cli_error("sweep: missing required flag --out FILE.csv");
+        goto done;
+    }
+    /* the model: defaults, --params, the study file's model sections, flags */
+    if (cp.params_path) {
+        const char *pp = cp.params_path;
+        cp.params_path = NULL;
+        char err[1024];
+        if (cli_ini_load("params file", pp, cli_param_sections, 3, cli_params_ini_key, &cp, err,
+                         sizeof err) != 0) {
+            cli_error("%s", err);
+            goto done;
+        }
+    }
+    if (study_path) {
+        const cli_ini_section secs[] = {
+            {"study", study_keys},           {"grid", grid_keys},
+            {"solver", solver_keys},         cli_param_sections[0],
+            cli_param_sections[1],           cli_param_sections[2]};
+        char err[1024];
+        if (cli_ini_load("study file", study_path, secs, 6, study_key, &L, err, sizeof err) != 0) {
+            cli_error("%s", err);
+            goto done;
+        }
+    }
+    if (cli_params_load(&cp) != 0)
+        goto done;
+    s->params = cp.p;
+    if (name)
+        snprintf(s->name, sizeof s->name, "%s", name);
+    if (quantity_text) {
+        if (vf_quantity_parse(quantity_text, &s->quantity) != 0) {
+            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset", quantity_text);
+            goto done;
+        }
+        L.quantity_set = 1;
+        snprintf(L.quantity_origin, sizeof L.quantity_origin, "--quantity");
+    }
+    if (!L.quantity_set) {
+        cli_error("sweep: missing --quantity (or [study] quantity in --study)");
+        goto done;
+    }
+    for (int a = 0; a < VF_AX_COUNT; ++a) {
+        if (!axis_text[a])
+            continue;
+        char err[600];
+        if (vf_axis_parse(axis_text[a], &s->axis[a], err, sizeof err) != VF_OK) {
+            cli_error("--%s: %s", vf_study_axis_name(a), err);
+            goto done;
+        }
+        s->axis_set[a] = 1;
+        snprintf(L.axis_origin[a], sizeof L.axis_origin[a], "--%s", vf_study_axis_name(a));
+    }
+    int bad;
+    char err[1200];
+    if (vf_study_check(s, &bad, err, sizeof err) != VF_OK) {
+        if (bad >= 0 && s->axis_set[bad])
+            cli_error("%s: %s", L.axis_origin[bad], err);
+        else if (bad >= 0)
+            cli_error("--%s: %s", vf_study_axis_name(bad), err);
+        else
+            cli_error("sweep: %s", err);
+        goto done;
+    }
+    if (ro.shard_n > s->chains) {
+        cli_error("--shard: %ld parts for a study of %ld chains", ro.shard_n, s->chains);
+        goto done;
+    }
+    if (ro.threads == 0) {
+        const long nc = sysconf(_SC_NPROCESSORS_ONLN);
+        ro.threads = nc > 0 ? (int)nc : 1;
+    }
+    rc = sweep_run(s, &ro);
+done:
+    free(s);
+    return rc;
+}

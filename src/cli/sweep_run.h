@@ -1,0 +1,25 @@
+/* sweep_run.h - running a study to a CSV file: worker threads, rows in
+ * index order, progress, interruption and resume, shards. */
+#ifndef VIBROFORCE_SWEEP_RUN_H
+#define VIBROFORCE_SWEEP_RUN_H
+
+#include "vibroforce/study.h"
+
+typedef struct sweep_run_options {
+    const char *out;   /* final file; rows go to "<out>.partial" until done */
+    int threads;       /* >= 1 */
+    int quiet;         /* no progress even on a terminal */
+    int resume;        /* continue "<out>.partial" */
+    long shard_i, shard_n; /* 1-based shard of n (1/1: the whole study) */
+} sweep_run_options;
+
+/* Returns the process exit code: 0 done, 2 bad input (message printed),
+ * 1 I/O failure, 130 / 143 interrupted by SIGINT / SIGTERM with a
+ * resumable partial file left behind. */
+int sweep_run(const vf_study *s, const sweep_run_options *o);
+
+/* The shard line written before the column line of a shard's file; merge
+ * drops it. */
+#define SWEEP_SHARD_PREFIX "# shard: "
+
+#endif

@@ -1,0 +1,150 @@
+/* test_grid.c - study grid axes (grid.c) and the study's point layout
+ * (study.c): exact endpoints, round-tripping values, every malformed form
+ * refused, and the CSV of one chain independent of what ran before it. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "vibroforce/grid.h"
+#include "vibroforce/study.h"
+
+static void test_axis_forms(void **st)
+{
+    (void)st;
+    vf_axis a;
+    char err[256];
+    assert_int_equal(vf_axis_parse("1050", &a, err, sizeof err), VF_OK);
+    assert_int_equal(a.n, 1);
+    assert_true(vf_axis_value(&a, 0) == 1050.0);
+    assert_int_equal(vf_axis_parse("0.1,0.2,3e-2", &a, err, sizeof err), VF_OK);
+    assert_int_equal(a.n, 3);
+    assert_true(vf_axis_value(&a, 2) == 3e-2);
+    assert_int_equal(vf_axis_parse("lin:980:1250:28", &a, err, sizeof err), VF_OK);
+    assert_true(vf_axis_value(&a, 0) == 980.0 && vf_axis_value(&a, 27) == 1250.0);
+    assert_close(vf_axis_value(&a, 1), 990.0, 1e-15, 0);
+    assert_int_equal(vf_axis_parse("log:10:20000:40", &a, err, sizeof err), VF_OK);
+    /* the endpoints exactly, and the ratio constant */
+    assert_true(vf_axis_value(&a, 0) == 10.0 && vf_axis_value(&a, 39) == 20000.0);
+    const double r = pow(2000.0, 1.0 / 39);
+    for (int i = 1; i < 39; ++i)
+        assert_close(vf_axis_value(&a, i) / vf_axis_value(&a, i - 1), r, 1e-13, 0);
+    double lo, hi;
+    vf_axis_range(&a, &lo, &hi);
+    assert_true(lo == 10.0 && hi == 20000.0);
+    /* a descending lin axis is allowed */
+    assert_int_equal(vf_axis_parse("lin:5:1:5", &a, err, sizeof err), VF_OK);
+    assert_true(vf_axis_value(&a, 4) == 1.0);
+    /* what the spec says round-trips */
+    vf_axis b;
+    assert_int_equal(vf_axis_parse("log:0.001:1:7", &a, err, sizeof err), VF_OK);
+    assert_int_equal(vf_axis_parse(a.spec, &b, err, sizeof err), VF_OK);
+    for (int i = 0; i < 7; ++i)
+        assert_true(vf_axis_value(&a, i) == vf_axis_value(&b, i));
+}
+
+static void test_axis_malformed(void **st)
+{
+    (void)st;
+    const char *bad[] = {"", "lin:1:2", "lin:1:2:3:4", "log:-1:10:5", "log:1:0:5", "lin:0:1:0",
+                         "lin:0:1:-3", "lin:0:1:2.5", "lin:a:1:3", "1,,2", "abc", "1e999",
+                         "nan", "lin:0:1:2000000000", "1,2,x"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        vf_axis a;
+        char err[256] = "";
+        if (vf_axis_parse(bad[i], &a, err, sizeof err) != VF_ERR_INVALID_INPUT) {
+            print_error("'%s' was accepted\n", bad[i]);
+            fail();
+        }
+        assert_true(strlen(err) > 0);
+    }
+}
+
+static vf_study *make_study(void)
+{
+    vf_study *s = calloc(1, sizeof *s);
+    vf_params_default(&s->params);
+    s->params.b_n_s_per_m = 0.01;
+    vf_steady_options_default(&s->opts);
+    s->quantity = VF_Q_STEADY;
+    char err[256];
+    vf_axis_parse("log:50:5000:6", &s->axis[VF_AX_K], err, sizeof err);
+    vf_axis_parse("lin:1000:1200:3", &s->axis[VF_AX_OMEGA], err, sizeof err);
+    s->axis_set[VF_AX_K] = s->axis_set[VF_AX_OMEGA] = 1;
+    return s;
+}
+
+static void test_study_layout(void **st)
+{
+    (void)st;
+    vf_study *s = make_study();
+    int bad;
+    char err[512];
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_OK);
+    assert_int_equal(s->points, 18);
+    assert_int_equal(s->chain_length, 6);
+    assert_int_equal(s->chains, 3);
+    /* a chain's rows do not depend on what the workspace computed before */
+    vf_steady_workspace *ws1 = vf_steady_workspace_new(), *ws2 = vf_steady_workspace_new();
+    vf_text a = {0}, b = {0};
+    assert_int_equal(vf_study_run_chain(s, 2, ws1, &a), VF_OK);
+    vf_text junk = {0};
+    vf_study_run_chain(s, 0, ws2, &junk);
+    vf_study_run_chain(s, 1, ws2, &junk);
+    assert_int_equal(vf_study_run_chain(s, 2, ws2, &b), VF_OK);
+    assert_int_equal(a.len, b.len);
+    assert_memory_equal(a.data, b.data, a.len);
+    /* rows 12..17: k innermost, omega = 1200 for the last chain */
+    assert_true(strncmp(a.data, "12,50,0.01,1200,", 16) == 0);
+    int lines = 0;
+    for (size_t i = 0; i < a.len; ++i)
+        lines += a.data[i] == '\n';
+    assert_int_equal(lines, 6);
+    /* the header names the study and identifies it */
+    char h[8192];
+    vf_study_header(s, h, sizeof h);
+    assert_non_null(strstr(h, "18 points in 3 chains of 6"));
+    const unsigned long long id = vf_study_id(s);
+    s->params.mu = 0.49;
+    assert_true(vf_study_id(s) != id);
+    vf_text_free(&a);
+    vf_text_free(&b);
+    vf_text_free(&junk);
+    vf_steady_workspace_free(ws1);
+    vf_steady_workspace_free(ws2);
+    free(s);
+}
+
+static void test_study_rejects(void **st)
+{
+    (void)st;
+    int bad;
+    char err[512];
+    vf_study *s = make_study();
+    s->quantity = VF_Q_KC; /* k is not an axis of kc */
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
+    assert_int_equal(bad, VF_AX_K);
+    free(s);
+    s = make_study();
+    vf_axis_parse("lin:1000:1300:4", &s->axis[VF_AX_OMEGA], err, sizeof err);
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_LIFTOFF);
+    assert_int_equal(bad, VF_AX_OMEGA);
+    assert_non_null(strstr(err, "lift-off"));
+    free(s);
+    s = make_study();
+    vf_axis_parse("lin:1:2:100000", &s->axis[VF_AX_K], err, sizeof err);
+    vf_axis_parse("lin:1000:1100:100000", &s->axis[VF_AX_OMEGA], err, sizeof err);
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
+    assert_non_null(strstr(err, "more than the limit"));
+    free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_axis_forms),
+        cmocka_unit_test(test_axis_malformed),
+        cmocka_unit_test(test_study_layout),
+        cmocka_unit_test(test_study_rejects),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
