@@ -50,11 +50,13 @@ lib_sources = files(
   'src/flexure.c',
   'src/grid.c',
   'src/study.c',
+  'src/design.c',
 )
 
 solver_sources = files(
   'solvers/version.cc',
   'solvers/ceres_lsq.cc',
+  'solvers/nlopt_opt.c',
 )
 
 libvibroforce = library('vibroforce',

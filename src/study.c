@@ -13,17 +13,18 @@
 #include "vibroforce/inverse.h"
 #include "vibroforce/onset.h"
 
-static const char *const quantity_names[] = {"steady", "kc", "omega", "onset"};
-static const char *const axis_names[VF_AX_COUNT] = {"k", "omega", "b", "object-mass", "force"};
+static const char *const quantity_names[] = {"steady", "kc", "omega", "onset", "design"};
+static const char *const axis_names[VF_AX_COUNT] = {"k", "omega", "b", "object-mass", "force",
+                                                    "margin"};
 
 const char *vf_quantity_str(vf_quantity q)
 {
-    return (q >= VF_Q_STEADY && q <= VF_Q_ONSET) ? quantity_names[q] : "?";
+    return (q >= VF_Q_STEADY && q <= VF_Q_DESIGN) ? quantity_names[q] : "?";
 }
 
 int vf_quantity_parse(const char *s, vf_quantity *q)
 {
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < 5; ++i)
         if (strcmp(s, quantity_names[i]) == 0) {
             *q = (vf_quantity)i;
             return 0;
@@ -49,6 +50,9 @@ static int quantity_axes(vf_quantity q, int *order)
     case VF_Q_OMEGA:
         order[0] = VF_AX_FORCE, order[1] = VF_AX_K, order[2] = VF_AX_B;
         return 3;
+    case VF_Q_DESIGN:
+        order[0] = VF_AX_MARGIN, order[1] = VF_AX_FORCE;
+        return 2;
     default:
         order[0] = VF_AX_OBJECT_MASS;
         return 1;
@@ -62,7 +66,7 @@ static double param_of(const vf_params *p, int a)
     case VF_AX_OMEGA: return p->omega_rad_s;
     case VF_AX_B: return p->b_n_s_per_m;
     case VF_AX_OBJECT_MASS: return p->object_mass_kg;
-    default: return NAN;
+    default: return NAN; /* force, margin: no model parameter */
     }
 }
 
@@ -104,11 +108,14 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
-    if (s->quantity == VF_Q_OMEGA && !s->axis_set[VF_AX_FORCE]) {
+    if ((s->quantity == VF_Q_OMEGA || s->quantity == VF_Q_DESIGN) && !s->axis_set[VF_AX_FORCE]) {
         *bad = VF_AX_FORCE;
-        vf_msg(err, n, "is required for quantity 'omega' (the target mean forces, N)");
+        vf_msg(err, n, "is required for quantity '%s' (the target mean forces, N)",
+               vf_quantity_str(s->quantity));
         return VF_ERR_INVALID_INPUT;
     }
+    if (s->quantity == VF_Q_DESIGN && !s->axis_set[VF_AX_MARGIN])
+        vf_axis_single(&s->axis[VF_AX_MARGIN], s->design.margin);
     double total = 1.0;
     for (int i = 0; i < s->naxes; ++i) {
         const int a = s->order[i];
@@ -131,6 +138,14 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             if (!(lo > 0.0)) {
                 *bad = a;
                 vf_msg(err, n, "'%s': forces must be > 0 N", s->axis[a].spec);
+                return VF_ERR_INVALID_INPUT;
+            }
+            continue;
+        }
+        if (a == VF_AX_MARGIN) {
+            if (!(lo >= 0.0 && hi < 1.0)) {
+                *bad = a;
+                vf_msg(err, n, "'%s': margins must be in [0, 1)", s->axis[a].spec);
                 return VF_ERR_INVALID_INPUT;
             }
             continue;
@@ -166,6 +181,19 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
         vf_msg(err, n, "%s: %s", vf_param_name(f), m2);
         return rc;
     }
+    if (s->quantity == VF_Q_DESIGN) {
+        vf_design_problem d = s->design;
+        d.params = s->params;
+        d.force_n = 1.0;
+        if (d.force_tol_n < 0.0)
+            d.force_tol_n = 0.01;
+        const char *what;
+        char m3[300];
+        if (vf_design_check(&d, &what, m3, sizeof m3) != VF_OK) {
+            vf_msg(err, n, "design %s: %s", what, m3);
+            return VF_ERR_INVALID_INPUT;
+        }
+    }
     s->chain_length = (s->quantity == VF_Q_STEADY || s->quantity == VF_Q_OMEGA)
                           ? s->axis[s->order[0]].n
                           : 1;
@@ -187,6 +215,10 @@ static const char *columns(vf_quantity q)
     case VF_Q_OMEGA:
         return "index,k_n_per_m,b_n_s_per_m,force_target_n,status,omega_rad_s,force_mean_n,"
                "ripple,x1_m,iterations";
+    case VF_Q_DESIGN:
+        return "index,margin,force_target_n,status,k_n_per_m,b_n_s_per_m,omega_rad_s,"
+               "thickness_m,length_m,width_m,force_mean_n,ripple,x1_m,k_c_n_per_m,stress_pa,"
+               "safety_factor,deflection_m,violated_constraint,evaluations";
     default:
         return "index,object_mass_kg,status,omega_c_min_rad_s,omega_onset_rad_s,"
                "omega_liftoff_rad_s";
@@ -207,6 +239,12 @@ static size_t describe(const vf_study *s, char *buf, size_t n)
         if (w > 0 && g + (size_t)w < sizeof grid)
             g += (size_t)w;
     }
+    char dline[1400] = "";
+    if (s->quantity == VF_Q_DESIGN) {
+        char d[1200];
+        vf_design_describe(&s->design, d, sizeof d);
+        snprintf(dline, sizeof dline, "# design: %s\n", d);
+    }
     return (size_t)snprintf(
         buf, n,
         "# vibroforce %s sweep\n"
@@ -214,11 +252,11 @@ static size_t describe(const vf_study *s, char *buf, size_t n)
         "# grid: %s; %ld points in %ld chains of %ld (each chain continued along %s)\n"
         "# model: M_kg=%.17g m_kg=%.17g r_m=%.17g mu=%.17g g_m_s2=%.17g k_n_per_m=%.17g "
         "b_n_s_per_m=%.17g object_mass_kg=%.17g omega_rad_s=%.17g (axes override these)\n"
-        "# solver: residual_tol=%.17g max_iterations=%d min_phase_rad=%.17g guesses=%u\n",
+        "# solver: residual_tol=%.17g max_iterations=%d min_phase_rad=%.17g guesses=%u\n%s",
         VF_VERSION, s->name, vf_quantity_str(s->quantity), grid, s->points, s->chains,
         s->chain_length, axis_names[s->order[0]], p->M_kg, p->m_kg, p->r_m, p->mu, p->g_m_s2,
         p->k_n_per_m, p->b_n_s_per_m, p->object_mass_kg, p->omega_rad_s, o->residual_tol,
-        o->max_iterations, o->min_phase_rad, o->guesses);
+        o->max_iterations, o->min_phase_rad, o->guesses, dline);
 }
 
 unsigned long long vf_study_id(const vf_study *s)
@@ -299,10 +337,12 @@ static void end_row(vf_text *t)
     t->data[t->len] = '\0';
 }
 
-static void point_params(const vf_study *s, long index, vf_params *p, double *force)
+static void point_params(const vf_study *s, long index, vf_params *p, double *force,
+                         double *margin)
 {
     *p = s->params;
     *force = NAN;
+    *margin = NAN;
     long r = index;
     for (int i = 0; i < s->naxes; ++i) {
         const int a = s->order[i];
@@ -311,6 +351,8 @@ static void point_params(const vf_study *s, long index, vf_params *p, double *fo
         const double v = vf_axis_value(&s->axis[a], j);
         if (a == VF_AX_FORCE)
             *force = v;
+        else if (a == VF_AX_MARGIN)
+            *margin = v;
         else
             set_param(p, a, v);
     }
@@ -329,16 +371,16 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         if (!scan)
             return VF_ERR_NO_MEMORY;
         vf_params p;
-        double F;
-        point_params(s, first, &p, &F);
+        double F, mg;
+        point_params(s, first, &p, &F, &mg);
         if (vf_omega_scan_compute(ws, &p, &s->opts, scan) != VF_OK)
             scan->n = 0;
     }
     for (long j = 0; j < s->chain_length; ++j) {
         const long index = first + j;
         vf_params p;
-        double F;
-        point_params(s, index, &p, &F);
+        double F, mg;
+        point_params(s, index, &p, &F, &mg);
         if (reserve(out, ROW_MAX) != 0) {
             free(scan);
             return VF_ERR_NO_MEMORY;
@@ -393,6 +435,30 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
             put_num(out, ok ? r.state.ripple : NAN, 0);
             put_num(out, ok ? r.state.x1_m : NAN, 0);
             put_long(out, ok ? r.iterations : 0, 0);
+            break;
+        }
+        case VF_Q_DESIGN: {
+            vf_design_problem d = s->design;
+            d.params = p;
+            d.force_n = F;
+            d.margin = mg;
+            d.threads = 1; /* the sweep spreads the points over threads */
+            if (d.force_tol_n < 0.0)
+                d.force_tol_n = 0.01 * F;
+            vf_design_result r;
+            const vf_status rc = vf_design_solve(&d, &r);
+            const int have = rc == VF_OK || rc == VF_ERR_INFEASIBLE;
+            put_num(out, mg, 0);
+            put_num(out, F, 0);
+            put_str(out, vf_status_str(rc));
+            const double v[] = {r.k_n_per_m, r.b_n_s_per_m, r.omega_rad_s, r.thickness_m,
+                                r.length_m, r.width_m, r.state.force_mean_n, r.state.ripple,
+                                r.state.x1_m, r.k_c_n_per_m, r.stress_pa, r.safety_factor,
+                                r.deflection_m};
+            for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
+                put_num(out, have ? v[i] : NAN, 0);
+            put_str(out, have ? r.violated : "");
+            put_long(out, r.evaluations, 0);
             break;
         }
         default: {

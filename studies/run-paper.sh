@@ -43,9 +43,15 @@ echo "  trace_needle, trace_pin, bounce_object, bounce_wall"
 
 echo "== figures (gnuplot)"
 onset=$("$V" onset --json | jnum omega_onset_rad_s)
+# the paper's needle design (k = 150, b = 0.01) at the speed that gives it 30 mN here
+pw=$("$V" omega --force 0.03 --k 150 --b 0.01 --json)
+paper_omega=$(echo "$pw" | jnum omega_rad_s)
+paper_ripple=$(echo "$pw" | jnum ripple)
+paper_kc=$("$V" kc --omega "$paper_omega" --b 0.01 --json | jnum k_c_n_per_m)
+paper_margin=$(awk -v k="$paper_kc" 'BEGIN{printf "%.9f", 1 - 150 / k}')
 for p in plots/*.gp; do
     case $(basename "$p") in style.gp|ripple_map.gp) continue ;; esac
-    gnuplot -e "dir='$OUT'; onset=$onset" "$p"
+    gnuplot -e "dir='$OUT'; onset=$onset; paper_omega=$paper_omega; paper_ripple=$paper_ripple; paper_margin=$paper_margin" "$p"
     echo "  $(basename "$p" .gp).png .svg"
 done
 
@@ -77,5 +83,7 @@ row "ripple at that design" "about 10 % (experiment)" "$(awk -v r="$rip" 'BEGIN{
 row "largest mean force below lift-off (k = 150)" "300 mN (experiments)" "$(awk -v f="$fmax" 'BEGIN{printf "%.1f mN", 1000*f}')"
 row "Table III flexure, eq 35" "130 N/m" "$(printf '%.2f N/m' "$(echo "$flex" | jnum k_n_per_m)")"
 row "thickness for 130 N/m (E, l, B of Table III)" "100 um" "$(awk -v t="$t130" 'BEGIN{printf "%.1f um", 1e6*t}')"
+dz=$("$V" design --force 0.03 --json)
+row "a 30 mN design, minimum ripple (vibroforce design)" "k 130-150 N/m, b 0.01" "$(printf 'k %.3g N/m, b %.2g N s/m, omega %.2f rad/s, ripple %.3f %%' "$(echo "$dz" | jnum k_n_per_m)" "$(echo "$dz" | jnum b_n_s_per_m)" "$(echo "$dz" | jnum omega_rad_s)" "$(awk -v r="$(echo "$dz" | jnum ripple)" 'BEGIN{print 100*r}')")"
 echo "(see README.md, 'The paper's numbers and the tool's', for why they differ)"
 echo "done in $(( $(date +%s) - T0 )) s; CSVs and figures in $OUT"

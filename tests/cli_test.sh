@@ -149,10 +149,31 @@ expect 2 "flexure: missing --width" -- flexure --E 70e9 --length 0.015 --thickne
 expect 2 "^vibroforce: --width: must be > 0" -- flexure --E 70e9 --length 0.015 --thickness 1e-4 --width -8e-3
 expect 2 "^vibroforce: --yield: needs --force-max" -- flexure --E 70e9 --length 0.015 --thickness 1e-4 --width 8e-3 --yield 2e8
 
+# design
+expect_ok design --force 0.03 --json
+for key in status k_n_per_m b_n_s_per_m omega_rad_s thickness_m length_m width_m force_mean_n \
+    ripple x1_m k_c_n_per_m stress_pa safety_factor active_constraints nlopt_result evaluations; do
+    grep -q "\"$key\": " "$T/stdout" || { echo "FAIL: design --json lacks $key"; fail=1; }
+done
+grep -q '"status": "ok"' "$T/stdout" || { echo "FAIL: default design not ok"; cat "$T/stdout"; fail=1; }
+n=$((n + 1)); "$V" design --force 0.5 --json >"$T/stdout" 2>"$T/stderr"; rc=$?
+[ $rc = 3 ] && grep -q '"status": "infeasible"' "$T/stdout" && grep -q '"violated_constraint": "force"' "$T/stdout" ||
+    { echo "FAIL: design 0.5 N rc $rc"; cat "$T/stdout"; fail=1; }
+expect 2 "^vibroforce: --b-range: '0.1:0.01' is inverted" -- design --force 0.03 --b-range 0.1:0.01
+expect 2 "^vibroforce: --thickness-range: '1e-4:' is an empty range" -- design --force 0.03 --thickness-range 1e-4:
+expect 2 "^vibroforce: --length-range: '0:0.01': LO must be > 0" -- design --force 0.03 --length-range 0:0.01
+expect 2 "^vibroforce: --margin: must be in \[0, 1\), got 1" -- design --force 0.03 --margin 1
+expect 2 "^vibroforce: --margin: must be in \[0, 1\), got -0.1" -- design --force 0.03 --margin -0.1
+expect 2 "^vibroforce: --force-tol: must be >= 0 N, got -0.001" -- design --force 0.03 --force-tol -0.001
+expect 2 "^vibroforce: --minimize: 'cost' is not one of ripple, omega, stress" -- design --force 0.03 --minimize cost
+expect 2 "^vibroforce: --omega-range: 1300 rad/s is at or above lift-off" -- design --force 0.03 --omega-range 1000:1300
+expect 2 "missing required flag --force" -- design --margin 0.2
+expect 2 "^vibroforce: --k: design chooses it" -- design --force 0.03 --k 150
+
 expect_ok --help
 expect_ok --version
 grep -q "Ceres 2" "$T/stdout" || { echo "FAIL: --version"; fail=1; }
-for c in simulate onset steady kc omega flexure; do
+for c in simulate onset steady kc omega flexure sweep design; do
     expect_ok "$c" --help
     grep -q "^Usage: vibroforce $c" "$T/stdout" || { echo "FAIL: $c --help"; fail=1; }
 done

@@ -101,7 +101,7 @@ bad "--k: 'lin:1:2' is not lin:START:STOP:N" -- --quantity steady --k lin:1:2 "$
 bad "--k: 'log:-1:10:5': a log grid needs START > 0" -- --quantity steady --k log:-1:10:5 "${O[@]}"
 bad "--b: 'lin:0:1:0': N must be between 1 and" -- --quantity steady --b lin:0:1:0 "${O[@]}"
 bad "the grid has 1000000000000 points, more than the limit" -- --quantity steady --k log:1:10:10000 --omega lin:1000:1200:10000 --b log:0.01:1:10000 "${O[@]}"
-bad "--quantity: 'force' is not one of steady, kc, omega, onset" -- --quantity force "${O[@]}"
+bad "--quantity: 'force' is not one of steady, kc, omega, onset, design" -- --quantity force "${O[@]}"
 bad "--k: is not an axis of quantity 'kc'" -- --quantity kc --k 150 "${O[@]}"
 bad "--omega: 'lin:1000:1300:5': .*lift-off" -- --quantity steady --omega lin:1000:1300:5 "${O[@]}"
 bad "--k: 'lin:-5:100:3': must be > 0" -- --quantity steady --k lin:-5:100:3 "${O[@]}"

@@ -7,6 +7,8 @@
  *   omega   force x k x b       speed for a mean force (eq 31); chains
  *                               along force share one speed scan
  *   onset   object-mass         omega_c_min, onset, lift-off (onset.h)
+ *   design  margin x force      the best design (design.h) for each
+ *                               attachment margin and target force
  * An axis a quantity uses but the study does not give is the single value
  * of the model parameter. Point i has axis indices i0 + n0 (i1 + n1 i2).
  * A chain is computed from its first point on, each point starting from
@@ -19,6 +21,7 @@
 #include <stddef.h>
 
 #include "vibroforce/grid.h"
+#include "vibroforce/design.h"
 #include "vibroforce/steady.h"
 
 #ifdef __cplusplus
@@ -29,7 +32,8 @@ typedef enum vf_quantity {
     VF_Q_STEADY = 0,
     VF_Q_KC,
     VF_Q_OMEGA,
-    VF_Q_ONSET
+    VF_Q_ONSET,
+    VF_Q_DESIGN
 } vf_quantity;
 
 enum {
@@ -38,6 +42,7 @@ enum {
     VF_AX_B,
     VF_AX_OBJECT_MASS,
     VF_AX_FORCE,
+    VF_AX_MARGIN,
     VF_AX_COUNT
 };
 
@@ -46,6 +51,8 @@ typedef struct vf_study {
     vf_quantity quantity;
     vf_params params;          /* the model; axes override their fields */
     vf_steady_options opts;
+    vf_design_problem design;  /* quantity design: all but margin and force;
+                                  force_tol_n < 0 means 1 % of each force */
     vf_axis axis[VF_AX_COUNT];
     int axis_set[VF_AX_COUNT]; /* given by the study (file or flags) */
     /* filled by vf_study_check */
@@ -56,7 +63,7 @@ typedef struct vf_study {
 const char *vf_quantity_str(vf_quantity q);
 /* 0 on success */
 int vf_quantity_parse(const char *s, vf_quantity *q);
-/* "k", "omega", "b", "object-mass", "force" */
+/* "k", "omega", "b", "object-mass", "force", "margin" */
 const char *vf_study_axis_name(int axis);
 
 /* Completes and validates a study: axes the quantity does not use are an

@@ -53,13 +53,17 @@ enum {
     OPT_COMMAND_FIRST = 1100 /* each command numbers its own from here */
 };
 
-#define CLI_PARAM_OPTIONS                                                  \
+/* the platform's flags (commands where k, b, omega are axes or designed) */
+#define CLI_PLATFORM_OPTIONS                                               \
     {"params", required_argument, 0, OPT_PARAMS},                          \
     {"M", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_M},             \
     {"m", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_m},             \
     {"r", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_r},             \
     {"mu", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_mu},           \
-    {"g", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_g},             \
+    {"g", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_g}
+
+#define CLI_PARAM_OPTIONS                                                  \
+    CLI_PLATFORM_OPTIONS,                                                  \
     {"k", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_k},             \
     {"b", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_b},             \
     {"object-mass", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OBJECT_MASS}, \

@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "ini_file.h"
+#include "design_opts.h"
 #include "sweep_run.h"
 
 static const char help[] =
@@ -17,8 +18,9 @@ static const char help[] =
     "                         object-mass force, [solver] residual_tol max_iterations,\n"
     "                         and the model sections [platform] [manipulator] [object]\n"
     "      --quantity Q       steady (k x omega x b), kc (omega x b), omega\n"
-    "                         (force x k x b) or onset (object-mass)\n"
-    "      --k, --omega, --b, --object-mass, --force GRID\n"
+    "                         (force x k x b), onset (object-mass) or design\n"
+    "                         (margin x force; settings in the file's [design])\n"
+    "      --k, --omega, --b, --object-mass, --force, --margin GRID\n"
     "                         an axis: a value, a list a,b,c, lin:START:STOP:N or\n"
     "                         log:START:STOP:N (flags override the study file)\n"
     "      --out FILE.csv     the result; it appears only when complete, rows are\n"
@@ -57,7 +59,7 @@ typedef struct {
 } study_load;
 
 static const char *const study_keys[] = {"name", "quantity", "description", NULL};
-static const char *const grid_keys[] = {"k", "omega", "b", "object-mass", "force", NULL};
+static const char *const grid_keys[] = {"k", "omega", "b", "object-mass", "force", "margin", NULL};
 static const char *const solver_keys[] = {"residual_tol", "max_iterations", NULL};
 
 static int study_key(void *user, const char *section, const char *key, const char *value,
@@ -69,7 +71,7 @@ static int study_key(void *user, const char *section, const char *key, const cha
             snprintf(L->s->name, sizeof L->s->name, "%s", value);
         } else if (strcmp(key, "quantity") == 0) {
             if (vf_quantity_parse(value, &L->s->quantity) != 0) {
-                snprintf(err, n, "'%s' is not one of steady, kc, omega, onset", value);
+                snprintf(err, n, "'%s' is not one of steady, kc, omega, onset, design", value);
                 return -1;
             }
             L->quantity_set = 1;
@@ -85,6 +87,13 @@ static int study_key(void *user, const char *section, const char *key, const cha
                 L->s->axis_set[a] = 1;
                 snprintf(L->axis_origin[a], sizeof L->axis_origin[a], "%s: [grid] %s", where, key);
             }
+        return 0;
+    }
+    if (strcmp(section, "design") == 0) {
+        if (cli_design_set(&L->s->design, key, value, err, n) != 0)
+            return -1;
+        if (strcmp(key, "margin") == 0 && !L->s->axis_set[VF_AX_MARGIN])
+            vf_axis_single(&L->s->axis[VF_AX_MARGIN], L->s->design.margin);
         return 0;
     }
     if (strcmp(section, "solver") == 0) {
@@ -114,12 +123,7 @@ extern const cli_ini_section cli_param_sections[3];
 int cmd_sweep(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"params", required_argument, 0, OPT_PARAMS},
-        {"M", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_M},
-        {"m", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_m},
-        {"r", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_r},
-        {"mu", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_mu},
-        {"g", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_g},
+        CLI_PLATFORM_OPTIONS,
         {"study", required_argument, 0, OPT_STUDY},
         {"quantity", required_argument, 0, OPT_QUANTITY},
         {"k", required_argument, 0, OPT_AXIS_FIRST + VF_AX_K},
@@ -127,6 +131,7 @@ int cmd_sweep(int argc, char **argv)
         {"b", required_argument, 0, OPT_AXIS_FIRST + VF_AX_B},
         {"object-mass", required_argument, 0, OPT_AXIS_FIRST + VF_AX_OBJECT_MASS},
         {"force", required_argument, 0, OPT_AXIS_FIRST + VF_AX_FORCE},
+        {"margin", required_argument, 0, OPT_AXIS_FIRST + VF_AX_MARGIN},
         {"out", required_argument, 0, OPT_OUT},
         {"resume", no_argument, 0, OPT_RESUME},
         {"threads", required_argument, 0, OPT_THREADS},
@@ -147,6 +152,8 @@ int cmd_sweep(int argc, char **argv)
         return EXIT_RUNTIME;
     }
     vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    s->design.force_tol_n = -1.0; /* 1 % of each force unless set */
     snprintf(s->name, sizeof s->name, "cli");
     const char *study_path = NULL, *axis_text[VF_AX_COUNT] = {0}, *quantity_text = NULL,
                *name = NULL;
@@ -218,10 +225,11 @@ int cmd_sweep(int argc, char **argv)
     if (study_path) {
         const cli_ini_section secs[] = {
             {"study", study_keys},           {"grid", grid_keys},
-            {"solver", solver_keys},         cli_param_sections[0],
-            cli_param_sections[1],           cli_param_sections[2]};
+            {"solver", solver_keys},         {"design", cli_design_keys},
+            cli_param_sections[0],           cli_param_sections[1],
+            cli_param_sections[2]};
         char err[1024];
-        if (cli_ini_load("study file", study_path, secs, 6, study_key, &L, err, sizeof err) != 0) {
+        if (cli_ini_load("study file", study_path, secs, 7, study_key, &L, err, sizeof err) != 0) {
             cli_error("%s", err);
             goto done;
         }
@@ -233,7 +241,8 @@ int cmd_sweep(int argc, char **argv)
         snprintf(s->name, sizeof s->name, "%s", name);
     if (quantity_text) {
         if (vf_quantity_parse(quantity_text, &s->quantity) != 0) {
-            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset", quantity_text);
+            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design",
+                      quantity_text);
             goto done;
         }
         L.quantity_set = 1;

@@ -23,6 +23,7 @@ static const command commands[] = {
     {"flexure", cmd_flexure, "aluminium flexure stiffness and sizing (eqs 32-35)"},
     {"sweep", cmd_sweep, "(k, omega, b) studies to CSV: threads, resume, shards"},
     {"merge", cmd_merge, "join the shards of one study into the single-run file"},
+    {"design", cmd_design, "inverse design with NLopt under force/ripple/stress limits"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];
 

@@ -10,6 +10,8 @@ cli_sources = files(
   'cmd_sweep.c',
   'sweep_run.c',
   'cmd_merge.c',
+  'cmd_design.c',
+  'design_opts.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,

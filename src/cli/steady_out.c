@@ -6,6 +6,11 @@
 void cli_json_steady(cli_json *j, const vf_steady *s)
 {
     cli_json_str(j, "status", vf_status_str(s->status));
+    cli_json_steady_fields(j, s);
+}
+
+void cli_json_steady_fields(cli_json *j, const vf_steady *s)
+{
     cli_json_num(j, "x1_m", s->x1_m);
     cli_json_num(j, "x2_m", s->x2_m);
     cli_json_num(j, "x3_m", s->x3_m);

@@ -9,6 +9,8 @@
 
 /* The steady-state keys of the JSON output (status first). */
 void cli_json_steady(cli_json *j, const vf_steady *s);
+/* The same without the status (for outputs that have their own). */
+void cli_json_steady_fields(cli_json *j, const vf_steady *s);
 /* A readable block; `indent` spaces before each line. */
 void cli_print_steady(FILE *f, const vf_steady *s, int indent);
 

@@ -16,6 +16,9 @@
  *                          100 omega (1000..1250 rad/s) x 100 b (1e-3..1 N s/m,
  *                          log) on all cores, CSV written to a temporary
  *                          folder; peak RSS of the sweep process (the only child)
+ *   design_wall_s, design_evals_per_s   the default design problem (30 mN,
+ *                          ripple <= 5 %, margin 0.2, ...; vibroforce design
+ *                          --force 0.03) on all cores
  */
 #include <stdio.h>
 #include <string.h>
@@ -27,6 +30,7 @@
 
 #include "vibroforce/sim.h"
 #include "vibroforce/steady.h"
+#include "vibroforce/design.h"
 #include <math.h>
 #include <stdint.h>
 
@@ -169,6 +173,22 @@ static void bench_sweep(int quick)
     rmdir(dir);
 }
 
+static void bench_design(int quick)
+{
+    (void)quick;
+    vf_design_problem p;
+    vf_design_problem_default(&p);
+    const long nc = sysconf(_SC_NPROCESSORS_ONLN);
+    p.threads = nc > 0 ? (int)nc : 1;
+    vf_design_result r;
+    const double t0 = now_s();
+    if (vf_design_solve(&p, &r) != VF_OK)
+        fprintf(stderr, "vibroforce-bench: the default design is not ok\n");
+    const double t = now_s() - t0;
+    report("design_wall_s", t);
+    report("design_evals_per_s", r.evaluations / t);
+}
+
 typedef struct {
     const char *name;
     void (*run)(int quick);
@@ -178,6 +198,7 @@ static const bench benches[] = {
     {"sim", bench_sim},
     {"steady", bench_steady},
     {"sweep", bench_sweep},
+    {"design", bench_design},
 };
 
 int main(int argc, char **argv)
@@ -194,7 +215,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--help") == 0) {
             puts("Usage: vibroforce-bench [--json] [--quick] [--only NAME]\n"
                  "Throughput of vibroforce's hot paths on this machine.\n"
-                 "Benchmarks: sim steady sweep");
+                 "Benchmarks: sim steady sweep design");
             return 0;
         } else {
             fprintf(stderr, "vibroforce-bench: unknown argument '%s'\n", argv[i]);
