@@ -492,6 +492,13 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
 {
     fill_nan(out, p->omega_rad_s);
     vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
+    if (rc == VF_OK && !(p->mu > 0.0))
+        rc = VF_ERR_INVALID_INPUT; /* no friction: no stick, no cycle (22)-(27) */
+    /* undamped and driven at its natural frequency: no periodic particular
+     * solution of (15), (19) */
+    if (rc == VF_OK && p->b_n_s_per_m == 0.0 &&
+        fabs(p->k_n_per_m - p->M_kg * p->omega_rad_s * p->omega_rad_s) <= 1e-12 * p->k_n_per_m)
+        rc = VF_ERR_RESONANCE;
     if (rc == VF_OK && !(p->omega_rad_s > vf_steady_onset_rad_s(ws, p)))
         rc = VF_ERR_BELOW_ONSET;
     return out->status = rc;

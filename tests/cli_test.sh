@@ -120,6 +120,8 @@ n=$((n + 1)); "$V" steady --k 150 --b 0.01 --omega 947 --json >"$T/stdout" 2>"$T
 n=$((n + 1)); "$V" steady --k 50000 --b 0.01 --omega 1050 >"$T/stdout" 2>"$T/stderr"; rc=$?
 [ $rc = 3 ] && grep -q "detaches" "$T/stdout" || { echo "FAIL: steady stiff rc $rc"; cat "$T/stdout"; fail=1; }
 expect 2 "missing required flag --omega" -- steady --k 150 --b 0.01
+expect 2 "^vibroforce: --mu: must be > 0: without friction" -- steady --k 150 --b 0.01 --omega 1050 --mu 0
+expect 2 "^vibroforce: --mu: must be > 0: without friction" -- design --force 0.03 --mu 0
 expect 2 "missing required flag --k" -- steady --b 0.01 --omega 1050
 expect 2 "^vibroforce: --k: must be > 0 N/m, got -150" -- steady --k -150 --b 0.01 --omega 1050
 expect 2 "^vibroforce: --omega: .*lift-off" -- steady --k 150 --b 0.01 --omega 1261

@@ -99,6 +99,9 @@ int cli_params_check(cli_params *cp, unsigned mask);
 int cli_params_ini_key(void *user, const char *section, const char *key,
                        const char *value, const char *where, char *err, size_t n);
 
+/* The stick-slip cycle needs friction: reports and returns -1 if mu = 0. */
+int cli_require_friction(const cli_params *cp);
+
 /* Reports a missing required parameter (flag or file) and returns -1 if
  * any of `required` is unset. */
 int cli_params_require(const cli_params *cp, unsigned required);

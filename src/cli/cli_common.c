@@ -268,6 +268,14 @@ int cli_no_positionals(int argc, char **argv, const char *cmd)
     return 0;
 }
 
+int cli_require_friction(const cli_params *cp)
+{
+    if (cp->p.mu > 0.0)
+        return 0;
+    cli_param_error(cp, VF_PARAM_mu, "must be > 0: without friction there is no stick-slip cycle");
+    return -1;
+}
+
 int cli_params_require(const cli_params *cp, unsigned required)
 {
     for (int f = 0; f < VF_PARAM_COUNT; ++f) {

@@ -122,7 +122,7 @@ int cmd_design(int argc, char **argv)
     const unsigned mask = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
                           VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_mu) |
                           VF_PARAM_BIT(VF_PARAM_g);
-    if (cli_params_finish(&cp, mask) != 0)
+    if (cli_params_finish(&cp, mask) != 0 || cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
     p.params = cp.p;
     p.force_n = force;

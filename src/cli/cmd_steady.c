@@ -77,7 +77,8 @@ int cmd_steady(int argc, char **argv)
         return r > 0 ? 0 : EXIT_BAD_INPUT;
     if (cli_params_finish(&cp, VF_PARAM_ALL) != 0 ||
         cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
-                                    VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0)
+                                    VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
+        cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
     vf_steady_workspace *ws = vf_steady_workspace_new();
     if (!ws) {
@@ -121,7 +122,8 @@ int cmd_kc(int argc, char **argv)
         return r > 0 ? 0 : EXIT_BAD_INPUT;
     const unsigned mask = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k);
     if (cli_params_finish(&cp, mask) != 0 ||
-        cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0)
+        cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
+        cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
     vf_steady_workspace *ws = vf_steady_workspace_new();
     if (!ws) {
@@ -177,7 +179,8 @@ int cmd_omega(int argc, char **argv)
         return EXIT_BAD_INPUT;
     }
     if (cli_params_finish(&cp, mask) != 0 ||
-        cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b)) != 0)
+        cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b)) != 0 ||
+        cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
     vf_steady_workspace *ws = vf_steady_workspace_new();
     static vf_omega_scan scan;
