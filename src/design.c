@@ -408,10 +408,7 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
     vf_status rc = vf_design_check(p, &what, msg, sizeof msg);
     if (rc != VF_OK)
         return r->status = rc;
-    rc = vf_params_validate(&p->params, VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
-                                            VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_mu) |
-                                            VF_PARAM_BIT(VF_PARAM_g),
-                            NULL, NULL, 0);
+    rc = vf_params_validate(&p->params, VF_PARAM_PLATFORM, NULL, NULL, 0);
     if (rc != VF_OK)
         return r->status = rc;
     /* the box in u */

@@ -1,39 +1,75 @@
-/* onset.c - critical speeds: eqs 6 and 7 of the paper, lift-off, and the
- * onset of net locomotion (MODEL.md section 2), which the paper does not
- * have.
+/* onset.c - critical speeds: eqs 6 and 7 of the paper for each direction,
+ * lift-off, and the onset of net locomotion (docs/model.md section 2),
+ * which the paper does not have; see onset.h.
  *
- * Everything here depends on the drive only through the ratio
- * rho = A / W_eff, W_eff = (M + M_O + 2m) g: dividing the slip equation
- * M x'' = A sin(th) - mu (W_eff + A cos(th)) by W_eff shows that the slip
- * angles do not depend on M or omega. The forward slip of the free
- * platform starts where rho (sin th - mu cos th) = mu (rising side) and
- * ends at the first zero th_e of
+ * Single coefficient (the paper's law): everything depends on the drive
+ * only through rho = A / W_eff, W_eff = (M + M_O + 2m) g: dividing the slip
+ * equation M x'' = A sin(th) - mu (W_eff + A cos(th)) by W_eff shows that
+ * the slip angles do not depend on M or omega. The forward slip of the
+ * free platform starts where rho (sin th - mu cos th) = mu (rising side)
+ * and ends at the first zero th_e of
  *     u(th) = integral_{th_s}^{th} rho (sin t - mu cos t) - mu dt.
  * The platform then sticks unless Phi = rho (sin th_e + mu cos th_e) + mu
  * is negative (reverse static friction broken at th_e). Phi(rho) > 0 just
  * above omega_c_min (tiny slips, separated and mirror images of each
  * other: zero net drift); the onset is the smallest rho with Phi = 0.
+ *
+ * Any other law: the mirror symmetry is broken and the drift of the free
+ * platform is not zero once either direction breaks away. If forward
+ * breaks first, forward locomotion begins at its breakaway speed (eq 7
+ * with mu_static_forward, closed form). Otherwise the drift per cycle of
+ * the free platform's periodic motion (vf_free_drift_m, the event-driven
+ * simulator) is scanned upward and the first speed where it turns
+ * positive is bisected to 1e-10.
  */
 #include "vibroforce/onset.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "internal.h"
 #include "root1d.h"
 #include "vibroforce/signal.h"
+#include "vibroforce/sim.h"
+
+const char *vf_onset_method_str(vf_onset_method m)
+{
+    switch (m) {
+    case VF_ONSET_MERGE: return "slips_merge";
+    case VF_ONSET_BREAKAWAY: return "breakaway";
+    default: return "free_drift";
+    }
+}
+
+/* mu_s (W + A cos th) + mu_sO M_O g = mu_s g (M + M_O' + 2m) with
+ * M_O' = M_O mu_sO / mu_s: written so that with one coefficient it is
+ * exactly the paper's mu g (M + M_O + 2m) of eqs 6, 7 */
+static double breakaway_load_n(const vf_params *p, double MO, int dir)
+{
+    const double mu = vf_mu_static(p, dir), muO = p->object_mu_static;
+    if (muO == mu)
+        return mu * p->g_m_s2 * (p->M_kg + MO + 2.0 * p->m_kg);
+    return mu * p->g_m_s2 * (p->M_kg + 2.0 * p->m_kg) + muO * MO * p->g_m_s2;
+}
 
 double vf_omega_c_rad_s(const vf_params *p, double MO, double theta)
 {
-    const double den = 2.0 * p->m_kg * p->r_m * (sin(theta) - p->mu * cos(theta));
+    const double mu = p->mu_static_forward;
+    const double den = 2.0 * p->m_kg * p->r_m * (sin(theta) - mu * cos(theta));
     if (!(den > 0.0))
         return NAN;
-    return sqrt(p->mu * p->g_m_s2 * (p->M_kg + MO + 2.0 * p->m_kg) / den);
+    return sqrt(breakaway_load_n(p, MO, 1) / den);
+}
+
+double vf_omega_c_min_dir_rad_s(const vf_params *p, double MO, int dir)
+{
+    const double mu = vf_mu_static(p, dir);
+    return sqrt(breakaway_load_n(p, MO, dir) / (2.0 * p->m_kg * p->r_m * sqrt(1.0 + mu * mu)));
 }
 
 double vf_omega_c_min_rad_s(const vf_params *p, double MO)
 {
-    return sqrt(p->mu * p->g_m_s2 * (p->M_kg + MO + 2.0 * p->m_kg) /
-                (2.0 * p->m_kg * p->r_m * sqrt(1.0 + p->mu * p->mu)));
+    return vf_omega_c_min_dir_rad_s(p, MO, 1);
 }
 
 /* Start and end angle of the free forward slip at drive ratio rho. */
@@ -72,26 +108,12 @@ static double reverse_margin(double rho, void *user)
     return rho * (sin(the) + mu * cos(the)) + mu;
 }
 
-vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
+/* the single-coefficient onset: where the slips merge */
+static vf_status onset_merge(const vf_params *p, double MO, vf_onset *out)
 {
-    const unsigned mask = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
-                          VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_mu) |
-                          VF_PARAM_BIT(VF_PARAM_g);
-    vf_status rc = vf_params_validate(p, mask, NULL, NULL, 0);
-    if (rc != VF_OK)
-        return rc;
-    if (!(MO >= 0.0) || !isfinite(MO) || !(p->mu > 0.0))
-        return VF_ERR_INVALID_INPUT;
-    const double mu = p->mu;
+    const double mu = p->mu_static_forward;
     const double Weff = (p->M_kg + MO + 2.0 * p->m_kg) * p->g_m_s2;
     const double two_mr = 2.0 * p->m_kg * p->r_m;
-    out->omega_c_min_rad_s = vf_omega_c_min_rad_s(p, MO);
-    out->theta_c_min_rad = 0.5 * VF_PI + atan(mu);
-    out->omega_liftoff_rad_s = vf_omega_liftoff_rad_s(p);
-    out->omega_onset_rad_s = NAN;
-    out->drive_ratio_onset = NAN;
-    out->theta_slip_start_rad = out->theta_slip_end_rad = NAN;
-
     const double rho_min = mu / sqrt(1.0 + mu * mu);
     const double rho_lift = vf_weight_n(p) / Weff;
     if (!(rho_min < rho_lift))
@@ -109,6 +131,8 @@ vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
                 return VF_ERR_NOT_CONVERGED;
             out->drive_ratio_onset = rho;
             out->omega_onset_rad_s = sqrt(rho * Weff / two_mr);
+            out->omega_locomotion_rad_s = out->omega_onset_rad_s;
+            out->locomotion_direction = 1;
             free_slip(rho, mu, &out->theta_slip_start_rad, &out->theta_slip_end_rad);
             return VF_OK;
         }
@@ -116,4 +140,167 @@ vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
         f0 = f1;
     }
     return VF_ERR_NO_LOCOMOTION;
+}
+
+/* ---- the free platform's periodic drift --------------------------------- */
+
+typedef struct {
+    long cycle;
+    double v, x;
+    int mode;
+    double v_scale;
+    int periodic;
+    double drift;
+} drift_watch;
+
+/* sees the state at theta = 0 of every cycle; stops once it repeats */
+static int watch_cycle_start(void *user, const vf_sim_row *r)
+{
+    drift_watch *d = user;
+    if (r->event != VF_EV_SAMPLE)
+        return 0;
+    if (d->cycle >= 1 && r->platform_mode == d->mode &&
+        fabs(r->v_platform_m_s - d->v) <= 1e-12 * d->v_scale) {
+        d->periodic = 1;
+        d->drift = r->x_platform_m - d->x;
+        return 1;
+    }
+    d->cycle++;
+    d->v = r->v_platform_m_s;
+    d->x = r->x_platform_m;
+    d->mode = r->platform_mode;
+    return 0;
+}
+
+vf_status vf_free_drift_m(const vf_params *p, double MO, double *drift, int *periodic)
+{
+    vf_params q = *p;
+    q.object_mass_kg = MO;
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    o.target = VF_TARGET_NONE;
+    o.carry_object = MO > 0.0;
+    o.cycles = 64;
+    o.tail_cycles = 1;
+    o.samples_per_cycle = 1;
+    drift_watch d;
+    memset(&d, 0, sizeof d);
+    d.v_scale = vf_drive_amplitude_n(&q) / (q.M_kg * q.omega_rad_s);
+    const vf_status rc = vf_simulate(&q, &o, watch_cycle_start, &d, NULL);
+    if (rc != VF_OK && rc != VF_ERR_INTERRUPTED)
+        return rc;
+    *periodic = d.periodic;
+    *drift = d.periodic ? d.drift : NAN;
+    return VF_OK;
+}
+
+/* drift > 0 beyond rounding (a slip of the free platform moves it by
+ * ~ 2 m r / M; 1e-12 of that is noise) */
+static int walks_forward(const vf_params *p, double MO, double w)
+{
+    vf_params q = *p;
+    q.omega_rad_s = w;
+    double d;
+    int per;
+    if (vf_free_drift_m(&q, MO, &d, &per) != VF_OK || !per)
+        return 0;
+    return d > 1e-12 * 2.0 * p->m_kg * p->r_m / p->M_kg;
+}
+
+static int drift_sign(const vf_params *p, double MO, double w)
+{
+    vf_params q = *p;
+    q.omega_rad_s = w;
+    double d;
+    int per;
+    if (vf_free_drift_m(&q, MO, &d, &per) != VF_OK || !per)
+        return 0;
+    const double tol = 1e-12 * 2.0 * p->m_kg * p->r_m / p->M_kg;
+    return d > tol ? 1 : (d < -tol ? -1 : 0);
+}
+
+/* the lowest speed in (lo, hi) from which the free platform walks forward */
+static vf_status onset_drift(const vf_params *p, double MO, double lo, double hi, double *w)
+{
+    const int n = 128;
+    double a = lo;
+    for (int i = 1; i < n; ++i) {
+        double b = lo + (hi - lo) * i / n;
+        if (walks_forward(p, MO, b)) {
+            for (int it = 0; it < 200 && b - a > 1e-10 * b; ++it) {
+                const double c = 0.5 * (a + b);
+                if (walks_forward(p, MO, c))
+                    b = c;
+                else
+                    a = c;
+            }
+            *w = b;
+            return VF_OK;
+        }
+        a = b;
+    }
+    return VF_ERR_NO_LOCOMOTION;
+}
+
+vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
+{
+    unsigned mask = VF_PARAM_PLATFORM;
+    if (MO > 0.0)
+        mask |= VF_PARAM_OBJECT_FRICTION;
+    vf_status rc = vf_params_validate(p, mask, NULL, NULL, 0);
+    if (rc != VF_OK)
+        return rc;
+    if (!(MO >= 0.0) || !isfinite(MO))
+        return VF_ERR_INVALID_INPUT;
+    if (!(p->mu_static_forward > 0.0) && !(p->mu_static_backward > 0.0))
+        return VF_ERR_INVALID_INPUT; /* no friction: no stick-slip */
+    out->omega_c_min_rad_s = vf_omega_c_min_dir_rad_s(p, MO, 1);
+    out->theta_c_min_rad = 0.5 * VF_PI + atan(p->mu_static_forward);
+    out->omega_c_min_backward_rad_s = vf_omega_c_min_dir_rad_s(p, MO, -1);
+    out->theta_c_min_backward_rad = 1.5 * VF_PI - atan(p->mu_static_backward);
+    out->omega_liftoff_rad_s = vf_omega_liftoff_rad_s(p);
+    out->omega_onset_rad_s = NAN;
+    out->omega_locomotion_rad_s = NAN;
+    out->locomotion_direction = 0;
+    out->drive_ratio_onset = NAN;
+    out->theta_slip_start_rad = out->theta_slip_end_rad = NAN;
+    const double mu = p->mu_static_forward;
+    const int single = p->mu_kinetic_forward == mu && p->mu_static_backward == mu &&
+                       p->mu_kinetic_backward == mu &&
+                       (MO == 0.0 || (p->object_mu_static == mu && p->object_mu_kinetic == mu));
+    if (single) {
+        out->method = VF_ONSET_MERGE;
+        return onset_merge(p, MO, out);
+    }
+    const double wf = out->omega_c_min_rad_s, wb = out->omega_c_min_backward_rad_s;
+    const double lift = out->omega_liftoff_rad_s;
+    const double Weff = (p->M_kg + MO + 2.0 * p->m_kg) * p->g_m_s2;
+    const double two_mr = 2.0 * p->m_kg * p->r_m;
+    const double wlo = fmin(wf, wb);
+    if (!(wlo < lift))
+        return VF_ERR_NO_LOCOMOTION;
+    if (wf != wb) {
+        out->omega_locomotion_rad_s = wlo;
+        out->locomotion_direction = wf < wb ? 1 : -1;
+    } else {
+        /* both break together: the direction is that of the first drift */
+        out->omega_locomotion_rad_s = wlo;
+        out->locomotion_direction = drift_sign(p, MO, wlo * (1.0 + 1e-9));
+    }
+    if (wf < wb || (wf == wb && out->locomotion_direction > 0)) {
+        out->method = VF_ONSET_BREAKAWAY;
+        out->omega_onset_rad_s = wf;
+    } else {
+        out->method = VF_ONSET_DRIFT;
+        double w;
+        if ((rc = onset_drift(p, MO, wlo, lift, &w)) != VF_OK)
+            return rc;
+        out->omega_onset_rad_s = w;
+    }
+    if (!(out->omega_onset_rad_s < lift)) {
+        out->omega_onset_rad_s = NAN;
+        return VF_ERR_NO_LOCOMOTION;
+    }
+    out->drive_ratio_onset = two_mr * out->omega_onset_rad_s * out->omega_onset_rad_s / Weff;
+    return VF_OK;
 }

@@ -1,10 +1,12 @@
-/* params.c - defaults (Tables I and II), validation and the derived
- * quantities of MODEL.md section 2: A = 2 m r omega^2, W = (M + 2m) g and
- * the lift-off speed omega_liftoff = sqrt((M + 2m) g / (2 m r)) (A = W).
+/* params.c - defaults (Tables I and II), validation, the coefficients of
+ * the friction law (docs/model.md section 2) and the derived quantities of
+ * the drive: A = 2 m r omega^2, W = (M + 2m) g and the lift-off speed
+ * omega_liftoff = sqrt((M + 2m) g / (2 m r)) (A = W).
  */
 #include "vibroforce/params.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "internal.h"
 
@@ -13,27 +15,132 @@ void vf_params_default(vf_params *p)
     p->M_kg = 0.12;           /* Table I */
     p->m_kg = 0.00021;        /* Table I, one motor */
     p->r_m = 0.00177;         /* Table I */
-    p->mu = 0.5;              /* Table I */
     p->g_m_s2 = 9.81;
     p->k_n_per_m = 2.5e6;     /* Table II (stiff pin) */
     p->b_n_s_per_m = 200.0;   /* Table II */
     p->object_mass_kg = 0.001;/* Table II */
     p->omega_rad_s = 900.0;   /* Table II */
+    vf_params_set_mu(p, 0.5); /* Table I, one coefficient for everything */
 }
 
-static const char *const names[VF_PARAM_COUNT] = {
-    "M", "m", "r", "mu", "g", "k", "b", "object-mass", "omega"};
-static const char *const units[VF_PARAM_COUNT] = {
-    "kg", "kg", "m", "", "m/s^2", "N/m", "N s/m", "kg", "rad/s"};
-
-const char *vf_param_name(vf_param_field f)
+void vf_params_set_mu(vf_params *p, double mu)
 {
-    return (f >= 0 && f < VF_PARAM_COUNT) ? names[f] : "?";
+    p->mu_static_forward = p->mu_kinetic_forward = mu;
+    p->mu_static_backward = p->mu_kinetic_backward = mu;
+    p->object_mu_static = p->object_mu_kinetic = mu;
 }
 
-const char *vf_param_unit(vf_param_field f)
+int vf_params_isotropic(const vf_params *p)
 {
-    return (f >= 0 && f < VF_PARAM_COUNT) ? units[f] : "";
+    const double mu = p->mu_static_forward;
+    return p->mu_kinetic_forward == mu && p->mu_static_backward == mu &&
+           p->mu_kinetic_backward == mu && p->object_mu_static == mu &&
+           p->object_mu_kinetic == mu;
+}
+
+double vf_mu_static(const vf_params *p, int dir)
+{
+    return dir > 0 ? p->mu_static_forward : p->mu_static_backward;
+}
+
+double vf_mu_kinetic(const vf_params *p, int dir)
+{
+    return dir > 0 ? p->mu_kinetic_forward : p->mu_kinetic_backward;
+}
+
+typedef struct {
+    const char *name, *section, *key, *unit, *column;
+} field_info;
+
+static const field_info fields[VF_PARAM_COUNT] = {
+    {"M", "platform", "M", "kg", "M_kg"},
+    {"m", "platform", "m", "kg", "m_kg"},
+    {"r", "platform", "r", "m", "r_m"},
+    {"mu-static-forward", "platform", "mu_static_forward", "", "mu_static_forward"},
+    {"mu-kinetic-forward", "platform", "mu_kinetic_forward", "", "mu_kinetic_forward"},
+    {"mu-static-backward", "platform", "mu_static_backward", "", "mu_static_backward"},
+    {"mu-kinetic-backward", "platform", "mu_kinetic_backward", "", "mu_kinetic_backward"},
+    {"g", "platform", "g", "m/s^2", "g_m_s2"},
+    {"k", "manipulator", "k", "N/m", "k_n_per_m"},
+    {"b", "manipulator", "b", "N s/m", "b_n_s_per_m"},
+    {"object-mass", "object", "mass", "kg", "object_mass_kg"},
+    {"omega", "platform", "omega", "rad/s", "omega_rad_s"},
+    {"object-mu-static", "object", "mu_static", "", "object_mu_static"},
+    {"object-mu-kinetic", "object", "mu_kinetic", "", "object_mu_kinetic"},
+};
+
+static const field_info *info(vf_param_field f)
+{
+    return (f >= 0 && f < VF_PARAM_COUNT) ? &fields[f] : NULL;
+}
+
+const char *vf_param_name(vf_param_field f) { return info(f) ? info(f)->name : "?"; }
+const char *vf_param_section(vf_param_field f) { return info(f) ? info(f)->section : "?"; }
+const char *vf_param_key(vf_param_field f) { return info(f) ? info(f)->key : "?"; }
+const char *vf_param_unit(vf_param_field f) { return info(f) ? info(f)->unit : ""; }
+const char *vf_param_column(vf_param_field f) { return info(f) ? info(f)->column : "?"; }
+
+vf_param_field vf_param_from_name(const char *name)
+{
+    for (int i = 0; i < VF_PARAM_COUNT; ++i)
+        if (strcmp(fields[i].name, name) == 0)
+            return (vf_param_field)i;
+    return VF_PARAM_NONE;
+}
+
+const vf_param_alias vf_param_aliases[VF_PARAM_NALIASES] = {
+    {"mu", "platform", "mu", VF_PARAM_FRICTION | VF_PARAM_OBJECT_FRICTION, 0},
+    {"mu-forward", "platform", "mu_forward",
+     VF_PARAM_BIT(VF_PARAM_MU_SF) | VF_PARAM_BIT(VF_PARAM_MU_KF), 1},
+    {"mu-backward", "platform", "mu_backward",
+     VF_PARAM_BIT(VF_PARAM_MU_SB) | VF_PARAM_BIT(VF_PARAM_MU_KB), 1},
+    {"mu-static", "platform", "mu_static",
+     VF_PARAM_BIT(VF_PARAM_MU_SF) | VF_PARAM_BIT(VF_PARAM_MU_SB), 1},
+    {"mu-kinetic", "platform", "mu_kinetic",
+     VF_PARAM_BIT(VF_PARAM_MU_KF) | VF_PARAM_BIT(VF_PARAM_MU_KB), 1},
+    {"object-mu", "object", "mu", VF_PARAM_OBJECT_FRICTION, 1},
+};
+
+const vf_param_alias *vf_param_alias_find(const char *name)
+{
+    for (int i = 0; i < VF_PARAM_NALIASES; ++i)
+        if (strcmp(vf_param_aliases[i].name, name) == 0)
+            return &vf_param_aliases[i];
+    return NULL;
+}
+
+static double *field_ptr(vf_params *p, vf_param_field f)
+{
+    switch (f) {
+    case VF_PARAM_M: return &p->M_kg;
+    case VF_PARAM_m: return &p->m_kg;
+    case VF_PARAM_r: return &p->r_m;
+    case VF_PARAM_MU_SF: return &p->mu_static_forward;
+    case VF_PARAM_MU_KF: return &p->mu_kinetic_forward;
+    case VF_PARAM_MU_SB: return &p->mu_static_backward;
+    case VF_PARAM_MU_KB: return &p->mu_kinetic_backward;
+    case VF_PARAM_g: return &p->g_m_s2;
+    case VF_PARAM_k: return &p->k_n_per_m;
+    case VF_PARAM_b: return &p->b_n_s_per_m;
+    case VF_PARAM_OBJECT_MASS: return &p->object_mass_kg;
+    case VF_PARAM_OMEGA: return &p->omega_rad_s;
+    case VF_PARAM_OBJECT_MU_S: return &p->object_mu_static;
+    case VF_PARAM_OBJECT_MU_K: return &p->object_mu_kinetic;
+    default: return NULL;
+    }
+}
+
+double vf_param_get(const vf_params *p, vf_param_field f)
+{
+    double *v = field_ptr((vf_params *)p, f);
+    return v ? *v : NAN;
+}
+
+void vf_param_set(vf_params *p, vf_param_field f, double v)
+{
+    double *d = field_ptr(p, f);
+    if (d)
+        *d = v;
 }
 
 double vf_drive_amplitude_n(const vf_params *p)
@@ -58,7 +165,7 @@ static vf_status check(double v, domain d, vf_param_field f, unsigned mask,
 {
     if (!(mask & VF_PARAM_BIT(f)))
         return VF_OK;
-    const char *u = units[f];
+    const char *u = fields[f].unit;
     if (!isfinite(v)) {
         vf_msg(msg, n, "must be a finite number, got %g", v);
     } else if (d == POSITIVE && !(v > 0.0)) {
@@ -73,24 +180,50 @@ static vf_status check(double v, domain d, vf_param_field f, unsigned mask,
     return VF_ERR_INVALID_INPUT;
 }
 
+/* kinetic <= static: reported on the kinetic field */
+static vf_status check_pair(const vf_params *p, vf_param_field fs, vf_param_field fk,
+                            unsigned mask, vf_param_field *field, char *msg, size_t n)
+{
+    if (!(mask & (VF_PARAM_BIT(fs) | VF_PARAM_BIT(fk))))
+        return VF_OK;
+    const double s = vf_param_get(p, fs), k = vf_param_get(p, fk);
+    if (k <= s)
+        return VF_OK;
+    vf_msg(msg, n,
+           "must not exceed %s = %.15g (kinetic friction is at most static friction), "
+           "got %.15g",
+           fields[fs].name, s, k);
+    if (field)
+        *field = fk;
+    return VF_ERR_INVALID_INPUT;
+}
+
 vf_status vf_params_validate(const vf_params *p, unsigned mask,
                              vf_param_field *field, char *msg, size_t n)
 {
     if (field)
         *field = VF_PARAM_NONE;
     vf_status s;
-#define CHECK(v, d, f)                                                     \
-    if ((s = check((v), (d), (f), mask, field, msg, n)) != VF_OK)          \
+#define CHECK(e)                                                           \
+    if ((s = (e)) != VF_OK)                                                \
     return s
-    CHECK(p->M_kg, POSITIVE, VF_PARAM_M);
-    CHECK(p->m_kg, POSITIVE, VF_PARAM_m);
-    CHECK(p->r_m, POSITIVE, VF_PARAM_r);
-    CHECK(p->mu, NON_NEGATIVE, VF_PARAM_mu);
-    CHECK(p->g_m_s2, POSITIVE, VF_PARAM_g);
-    CHECK(p->k_n_per_m, POSITIVE, VF_PARAM_k);
-    CHECK(p->b_n_s_per_m, NON_NEGATIVE, VF_PARAM_b);
-    CHECK(p->object_mass_kg, NON_NEGATIVE, VF_PARAM_OBJECT_MASS);
-    CHECK(p->omega_rad_s, POSITIVE, VF_PARAM_OMEGA);
+    CHECK(check(p->M_kg, POSITIVE, VF_PARAM_M, mask, field, msg, n));
+    CHECK(check(p->m_kg, POSITIVE, VF_PARAM_m, mask, field, msg, n));
+    CHECK(check(p->r_m, POSITIVE, VF_PARAM_r, mask, field, msg, n));
+    CHECK(check(p->mu_static_forward, NON_NEGATIVE, VF_PARAM_MU_SF, mask, field, msg, n));
+    CHECK(check(p->mu_kinetic_forward, NON_NEGATIVE, VF_PARAM_MU_KF, mask, field, msg, n));
+    CHECK(check(p->mu_static_backward, NON_NEGATIVE, VF_PARAM_MU_SB, mask, field, msg, n));
+    CHECK(check(p->mu_kinetic_backward, NON_NEGATIVE, VF_PARAM_MU_KB, mask, field, msg, n));
+    CHECK(check_pair(p, VF_PARAM_MU_SF, VF_PARAM_MU_KF, mask, field, msg, n));
+    CHECK(check_pair(p, VF_PARAM_MU_SB, VF_PARAM_MU_KB, mask, field, msg, n));
+    CHECK(check(p->g_m_s2, POSITIVE, VF_PARAM_g, mask, field, msg, n));
+    CHECK(check(p->k_n_per_m, POSITIVE, VF_PARAM_k, mask, field, msg, n));
+    CHECK(check(p->b_n_s_per_m, NON_NEGATIVE, VF_PARAM_b, mask, field, msg, n));
+    CHECK(check(p->object_mass_kg, NON_NEGATIVE, VF_PARAM_OBJECT_MASS, mask, field, msg, n));
+    CHECK(check(p->omega_rad_s, POSITIVE, VF_PARAM_OMEGA, mask, field, msg, n));
+    CHECK(check(p->object_mu_static, NON_NEGATIVE, VF_PARAM_OBJECT_MU_S, mask, field, msg, n));
+    CHECK(check(p->object_mu_kinetic, NON_NEGATIVE, VF_PARAM_OBJECT_MU_K, mask, field, msg, n));
+    CHECK(check_pair(p, VF_PARAM_OBJECT_MU_S, VF_PARAM_OBJECT_MU_K, mask, field, msg, n));
 #undef CHECK
     if (mask & VF_PARAM_BIT(VF_PARAM_OMEGA)) {
         const double lift = vf_omega_liftoff_rad_s(p);

@@ -1,6 +1,7 @@
 /* phase.c - closed-form slip phase against a wall: eq 15 (forward) and
  * eq 19 (reverse) as one ODE with dir = +1 / -1, solved by vf_oscillator
- * in every damping regime (MODEL.md section 4). Eqs 16-17 and 20-21 are
+ * in every damping regime (docs/model.md section 4), with the kinetic
+ * coefficient of the slip's direction (section 2). Eqs 16-17 and 20-21 are
  * this solution for b^2 < 4 k M; see phase_paper.c for the printed form.
  */
 #include "vibroforce/phase.h"
@@ -31,7 +32,7 @@ vf_status vf_phase_slip(const vf_params *p, int dir, double theta_a,
     if (dir != 1 && dir != -1)
         return VF_ERR_INVALID_INPUT;
     const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p);
-    const double s = (double)dir, mu = p->mu;
+    const double s = (double)dir, mu = vf_mu_kinetic(p, dir);
     /* A sin(theta_a + w tau) - s mu A cos(theta_a + w tau) in cos/sin of w tau */
     const double ca = cos(theta_a), sa = sin(theta_a);
     const double Fc = A * (sa - s * mu * ca);

@@ -26,7 +26,7 @@
 vf_status vf_paper_slip(const vf_params *p, int dir, double theta_a,
                         double x_a, double theta, double *x_out, double *v_out)
 {
-    const double M = p->M_kg, m = p->m_kg, r = p->r_m, mu = p->mu;
+    const double M = p->M_kg, m = p->m_kg, r = p->r_m, mu = vf_mu_kinetic(p, dir);
     const double g = p->g_m_s2, k = p->k_n_per_m, b = p->b_n_s_per_m;
     const double w = p->omega_rad_s;
     const double root = 4.0 * k * M - b * b;

@@ -1,11 +1,13 @@
 /* sim.c - event-driven hybrid simulation (sim.h) of eqs 8-14 of the paper
- * as restated in MODEL.md section 3.
+ * as restated in docs/model.md section 3, with the friction law of
+ * section 2: a body at rest breaks away against its static coefficient of
+ * that direction and slips against its kinetic one.
  *
  * A phase is a stretch with fixed modes (platform and object each stuck,
  * slipping forward or back; contact on or off). In every phase the
  * positions are closed forms:
- *   - free platform:  M x'' = A sin th - s mu (W + A cos th)           (8a, 11, 12)
- *   - free object:    M_O x'' = -s_O mu M_O g                          (8b)
+ *   - free platform:  M x'' = A sin th - s mu_k (W + A cos th)         (8a, 11, 12)
+ *   - free object:    M_O x'' = -s_O mu_Ok M_O g                       (8b)
  *   - contact, one body stuck: a damped oscillator in d = x_M - x_O
  *     with the moving body's mass                                      (13a or 13b, 14)
  *   - contact, both slipping: the deformation d with the reduced mass
@@ -31,6 +33,7 @@ void vf_sim_options_default(vf_sim_options *o)
     o->tail_cycles = 10;
     o->samples_per_cycle = 64;
     o->max_events_per_cycle = 10000;
+    o->carry_object = 0;
 }
 
 const char *vf_sim_event_str(vf_sim_event e)
@@ -49,7 +52,12 @@ const char *vf_sim_event_str(vf_sim_event e)
 }
 
 typedef struct {
-    double M, MO, k, b, mu, g, w, A, W, muMOg;
+    double M, MO, k, b, g, w, A, W;
+    double mus_f, muk_f, mus_b, muk_b; /* the platform's friction law */
+    double omuk;                       /* the object's kinetic coefficient */
+    double muMOg_s, muMOg_k;           /* the object's static limit, kinetic friction */
+    double Mfree;                      /* inertia of the platform out of contact */
+    double carry_s, carry_k;           /* the carried object's friction (else 0) */
     double ratio; /* M_O / (M + M_O) */
     double mred;  /* M M_O / (M + M_O) */
     vf_target target;
@@ -79,13 +87,19 @@ static void constant(vf_signal *s, double value, double w)
     s->p0 = value;
 }
 
+/* the kinetic coefficient of a platform slip in direction s */
+static double muk(const model *m, double s)
+{
+    return s > 0.0 ? m->muk_f : m->muk_b;
+}
+
 /* Drive terms of a platform slip in direction s, in cos/sin of w tau:
- * A sin(phi0 + w tau) - s mu A cos(phi0 + w tau). */
+ * A sin(phi0 + w tau) - s mu_k A cos(phi0 + w tau). */
 static void drive(const model *m, double s, double phi0, double *Fc, double *Fs)
 {
-    const double c0 = cos(phi0), s0 = sin(phi0);
-    *Fc = m->A * (s0 - s * m->mu * c0);
-    *Fs = m->A * (c0 + s * m->mu * s0);
+    const double c0 = cos(phi0), s0 = sin(phi0), mu = muk(m, s);
+    *Fc = m->A * (s0 - s * mu * c0);
+    *Fs = m->A * (c0 + s * mu * s0);
 }
 
 static vf_status build_phase(const model *m, const state *st, double phi0,
@@ -98,14 +112,14 @@ static vf_status build_phase(const model *m, const state *st, double phi0,
     vf_status rc = VF_OK;
     if (m->target == VF_TARGET_NONE || !st->contact) {
         if (st->mM)
-            rc = vf_oscillator(m->M, 0.0, 0.0, -sM * m->mu * m->W, Fc, Fs, w,
-                               st->xM, st->vM, xM);
+            rc = vf_oscillator(m->Mfree, 0.0, 0.0, -sM * muk(m, sM) * m->W - sM * m->carry_k,
+                               Fc, Fs, w, st->xM, st->vM, xM);
         else
             constant(xM, st->xM, w);
         if (rc != VF_OK)
             return rc;
         if (m->target == VF_TARGET_OBJECT && st->mO)
-            rc = vf_oscillator(m->MO, 0.0, 0.0, -sO * m->muMOg, 0.0, 0.0, w,
+            rc = vf_oscillator(m->MO, 0.0, 0.0, -sO * m->muMOg_k, 0.0, 0.0, w,
                                st->xO, st->vO, xO);
         else
             constant(xO, st->xO, w);
@@ -119,7 +133,7 @@ static vf_status build_phase(const model *m, const state *st, double phi0,
             constant(xO, st->xO, w);
             return VF_OK;
         }
-        rc = vf_oscillator(m->M, m->b, m->k, -sM * m->mu * m->W, Fc, Fs, w,
+        rc = vf_oscillator(m->M, m->b, m->k, -sM * muk(m, sM) * m->W, Fc, Fs, w,
                            d0, dd0, &d);
         *xM = d;
         xM->p0 += st->xO;
@@ -132,8 +146,8 @@ static vf_status build_phase(const model *m, const state *st, double phi0,
         return VF_OK;
     }
     if (!st->mM) {
-        /* platform fixed, object moving: M_O d'' + b d' + k d = s_O mu M_O g */
-        rc = vf_oscillator(m->MO, m->b, m->k, sO * m->muMOg, 0.0, 0.0, w, d0,
+        /* platform fixed, object moving: M_O d'' + b d' + k d = s_O mu_Ok M_O g */
+        rc = vf_oscillator(m->MO, m->b, m->k, sO * m->muMOg_k, 0.0, 0.0, w, d0,
                            dd0, &d);
         constant(xM, st->xM, w);
         vf_signal_zero(xO, d.alpha_1_s, d.wn2_1_s2, w);
@@ -143,13 +157,13 @@ static vf_status build_phase(const model *m, const state *st, double phi0,
     }
     /* both slipping: deformation with the reduced mass, centre of mass free */
     rc = vf_oscillator(m->mred, m->b, m->k,
-                       m->ratio * (-sM * m->mu * m->W) + m->mred * sO * m->mu * m->g,
+                       m->ratio * (-sM * muk(m, sM) * m->W) + m->mred * sO * m->omuk * m->g,
                        m->ratio * Fc, m->ratio * Fs, w, d0, dd0, &d);
     if (rc != VF_OK)
         return rc;
     const double Mt = m->M + m->MO;
     vf_signal X;
-    rc = vf_oscillator(Mt, 0.0, 0.0, -sM * m->mu * m->W - sO * m->muMOg, Fc, Fs,
+    rc = vf_oscillator(Mt, 0.0, 0.0, -sM * muk(m, sM) * m->W - sO * m->muMOg_k, Fc, Fs,
                        w, (m->M * st->xM + m->MO * st->xO) / Mt,
                        (m->M * st->vM + m->MO * st->vO) / Mt, &X);
     if (rc != VF_OK)
@@ -169,14 +183,16 @@ static double contact_force(const model *m, const state *st)
     return F > 0.0 ? F : 0.0;
 }
 
-/* Mode of a platform at rest: stuck while |A sin th - F| <= mu N. */
+/* Mode of a platform at rest: stuck while
+ * -mu_static_backward N <= A sin th - F <= mu_static_forward N, else it
+ * slips in the direction of the net force. */
 static int classify_platform(const model *m, double theta, double F)
 {
     const double N = m->W + m->A * cos(theta);
     const double net = m->A * sin(theta) - F;
-    if (net > m->mu * N)
+    if (net > m->mus_f * N + m->carry_s)
         return 1;
-    if (net < -m->mu * N)
+    if (net < -m->mus_b * N - m->carry_s)
         return -1;
     return 0;
 }
@@ -185,7 +201,7 @@ static int classify_object(const model *m, double F)
 {
     if (m->target != VF_TARGET_OBJECT)
         return 0;
-    return F > m->muMOg ? 1 : 0;
+    return F > m->muMOg_s ? 1 : 0;
 }
 
 typedef struct {
@@ -233,21 +249,24 @@ static int build_watches(const model *m, const state *st, double phi0,
         wl[n++].kind = EK_LOSS;
     }
     if (!st->mM) {
-        /* mu W + mu A cos th - A sin th + F >= 0 and mu W + mu A cos th + A sin th - F >= 0 */
+        /* mu_sf (W + A cos th) - A sin th + F >= 0 and
+         * mu_sb (W + A cos th) + A sin th - F >= 0 */
         vf_signal_zero(&wl[n].g, d.alpha_1_s, d.wn2_1_s2, m->w);
         if (st->contact)
             vf_signal_axpy(1.0, &F, &wl[n].g);
-        vf_signal_add_angle_sinusoid(&wl[n].g, m->mu * m->A, -m->A, phi0, m->mu * m->W);
+        vf_signal_add_angle_sinusoid(&wl[n].g, m->mus_f * m->A, -m->A, phi0,
+                                     m->mus_f * m->W + m->carry_s);
         wl[n++].kind = EK_PBREAK_F;
         vf_signal_zero(&wl[n].g, d.alpha_1_s, d.wn2_1_s2, m->w);
         if (st->contact)
             vf_signal_axpy(-1.0, &F, &wl[n].g);
-        vf_signal_add_angle_sinusoid(&wl[n].g, m->mu * m->A, m->A, phi0, m->mu * m->W);
+        vf_signal_add_angle_sinusoid(&wl[n].g, m->mus_b * m->A, m->A, phi0,
+                                     m->mus_b * m->W + m->carry_s);
         wl[n++].kind = EK_PBREAK_R;
     }
     if (m->target == VF_TARGET_OBJECT && !st->mO && st->contact) {
         vf_signal_zero(&wl[n].g, F.alpha_1_s, F.wn2_1_s2, m->w);
-        wl[n].g.p0 = m->muMOg;
+        wl[n].g.p0 = m->muMOg_s;
         vf_signal_axpy(-1.0, &F, &wl[n].g);
         wl[n++].kind = EK_OBREAK;
     }
@@ -320,12 +339,21 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
     m.MO = p->object_mass_kg;
     m.k = p->k_n_per_m;
     m.b = p->b_n_s_per_m;
-    m.mu = p->mu;
+    m.mus_f = p->mu_static_forward;
+    m.muk_f = p->mu_kinetic_forward;
+    m.mus_b = p->mu_static_backward;
+    m.muk_b = p->mu_kinetic_backward;
+    m.omuk = p->object_mu_kinetic;
     m.g = p->g_m_s2;
     m.w = p->omega_rad_s;
     m.A = vf_drive_amplitude_n(p);
     m.W = vf_weight_n(p);
-    m.muMOg = p->mu * p->object_mass_kg * p->g_m_s2;
+    m.muMOg_s = p->object_mu_static * p->object_mass_kg * p->g_m_s2;
+    m.muMOg_k = p->object_mu_kinetic * p->object_mass_kg * p->g_m_s2;
+    const int carry = o->target == VF_TARGET_NONE && o->carry_object;
+    m.Mfree = carry ? m.M + m.MO : m.M;
+    m.carry_s = carry ? m.muMOg_s : 0.0;
+    m.carry_k = carry ? m.muMOg_k : 0.0;
     m.ratio = m.MO / (m.M + m.MO);
     m.mred = m.M * m.MO / (m.M + m.MO);
     m.target = o->target;

@@ -44,18 +44,18 @@ void vf_steady_options_default(vf_steady_options *o)
     o->guesses = VF_GUESS_ALL;
 }
 
-/* the soft-spring guess against rho = A/W for one mu (see the top) */
+/* the soft-spring guess against rho = A/W for one friction law (see the top) */
 #define SOFT_N 160
 typedef struct {
     int built;
-    double mu, rho0, rho1;
+    double mu[4], rho0, rho1; /* the platform's four coefficients */
     double f0[SOFT_N], th[SOFT_N][3], yf[SOFT_N];
     int ok[SOFT_N];
 } soft_table;
 
 struct vf_steady_workspace {
     vf_tiny6 *tiny;
-    double onset_key[5]; /* M, m, r, mu, g of the cached onset */
+    double onset_key[8]; /* M, m, r, g and the friction of the cached onset */
     double onset_rad_s;
     soft_table soft;
 };
@@ -84,7 +84,8 @@ void vf_steady_workspace_free(vf_steady_workspace *ws)
 
 double vf_steady_onset_rad_s(vf_steady_workspace *ws, const vf_params *p)
 {
-    const double key[5] = {p->M_kg, p->m_kg, p->r_m, p->mu, p->g_m_s2};
+    const double key[8] = {p->M_kg, p->m_kg, p->r_m, p->g_m_s2, p->mu_static_forward,
+                           p->mu_kinetic_forward, p->mu_static_backward, p->mu_kinetic_backward};
     if (memcmp(key, ws->onset_key, sizeof key) != 0 || isnan(ws->onset_rad_s)) {
         vf_onset on;
         const vf_status s = vf_onset_compute(p, 0.0, &on);
@@ -145,7 +146,8 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     out->residual_norm = sqrt(n2);
 
     const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p);
-    const double k = p->k_n_per_m, mu = p->mu, w = p->omega_rad_s;
+    const double k = p->k_n_per_m, w = p->omega_rad_s;
+    const double mu = p->mu_static_forward, mub = p->mu_static_backward;
     vf_signal xf, xr, Ff, Fr, vf, vr;
     if (vf_phase_slip(p, 1, th1, x1, 0.0, &xf) != VF_OK ||
         vf_phase_slip(p, -1, th2, x2, 0.0, &xr) != VF_OK)
@@ -187,18 +189,19 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     if (vf_signal_first_crossing(&vf, 1.0, tau2 * (1.0 - 1e-9), &root))
         return out->status = VF_ERR_VELOCITY_SIGN;
     /* at theta2 static friction cannot hold: the net force pulls back */
-    if (!(A * sin(th2) - k * x2 + mu * (W + A * cos(th2)) < -1e-12 * A))
+    if (!(A * sin(th2) - k * x2 + mub * (W + A * cos(th2)) < -1e-12 * A))
         return out->status = VF_ERR_NO_REVERSE_SLIP;
     if (vf_signal_first_crossing(&vr, -1.0, tau3 * (1.0 - 1e-9), &root))
         return out->status = VF_ERR_VELOCITY_SIGN;
-    /* stick over [theta3, theta1 + 2 pi]: mu N -/+ (A sin - k x1) >= 0, as
-     * functions of the angle since theta3 (unit "frequency") */
+    /* stick over [theta3, theta1 + 2 pi]: mu_sf N - (A sin - k x1) >= 0 and
+     * mu_sb N + (A sin - k x1) >= 0, as functions of the angle since theta3
+     * (unit "frequency") */
     const double Lstick = th1 + VF_TWO_PI - th3;
     vf_signal gf, gr;
     vf_signal_zero(&gf, 0.0, 0.0, 1.0);
     vf_signal_add_angle_sinusoid(&gf, mu * A, -A, th3, mu * W + k * x1);
     vf_signal_zero(&gr, 0.0, 0.0, 1.0);
-    vf_signal_add_angle_sinusoid(&gr, mu * A, A, th3, mu * W - k * x1);
+    vf_signal_add_angle_sinusoid(&gr, mub * A, A, th3, mub * W - k * x1);
     if (vf_signal_first_crossing(&gf, 1.0, Lstick * (1.0 - 1e-8), &root) ||
         vf_signal_first_crossing(&gr, 1.0, Lstick, &root))
         return out->status = VF_ERR_STICK_VIOLATED;
@@ -241,27 +244,29 @@ static vf_status solve_from_z(vf_steady_workspace *ws, const vf_params *p,
 
 /* ---- guess 1: soft-spring limit ---------------------------------------- */
 
-/* the next angle >= from at which R sin(th + phase) = c on its falling side */
-static double falling_root(double R, double phase, double c, double from)
+/* the next angle >= from at which sin(th + phase) = c on its falling side */
+static double falling_root(double phase, double c, double from)
 {
-    double th = VF_PI - asin(c / R) - phase;
+    double th = VF_PI - asin(c) - phase;
     th += VF_TWO_PI * ceil((from - th) / VF_TWO_PI);
     return th;
 }
 
 /* The free platform held back by f0, in units of W and with the angle as
- * time: y'' = rho (sin th - s mu cos th) - s mu - f0. */
+ * time: y'' = rho (sin th - s mu_k cos th) - s mu_k - f0 while slipping in
+ * direction s; it breaks forward where rho (sin th - mu_sf cos th) =
+ * mu_sf + f0 and back where rho (sin th + mu_sb cos th) = f0 - mu_sb. */
 typedef struct {
-    double rho, mu;
+    double rho, mus_f, muk_f, mus_b, muk_b;
     double f0, th1, th2, th3, yf, yr;
 } soft_ctx;
 
 static int soft_slip(const soft_ctx *c, int dir, double f0, double tha, double *the, double *dy)
 {
-    const double s = dir, ca = cos(tha), sa = sin(tha);
+    const double s = dir, ca = cos(tha), sa = sin(tha), mu = dir > 0 ? c->muk_f : c->muk_b;
     vf_signal y, v;
-    if (vf_oscillator(1.0, 0.0, 0.0, -s * c->mu - f0, c->rho * (sa - s * c->mu * ca),
-                      c->rho * (ca + s * c->mu * sa), 1.0, 0.0, 0.0, &y) != VF_OK)
+    if (vf_oscillator(1.0, 0.0, 0.0, -s * mu - f0, c->rho * (sa - s * mu * ca),
+                      c->rho * (ca + s * mu * sa), 1.0, 0.0, 0.0, &y) != VF_OK)
         return 0;
     vf_signal_deriv(&y, &v);
     double u;
@@ -276,7 +281,7 @@ static int soft_slip(const soft_ctx *c, int dir, double f0, double tha, double *
 static double soft_drift(double f0, void *user)
 {
     soft_ctx *c = user;
-    const double mu = c->mu, rho = c->rho, R = rho * sqrt(1.0 + mu * mu), phi = atan(mu);
+    const double mu = c->mus_f, rho = c->rho, R = rho * sqrt(1.0 + mu * mu), phi = atan(mu);
     const double arg = (f0 + mu) / R;
     if (!(arg < 1.0))
         return NAN;
@@ -284,11 +289,13 @@ static double soft_drift(double f0, void *user)
     if (!soft_slip(c, 1, f0, c->th1, &c->th2, &c->yf))
         return NAN;
     double thr = c->th2;
-    if (!(rho * sin(thr) - f0 + mu * (1.0 + rho * cos(thr)) < 0.0)) {
-        const double cr = (f0 - mu) / R;
+    const double mub = c->mus_b;
+    if (!(rho * sin(thr) - f0 + mub * (1.0 + rho * cos(thr)) < 0.0)) {
+        /* it sticks at theta2 and breaks back later */
+        const double cr = (f0 - mub) / (rho * sqrt(1.0 + mub * mub));
         if (!(fabs(cr) < 1.0))
             return NAN;
-        thr = falling_root(R, phi, cr, c->th2);
+        thr = falling_root(atan(mub), cr, c->th2);
     }
     if (!soft_slip(c, -1, f0, thr, &c->th3, &c->yr))
         return NAN;
@@ -296,11 +303,14 @@ static double soft_drift(double f0, void *user)
 }
 
 /* the smallest f0 > 0 with zero drift: scan up from 0, then Brent */
-static int soft_solve(double rho, double mu, soft_ctx *c)
+static int soft_solve(double rho, const double mu[4], soft_ctx *c)
 {
     c->rho = rho;
-    c->mu = mu;
-    const double fmax = rho * sqrt(1.0 + mu * mu) - mu;
+    c->mus_f = mu[0];
+    c->muk_f = mu[1];
+    c->mus_b = mu[2];
+    c->muk_b = mu[3];
+    const double fmax = rho * sqrt(1.0 + mu[0] * mu[0]) - mu[0];
     if (!(fmax > 0.0))
         return 0;
     double a = 0.0, fa = soft_drift(0.0, c);
@@ -324,9 +334,17 @@ static int soft_solve(double rho, double mu, soft_ctx *c)
     return 0;
 }
 
-static void soft_table_build(soft_table *t, double mu, double rho_onset)
+static void platform_mu(const vf_params *p, double mu[4])
 {
-    t->mu = mu;
+    mu[0] = p->mu_static_forward;
+    mu[1] = p->mu_kinetic_forward;
+    mu[2] = p->mu_static_backward;
+    mu[3] = p->mu_kinetic_backward;
+}
+
+static void soft_table_build(soft_table *t, const double mu[4], double rho_onset)
+{
+    memcpy(t->mu, mu, sizeof t->mu);
     t->rho0 = rho_onset * (1.0 + 1e-6);
     t->rho1 = 1.0;
     t->built = 1;
@@ -348,11 +366,13 @@ static int guess_soft_spring(vf_steady_workspace *ws, const vf_params *p, double
 {
     const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p), rho = A / W;
     soft_table *t = &ws->soft;
-    if (!t->built || t->mu != p->mu) {
+    double mu[4];
+    platform_mu(p, mu);
+    if (!t->built || memcmp(t->mu, mu, sizeof mu) != 0) {
         const double onset = vf_steady_onset_rad_s(ws, p);
         if (!isfinite(onset))
             return 0;
-        soft_table_build(t, p->mu, 2.0 * p->m_kg * p->r_m * onset * onset / W);
+        soft_table_build(t, mu, 2.0 * p->m_kg * p->r_m * onset * onset / W);
     }
     const double u = (rho - t->rho0) / (t->rho1 - t->rho0) * (SOFT_N - 1.0);
     const int i = (int)floor(u);
@@ -365,7 +385,7 @@ static int guess_soft_spring(vf_steady_workspace *ws, const vf_params *p, double
             th[j] = t->th[i][j] + fr * (t->th[i + 1][j] - t->th[i][j]);
     } else {
         soft_ctx c;
-        if (!soft_solve(rho, p->mu, &c))
+        if (!soft_solve(rho, mu, &c))
             return 0;
         f0 = c.f0;
         th[0] = c.th1;
@@ -393,13 +413,16 @@ typedef struct {
     const vf_params *p;
     double A, W, R, phi;
     double th[3], x2, x3;
+    int stuck_at_th2; /* the last shot stuck at theta2 before slipping back */
+    double th2_rev;   /* where it broke back */
 } shoot_ctx;
 
 static double shoot(double x1, void *user)
 {
     shoot_ctx *c = user;
     const vf_params *p = c->p;
-    const double k = p->k_n_per_m, mu = p->mu, A = c->A, W = c->W, w = p->omega_rad_s;
+    const double k = p->k_n_per_m, mu = p->mu_static_forward, A = c->A, W = c->W,
+                 w = p->omega_rad_s;
     const double arg = (k * x1 + mu * c->W) / c->R;
     if (!(arg < 1.0))
         return NAN;
@@ -414,12 +437,16 @@ static double shoot(double x1, void *user)
     c->th[1] = c->th[0] + w * tau;
     c->x2 = vf_signal_value(&x, tau);
     double thr = c->th[1];
-    if (!(A * sin(thr) - k * c->x2 + mu * (W + A * cos(thr)) < 0.0)) {
-        const double cr = (k * c->x2 - mu * W) / c->R;
+    const double mub = p->mu_static_backward;
+    c->stuck_at_th2 = 0;
+    if (!(A * sin(thr) - k * c->x2 + mub * (W + A * cos(thr)) < 0.0)) {
+        const double cr = (k * c->x2 - mub * W) / (A * sqrt(1.0 + mub * mub));
         if (!(fabs(cr) < 1.0))
             return NAN;
-        thr = falling_root(c->R, c->phi, cr, c->th[1]);
+        thr = falling_root(atan(mub), cr, c->th[1]);
+        c->stuck_at_th2 = 1;
     }
+    c->th2_rev = thr;
     if (vf_phase_slip(p, -1, thr, c->x2, 0.0, &x) != VF_OK)
         return NAN;
     vf_signal_deriv(&x, &v);
@@ -430,15 +457,16 @@ static double shoot(double x1, void *user)
     return c->x3 - x1;
 }
 
-/* Returns the largest x1 for which (23) has a solution: k x1 + mu W = R. */
+/* Returns the largest x1 for which (23) has a solution: k x1 + mu_sf W = R. */
 static double shoot_init(shoot_ctx *c, const vf_params *p)
 {
+    const double mu = p->mu_static_forward;
     c->p = p;
     c->A = vf_drive_amplitude_n(p);
     c->W = vf_weight_n(p);
-    c->R = c->A * sqrt(1.0 + p->mu * p->mu);
-    c->phi = atan(p->mu);
-    return (c->R - p->mu * c->W) / p->k_n_per_m;
+    c->R = c->A * sqrt(1.0 + mu * mu);
+    c->phi = atan(mu);
+    return (c->R - mu * c->W) / p->k_n_per_m;
 }
 
 /* x3 - x1 < 0 at x1 = 0+: the exact one-cycle map with the lightest
@@ -492,7 +520,7 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
 {
     fill_nan(out, p->omega_rad_s);
     vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
-    if (rc == VF_OK && !(p->mu > 0.0))
+    if (rc == VF_OK && !(p->mu_static_forward > 0.0) && !(p->mu_static_backward > 0.0))
         rc = VF_ERR_INVALID_INPUT; /* no friction: no stick, no cycle (22)-(27) */
     /* undamped and driven at its natural frequency: no periodic particular
      * solution of (15), (19) */

@@ -1,6 +1,8 @@
 /* steady_eqs.c - residuals of the steady-state conditions (22)-(27) and of
  * the mean-force condition (31), with exact Jacobians, built from the
- * closed-form slip phases (phase.h; MODEL.md sections 4-6).
+ * closed-form slip phases (phase.h; docs/model.md sections 4-6). The break
+ * of static friction (23) uses mu_static_forward; each slip phase its
+ * direction's kinetic coefficient (phase.c).
  *
  * A phase from rest at (theta_a, x_a) in direction s is
  *   x(theta) = x_p(theta) + h(tau; C, D),  tau = (theta - theta_a) / omega,
@@ -14,7 +16,7 @@
  *   d/d omega:   through A = 2 m r omega^2 in Pc, Ps, and tau = (.) / omega.
  * Residuals (nondimensional, L = 2 m r / M):
  *   r1 = (x3 - x1)/L                                             (22)
- *   r2 = [A (sin th1 - mu cos th1) - k x1 - mu W] / A            (23)
+ *   r2 = [A (sin th1 - mu_sf cos th1) - k x1 - mu_sf W] / A      (23)
  *   r3 = (x2 - x_fwd(th2; th1, x1))/L,  r4 = v_fwd(th2)/(L omega) (24, 25)
  *   r5 = (x3 - x_rvs(th3; th2, x2))/L,  r6 = v_rvs(th3)/(L omega) (26, 27)
  *   r7 = F_mean / F_target - 1                                   (31)
@@ -172,7 +174,7 @@ static void fill6(const vf_params *p, const double *z, const eqs_state *e,
                   double *r, double *J, int ld)
 {
     const double L = e->L, A = e->A, W = e->W, w = p->omega_rad_s;
-    const double k = p->k_n_per_m, mu = p->mu;
+    const double k = p->k_n_per_m, mu = p->mu_static_forward;
     const double s1 = sin(z[3]), c1 = cos(z[3]);
     r[0] = z[2] - z[0];
     r[1] = (A * (s1 - mu * c1) - k * L * z[0] - mu * W) / A;
@@ -246,7 +248,7 @@ int vf_steady_residuals7(const vf_params *p0, double Ft, double wref,
     if (!evaluate(&p, z, VF_PE_SENS | VF_PE_INTEGRAL | VF_PE_OMEGA, &e))
         return 0;
     fill6(&p, z, &e, r, J, 7);
-    const double k = p.k_n_per_m, mu = p.mu, w = p.omega_rad_s;
+    const double k = p.k_n_per_m, mu = p.mu_static_forward, w = p.omega_rad_s;
     const double L = e.L, A = e.A, W = e.W, x1 = L * z[0];
     const double stick = VF_TWO_PI + z[3] - z[5];
     const double mean = (e.f.I + e.r.I + k * x1 * stick) / VF_TWO_PI;

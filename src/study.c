@@ -167,14 +167,14 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
         }
     }
     /* the rest of the model; a quantity validates what it uses */
-    unsigned mask = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) | VF_PARAM_BIT(VF_PARAM_r) |
-                    VF_PARAM_BIT(VF_PARAM_mu) | VF_PARAM_BIT(VF_PARAM_g);
+    unsigned mask = VF_PARAM_PLATFORM | VF_PARAM_OBJECT_FRICTION;
     vf_param_field f;
     char m2[400];
     vf_status rc = vf_params_validate(&s->params, mask, &f, m2, sizeof m2);
-    if (rc == VF_OK && s->quantity != VF_Q_ONSET && !(s->params.mu > 0.0)) {
+    if (rc == VF_OK && s->quantity != VF_Q_ONSET && !(s->params.mu_static_forward > 0.0) &&
+        !(s->params.mu_static_backward > 0.0)) {
         rc = VF_ERR_INVALID_INPUT;
-        f = VF_PARAM_mu;
+        f = VF_PARAM_MU_SF;
         vf_msg(m2, sizeof m2, "must be > 0 for a stick-slip push");
     }
     if (rc != VF_OK) {
@@ -250,12 +250,16 @@ static size_t describe(const vf_study *s, char *buf, size_t n)
         "# vibroforce %s sweep\n"
         "# study: %s, quantity %s\n"
         "# grid: %s; %ld points in %ld chains of %ld (each chain continued along %s)\n"
-        "# model: M_kg=%.17g m_kg=%.17g r_m=%.17g mu=%.17g g_m_s2=%.17g k_n_per_m=%.17g "
-        "b_n_s_per_m=%.17g object_mass_kg=%.17g omega_rad_s=%.17g (axes override these)\n"
+        "# model: M_kg=%.17g m_kg=%.17g r_m=%.17g mu_static_forward=%.17g "
+        "mu_kinetic_forward=%.17g mu_static_backward=%.17g mu_kinetic_backward=%.17g "
+        "g_m_s2=%.17g k_n_per_m=%.17g b_n_s_per_m=%.17g object_mass_kg=%.17g omega_rad_s=%.17g "
+        "object_mu_static=%.17g object_mu_kinetic=%.17g (axes override these)\n"
         "# solver: residual_tol=%.17g max_iterations=%d min_phase_rad=%.17g guesses=%u\n%s",
         VF_VERSION, s->name, vf_quantity_str(s->quantity), grid, s->points, s->chains,
-        s->chain_length, axis_names[s->order[0]], p->M_kg, p->m_kg, p->r_m, p->mu, p->g_m_s2,
-        p->k_n_per_m, p->b_n_s_per_m, p->object_mass_kg, p->omega_rad_s, o->residual_tol,
+        s->chain_length, axis_names[s->order[0]], p->M_kg, p->m_kg, p->r_m, p->mu_static_forward,
+        p->mu_kinetic_forward, p->mu_static_backward, p->mu_kinetic_backward, p->g_m_s2,
+        p->k_n_per_m, p->b_n_s_per_m, p->object_mass_kg, p->omega_rad_s, p->object_mu_static,
+        p->object_mu_kinetic, o->residual_tol,
         o->max_iterations, o->min_phase_rad, o->guesses, dline);
 }
 

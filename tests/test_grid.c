@@ -104,7 +104,7 @@ static void test_study_layout(void **st)
     vf_study_header(s, h, sizeof h);
     assert_non_null(strstr(h, "18 points in 3 chains of 6"));
     const unsigned long long id = vf_study_id(s);
-    s->params.mu = 0.49;
+    vf_params_set_mu(&s->params, 0.49);
     assert_true(vf_study_id(s) != id);
     vf_text_free(&a);
     vf_text_free(&b);

@@ -24,7 +24,7 @@ static void test_eq7_is_min_of_eq6(void **st)
     const double mus[] = {0.2, 0.5, 1.3};
     for (int c = 0; c < 3; ++c) {
         vf_params p = table1();
-        p.mu = mus[c];
+        vf_params_set_mu(&p, mus[c]);
         const double MO = 0.0035;
         double best = INFINITY, thbest = 0;
         for (int i = 1; i < 200000; ++i) {
@@ -35,10 +35,10 @@ static void test_eq7_is_min_of_eq6(void **st)
             }
         }
         assert_close(vf_omega_c_min_rad_s(&p, MO), best, 1e-9, 0);
-        assert_close(thbest, 0.5 * PI + atan(p.mu), 1e-4, 1.0);
+        assert_close(thbest, 0.5 * PI + atan(p.mu_static_forward), 1e-4, 1.0);
         vf_onset on;
         assert_int_equal(vf_onset_compute(&p, MO, &on), VF_OK);
-        assert_close(on.theta_c_min_rad, 0.5 * PI + atan(p.mu), 1e-15, 1.0);
+        assert_close(on.theta_c_min_rad, 0.5 * PI + atan(p.mu_static_forward), 1e-15, 1.0);
     }
 }
 
@@ -60,13 +60,13 @@ static void test_onset_vs_cvode(void **st)
     const double MOs[] = {0.0, 0.0, 0.002};
     for (int c = 0; c < 3; ++c) {
         vf_params p = table1();
-        p.mu = mus[c];
+        vf_params_set_mu(&p, mus[c]);
         vf_onset on;
         assert_int_equal(vf_onset_compute(&p, MOs[c], &on), VF_OK);
         const double rho = on.drive_ratio_onset;
-        assert_true(margin(rho * (1.0 - 1e-8), p.mu) > 0.0);
-        assert_true(margin(rho * (1.0 + 1e-8), p.mu) < 0.0);
-        assert_close(margin(rho, p.mu), 0.0, 1e-9, 1.0);
+        assert_true(margin(rho * (1.0 - 1e-8), p.mu_static_forward) > 0.0);
+        assert_true(margin(rho * (1.0 + 1e-8), p.mu_static_forward) < 0.0);
+        assert_close(margin(rho, p.mu_static_forward), 0.0, 1e-9, 1.0);
         /* and omega from rho */
         const double Weff = (p.M_kg + MOs[c] + 2.0 * p.m_kg) * p.g_m_s2;
         assert_close(on.omega_onset_rad_s, sqrt(rho * Weff / (2.0 * p.m_kg * p.r_m)), 1e-15, 0);
@@ -112,7 +112,7 @@ static void test_liftoff_and_heavy_object(void **st)
         assert_true(w > prev);
         prev = w;
     }
-    p.mu = 0.0;
+    vf_params_set_mu(&p, 0.0);
     assert_int_equal(vf_onset_compute(&p, 0.0, &on), VF_ERR_INVALID_INPUT);
 }
 
@@ -129,8 +129,13 @@ static void test_params_validation(void **st)
         vf_param_field expect;
     } cases[] = {
         {&p.M_kg, -0.1, VF_PARAM_M},          {&p.m_kg, 0.0, VF_PARAM_m},
-        {&p.r_m, -1e-3, VF_PARAM_r},          {&p.mu, NAN, VF_PARAM_mu},
-        {&p.mu, -0.1, VF_PARAM_mu},           {&p.g_m_s2, INFINITY, VF_PARAM_g},
+        {&p.r_m, -1e-3, VF_PARAM_r},          {&p.mu_static_forward, NAN, VF_PARAM_MU_SF},
+        {&p.mu_static_forward, -0.1, VF_PARAM_MU_SF}, {&p.g_m_s2, INFINITY, VF_PARAM_g},
+        {&p.mu_kinetic_backward, -0.1, VF_PARAM_MU_KB},
+        {&p.mu_kinetic_forward, 0.6, VF_PARAM_MU_KF}, /* above mu_static_forward = 0.5 */
+        {&p.mu_static_backward, 0.3, VF_PARAM_MU_KB}, /* kinetic 0.5 now above it */
+        {&p.object_mu_kinetic, 0.7, VF_PARAM_OBJECT_MU_K},
+        {&p.object_mu_static, NAN, VF_PARAM_OBJECT_MU_S},
         {&p.k_n_per_m, 0.0, VF_PARAM_k},      {&p.b_n_s_per_m, -1.0, VF_PARAM_b},
         {&p.object_mass_kg, -1e-3, VF_PARAM_OBJECT_MASS}, {&p.omega_rad_s, 0.0, VF_PARAM_OMEGA},
     };

@@ -39,7 +39,8 @@ static void check_phase(const vf_params *p, int dir, double theta_a, double xa,
     double t[N], num[3 * N], integ[N];
     for (int i = 0; i < N; ++i)
         t[i] = T * i / (N - 1);
-    assert_int_equal(ref_oscillator(M, b, k, -dir * p->mu * W, -dir * p->mu * A, A, w,
+    const double muk = vf_mu_kinetic(p, dir);
+    assert_int_equal(ref_oscillator(M, b, k, -dir * muk * W, -dir * muk * A, A, w,
                                     theta_a, xa, va, t, N, 1e-13, num, integ),
                      0);
     double emax[3] = {0}, smax[3] = {0}, eint = 0, sint = 0;
@@ -137,14 +138,14 @@ static void test_free_motion(void **st)
     const double A = 2.0 * p.m_kg * p.r_m * w * w, W = (M + 2.0 * p.m_kg) * p.g_m_s2;
     vf_signal x;
     const double c0 = cos(1.3), s0 = sin(1.3);
-    assert_int_equal(vf_oscillator(M, 0.0, 0.0, -p.mu * W, A * (s0 - p.mu * c0),
-                                   A * (c0 + p.mu * s0), w, -1e-3, 0.0, &x),
+    assert_int_equal(vf_oscillator(M, 0.0, 0.0, -p.mu_static_forward * W, A * (s0 - p.mu_static_forward * c0),
+                                   A * (c0 + p.mu_static_forward * s0), w, -1e-3, 0.0, &x),
                      VF_OK);
     enum { N = 101 };
     double t[N], num[3 * N];
     for (int i = 0; i < N; ++i)
         t[i] = 4.0 * PI / w * i / (N - 1);
-    ref_oscillator(M, 0.0, 0.0, -p.mu * W, -p.mu * A, A, w, 1.3, -1e-3, 0.0, t, N, 1e-13, num, NULL);
+    ref_oscillator(M, 0.0, 0.0, -p.mu_static_forward * W, -p.mu_static_forward * A, A, w, 1.3, -1e-3, 0.0, t, N, 1e-13, num, NULL);
     double dx = 0.0, vmax = 0.0;
     for (int i = 0; i < N; ++i) {
         dx = fmax(dx, fabs(num[3 * i] + 1e-3));

@@ -55,7 +55,7 @@ static void run(const vf_params *p, vf_target t, long cycles, long tail,
 static void check_mirror_below_onset(double mu)
 {
     vf_params p = needle(150.0, 0.01, 0.0);
-    p.mu = mu;
+    vf_params_set_mu(&p, mu);
     vf_onset on;
     assert_int_equal(vf_onset_compute(&p, 0.0, &on), VF_OK);
     p.omega_rad_s = on.omega_onset_rad_s * (1.0 - 2e-3);
@@ -132,7 +132,7 @@ static void test_free_platform_drift_above_onset(void **st)
 static void check_wall_vs_cvode(double k, double b, double w, double mu, long cycles)
 {
     vf_params p = needle(k, b, w);
-    p.mu = mu;
+    vf_params_set_mu(&p, mu);
     vf_sim_summary s;
     run(&p, VF_TARGET_WALL, cycles, 10, NULL, NULL, &s);
     ref_summary r;
@@ -224,7 +224,7 @@ static void test_events_located_exactly(void **st)
             continue;
         const double th = e->theta_rad, N = W + A * cos(th);
         const double net = A * sin(th) - e->force_n;
-        assert_close(fabs(net), p.mu * N, 1e-13, A);
+        assert_close(fabs(net), p.mu_static_forward * N, 1e-13, A);
         ++breaks;
     }
     assert_true(breaks > 50);

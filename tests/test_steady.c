@@ -42,7 +42,7 @@ static vf_params pt(double k, double b, double w, double mu)
     p.k_n_per_m = k;
     p.b_n_s_per_m = b;
     p.omega_rad_s = w;
-    p.mu = mu;
+    vf_params_set_mu(&p, mu);
     return p;
 }
 
@@ -268,7 +268,7 @@ static void test_degenerate_roots_rejected(void **st)
     }
     vf_tiny6_free(t);
     /* the trivial family written down directly: any x1, theta1 from (23) */
-    const double A = vf_drive_amplitude_n(&p), W = vf_weight_n(&p), mu = p.mu;
+    const double A = vf_drive_amplitude_n(&p), W = vf_weight_n(&p), mu = p.mu_static_forward;
     const double x1 = 1.234e-4;
     const double th1 = atan(mu) + asin((p.k_n_per_m * x1 + mu * W) / (A * sqrt(1 + mu * mu)));
     const double xs[3] = {x1, x1, x1}, ths[3] = {th1, th1, th1};

@@ -1,11 +1,12 @@
-/* phase.h - one slip phase of the platform against a wall (MODEL.md
+/* phase.h - one slip phase of the platform against a wall (docs/model.md
  * section 4; the paper's eqs 15-21 and Appendix A).
  *
  * During a slip in direction dir (+1 forward, -1 reverse) the deformation x
  * (the wall is at 0) obeys
- *     M x'' + b x' + k x = A sin(theta) - dir mu (W + A cos(theta)),
+ *     M x'' + b x' + k x = A sin(theta) - dir mu_k (W + A cos(theta)),
  *     theta = theta_a + omega tau,
- * in every damping regime. vf_phase_slip() gives its exact solution as a
+ * with mu_k the kinetic coefficient of that direction (mu_kinetic_forward
+ * or mu_kinetic_backward), in every damping regime. vf_phase_slip() gives its exact solution as a
  * vf_signal of tau; vf_paper_slip() evaluates the paper's printed
  * underdamped formulas (16), (17), (20), (21) with Appendix A's c1..c4,
  * corrected where the print is scrambled, for comparison.

@@ -1,5 +1,5 @@
 /* sim.h - event-driven simulation of the hybrid 1-D pushing model
- * (MODEL.md section 3; the paper's eqs 8-14): Coulomb stick-slip of the
+ * (docs/model.md section 3; the paper's eqs 8-14): Coulomb stick-slip of the
  * platform (and of a free object), a Kelvin-Voigt manipulator that only
  * pushes, contact that opens and closes. Between mode switches every
  * quantity is a closed form (vf_signal); each switch is located as the
@@ -44,6 +44,9 @@ typedef struct vf_sim_options {
     long tail_cycles;        /* the summary covers the last N (default 10) */
     int samples_per_cycle;   /* uniform trace rows per cycle (default 64; 0: events only) */
     long max_events_per_cycle; /* chattering guard (default 10000) */
+    int carry_object;        /* target none only: the platform carries the object
+                                (eq 5): inertia M + M_O, its friction mu_O M_O g
+                                added to the platform's (default 0) */
 } vf_sim_options;
 
 void vf_sim_options_default(vf_sim_options *o);

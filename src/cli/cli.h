@@ -33,14 +33,30 @@ int cli_parse_long(const char *text, long lo, long hi, long *out, char *why,
 int cli_flag_double(const char *flag, const char *text, double *out);
 int cli_flag_long(const char *flag, const char *text, long lo, long hi, long *out);
 
-/* Parameters with the origin of each value: "--k", "p.ini:4" or "default". */
+/* Where settings come from, lowest precedence first: the --params file,
+ * a study file's model sections, the flags. Within one layer the most
+ * specific setting of a field wins (params.h, vf_param_alias). */
+enum { CLI_LAYER_PARAMS = 0, CLI_LAYER_STUDY = 1, CLI_LAYER_FLAGS = 2, CLI_NLAYERS = 3 };
+
+typedef struct cli_setting {
+    int level;         /* -1: not set in this layer */
+    double value;
+    char name[40];     /* the setting that gave it: "mu-forward", "k" */
+    char origin[300];  /* "--mu-forward" or "p.ini:3: [platform] mu_forward" */
+} cli_setting;
+
+/* Parameters with the origin of each value: "--k", "p.ini:4: [manipulator]
+ * k" or "default k". */
 typedef struct cli_params {
     vf_params p;
     char origin[VF_PARAM_COUNT][300];
-    int set[VF_PARAM_COUNT];          /* given by a flag or the file */
+    char via[VF_PARAM_COUNT][40];     /* a shorthand's name when it gave the value */
+    int set[VF_PARAM_COUNT];          /* given by a flag or a file */
+    int flag_set[VF_PARAM_COUNT];     /* given by a flag */
     const char *params_path;
-    int flag_set[VF_PARAM_COUNT];
-    double flag_value[VF_PARAM_COUNT];
+    int ini_layer;                    /* the layer cli_params_ini_key records into */
+    cli_setting layer[CLI_NLAYERS][VF_PARAM_COUNT];
+    char conflict[CLI_NLAYERS][700];  /* the first conflict in a layer */
 } cli_params;
 
 /* getopt_long option codes of the shared flags */
@@ -48,10 +64,30 @@ enum {
     OPT_PARAMS = 1000,
     OPT_PARAM_FIRST, /* OPT_PARAM_FIRST + vf_param_field */
     OPT_PARAM_LAST = OPT_PARAM_FIRST + VF_PARAM_COUNT - 1,
+    OPT_ALIAS_FIRST, /* OPT_ALIAS_FIRST + index in vf_param_aliases */
+    OPT_ALIAS_LAST = OPT_ALIAS_FIRST + VF_PARAM_NALIASES - 1,
     OPT_JSON,
     OPT_HELP,
     OPT_COMMAND_FIRST = 1100 /* each command numbers its own from here */
 };
+
+/* the friction flags of the platform */
+#define CLI_FRICTION_OPTIONS                                               \
+    {"mu", required_argument, 0, OPT_ALIAS_FIRST + 0},                     \
+    {"mu-forward", required_argument, 0, OPT_ALIAS_FIRST + 1},             \
+    {"mu-backward", required_argument, 0, OPT_ALIAS_FIRST + 2},            \
+    {"mu-static", required_argument, 0, OPT_ALIAS_FIRST + 3},              \
+    {"mu-kinetic", required_argument, 0, OPT_ALIAS_FIRST + 4},             \
+    {"mu-static-forward", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_MU_SF}, \
+    {"mu-kinetic-forward", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_MU_KF}, \
+    {"mu-static-backward", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_MU_SB}, \
+    {"mu-kinetic-backward", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_MU_KB}
+
+/* the object's friction flags */
+#define CLI_OBJECT_FRICTION_OPTIONS                                        \
+    {"object-mu", required_argument, 0, OPT_ALIAS_FIRST + 5},              \
+    {"object-mu-static", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OBJECT_MU_S}, \
+    {"object-mu-kinetic", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OBJECT_MU_K}
 
 /* the platform's flags (commands where k, b, omega are axes or designed) */
 #define CLI_PLATFORM_OPTIONS                                               \
@@ -59,11 +95,12 @@ enum {
     {"M", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_M},             \
     {"m", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_m},             \
     {"r", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_r},             \
-    {"mu", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_mu},           \
+    CLI_FRICTION_OPTIONS,                                                  \
     {"g", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_g}
 
 #define CLI_PARAM_OPTIONS                                                  \
     CLI_PLATFORM_OPTIONS,                                                  \
+    CLI_OBJECT_FRICTION_OPTIONS,                                           \
     {"k", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_k},             \
     {"b", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_b},             \
     {"object-mass", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OBJECT_MASS}, \
@@ -99,7 +136,8 @@ int cli_params_check(cli_params *cp, unsigned mask);
 int cli_params_ini_key(void *user, const char *section, const char *key,
                        const char *value, const char *where, char *err, size_t n);
 
-/* The stick-slip cycle needs friction: reports and returns -1 if mu = 0. */
+/* The stick-slip cycle needs friction: reports and returns -1 if every
+ * platform coefficient is 0. */
 int cli_require_friction(const cli_params *cp);
 
 /* Reports a missing required parameter (flag or file) and returns -1 if
@@ -114,6 +152,10 @@ void cli_param_error(const cli_params *cp, vf_param_field f, const char *msg);
 int cli_getopt(int argc, char **argv, const struct option *opts,
                const char *cmd);
 
+/* Records a setting (a field's own name or a shorthand) into a layer. */
+void cli_params_record(cli_params *cp, int layer, const char *name, double value,
+                       const char *origin);
+
 /* Minimal JSON writer: one object on one line. */
 typedef struct cli_json {
     FILE *f;
@@ -125,6 +167,8 @@ void cli_json_int(cli_json *j, const char *key, long v);
 void cli_json_str(cli_json *j, const char *key, const char *v);
 void cli_json_bool(cli_json *j, const char *key, int v);
 void cli_json_end(cli_json *j);
+/* Every model parameter under its column name (M_kg, mu_static_forward...). */
+void cli_json_model(cli_json *j, const vf_params *p);
 
 /* Exit code for a computed status. */
 int cli_exit_for(vf_status s);

@@ -94,13 +94,24 @@ int cli_flag_long(const char *flag, const char *text, long lo, long hi, long *ou
 
 const char cli_params_help[] =
     "Model parameters (SI units; defaults are the paper's Tables I and II):\n"
-    "      --params FILE      INI file with [platform] M m r mu g omega,\n"
-    "                         [manipulator] k b, [object] mass; flags override it\n"
+    "      --params FILE      INI file with [platform] M m r g omega and the friction\n"
+    "                         keys, [manipulator] k b, [object] mass mu_static\n"
+    "                         mu_kinetic; flags override it\n"
     "      --M KG             platform mass (0.12)\n"
     "      --m KG             imbalance mass of one of the two motors (0.00021)\n"
     "      --r M              eccentricity (0.00177)\n"
-    "      --mu MU            Coulomb coefficient (0.5)\n"
     "      --g M_S2           gravity (9.81)\n"
+    "      --mu MU            every friction coefficient, the object's included (0.5)\n"
+    "      --mu-forward MU, --mu-backward MU\n"
+    "                         static and kinetic coefficient of one direction\n"
+    "      --mu-static MU, --mu-kinetic MU\n"
+    "                         one kind of coefficient, both directions\n"
+    "      --mu-static-forward, --mu-kinetic-forward, --mu-static-backward,\n"
+    "      --mu-kinetic-backward MU\n"
+    "                         one coefficient; 0 <= kinetic <= static in each\n"
+    "                         direction; the most specific setting wins\n"
+    "      --object-mu MU, --object-mu-static MU, --object-mu-kinetic MU\n"
+    "                         the object's own friction (default: the --mu value)\n"
     "      --k N_PER_M        manipulator stiffness (2.5e6)\n"
     "      --b N_S_PER_M      manipulator damping (200)\n"
     "      --omega RAD_S      motor speed (900)\n"
@@ -112,8 +123,53 @@ void cli_params_init(cli_params *cp)
 {
     memset(cp, 0, sizeof *cp);
     vf_params_default(&cp->p);
-    for (int i = 0; i < VF_PARAM_COUNT; ++i)
+    for (int i = 0; i < VF_PARAM_COUNT; ++i) {
         snprintf(cp->origin[i], sizeof cp->origin[i], "default %s", vf_param_name((vf_param_field)i));
+        for (int l = 0; l < CLI_NLAYERS; ++l)
+            cp->layer[l][i].level = -1;
+    }
+}
+
+/* the fields and the level of a setting's name */
+static int setting_of(const char *name, unsigned *fields, int *level)
+{
+    const vf_param_alias *a = vf_param_alias_find(name);
+    if (a) {
+        *fields = a->fields;
+        *level = a->level;
+        return 1;
+    }
+    const vf_param_field f = vf_param_from_name(name);
+    if (f == VF_PARAM_NONE)
+        return 0;
+    *fields = VF_PARAM_BIT(f);
+    *level = 2;
+    return 1;
+}
+
+void cli_params_record(cli_params *cp, int layer, const char *name, double value,
+                       const char *origin)
+{
+    unsigned fields;
+    int level;
+    if (!setting_of(name, &fields, &level))
+        return;
+    for (int f = 0; f < VF_PARAM_COUNT; ++f) {
+        if (!(fields & VF_PARAM_BIT(f)))
+            continue;
+        cli_setting *s = &cp->layer[layer][f];
+        if (s->level > level)
+            continue;
+        if (s->level == level && strcmp(s->name, name) != 0 && !cp->conflict[layer][0])
+            snprintf(cp->conflict[layer], sizeof cp->conflict[layer],
+                     "%s and %s both set %s: set it on its own (--%s) to say which",
+                     s->origin, origin, vf_param_name((vf_param_field)f),
+                     vf_param_name((vf_param_field)f));
+        s->level = level;
+        s->value = value;
+        snprintf(s->name, sizeof s->name, "%s", name);
+        snprintf(s->origin, sizeof s->origin, "%s", origin);
+    }
 }
 
 int cli_params_option(cli_params *cp, int opt, const char *arg)
@@ -122,77 +178,73 @@ int cli_params_option(cli_params *cp, int opt, const char *arg)
         cp->params_path = arg;
         return 1;
     }
-    if (opt >= OPT_PARAM_FIRST && opt <= OPT_PARAM_LAST) {
-        const int f = opt - OPT_PARAM_FIRST;
-        double v;
-        if (cli_flag_double(vf_param_name((vf_param_field)f), arg, &v) != 0)
-            return -1;
-        cp->flag_set[f] = 1;
-        cp->flag_value[f] = v;
-        return 1;
-    }
-    return 0;
+    const char *name = NULL;
+    if (opt >= OPT_PARAM_FIRST && opt <= OPT_PARAM_LAST)
+        name = vf_param_name((vf_param_field)(opt - OPT_PARAM_FIRST));
+    else if (opt >= OPT_ALIAS_FIRST && opt <= OPT_ALIAS_LAST)
+        name = vf_param_aliases[opt - OPT_ALIAS_FIRST].name;
+    if (!name)
+        return 0;
+    double v;
+    if (cli_flag_double(name, arg, &v) != 0)
+        return -1;
+    char origin[64];
+    snprintf(origin, sizeof origin, "--%s", name);
+    cli_params_record(cp, CLI_LAYER_FLAGS, name, v, origin);
+    return 1;
 }
 
-static double *field_ptr(vf_params *p, vf_param_field f)
-{
-    switch (f) {
-    case VF_PARAM_M: return &p->M_kg;
-    case VF_PARAM_m: return &p->m_kg;
-    case VF_PARAM_r: return &p->r_m;
-    case VF_PARAM_mu: return &p->mu;
-    case VF_PARAM_g: return &p->g_m_s2;
-    case VF_PARAM_k: return &p->k_n_per_m;
-    case VF_PARAM_b: return &p->b_n_s_per_m;
-    case VF_PARAM_OBJECT_MASS: return &p->object_mass_kg;
-    case VF_PARAM_OMEGA: return &p->omega_rad_s;
-    default: return NULL;
-    }
-}
-
-/* INI key of each field, by section */
-static const char *const platform_keys[] = {"M", "m", "r", "mu", "g", "omega", NULL};
+/* INI keys of each section: every field and shorthand of that section */
+static const char *const platform_keys[] = {
+    "M", "m", "r", "g", "omega", "mu", "mu_forward", "mu_backward", "mu_static", "mu_kinetic",
+    "mu_static_forward", "mu_kinetic_forward", "mu_static_backward", "mu_kinetic_backward",
+    NULL};
 static const char *const manipulator_keys[] = {"k", "b", NULL};
-static const char *const object_keys[] = {"mass", NULL};
+static const char *const object_keys[] = {"mass", "mu", "mu_static", "mu_kinetic", NULL};
 const cli_ini_section cli_param_sections[3] = {
     {"platform", platform_keys},
     {"manipulator", manipulator_keys},
     {"object", object_keys},
 };
 
-static vf_param_field field_of(const char *section, const char *key)
+/* the setting name ("mu-forward", "object-mass") of an INI key */
+static const char *setting_of_key(const char *section, const char *key)
 {
-    if (strcmp(section, "object") == 0 && strcmp(key, "mass") == 0)
-        return VF_PARAM_OBJECT_MASS;
     for (int i = 0; i < VF_PARAM_COUNT; ++i)
-        if (strcmp(vf_param_name((vf_param_field)i), key) == 0)
-            return (vf_param_field)i;
-    return VF_PARAM_NONE;
+        if (strcmp(vf_param_section((vf_param_field)i), section) == 0 &&
+            strcmp(vf_param_key((vf_param_field)i), key) == 0)
+            return vf_param_name((vf_param_field)i);
+    for (int i = 0; i < VF_PARAM_NALIASES; ++i)
+        if (strcmp(vf_param_aliases[i].section, section) == 0 &&
+            strcmp(vf_param_aliases[i].ini_key, key) == 0)
+            return vf_param_aliases[i].name;
+    return NULL;
 }
 
 int cli_params_ini_key(void *user, const char *section, const char *key,
                        const char *value, const char *where, char *err, size_t n)
 {
     cli_params *cp = user;
-    const vf_param_field f = field_of(section, key);
+    const char *name = setting_of_key(section, key);
     double v;
-    if (f == VF_PARAM_NONE)
+    if (!name)
         return -1;
     if (cli_parse_double(value, &v, err, n) != 0)
         return -1;
-    *field_ptr(&cp->p, f) = v;
-    cp->set[f] = 1;
-    snprintf(cp->origin[f], sizeof cp->origin[f], "%s: [%s] %s", where, section, key);
+    char origin[300];
+    snprintf(origin, sizeof origin, "%.240s: [%s] %s", where, section, key);
+    cli_params_record(cp, cp->ini_layer, name, v, origin);
     return 0;
 }
 
 void cli_param_error(const cli_params *cp, vf_param_field f, const char *msg)
 {
     const char *o = cp->origin[f];
-    if (cp->flag_set[f])
-        cli_error("--%s: %s", vf_param_name(f), msg);
-    else if (strncmp(o, "default", 7) == 0)
+    const char *via = cp->via[f];
+    if (strncmp(o, "default", 7) == 0)
         cli_error("%s: %s (set it with --%s)", o, msg, vf_param_name(f));
+    else if (via[0])
+        cli_error("%s: %s %s", o, vf_param_name(f), msg);
     else
         cli_error("%s: %s", o, msg);
 }
@@ -201,18 +253,32 @@ int cli_params_load(cli_params *cp)
 {
     if (cp->params_path) {
         char err[1024];
+        cp->ini_layer = CLI_LAYER_PARAMS;
         if (cli_ini_load("params file", cp->params_path, cli_param_sections, 3, cli_params_ini_key,
                          cp, err, sizeof err) != 0) {
             cli_error("%s", err);
             return -1;
         }
+        cp->params_path = NULL; /* loaded once */
     }
+    for (int l = 0; l < CLI_NLAYERS; ++l)
+        if (cp->conflict[l][0]) {
+            cli_error("%s", cp->conflict[l]);
+            return -1;
+        }
     for (int f = 0; f < VF_PARAM_COUNT; ++f) {
-        if (!cp->flag_set[f])
-            continue;
-        *field_ptr(&cp->p, (vf_param_field)f) = cp->flag_value[f];
-        cp->set[f] = 1;
-        snprintf(cp->origin[f], sizeof cp->origin[f], "--%s", vf_param_name((vf_param_field)f));
+        for (int l = CLI_NLAYERS - 1; l >= 0; --l) {
+            const cli_setting *s = &cp->layer[l][f];
+            if (s->level < 0)
+                continue;
+            vf_param_set(&cp->p, (vf_param_field)f, s->value);
+            cp->set[f] = 1;
+            cp->flag_set[f] = l == CLI_LAYER_FLAGS;
+            snprintf(cp->origin[f], sizeof cp->origin[f], "%s", s->origin);
+            snprintf(cp->via[f], sizeof cp->via[f], "%s",
+                     strcmp(s->name, vf_param_name((vf_param_field)f)) ? s->name : "");
+            break;
+        }
     }
     return 0;
 }
@@ -270,9 +336,10 @@ int cli_no_positionals(int argc, char **argv, const char *cmd)
 
 int cli_require_friction(const cli_params *cp)
 {
-    if (cp->p.mu > 0.0)
+    if (cp->p.mu_static_forward > 0.0 || cp->p.mu_static_backward > 0.0)
         return 0;
-    cli_param_error(cp, VF_PARAM_mu, "must be > 0: without friction there is no stick-slip cycle");
+    cli_error("%s: must be > 0: without friction there is no stick-slip cycle",
+              cp->origin[VF_PARAM_MU_SF]);
     return -1;
 }
 
@@ -281,11 +348,8 @@ int cli_params_require(const cli_params *cp, unsigned required)
     for (int f = 0; f < VF_PARAM_COUNT; ++f) {
         if ((required & VF_PARAM_BIT(f)) && !cp->set[f]) {
             cli_error("missing required flag --%s (or [%s] %s in --params)",
-                      vf_param_name((vf_param_field)f),
-                      f == VF_PARAM_k || f == VF_PARAM_b ? "manipulator"
-                      : f == VF_PARAM_OBJECT_MASS        ? "object"
-                                                         : "platform",
-                      f == VF_PARAM_OBJECT_MASS ? "mass" : vf_param_name((vf_param_field)f));
+                      vf_param_name((vf_param_field)f), vf_param_section((vf_param_field)f),
+                      vf_param_key((vf_param_field)f));
             return -1;
         }
     }
@@ -356,6 +420,12 @@ void cli_json_bool(cli_json *j, const char *k, int v)
 void cli_json_end(cli_json *j)
 {
     fputs("}\n", j->f);
+}
+
+void cli_json_model(cli_json *j, const vf_params *p)
+{
+    for (int f = 0; f < VF_PARAM_COUNT; ++f)
+        cli_json_num(j, vf_param_column((vf_param_field)f), vf_param_get(p, (vf_param_field)f));
 }
 
 int cli_exit_for(vf_status s)

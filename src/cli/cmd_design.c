@@ -36,7 +36,8 @@ static const char help[] =
     "      --global               an ISRES search before the local ones\n"
     "      --starts N             local searches (6)\n"
     "      --threads N            threads for the starts (all cores; same result)\n"
-    "      --params FILE, --M, --m, --r, --mu, --g   the platform, as elsewhere\n"
+    "      --params FILE, --M, --m, --r, --g, --mu and the friction flags\n"
+    "                         the platform, as elsewhere\n"
     "      --json                 print the result as one JSON object\n"
     "      --help                 show this help\n";
 
@@ -120,7 +121,7 @@ int cmd_design(int argc, char **argv)
         return EXIT_BAD_INPUT;
     }
     const unsigned mask = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
-                          VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_mu) |
+                          VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_FRICTION |
                           VF_PARAM_BIT(VF_PARAM_g);
     if (cli_params_finish(&cp, mask) != 0 || cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;

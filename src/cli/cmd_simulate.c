@@ -139,8 +139,10 @@ int cmd_simulate(int argc, char **argv)
         const vf_params *p = &cp.p;
         fprintf(af.f,
                 "# vibroforce %s simulate: target=%s gap_m=%.17g cycles=%ld samples_per_cycle=%d\n"
-                "# M_kg=%.17g m_kg=%.17g r_m=%.17g mu=%.17g g_m_s2=%.17g k_n_per_m=%.17g "
-                "b_n_s_per_m=%.17g object_mass_kg=%.17g omega_rad_s=%.17g\n"
+                "# M_kg=%.17g m_kg=%.17g r_m=%.17g mu_static_forward=%.17g "
+                "mu_kinetic_forward=%.17g mu_static_backward=%.17g mu_kinetic_backward=%.17g "
+                "g_m_s2=%.17g k_n_per_m=%.17g b_n_s_per_m=%.17g object_mass_kg=%.17g "
+                "omega_rad_s=%.17g object_mu_static=%.17g object_mu_kinetic=%.17g\n"
                 "# platform_mode, object_mode: -1 reverse slip, 0 stick, 1 forward slip; "
                 "contact: 1 while the manipulator transmits force. Rows at every mode "
                 "switch and at uniform samples.\n"
@@ -148,8 +150,10 @@ int cmd_simulate(int argc, char **argv)
                 "deformation_m,force_n,platform_mode,object_mode,contact\n",
                 VF_VERSION,
                 o.target == VF_TARGET_WALL ? "wall" : (o.target == VF_TARGET_OBJECT ? "object" : "none"),
-                o.gap_m, o.cycles, o.samples_per_cycle, p->M_kg, p->m_kg, p->r_m, p->mu,
-                p->g_m_s2, p->k_n_per_m, p->b_n_s_per_m, p->object_mass_kg, p->omega_rad_s);
+                o.gap_m, o.cycles, o.samples_per_cycle, p->M_kg, p->m_kg, p->r_m,
+                p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
+                p->mu_kinetic_backward, p->g_m_s2, p->k_n_per_m, p->b_n_s_per_m,
+                p->object_mass_kg, p->omega_rad_s, p->object_mu_static, p->object_mu_kinetic);
     }
     vf_sim_summary s;
     trace_out to = {out_path ? af.f : NULL, trace_cycles > 0 ? o.cycles - trace_cycles : 0};
@@ -180,6 +184,7 @@ int cmd_simulate(int argc, char **argv)
         cli_json_int(&j, "contacts_made", s.contacts_made);
         cli_json_num(&j, "impacts_per_s", s.impacts_per_s);
         cli_json_num(&j, "drift_per_cycle_m", s.drift_per_cycle_m);
+        cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else {
         printf("simulated %ld cycles (%.6g s) against %s; summary of the last %ld cycles:\n",

@@ -32,7 +32,8 @@ static const char help[] =
     "                         vibroforce merge)\n"
     "      --name NAME        the study's name when there is no --study file\n"
     "      --quiet            no progress on stderr\n"
-    "      --params FILE, --M, --m, --r, --mu, --g   the model, as elsewhere\n"
+    "      --params FILE, --M, --m, --r, --g, --mu and the friction flags\n"
+    "                         the model, as elsewhere\n"
     "      --help             show this help\n\n"
     "Interrupting (SIGINT, SIGTERM) finishes the rows in flight and exits 130 / 143;\n"
     "--resume then gives the same bytes as an uninterrupted run.\n";
@@ -124,6 +125,7 @@ int cmd_sweep(int argc, char **argv)
 {
     static const struct option opts[] = {
         CLI_PLATFORM_OPTIONS,
+        CLI_OBJECT_FRICTION_OPTIONS,
         {"study", required_argument, 0, OPT_STUDY},
         {"quantity", required_argument, 0, OPT_QUANTITY},
         {"k", required_argument, 0, OPT_AXIS_FIRST + VF_AX_K},
@@ -216,12 +218,14 @@ int cmd_sweep(int argc, char **argv)
         const char *pp = cp.params_path;
         cp.params_path = NULL;
         char err[1024];
+        cp.ini_layer = CLI_LAYER_PARAMS;
         if (cli_ini_load("params file", pp, cli_param_sections, 3, cli_params_ini_key, &cp, err,
                          sizeof err) != 0) {
             cli_error("%s", err);
             goto done;
         }
     }
+    cp.ini_layer = CLI_LAYER_STUDY;
     if (study_path) {
         const cli_ini_section secs[] = {
             {"study", study_keys},           {"grid", grid_keys},

@@ -1,7 +1,9 @@
 /* hybrid_ref.c - TEST-ONLY numerical integration of the hybrid model and
  * of single phases with SUNDIALS CVODE; see hybrid_ref.h. Written from the
  * equations of motion (eqs 8-14 of the paper, MODEL.md section 3), not from
- * the library's closed forms. */
+ * the library's closed forms. The friction law is that of docs/model.md
+ * section 2: static coefficients for breaking away, kinetic ones while
+ * slipping, each of its direction; the object has its own pair. */
 #include "hybrid_ref.h"
 
 #include <cvode/cvode.h>
@@ -14,7 +16,9 @@
 #define PI 3.14159265358979323846
 
 typedef struct {
-    double M, MO, k, b, mu, g, w, A, W;
+    double M, MO, k, b, g, w, A, W;
+    double mus_f, muk_f, mus_b, muk_b, omus, omuk; /* the friction law */
+    double Mi, carry_s, carry_k; /* free platform's inertia, carried object's friction */
     ref_target target;
     int mM, mO, contact; /* platform/object mode -1 0 1, contact 0/1 */
     int nroots, kinds[8];
@@ -36,11 +40,15 @@ static int rhs(sunrealtype t, N_Vector yv, N_Vector dv, void *ud)
     const double th = c->w * t;
     const double F = force(c, y);
     const double fx = c->A * sin(th), N = c->W + c->A * cos(th);
+    /* kinetic friction against the direction of motion */
+    const double fric = c->mM > 0 ? c->muk_f * N + c->carry_k
+                        : c->mM < 0 ? -(c->muk_b * N + c->carry_k)
+                                    : 0.0;
     d[0] = c->mM ? y[1] : 0.0;
-    d[1] = c->mM ? (fx - F - c->mM * c->mu * N) / c->M : 0.0;
+    d[1] = c->mM ? (fx - F - fric) / c->Mi : 0.0;
     if (c->target == REF_OBJECT && c->mO) {
         d[2] = y[3];
-        d[3] = (F - c->mO * c->mu * c->MO * c->g) / c->MO;
+        d[3] = (F - c->mO * c->omuk * c->MO * c->g) / c->MO;
     } else {
         d[2] = 0.0;
         d[3] = 0.0;
@@ -62,10 +70,10 @@ static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *ud)
     for (int i = 0; i < c->nroots; ++i) {
         switch (c->kinds[i]) {
         case K_PSTOP: g[i] = y[1]; break;
-        case K_PBREAK_F: g[i] = c->mu * N - (fx - F); break;
-        case K_PBREAK_R: g[i] = (fx - F) + c->mu * N; break;
+        case K_PBREAK_F: g[i] = c->mus_f * N + c->carry_s - (fx - F); break;
+        case K_PBREAK_R: g[i] = (fx - F) + c->mus_b * N + c->carry_s; break;
         case K_OSTOP: g[i] = y[3]; break;
-        case K_OBREAK: g[i] = c->mu * c->MO * c->g - F; break;
+        case K_OBREAK: g[i] = c->omus * c->MO * c->g - F; break;
         case K_LOSS: g[i] = Fc; break;
         case K_MAKE: g[i] = y[0] - y[2]; break;
         case K_REENGAGE: g[i] = Fc; break;
@@ -98,7 +106,7 @@ static void setup_roots(hctx *c, const double *y, int *dirs)
             dirs[n++] = -1;
         }
     }
-    if (c->target != REF_NONE) {
+    if (c->target != REF_NONE && c->target != REF_CARRY) {
         if (c->contact) {
             c->kinds[n] = K_LOSS;
             dirs[n++] = -1;
@@ -118,7 +126,7 @@ static void setup_roots(hctx *c, const double *y, int *dirs)
 static int platform_at_rest(const hctx *c, double th, double F)
 {
     const double net = c->A * sin(th) - F, N = c->W + c->A * cos(th);
-    return net > c->mu * N ? 1 : (net < -c->mu * N ? -1 : 0);
+    return net > c->mus_f * N + c->carry_s ? 1 : (net < -c->mus_b * N - c->carry_s ? -1 : 0);
 }
 
 void ref_simulate(const vf_params *p, ref_target target, double gap, long cycles,
@@ -131,12 +139,20 @@ void ref_simulate(const vf_params *p, ref_target target, double gap, long cycles
     c.MO = p->object_mass_kg;
     c.k = p->k_n_per_m;
     c.b = p->b_n_s_per_m;
-    c.mu = p->mu;
+    c.mus_f = p->mu_static_forward;
+    c.muk_f = p->mu_kinetic_forward;
+    c.mus_b = p->mu_static_backward;
+    c.muk_b = p->mu_kinetic_backward;
+    c.omus = p->object_mu_static;
+    c.omuk = p->object_mu_kinetic;
     c.g = p->g_m_s2;
     c.w = p->omega_rad_s;
     c.A = 2.0 * p->m_kg * p->r_m * c.w * c.w;
     c.W = (p->M_kg + 2.0 * p->m_kg) * p->g_m_s2;
     c.target = target;
+    c.Mi = target == REF_CARRY ? c.M + c.MO : c.M;
+    c.carry_s = target == REF_CARRY ? c.omus * c.MO * c.g : 0.0;
+    c.carry_k = target == REF_CARRY ? c.omuk * c.MO * c.g : 0.0;
     c.mM = 0;
     c.mO = 0;
     c.contact = 0;
@@ -212,7 +228,7 @@ void ref_simulate(const vf_params *p, ref_target target, double gap, long cycles
             case K_OSTOP: {
                 yd[3] = 0.0;
                 const double F = force(&c, yd);
-                c.mO = F > c.mu * c.MO * c.g ? 1 : 0;
+                c.mO = F > c.omus * c.MO * c.g ? 1 : 0;
                 ev = 3;
                 break;
             }
@@ -240,11 +256,12 @@ void ref_simulate(const vf_params *p, ref_target target, double gap, long cycles
                     c.mM = m2;
             }
             if (c.target == REF_OBJECT && kind != K_OBREAK && kind != K_OSTOP && c.mO == 0 &&
-                force(&c, yd) > c.mu * c.MO * c.g)
+                force(&c, yd) > c.omus * c.MO * c.g)
                 c.mO = 1;
             /* touching (d = 0) and starting to move in: CVODE does not report
              * a root function that is exactly 0 where it is re-initialised */
-            if (c.target != REF_NONE && !c.contact && yd[0] - yd[2] == 0.0 &&
+            if (c.target != REF_NONE && c.target != REF_CARRY && !c.contact &&
+                yd[0] - yd[2] == 0.0 &&
                 yd[1] - yd[3] == 0.0 && (c.mM > 0 || c.mO < 0)) {
                 c.contact = 1;
             }

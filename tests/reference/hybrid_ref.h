@@ -1,5 +1,5 @@
 /* hybrid_ref.h - TEST-ONLY reference for the hybrid model of MODEL.md
- * section 3: the equations of motion integrated numerically by SUNDIALS
+ * section 3 (docs/model.md): the equations of motion integrated numerically by SUNDIALS
  * CVODE (Adams, Newton, rtol 1e-12) with CVODE's own root finding for every
  * mode switch. It shares no code with src/sim.c or src/signal.c, so it is
  * an independent check of the closed forms and the event logic. */
@@ -8,7 +8,9 @@
 
 #include "vibroforce/params.h"
 
-typedef enum { REF_WALL = 0, REF_OBJECT = 1, REF_NONE = 2 } ref_target;
+/* REF_CARRY: the free platform carrying the object (eq 5): inertia
+ * M + M_O, the object's friction mu_O M_O g added to the platform's. */
+typedef enum { REF_WALL = 0, REF_OBJECT = 1, REF_NONE = 2, REF_CARRY = 3 } ref_target;
 
 typedef struct ref_event {
     double t_s, theta_rad; /* absolute */
