@@ -46,6 +46,7 @@ lib_sources = files(
   'src/atomic_file.c',
   'src/steady_eqs.c',
   'src/steady.c',
+  'src/cycle.c',
   'src/inverse.c',
   'src/flexure.c',
   'src/grid.c',

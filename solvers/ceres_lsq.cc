@@ -14,6 +14,7 @@
 #include <ceres/ceres.h>
 #include <ceres/tiny_solver.h>
 
+
 #include <new>
 
 #include "lsq.h"
@@ -32,6 +33,22 @@ struct Tiny6Function {
 };
 
 typedef ceres::TinySolver<Tiny6Function> Tiny6Solver;
+
+struct TinyNFunction {
+    typedef double Scalar;
+    enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = Eigen::Dynamic };
+    int n;
+    vf_lsq_fn f;
+    void *user;
+    int NumResiduals() const { return n; }
+    int NumParameters() const { return n; }
+    bool operator()(const double *x, double *r, double *J) const
+    {
+        return f(user, x, r, J) != 0;
+    }
+};
+
+typedef ceres::TinySolver<TinyNFunction> TinyNSolver;
 
 class CFunctionCost : public ceres::CostFunction {
   public:
@@ -100,6 +117,52 @@ extern "C" void vf_tiny6_solve(vf_tiny6 *s, vf_lsq_fn f, void *user, double x[6]
     out->initial_cost = sum.initial_cost;
     out->final_cost = sum.final_cost;
     out->converged = sum.status != Tiny6Solver::HIT_MAX_ITERATIONS;
+}
+
+struct vf_tinyn {
+    TinyNSolver solver;
+};
+
+extern "C" vf_tinyn *vf_tinyn_new(void)
+{
+    return new (std::nothrow) vf_tinyn();
+}
+
+extern "C" void vf_tinyn_free(vf_tinyn *s)
+{
+    delete s;
+}
+
+extern "C" void vf_tinyn_solve(vf_tinyn *s, int n, vf_lsq_fn f, void *user, double *x,
+                               const vf_lsq_options *o, vf_lsq_summary *out)
+{
+    out->iterations = 0;
+    out->initial_cost = out->final_cost = -1.0;
+    out->converged = 0;
+    if (n < 1 || n > VF_TINYN_MAX)
+        return;
+    try {
+        TinyNFunction fn{n, f, user};
+        TinyNSolver &solver = s->solver;
+        solver.options.max_num_iterations = o->max_iterations;
+        solver.options.cost_threshold = o->cost_threshold;
+        solver.options.parameter_tolerance = o->parameter_tolerance;
+        solver.options.gradient_tolerance = o->gradient_tolerance;
+        solver.options.initial_trust_region_radius = o->initial_trust_region_radius;
+        solver.options.function_tolerance = 0.0;
+        TinyNSolver::Parameters p(n);
+        for (int i = 0; i < n; ++i)
+            p[i] = x[i];
+        const TinyNSolver::Summary &sum = solver.Solve(fn, &p);
+        for (int i = 0; i < n; ++i)
+            x[i] = p[i];
+        out->iterations = sum.iterations;
+        out->initial_cost = sum.initial_cost;
+        out->final_cost = sum.final_cost;
+        out->converged = sum.status != TinyNSolver::HIT_MAX_ITERATIONS;
+    } catch (...) {
+        out->converged = 0;
+    }
 }
 
 extern "C" void vf_ceres_solve(int n, vf_lsq_fn f, void *user, double *x,

@@ -39,6 +39,17 @@ void vf_tiny6_free(vf_tiny6 *s); /* accepts NULL */
 void vf_tiny6_solve(vf_tiny6 *s, vf_lsq_fn f, void *user, double x[6],
                     const vf_lsq_options *o, vf_lsq_summary *out);
 
+/* The same for n residuals in n unknowns, n <= VF_TINYN_MAX, sized at
+ * run time: memory is allocated on the first solve of a size and reused
+ * while the size stays (the periodic orbits of cycle.c: 2 unknowns per
+ * phase). */
+#define VF_TINYN_MAX 32
+typedef struct vf_tinyn vf_tinyn;
+vf_tinyn *vf_tinyn_new(void);
+void vf_tinyn_free(vf_tinyn *s); /* accepts NULL */
+void vf_tinyn_solve(vf_tinyn *s, int n, vf_lsq_fn f, void *user, double *x,
+                    const vf_lsq_options *o, vf_lsq_summary *out);
+
 /* The full ceres::Solver (Levenberg-Marquardt, DENSE_QR) for an n x n
  * system, n <= 8: used for the 7-unknown augmented system of eq 31. */
 void vf_ceres_solve(int n, vf_lsq_fn f, void *user, double *x,

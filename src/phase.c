@@ -41,6 +41,15 @@ vf_status vf_phase_slip(const vf_params *p, int dir, double theta_a,
                          Fc, Fs, p->omega_rad_s, x_a, v_a, x);
 }
 
+void vf_phase_force_signal(const vf_params *p, const vf_signal *x, vf_signal *F)
+{
+    vf_signal v;
+    vf_signal_deriv(x, &v);
+    vf_signal_zero(F, x->alpha_1_s, x->wn2_1_s2, x->omega_rad_s);
+    vf_signal_axpy(p->k_n_per_m, x, F);
+    vf_signal_axpy(p->b_n_s_per_m, &v, F);
+}
+
 void vf_phase_at(const vf_signal *x, double omega, double theta_a,
                  double theta, vf_kinematics *out)
 {

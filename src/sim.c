@@ -34,6 +34,8 @@ void vf_sim_options_default(vf_sim_options *o)
     o->samples_per_cycle = 64;
     o->max_events_per_cycle = 10000;
     o->carry_object = 0;
+    o->start_theta_rad = 0.0;
+    o->start_deformation_m = 0.0;
 }
 
 const char *vf_sim_event_str(vf_sim_event e)
@@ -328,7 +330,10 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
     if (!(o->gap_m >= 0.0) || !isfinite(o->gap_m) || o->cycles < 1 ||
         o->tail_cycles < 1 || o->tail_cycles > o->cycles ||
         o->samples_per_cycle < 0 || o->samples_per_cycle > 1000000 ||
-        o->max_events_per_cycle < 1 ||
+        o->max_events_per_cycle < 1 || !(o->start_theta_rad >= 0.0) ||
+        !isfinite(o->start_theta_rad) || !(o->start_deformation_m >= 0.0) ||
+        !isfinite(o->start_deformation_m) ||
+        (o->start_deformation_m > 0.0 && (o->gap_m != 0.0 || o->target == VF_TARGET_NONE)) ||
         (o->target == VF_TARGET_OBJECT && !(p->object_mass_kg > 0.0)) ||
         (o->target != VF_TARGET_WALL && o->target != VF_TARGET_OBJECT &&
          o->target != VF_TARGET_NONE))
@@ -360,7 +365,13 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
 
     const double T = VF_TWO_PI / m.w;
     state st = {-o->gap_m, 0.0, 0.0, 0.0, 0, 0, 0};
-    st.mM = classify_platform(&m, 0.0, 0.0);
+    double phi = fmod(o->start_theta_rad, VF_TWO_PI);
+    if (o->start_deformation_m > 0.0) {
+        st.xM = o->start_deformation_m;
+        st.contact = 1;
+    }
+    st.mM = classify_platform(&m, phi, contact_force(&m, &st));
+    st.mO = classify_object(&m, contact_force(&m, &st));
 
     vf_sim_summary sum = {0};
     sum.force_min_n = INFINITY;
@@ -372,14 +383,14 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
 
     vf_sim_row row;
     if (cb) {
-        fill_row(&m, &st, 0, 0.0, VF_EV_START, &row);
+        fill_row(&m, &st, 0, phi, VF_EV_START, &row);
         if (cb(user, &row))
             return VF_ERR_INTERRUPTED;
     }
     const int spc = o->samples_per_cycle;
-    int sample_i = 0;
+    /* the first uniform sample at or after the starting angle */
+    int sample_i = spc > 0 ? (int)ceil(phi / (VF_TWO_PI / spc)) : 0;
     long cycle = 0, events_this_cycle = 0, zero_run = 0;
-    double phi = 0.0;
     watch wl[8];
     while (cycle < o->cycles) {
         vf_signal xM, xO;

@@ -25,10 +25,12 @@
 #include "vibroforce/steady.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "../solvers/lsq.h"
+#include "cycle.h"
 #include "internal.h"
 #include "root1d.h"
 #include "steady_eqs.h"
@@ -55,6 +57,7 @@ typedef struct {
 
 struct vf_steady_workspace {
     vf_tiny6 *tiny;
+    vf_tinyn *tinyn; /* the periodic orbits of other shapes (cycle.c) */
     double onset_key[8]; /* M, m, r, g and the friction of the cached onset */
     double onset_rad_s;
     soft_table soft;
@@ -66,7 +69,10 @@ vf_steady_workspace *vf_steady_workspace_new(void)
     if (!ws)
         return NULL;
     ws->tiny = vf_tiny6_new();
-    if (!ws->tiny) {
+    ws->tinyn = vf_tinyn_new();
+    if (!ws->tiny || !ws->tinyn) {
+        vf_tiny6_free(ws->tiny);
+        vf_tinyn_free(ws->tinyn);
         free(ws);
         return NULL;
     }
@@ -79,6 +85,7 @@ void vf_steady_workspace_free(vf_steady_workspace *ws)
     if (!ws)
         return;
     vf_tiny6_free(ws->tiny);
+    vf_tinyn_free(ws->tinyn);
     free(ws);
 }
 
@@ -95,33 +102,17 @@ double vf_steady_onset_rad_s(vf_steady_workspace *ws, const vf_params *p)
     return ws->onset_rad_s;
 }
 
-static void fill_nan(vf_steady *out, double omega)
+const char *vf_stability_str(vf_stability s)
 {
-    out->x1_m = out->x2_m = out->x3_m = NAN;
-    out->theta1_rad = out->theta2_rad = out->theta3_rad = NAN;
-    out->force_mean_n = out->force_mean_eq30_n = NAN;
-    out->force_min_n = out->force_max_n = out->ripple = NAN;
-    out->residual_norm = NAN;
-    out->iterations = 0;
-    out->omega_rad_s = omega;
+    return s == VF_STABLE ? "stable" : (s == VF_UNSTABLE ? "unstable" : "unknown");
 }
 
 /* ---- certification -------------------------------------------------- */
 
-/* F = k x + b x' of a phase signal */
-static void force_signal(const vf_params *p, const vf_signal *x, vf_signal *F)
-{
-    vf_signal v;
-    vf_signal_deriv(x, &v);
-    vf_signal_zero(F, x->alpha_1_s, x->wn2_1_s2, x->omega_rad_s);
-    vf_signal_axpy(p->k_n_per_m, x, F);
-    vf_signal_axpy(p->b_n_s_per_m, &v, F);
-}
-
 vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
                             const double xs[3], const double ths[3], vf_steady *out)
 {
-    fill_nan(out, p->omega_rad_s);
+    vf_steady_clear(out, p->omega_rad_s);
     vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
     if (rc != VF_OK)
         return out->status = rc;
@@ -135,6 +126,15 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     out->theta1_rad = th1;
     out->theta2_rad = th2;
     out->theta3_rad = th3;
+    /* the cycle: forward slip, reverse slip, stick */
+    const vf_cycle paper = {3, {1, -1, 0}, {th1, th2, th3}, {x1, x2, x3}};
+    out->nphases = 3;
+    for (int i = 0; i < 3; ++i) {
+        out->phase[i].mode = paper.mode[i];
+        out->phase[i].theta_rad = paper.theta[i];
+        out->phase[i].x_m = paper.x[i];
+    }
+    memcpy(out->cycle_shape, "stick-fwd-rev", sizeof "stick-fwd-rev");
     const double L = vf_steady_length_scale(p);
     const double z[6] = {x1 / L, x2 / L, x3 / L, th1, th2, th3};
     double r[6];
@@ -152,8 +152,8 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     if (vf_phase_slip(p, 1, th1, x1, 0.0, &xf) != VF_OK ||
         vf_phase_slip(p, -1, th2, x2, 0.0, &xr) != VF_OK)
         return out->status = VF_ERR_RESONANCE;
-    force_signal(p, &xf, &Ff);
-    force_signal(p, &xr, &Fr);
+    vf_phase_force_signal(p, &xf, &Ff);
+    vf_phase_force_signal(p, &xr, &Fr);
     vf_signal_deriv(&xf, &vf);
     vf_signal_deriv(&xr, &vr);
     const double tau2 = (th2 - th1) / w, tau3 = (th3 - th2) / w;
@@ -209,15 +209,36 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
      * v >= 0 and x >= x1 > 0 already) */
     if (vf_signal_first_crossing(&Fr, 1.0, tau3, &root))
         return out->status = VF_ERR_DETACHES;
-    (void)x3;
+    /* the invariants of a certified push */
+    if (!(isfinite(out->force_mean_n) && isfinite(out->force_min_n) &&
+          isfinite(out->force_max_n) && out->force_min_n > 0.0 &&
+          out->force_min_n <= out->force_mean_n && out->force_mean_n <= out->force_max_n))
+        return out->status = VF_ERR_NOT_CONVERGED;
     return out->status = VF_OK;
 }
 
 /* ---- Ceres ----------------------------------------------------------- */
 
+/* the residual function, keeping the last Jacobian it computed: at the
+ * end of a solve it is the Jacobian at the solution, which gives the
+ * orbit's stability and error estimate for free */
+typedef struct {
+    const vf_params *p;
+    double z[6], r[6], J[36];
+    int have;
+} paper_ctx;
+
 static int residual_cb(void *user, const double *z, double *r, double *J)
 {
-    return vf_steady_residuals6((const vf_params *)user, z, r, J);
+    paper_ctx *c = user;
+    const int ok = vf_steady_residuals6(c->p, z, r, J);
+    if (ok && J) {
+        memcpy(c->z, z, sizeof c->z);
+        memcpy(c->r, r, sizeof c->r);
+        memcpy(c->J, J, sizeof c->J);
+        c->have = 1;
+    }
+    return ok;
 }
 
 static vf_status solve_from_z(vf_steady_workspace *ws, const vf_params *p,
@@ -234,11 +255,29 @@ static vf_status solve_from_z(vf_steady_workspace *ws, const vf_params *p,
      * Gauss-Newton and let rejected steps raise the damping */
     lo.initial_trust_region_radius = 1e12;
     vf_lsq_summary sum;
-    vf_tiny6_solve(ws->tiny, residual_cb, (void *)p, z, &lo, &sum);
+    paper_ctx ctx;
+    ctx.p = p;
+    ctx.have = 0;
+    vf_tiny6_solve(ws->tiny, residual_cb, &ctx, z, &lo, &sum);
+
     const double L = vf_steady_length_scale(p);
     const double xs[3] = {z[0] * L, z[1] * L, z[2] * L}, ths[3] = {z[3], z[4], z[5]};
     vf_steady_certify(p, o, xs, ths, out);
     out->iterations = sum.iterations;
+    if (out->status == VF_OK) {
+        if (!ctx.have || memcmp(ctx.z, z, sizeof ctx.z) != 0) {
+            memcpy(ctx.z, z, sizeof ctx.z);
+            ctx.have = vf_steady_residuals6(p, z, ctx.r, ctx.J);
+        }
+        vf_cycle c;
+        if (ctx.have && vf_cycle_from_steady(out, &c)) {
+            vf_cycle_layout l;
+            vf_cycle_layout_paper(&l);
+            double fl[6];
+            vf_cycle_residual_floor(p, &c, &l, fl);
+            vf_cycle_stability(&l, ctx.J, ctx.r, fl, ctx.z, 0, out);
+        }
+    }
     return out->status;
 }
 
@@ -479,10 +518,19 @@ static int shoot_retreats(const vf_params *p)
     return !isnan(f) && f < 0.0;
 }
 
+/* A root of the shooting map: the start of (22)-(27) and, where the
+ * platform stuck at theta2 before slipping back, the four-phase cycle it
+ * really is (forward, stick, reverse, stick). */
+typedef struct {
+    double z[6];
+    vf_cycle cyc;
+    int paper; /* no stick at theta2: the paper's shape */
+} shoot_root;
+
 /* Roots of x3(x1) - x1, scanned from small x1 up. The map jumps where the
  * cycle changes branch (at theta2 the platform sticks instead of slipping
  * back), so a sign change is a root only if the map is small there. */
-static int guess_shooting(const vf_params *p, double zs[][6], int max)
+static int guess_shooting(const vf_params *p, shoot_root *roots, int max)
 {
     shoot_ctx c;
     const double xmax = shoot_init(&c, p);
@@ -499,13 +547,19 @@ static int guess_shooting(const vf_params *p, double zs[][6], int max)
             double x1;
             if (vf_brent(shoot, &c, xa, xb, fa, fb, 1e-13, 0.0, 200, &x1) == 0 &&
                 fabs(shoot(x1, &c)) <= 1e-9 * xmax) {
-                double *z = zs[found++];
+                shoot_root *rt = &roots[found++];
+                double *z = rt->z;
                 z[0] = x1 / L;
                 z[1] = c.x2 / L;
                 z[2] = c.x3 / L;
                 z[3] = c.th[0];
                 z[4] = c.th[1];
                 z[5] = c.th[2];
+                rt->paper = !c.stuck_at_th2;
+                const vf_cycle four = {4, {1, 0, -1, 0},
+                                       {c.th[0], c.th[1], c.th2_rev, c.th[2]},
+                                       {x1, c.x2, c.x2, c.x3}};
+                rt->cyc = four;
             }
         }
         xa = xb;
@@ -518,7 +572,7 @@ static int guess_shooting(const vf_params *p, double zs[][6], int max)
 
 static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady *out)
 {
-    fill_nan(out, p->omega_rad_s);
+    vf_steady_clear(out, p->omega_rad_s);
     vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
     if (rc == VF_OK && !(p->mu_static_forward > 0.0) && !(p->mu_static_backward > 0.0))
         rc = VF_ERR_INVALID_INPUT; /* no friction: no stick, no cycle (22)-(27) */
@@ -548,8 +602,56 @@ static void consider(vf_steady *out, const vf_steady *trial, int *have)
     *have = 1;
 }
 
+/* A cycle of any shape from the simulator: from rest at (theta0, x0),
+ * simulate a few cycles, solve the sequence of the last one with Ceres
+ * and certify; if that does not certify (the motion has not settled),
+ * carry on from where it stopped, for ten and then a hundred times as
+ * long. Returns 1 with a certified *out; 0 otherwise, *lost set if the
+ * simulated tip lost contact. */
+static int discover(vf_steady_workspace *ws, const vf_params *p, const vf_steady_options *o,
+                    double theta0, double x0, vf_steady *out, int *have, int *lost)
+{
+    *lost = 0;
+    long cycles = 24;
+    for (int stage = 0; stage < 3; ++stage, cycles *= 10) {
+        vf_cycle c;
+        const int r = vf_cycle_discover(p, theta0, x0, cycles, &c, lost);
+        if (r <= 0)
+            return 0;
+        vf_cycle start = c;
+        vf_steady trial;
+        if (vf_cycle_solve(ws->tinyn, p, o, &c, &trial) == VF_OK) {
+            *out = trial;
+            *have = 1;
+            return 1;
+        }
+        consider(out, &trial, have);
+        /* the next stage goes on from the last boundary seen (v = 0) */
+        theta0 = start.theta[0];
+        x0 = start.x[0];
+    }
+    return 0;
+}
+
+/* where a discovery starts when nothing better is known: the best rejected
+ * root if it is in contact, else a static preload of half the drive */
+static void discovery_start(const vf_params *p, const vf_steady *best, double *th, double *x)
+{
+    if (isfinite(best->theta1_rad) && best->x1_m > 0.0 && isfinite(best->x1_m)) {
+        *th = best->theta1_rad;
+        *x = best->x1_m;
+    } else {
+        *th = 0.5 * VF_PI;
+        *x = 0.5 * vf_drive_amplitude_n(p) / p->k_n_per_m;
+    }
+}
+
+/* The paper's shape from the soft-spring and shooting guesses, then every
+ * other shape: the four-phase cycles the shooting met, then the simulator
+ * from the warm guess `g` (if any) and from the best rejected root. */
 static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
-                      const vf_steady_options *o, vf_steady *out, int have)
+                      const vf_steady_options *o, const vf_steady *g, vf_steady *out,
+                      int have)
 {
     double z[6];
     vf_steady trial;
@@ -559,16 +661,18 @@ static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
         if (out->status == VF_OK)
             return VF_OK;
     }
-    double zs[3][6];
-    const int nz = (o->guesses & VF_GUESS_SHOOT) ? guess_shooting(p, zs, 3) : 0;
+    shoot_root roots[3];
+    const int nz = (o->guesses & VF_GUESS_SHOOT) ? guess_shooting(p, roots, 3) : 0;
     for (int i = 0; i < nz; ++i) {
-        solve_from_z(ws, p, o, zs[i], &trial);
+        if (!roots[i].paper)
+            continue;
+        solve_from_z(ws, p, o, roots[i].z, &trial);
         consider(out, &trial, &have);
         if (out->status == VF_OK)
             return VF_OK;
     }
     if (!have) {
-        fill_nan(out, p->omega_rad_s);
+        vf_steady_clear(out, p->omega_rad_s);
         out->status = VF_ERR_NOT_CONVERGED;
     }
     /* No certified cycle. If even the lightest contact (x1 -> 0+) ends the
@@ -576,8 +680,35 @@ static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
      * starts, and no attached cycle exists: that is a physical answer, not
      * a solver failure (the shooting scan above found no root either), and
      * it outranks whatever check a spurious root of (22)-(27) failed. */
-    if ((o->guesses & VF_GUESS_SHOOT) && out->status != VF_OK && nz == 0 && shoot_retreats(p))
+    if ((o->guesses & VF_GUESS_SHOOT) && nz == 0 && shoot_retreats(p)) {
         out->status = VF_ERR_DETACHES;
+        return out->status;
+    }
+    /* other shapes */
+    for (int i = 0; i < nz; ++i) {
+        if (roots[i].paper)
+            continue;
+        vf_cycle c = roots[i].cyc;
+        if (vf_cycle_solve(ws->tinyn, p, o, &c, &trial) == VF_OK) {
+            *out = trial;
+            return VF_OK;
+        }
+        consider(out, &trial, &have);
+    }
+    if (o->guesses & VF_GUESS_DISCOVER) {
+        int lost = 0;
+        const vf_steady best = *out;
+        if (g && g->nphases >= 2 && isfinite(g->phase[0].x_m) && g->phase[0].x_m > 0.0 &&
+            discover(ws, p, o, g->phase[0].theta_rad, g->phase[0].x_m, out, &have, &lost))
+            return VF_OK;
+        double th0, x0;
+        discovery_start(p, &best, &th0, &x0);
+        if (discover(ws, p, o, th0, x0, out, &have, &lost))
+            return VF_OK;
+        /* the simulated push lets go: no attached cycle to be found there */
+        if (lost && out->status != VF_OK)
+            out->status = VF_ERR_DETACHES;
+    }
     return out->status;
 }
 
@@ -586,7 +717,7 @@ vf_status vf_steady_solve(vf_steady_workspace *ws, const vf_params *p,
 {
     if (precheck(ws, p, out) != VF_OK)
         return out->status;
-    return cold(ws, p, o, out, 0);
+    return cold(ws, p, o, NULL, out, 0);
 }
 
 vf_status vf_steady_solve_from(vf_steady_workspace *ws, const vf_params *p,
@@ -595,16 +726,27 @@ vf_status vf_steady_solve_from(vf_steady_workspace *ws, const vf_params *p,
 {
     if (precheck(ws, p, out) != VF_OK)
         return out->status;
-    const double L = vf_steady_length_scale(p);
-    double z[6] = {g->x1_m / L, g->x2_m / L, g->x3_m / L,
-                   g->theta1_rad, g->theta2_rad, g->theta3_rad};
     int have = 0;
-    if ((o->guesses & VF_GUESS_WARM) && isfinite(z[0]) && isfinite(z[3]) &&
-        isfinite(z[4]) && isfinite(z[5])) {
-        solve_from_z(ws, p, o, z, out);
-        have = 1;
-        if (out->status == VF_OK)
-            return VF_OK;
+    if (o->guesses & VF_GUESS_WARM) {
+        vf_cycle c;
+        const int paper = g->nphases == 3 && strcmp(g->cycle_shape, "stick-fwd-rev") == 0;
+        if (!paper && vf_cycle_from_steady(g, &c)) {
+            /* the neighbour's shape, with its sequence fixed */
+            vf_cycle_solve(ws->tinyn, p, o, &c, out);
+            have = 1;
+            if (out->status == VF_OK)
+                return VF_OK;
+        } else {
+            const double L = vf_steady_length_scale(p);
+            double z[6] = {g->x1_m / L, g->x2_m / L, g->x3_m / L,
+                           g->theta1_rad, g->theta2_rad, g->theta3_rad};
+            if (isfinite(z[0]) && isfinite(z[3]) && isfinite(z[4]) && isfinite(z[5])) {
+                solve_from_z(ws, p, o, z, out);
+                have = 1;
+                if (out->status == VF_OK)
+                    return VF_OK;
+            }
+        }
     }
-    return cold(ws, p, o, out, have);
+    return cold(ws, p, o, g, out, have);
 }

@@ -304,9 +304,12 @@ static void test_failure_statuses(void **st)
     vf_simulate(&p, &o, NULL, NULL, &sum);
     assert_true(sum.tail_contacts_made > 0 && sum.force_min_n == 0.0);
     /* low friction, high speed: the platform never sticks (the simulator
-     * shows forward and reverse slips back to back) */
+     * shows forward and reverse slips back to back): not the paper's cycle,
+     * but a periodic push all the same (test_cycle.c checks it against the
+     * simulator) */
     p = pt(10.0, 0.01, 1200.0, 0.3);
-    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_NO_STICK);
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+    assert_string_equal(s.cycle_shape, "fwd-rev");
     /* a perturbed true root is not at tolerance */
     p = pt(300.0, 0.02, 1120.0, 0.5);
     vf_steady_solve(ws, &p, &opt, &s);

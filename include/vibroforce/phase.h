@@ -35,6 +35,9 @@ const char *vf_damping_str(vf_damping d);
 vf_status vf_phase_slip(const vf_params *p, int dir, double theta_a_rad,
                         double x_a_m, double v_a_m_s, vf_signal *x_of_tau);
 
+/* The candidate contact force F = k x + b x' of a phase signal x. */
+void vf_phase_force_signal(const vf_params *p, const vf_signal *x_of_tau, vf_signal *F);
+
 /* Deformation, velocity and acceleration at absolute angle theta. */
 typedef struct vf_kinematics {
     double x_m, v_m_s, a_m_s2;

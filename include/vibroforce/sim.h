@@ -44,6 +44,9 @@ typedef struct vf_sim_options {
     long tail_cycles;        /* the summary covers the last N (default 10) */
     int samples_per_cycle;   /* uniform trace rows per cycle (default 64; 0: events only) */
     long max_events_per_cycle; /* chattering guard (default 10000) */
+    double start_theta_rad;  /* motor angle at t = 0 (default 0) */
+    double start_deformation_m; /* > 0: start at rest pressed this far into the target,
+                                   in contact (then gap_m must be 0; default 0) */
     int carry_object;        /* target none only: the platform carries the object
                                 (eq 5): inertia M + M_O, its friction mu_O M_O g
                                 added to the platform's (default 0) */

@@ -379,9 +379,14 @@ void cli_json_begin(cli_json *j, FILE *f)
     fputc('{', f);
 }
 
-static void key(cli_json *j, const char *k)
+void cli_json_key(cli_json *j, const char *k)
 {
     fprintf(j->f, "%s\"%s\": ", j->n++ ? ", " : "", k);
+}
+
+static void key(cli_json *j, const char *k)
+{
+    cli_json_key(j, k);
 }
 
 void cli_json_num(cli_json *j, const char *k, double v)

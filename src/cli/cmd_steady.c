@@ -100,6 +100,8 @@ int cmd_steady(int argc, char **argv)
         cli_json_num(&j, "omega_rad_s", cp.p.omega_rad_s);
         cli_json_str(&j, "damping", vf_damping_str(vf_damping_of(&cp.p)));
         cli_json_num(&j, "omega_onset_rad_s", onset);
+        cli_json_cycle(&j, &s);
+        cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else {
         printf("steady state against a wall: k = %g N/m, b = %g N s/m, omega = %g rad/s (%s)\n",

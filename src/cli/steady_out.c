@@ -2,6 +2,7 @@
 #include "steady_out.h"
 
 #include <math.h>
+#include <string.h>
 
 void cli_json_steady(cli_json *j, const vf_steady *s)
 {
@@ -26,6 +27,32 @@ void cli_json_steady_fields(cli_json *j, const vf_steady *s)
     cli_json_int(j, "iterations", s->iterations);
 }
 
+static const char *mode_name(int m)
+{
+    return m > 0 ? "fwd" : (m < 0 ? "rev" : "stick");
+}
+
+void cli_json_cycle(cli_json *j, const vf_steady *s)
+{
+    cli_json_str(j, "cycle_shape", s->cycle_shape);
+    cli_json_str(j, "stability", vf_stability_str(s->stability));
+    cli_json_num(j, "return_map_slope", s->return_map_slope);
+    cli_json_num(j, "x1_rel_error_est", s->x1_rel_error_est);
+    cli_json_key(j, "phases");
+    fputc('[', j->f);
+    for (int i = 0; i < s->nphases; ++i) {
+        cli_json e;
+        if (i)
+            fputs(", ", j->f);
+        cli_json_begin(&e, j->f);
+        cli_json_str(&e, "mode", mode_name(s->phase[i].mode));
+        cli_json_num(&e, "theta_rad", s->phase[i].theta_rad);
+        cli_json_num(&e, "x_m", s->phase[i].x_m);
+        fputc('}', j->f);
+    }
+    fputc(']', j->f);
+}
+
 void cli_print_steady(FILE *f, const vf_steady *s, int in)
 {
     const double deg = 180.0 / 3.14159265358979323846;
@@ -45,4 +72,21 @@ void cli_print_steady(FILE *f, const vf_steady *s, int in)
             s->force_max_n, 100.0 * s->ripple);
     fprintf(f, "%*sresidual norm     %.2e after %d iterations\n", in, "", s->residual_norm,
             s->iterations);
+    if (s->nphases > 0) {
+        fprintf(f, "%*scycle             %s", in, "", s->cycle_shape);
+        if (s->stability != VF_STABILITY_UNKNOWN)
+            fprintf(f, ", %s (return map slope %.6g)", vf_stability_str(s->stability),
+                    s->return_map_slope);
+        fputc('\n', f);
+        if (s->nphases != 3 || strcmp(s->cycle_shape, "stick-fwd-rev") != 0)
+            for (int i = 0; i < s->nphases; ++i)
+                fprintf(f, "%*s  %-6s from %.9f rad at x = %.9e m\n", in, "",
+                        mode_name(s->phase[i].mode), s->phase[i].theta_rad, s->phase[i].x_m);
+    }
+    if (s->status == VF_OK && isfinite(s->x1_rel_error_est) &&
+        (s->x1_rel_error_est > 1e-9 || fabs(fabs(s->return_map_slope) - 1.0) < 1e-3))
+        fprintf(f, "%*sx1 error est.     %.2g relative (the return map slope is %s1: "
+                   "the cycle is ill-conditioned)\n",
+                in, "", s->x1_rel_error_est,
+                fabs(fabs(s->return_map_slope) - 1.0) < 1e-3 ? "within 1e-3 of " : "close to ");
 }

@@ -11,6 +11,9 @@
 void cli_json_steady(cli_json *j, const vf_steady *s);
 /* The same without the status (for outputs that have their own). */
 void cli_json_steady_fields(cli_json *j, const vf_steady *s);
+/* The cycle: cycle_shape, stability, return_map_slope, x1_rel_error_est
+ * and the phases as an array of {mode, theta_rad, x_m}. */
+void cli_json_cycle(cli_json *j, const vf_steady *s);
 /* A readable block; `indent` spaces before each line. */
 void cli_print_steady(FILE *f, const vf_steady *s, int indent);
 
