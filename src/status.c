@@ -26,6 +26,7 @@ static const status_row rows[] = {
     {VF_ERR_STICK_VIOLATED, "stick_violated", "static friction cannot hold the platform during the stick interval"},
     {VF_ERR_NO_REVERSE_SLIP, "no_reverse_slip", "at theta2 the platform sticks instead of slipping back"},
     {VF_ERR_FALLING_SIDE, "falling_side", "slip onset (23) solved on its falling side"},
+    {VF_ERR_STATIC_PUSH, "static_push", "backward friction never breaks: the platform ratchets forward until the manipulator force reaches the forward breakaway limit A sqrt(1 + mu_sf^2) - mu_sf W, then stays stuck pushing with at least that force (no slipping cycle)"},
     {VF_ERR_NO_STICK, "no_stick", "the platform never sticks (theta3 >= theta1 + 2 pi): the cycle assumed by eqs 22-27 does not exist"},
     {VF_ERR_FORCE_UNREACHABLE, "force_unreachable", "no speed below lift-off gives that mean force"},
     {VF_ERR_FORCE_BELOW_ONSET, "force_below_onset", "that mean force would need a speed below the locomotion onset"},

@@ -583,6 +583,21 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
         rc = VF_ERR_RESONANCE;
     if (rc == VF_OK && !(p->omega_rad_s > vf_steady_onset_rad_s(ws, p)))
         rc = VF_ERR_BELOW_ONSET;
+    /* The spring force at which the drive can just break forward, F_f, and
+     * above which it breaks backward somewhere in the cycle, F_b. If
+     * F_f <= F_b, no deformation the forward ratchet reaches lets the
+     * platform slip back: every slip is forward and adds to x until the
+     * force reaches F_f, and the platform then stays stuck. (With a single
+     * coefficient F_f > F_b above omega_c_min, so the paper's model never
+     * gets here.) */
+    if (rc == VF_OK) {
+        const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p);
+        const double muf = p->mu_static_forward, mub = p->mu_static_backward;
+        const double Ff = A * sqrt(1.0 + muf * muf) - muf * W;
+        const double Fb = mub * W - A * sqrt(1.0 + mub * mub);
+        if (Ff > 0.0 && Ff <= Fb)
+            rc = VF_ERR_STATIC_PUSH;
+    }
     return out->status = rc;
 }
 

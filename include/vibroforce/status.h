@@ -32,6 +32,9 @@ typedef enum vf_status {
     VF_ERR_FALLING_SIDE = -17,    /* (23) solved on its falling side: friction was broken earlier */
     VF_ERR_NO_STICK = -18,        /* theta3 >= theta1 + 2 pi: the platform never sticks, so the
                                      assumed cycle (Fig. 10) does not exist */
+    VF_ERR_STATIC_PUSH = -19,     /* backward friction never breaks: the platform only slips
+                                     forward, ratchets the manipulator up to its forward
+                                     breakaway limit and then stays stuck (no slipping cycle) */
 
     /* inverse questions */
     VF_ERR_FORCE_UNREACHABLE = -20, /* no speed below lift-off gives that mean force */
