@@ -24,6 +24,7 @@
 #include <string.h>
 
 #include "../solvers/lsq.h"
+#include "root1d.h"
 #include "steady_eqs.h"
 
 /* One step of the k_c search: solve at k from the certified neighbour and
@@ -97,6 +98,132 @@ vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p0,
     return out->status = VF_OK;
 }
 
+typedef struct {
+    const vf_params *p;
+    double F, wref;
+} aug_ctx;
+
+static int aug_cb(void *user, const double *z, double *r, double *J)
+{
+    const aug_ctx *c = user;
+    return vf_steady_residuals7(c->p, c->F, c->wref, z, r, J);
+}
+
+/* Certified solves along omega, each continued from the last certified one:
+ * the "branch" that a speed's neighbour belongs to. */
+typedef struct {
+    vf_steady_workspace *ws;
+    const vf_steady_options *o;
+    vf_params p;
+    vf_steady last; /* the last certified state */
+    double F;       /* the target */
+} walk;
+
+static vf_status walk_to(walk *wk, double omega, vf_steady *out)
+{
+    wk->p.omega_rad_s = omega;
+    const vf_status rc = vf_steady_solve_from(wk->ws, &wk->p, wk->o, &wk->last, out);
+    if (rc == VF_OK)
+        wk->last = *out;
+    return rc;
+}
+
+/* The lowest certified speed of the branch of `ok` (at w_ok) above the
+ * uncertified speed w_bad < w_ok, by bisection to 1e-12 relative with
+ * every solve continued from the certified side. */
+static void branch_edge(walk *wk, double w_bad, double w_ok, const vf_steady *ok,
+                        double *w_edge, vf_steady *edge)
+{
+    wk->last = *ok;
+    *edge = *ok;
+    for (int it = 0; it < 60 && w_ok - w_bad > 1e-12 * w_ok; ++it) {
+        const double w = 0.5 * (w_bad + w_ok);
+        vf_steady t;
+        if (walk_to(wk, w, &t) == VF_OK) {
+            w_ok = w;
+            *edge = t;
+        } else {
+            w_bad = w;
+            wk->last = *edge;
+        }
+    }
+    *w_edge = w_ok;
+}
+
+typedef struct {
+    walk *wk;
+    double F;
+} force_ctx;
+
+/* F_mean(omega) - F on a certified branch; NaN off it */
+static double force_gap(double w, void *user)
+{
+    force_ctx *c = user;
+    vf_steady t;
+    if (walk_to(c->wk, w, &t) != VF_OK)
+        return NAN;
+    return t.force_mean_n - c->F;
+}
+
+/* The speed in [wa, wb] (a certified branch, F between its ends) with mean
+ * force F: eq 31 added to (22)-(27) with omega as the seventh unknown for
+ * the paper's shape, else (or if that does not certify) Brent's method on
+ * the certified mean force, each solve continued along the branch. */
+static vf_status solve_bracket(walk *wk, double wa, const vf_steady *a, double wb,
+                               const vf_steady *b, vf_omega_result *out)
+{
+    const double F = wk->F;
+    const double fr = (F - a->force_mean_n) / (b->force_mean_n - a->force_mean_n);
+    const vf_steady *g = fr < 0.5 ? a : b;
+    vf_params q = wk->p;
+    const double L = vf_steady_length_scale(&q), wref = g->omega_rad_s;
+    if (g->nphases == 3 && strcmp(g->cycle_shape, "stick-fwd-rev") == 0) {
+        double z[7] = {g->x1_m / L, g->x2_m / L, g->x3_m / L, g->theta1_rad,
+                       g->theta2_rad, g->theta3_rad, (wa + fr * (wb - wa)) / wref};
+        aug_ctx ctx = {&q, F, wref};
+        vf_lsq_options lo_;
+        lo_.max_iterations = 100;
+        lo_.cost_threshold = 0.0;
+        lo_.parameter_tolerance = 1e-15;
+        lo_.gradient_tolerance = 1e-30;
+        lo_.initial_trust_region_radius = 1e8;
+        vf_lsq_summary sum;
+        vf_ceres_solve(7, aug_cb, &ctx, z, &lo_, &sum);
+        out->iterations = sum.iterations;
+        q.omega_rad_s = z[6] * wref;
+        const double xs[3] = {z[0] * L, z[1] * L, z[2] * L}, ths[3] = {z[3], z[4], z[5]};
+        vf_steady_certify(&q, wk->o, xs, ths, &out->state);
+        out->state.iterations = sum.iterations;
+        if (out->state.status == VF_OK && fabs(out->state.force_mean_n / F - 1.0) <= 1e-9 &&
+            q.omega_rad_s >= wa * (1.0 - 1e-12) && q.omega_rad_s <= wb * (1.0 + 1e-12)) {
+            /* the stability and error estimate of that state */
+            vf_steady t;
+            wk->last = out->state;
+            if (walk_to(wk, q.omega_rad_s, &t) == VF_OK && t.nphases == 3) {
+                out->state.return_map_slope = t.return_map_slope;
+                out->state.stability = t.stability;
+                out->state.x1_rel_error_est = t.x1_rel_error_est;
+            }
+            out->omega_rad_s = q.omega_rad_s;
+            return out->status = VF_OK;
+        }
+    }
+    force_ctx fc = {wk, F};
+    wk->last = *a;
+    double w;
+    const int rc = vf_brent(force_gap, &fc, wa, wb, a->force_mean_n - F, b->force_mean_n - F,
+                            1e-13, 0.0, 100, &w);
+    if (rc != 0 && rc != -2)
+        return out->status = VF_ERR_NOT_CONVERGED;
+    vf_steady t;
+    if (walk_to(wk, w, &t) != VF_OK || !(fabs(t.force_mean_n / F - 1.0) <= 1e-9))
+        return out->status = VF_ERR_NOT_CONVERGED;
+    out->state = t;
+    out->omega_rad_s = w;
+    out->iterations = t.iterations;
+    return out->status = VF_OK;
+}
+
 vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
                                 const vf_steady_options *o, vf_omega_scan *scan)
 {
@@ -110,6 +237,7 @@ vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
     const double lo = vf_steady_onset_rad_s(ws, &q), hi = vf_omega_liftoff_rad_s(&q);
     if (!(lo < hi))
         return VF_ERR_NO_LOCOMOTION;
+    scan->onset_rad_s = lo;
     const int n = VF_OMEGA_SCAN_N;
     vf_steady prev;
     int have = 0;
@@ -129,18 +257,18 @@ vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
         }
     }
     scan->n = n;
+    /* the lower edge of every branch that starts between scan points */
+    walk wk = {ws, o, q, scan->state[0], 0.0};
+    for (int i = 0; i < n; ++i) {
+        scan->edge_rad_s[i] = NAN;
+        if (scan->state[i].status != VF_OK || (i > 0 && scan->state[i - 1].status == VF_OK))
+            continue;
+        wk.p = q;
+        const double below = i > 0 ? scan->omega_rad_s[i - 1] : lo;
+        branch_edge(&wk, below, scan->omega_rad_s[i], &scan->state[i], &scan->edge_rad_s[i],
+                    &scan->edge[i]);
+    }
     return VF_OK;
-}
-
-typedef struct {
-    const vf_params *p;
-    double F, wref;
-} aug_ctx;
-
-static int aug_cb(void *user, const double *z, double *r, double *J)
-{
-    const aug_ctx *c = user;
-    return vf_steady_residuals7(c->p, c->F, c->wref, z, r, J);
 }
 
 vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
@@ -152,63 +280,45 @@ vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
     out->state.status = VF_ERR_NOT_CONVERGED;
     if (!(F > 0.0) || !isfinite(F) || scan->n < 2)
         return out->status = VF_ERR_INVALID_INPUT;
-    int first_ok = -1, last_ok = -1;
+    walk wk = {ws, o, scan->p, scan->state[0], F};
     double fmax = -INFINITY;
+    int any_ok = 0;
+    for (int i = 0; i < scan->n; ++i)
+        if (scan->state[i].status == VF_OK) {
+            fmax = fmax > scan->state[i].force_mean_n ? fmax : scan->state[i].force_mean_n;
+            any_ok = 1;
+        }
+    if (!any_ok)
+        return out->status = VF_ERR_DETACHES;
+    /* Walk up the scan. Each run of certified speeds is a branch; its
+     * lowest certified speed is the scan's edge (between scan points) or
+     * the previous scan point; the target is looked for from there up. */
+    double w_low = NAN; /* the lowest certified speed of any branch */
     for (int i = 0; i < scan->n; ++i) {
         const vf_steady *s = &scan->state[i];
+        const double w = scan->omega_rad_s[i];
         if (s->status != VF_OK)
             continue;
-        if (first_ok < 0)
-            first_ok = i;
-        last_ok = i;
-        fmax = fmax > s->force_mean_n ? fmax : s->force_mean_n;
-    }
-    if (first_ok < 0)
-        return out->status = VF_ERR_DETACHES;
-    /* the first bracket between consecutive certified speeds */
-    int lo = -1;
-    for (int i = first_ok; i < last_ok; ++i) {
-        const vf_steady *a = &scan->state[i], *b = &scan->state[i + 1];
-        if (a->status == VF_OK && b->status == VF_OK &&
-            (a->force_mean_n - F) * (b->force_mean_n - F) <= 0.0) {
-            lo = i;
-            break;
+        double wa;
+        const vf_steady *a;
+        if (i > 0 && scan->state[i - 1].status == VF_OK) {
+            wa = scan->omega_rad_s[i - 1];
+            a = &scan->state[i - 1];
+        } else {
+            wa = scan->edge_rad_s[i];
+            a = &scan->edge[i];
+            if (isnan(w_low) || wa < w_low)
+                w_low = wa;
         }
+        if ((a->force_mean_n - F) * (s->force_mean_n - F) <= 0.0 && a->status == VF_OK)
+            return solve_bracket(&wk, wa, a, w, s, out);
     }
-    if (lo < 0) {
-        if (F > fmax)
-            return out->status = VF_ERR_FORCE_UNREACHABLE;
-        if (F < scan->state[first_ok].force_mean_n)
-            return out->status = first_ok == 0 ? VF_ERR_FORCE_BELOW_ONSET : VF_ERR_DETACHES;
-        return out->status = VF_ERR_NOT_CONVERGED; /* crossed only across a rejected speed */
-    }
-    const vf_steady *a = &scan->state[lo], *b = &scan->state[lo + 1];
-    const double wa = scan->omega_rad_s[lo], wb = scan->omega_rad_s[lo + 1];
-    const double fr = (F - a->force_mean_n) / (b->force_mean_n - a->force_mean_n);
-    const vf_steady *g = fr < 0.5 ? a : b;
-    vf_params q = scan->p;
-    const double L = vf_steady_length_scale(&q), wref = g->omega_rad_s;
-    double z[7] = {g->x1_m / L, g->x2_m / L, g->x3_m / L, g->theta1_rad,
-                   g->theta2_rad, g->theta3_rad, (wa + fr * (wb - wa)) / wref};
-    aug_ctx ctx = {&scan->p, F, wref};
-    vf_lsq_options lo_;
-    lo_.max_iterations = 100;
-    lo_.cost_threshold = 0.0;
-    lo_.parameter_tolerance = 1e-15;
-    lo_.gradient_tolerance = 1e-30;
-    lo_.initial_trust_region_radius = 1e8;
-    vf_lsq_summary sum;
-    vf_ceres_solve(7, aug_cb, &ctx, z, &lo_, &sum);
-    out->iterations = sum.iterations;
-    q.omega_rad_s = z[6] * wref;
-    out->omega_rad_s = q.omega_rad_s;
-    const double xs[3] = {z[0] * L, z[1] * L, z[2] * L}, ths[3] = {z[3], z[4], z[5]};
-    vf_steady_certify(&q, o, xs, ths, &out->state);
-    out->state.iterations = sum.iterations;
-    if (out->state.status != VF_OK)
-        return out->status = out->state.status;
-    if (!(fabs(out->state.force_mean_n / F - 1.0) <= 1e-9))
-        return out->status = VF_ERR_NOT_CONVERGED;
-    (void)ws;
-    return out->status = VF_OK;
+    if (F > fmax)
+        return out->status = VF_ERR_FORCE_UNREACHABLE;
+    /* F lies below the force at the lower edge of every branch: lower
+     * speeds give no certified push. At the onset itself that is the
+     * onset's doing; above it, the manipulator is past k_c there. */
+    if (!isnan(w_low) && w_low <= scan->onset_rad_s * (1.0 + 1e-9))
+        return out->status = VF_ERR_FORCE_BELOW_ONSET;
+    return out->status = VF_ERR_DETACHES;
 }

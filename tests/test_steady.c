@@ -450,6 +450,39 @@ static void test_omega_for_force(void **st)
     assert_int_equal(vf_omega_for_force(ws, &scan, &opt, 1e-4, &r), VF_ERR_DETACHES);
 }
 
+/* The speed for a force is found right up to k_c: at a speed omega0 the
+ * manipulator k = f k_c(omega0) pushes F0, and asked for F0 the tool must
+ * return omega0 (the mean force rises with omega), however close to k_c
+ * (where the push starts between the scan's speeds). */
+static void test_omega_up_to_kc(void **st)
+{
+    (void)st;
+    const double omegas[] = {1050.0, 1150.0};
+    const double fractions[] = {0.5, 0.9, 0.99, 0.999};
+    for (int i = 0; i < 2; ++i) {
+        vf_params p = pt(0.0, 0.01, omegas[i], 0.5);
+        vf_kc kc;
+        assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc), VF_OK);
+        for (int j = 0; j < 4; ++j) {
+            p.k_n_per_m = fractions[j] * kc.k_c_n_per_m;
+            p.omega_rad_s = omegas[i];
+            vf_steady s;
+            assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+            static vf_omega_scan scan;
+            assert_int_equal(vf_omega_scan_compute(ws, &p, &opt, &scan), VF_OK);
+            vf_omega_result r;
+            const vf_status rc = vf_omega_for_force(ws, &scan, &opt, s.force_mean_n, &r);
+            if (rc != VF_OK) {
+                print_error("omega %g, k = %g k_c: %s\n", omegas[i], fractions[j],
+                            vf_status_str(rc));
+                fail();
+            }
+            assert_close(r.omega_rad_s, omegas[i], 1e-7, 0);
+            assert_close(r.state.force_mean_n, s.force_mean_n, 1e-9, 0);
+        }
+    }
+}
+
 /* ---- flexure (eqs 32-35) -------------------------------------------------------- */
 
 static void test_flexure(void **st)
@@ -493,6 +526,7 @@ int main(void)
         cmocka_unit_test(test_warm_equals_cold),
         cmocka_unit_test(test_kc),
         cmocka_unit_test(test_omega_for_force),
+        cmocka_unit_test(test_omega_up_to_kc),
         cmocka_unit_test(test_flexure),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

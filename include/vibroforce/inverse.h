@@ -32,9 +32,15 @@ vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
 #define VF_OMEGA_SCAN_N 64
 typedef struct vf_omega_scan {
     vf_params p;
+    double onset_rad_s; /* the scan starts just above it */
     int n;
     double omega_rad_s[VF_OMEGA_SCAN_N];
     vf_steady state[VF_OMEGA_SCAN_N];
+    /* where state[i] is certified and the speed below it (the onset for
+     * i = 0) is not: the lowest certified speed between them and its state
+     * (bisection on the certification), else NaN */
+    double edge_rad_s[VF_OMEGA_SCAN_N];
+    vf_steady edge[VF_OMEGA_SCAN_N];
 } vf_omega_scan;
 
 vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
@@ -47,11 +53,18 @@ typedef struct vf_omega_result {
     int iterations;   /* of the 7-unknown Ceres solve */
 } vf_omega_result;
 
-/* The lowest speed whose certified steady state has mean force F (eq 31
- * solved by Ceres with omega as the seventh unknown). Statuses:
- * VF_ERR_FORCE_UNREACHABLE above every certified force below lift-off,
- * VF_ERR_FORCE_BELOW_ONSET below every certified force when those start at
- * the onset, VF_ERR_DETACHES when lower speeds would need k < k_c. */
+/* The lowest speed whose certified steady state has mean force F. The
+ * scan's certified speeds form branches; where a branch starts between
+ * scan points (k_c rises with omega from 0 at the onset), its lower edge
+ * is found by bisection on the certification, so no speed is missed for
+ * lack of a scan point. In the bracket: eq 31 solved by Ceres with omega as
+ * the seventh unknown (the paper's shape), else Brent's method on the
+ * certified mean force (every shape). Statuses: VF_ERR_FORCE_UNREACHABLE
+ * above every certified force below lift-off, VF_ERR_FORCE_BELOW_ONSET
+ * below every certified force when the lowest branch starts at the onset,
+ * VF_ERR_DETACHES when F is below the force at the lower edge of every
+ * branch (lower speeds: k past k_c). This assumes the certified mean force
+ * rises with omega along a branch, as it does in the paper's model. */
 vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
                              const vf_steady_options *o, double force_n,
                              vf_omega_result *out);
