@@ -42,6 +42,7 @@ lib_sources = files(
   'src/phase.c',
   'src/phase_paper.c',
   'src/onset.c',
+  'src/locomotion.c',
   'src/sim.c',
   'src/atomic_file.c',
   'src/steady_eqs.c',

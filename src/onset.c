@@ -18,7 +18,7 @@
  * platform is not zero once either direction breaks away. If forward
  * breaks first, forward locomotion begins at its breakaway speed (eq 7
  * with mu_static_forward, closed form). Otherwise the drift per cycle of
- * the free platform's periodic motion (vf_free_drift_m, the event-driven
+ * the free platform's periodic motion (locomotion.c, the event-driven
  * simulator) is scanned upward and the first speed where it turns
  * positive is bisected to 1e-10.
  */
@@ -29,8 +29,8 @@
 
 #include "internal.h"
 #include "root1d.h"
+#include "vibroforce/locomotion.h"
 #include "vibroforce/signal.h"
-#include "vibroforce/sim.h"
 
 const char *vf_onset_method_str(vf_onset_method m)
 {
@@ -144,79 +144,21 @@ static vf_status onset_merge(const vf_params *p, double MO, vf_onset *out)
 
 /* ---- the free platform's periodic drift --------------------------------- */
 
-typedef struct {
-    long cycle;
-    double v, x;
-    int mode;
-    double v_scale;
-    int periodic;
-    double drift;
-} drift_watch;
-
-/* sees the state at theta = 0 of every cycle; stops once it repeats */
-static int watch_cycle_start(void *user, const vf_sim_row *r)
-{
-    drift_watch *d = user;
-    if (r->event != VF_EV_SAMPLE)
-        return 0;
-    if (d->cycle >= 1 && r->platform_mode == d->mode &&
-        fabs(r->v_platform_m_s - d->v) <= 1e-12 * d->v_scale) {
-        d->periodic = 1;
-        d->drift = r->x_platform_m - d->x;
-        return 1;
-    }
-    d->cycle++;
-    d->v = r->v_platform_m_s;
-    d->x = r->x_platform_m;
-    d->mode = r->platform_mode;
-    return 0;
-}
-
-vf_status vf_free_drift_m(const vf_params *p, double MO, double *drift, int *periodic)
-{
-    vf_params q = *p;
-    q.object_mass_kg = MO;
-    vf_sim_options o;
-    vf_sim_options_default(&o);
-    o.target = VF_TARGET_NONE;
-    o.carry_object = MO > 0.0;
-    o.cycles = 64;
-    o.tail_cycles = 1;
-    o.samples_per_cycle = 1;
-    drift_watch d;
-    memset(&d, 0, sizeof d);
-    d.v_scale = vf_drive_amplitude_n(&q) / (q.M_kg * q.omega_rad_s);
-    const vf_status rc = vf_simulate(&q, &o, watch_cycle_start, &d, NULL);
-    if (rc != VF_OK && rc != VF_ERR_INTERRUPTED)
-        return rc;
-    *periodic = d.periodic;
-    *drift = d.periodic ? d.drift : NAN;
-    return VF_OK;
-}
-
-/* drift > 0 beyond rounding (a slip of the free platform moves it by
- * ~ 2 m r / M; 1e-12 of that is noise) */
-static int walks_forward(const vf_params *p, double MO, double w)
-{
-    vf_params q = *p;
-    q.omega_rad_s = w;
-    double d;
-    int per;
-    if (vf_free_drift_m(&q, MO, &d, &per) != VF_OK || !per)
-        return 0;
-    return d > 1e-12 * 2.0 * p->m_kg * p->r_m / p->M_kg;
-}
-
+/* the direction of the free platform's drift at w (locomotion.c): +1, -1,
+ * 0 (none, or not periodic) */
 static int drift_sign(const vf_params *p, double MO, double w)
 {
     vf_params q = *p;
     q.omega_rad_s = w;
-    double d;
-    int per;
-    if (vf_free_drift_m(&q, MO, &d, &per) != VF_OK || !per)
+    vf_locomotion l;
+    if (vf_locomotion_compute(&q, MO, &l) != VF_OK)
         return 0;
-    const double tol = 1e-12 * 2.0 * p->m_kg * p->r_m / p->M_kg;
-    return d > tol ? 1 : (d < -tol ? -1 : 0);
+    return l.direction;
+}
+
+static int walks_forward(const vf_params *p, double MO, double w)
+{
+    return drift_sign(p, MO, w) > 0;
 }
 
 /* the lowest speed in (lo, hi) from which the free platform walks forward */

@@ -11,20 +11,20 @@
 
 #include "internal.h"
 #include "vibroforce/inverse.h"
+#include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
 
-static const char *const quantity_names[] = {"steady", "kc", "omega", "onset", "design"};
-static const char *const axis_names[VF_AX_COUNT] = {"k", "omega", "b", "object-mass", "force",
-                                                    "margin"};
+static const char *const quantity_names[VF_Q_COUNT] = {"steady", "kc",     "omega",
+                                                       "onset",  "design", "locomotion"};
 
 const char *vf_quantity_str(vf_quantity q)
 {
-    return (q >= VF_Q_STEADY && q <= VF_Q_DESIGN) ? quantity_names[q] : "?";
+    return (q >= VF_Q_STEADY && q < VF_Q_COUNT) ? quantity_names[q] : "?";
 }
 
 int vf_quantity_parse(const char *s, vf_quantity *q)
 {
-    for (int i = 0; i < 5; ++i)
+    for (int i = 0; i < VF_Q_COUNT; ++i)
         if (strcmp(s, quantity_names[i]) == 0) {
             *q = (vf_quantity)i;
             return 0;
@@ -32,79 +32,165 @@ int vf_quantity_parse(const char *s, vf_quantity *q)
     return -1;
 }
 
+/* ---- axes ----------------------------------------------------------------- */
+
+static const char *const alias_columns[VF_PARAM_NALIASES] = {
+    "mu", "mu_forward", "mu_backward", "mu_static", "mu_kinetic", "object_mu"};
+
 const char *vf_study_axis_name(int a)
 {
-    return (a >= 0 && a < VF_AX_COUNT) ? axis_names[a] : "?";
+    if (a >= 0 && a < VF_PARAM_COUNT)
+        return vf_param_name((vf_param_field)a);
+    if (a >= VF_AX_ALIAS && a < VF_AX_FORCE)
+        return vf_param_aliases[a - VF_AX_ALIAS].name;
+    return a == VF_AX_FORCE ? "force" : (a == VF_AX_MARGIN ? "margin" : "?");
 }
 
-/* the quantity's axes, innermost first, and the columns of its inputs */
-static int quantity_axes(vf_quantity q, int *order)
+const char *vf_study_axis_column(int a)
+{
+    if (a >= 0 && a < VF_PARAM_COUNT)
+        return vf_param_column((vf_param_field)a);
+    if (a >= VF_AX_ALIAS && a < VF_AX_FORCE)
+        return alias_columns[a - VF_AX_ALIAS];
+    return a == VF_AX_FORCE ? "force_target_n" : (a == VF_AX_MARGIN ? "margin" : "?");
+}
+
+int vf_study_axis_from_name(const char *name)
+{
+    for (int a = 0; a < VF_AX_COUNT; ++a)
+        if (strcmp(name, vf_study_axis_name(a)) == 0)
+            return a;
+    return -1;
+}
+
+/* the model fields an axis sets and how specifically (params.h) */
+static unsigned axis_fields(int a, int *level)
+{
+    if (a >= 0 && a < VF_PARAM_COUNT) {
+        *level = 2;
+        return VF_PARAM_BIT(a);
+    }
+    if (a >= VF_AX_ALIAS && a < VF_AX_FORCE) {
+        *level = vf_param_aliases[a - VF_AX_ALIAS].level;
+        return vf_param_aliases[a - VF_AX_ALIAS].fields;
+    }
+    *level = -1;
+    return 0;
+}
+
+/* the quantity's own axes, innermost first, and the model fields it uses */
+static int quantity_axes(vf_quantity q, int *order, unsigned *usable)
 {
     switch (q) {
     case VF_Q_STEADY:
         order[0] = VF_AX_K, order[1] = VF_AX_OMEGA, order[2] = VF_AX_B;
+        *usable = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
+                  VF_PARAM_BIT(VF_PARAM_OMEGA);
         return 3;
     case VF_Q_KC:
         order[0] = VF_AX_OMEGA, order[1] = VF_AX_B;
+        *usable = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA);
         return 2;
     case VF_Q_OMEGA:
         order[0] = VF_AX_FORCE, order[1] = VF_AX_K, order[2] = VF_AX_B;
+        *usable = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b);
         return 3;
     case VF_Q_DESIGN:
         order[0] = VF_AX_MARGIN, order[1] = VF_AX_FORCE;
+        *usable = VF_PARAM_PLATFORM;
         return 2;
+    case VF_Q_LOCOMOTION:
+        order[0] = VF_AX_OMEGA;
+        *usable = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OMEGA);
+        return 1;
     default:
         order[0] = VF_AX_OBJECT_MASS;
+        *usable = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OBJECT_MASS) |
+                  VF_PARAM_OBJECT_FRICTION;
         return 1;
     }
 }
 
-static double param_of(const vf_params *p, int a)
+/* Sets the axes' values: value[k] for axis order[k], the most specific
+ * axis of a field winning (ties between axes are refused by the check). */
+static void apply_axes(vf_params *p, const int *axes, const double *value, int n)
 {
-    switch (a) {
-    case VF_AX_K: return p->k_n_per_m;
-    case VF_AX_OMEGA: return p->omega_rad_s;
-    case VF_AX_B: return p->b_n_s_per_m;
-    case VF_AX_OBJECT_MASS: return p->object_mass_kg;
-    default: return NAN; /* force, margin: no model parameter */
+    int level[VF_PARAM_COUNT];
+    for (int f = 0; f < VF_PARAM_COUNT; ++f)
+        level[f] = -1;
+    for (int k = 0; k < n; ++k) {
+        int lv;
+        const unsigned fields = axis_fields(axes[k], &lv);
+        for (int f = 0; f < VF_PARAM_COUNT; ++f)
+            if ((fields & VF_PARAM_BIT(f)) && lv >= level[f]) {
+                vf_param_set(p, (vf_param_field)f, value[k]);
+                level[f] = lv;
+            }
     }
 }
 
-static vf_param_field axis_field(int a)
+/* the axis among `axes` that gives field f at the end, -1 if none */
+static int axis_of_field(const int *axes, int n, int f)
 {
-    switch (a) {
-    case VF_AX_K: return VF_PARAM_k;
-    case VF_AX_OMEGA: return VF_PARAM_OMEGA;
-    case VF_AX_B: return VF_PARAM_b;
-    default: return VF_PARAM_OBJECT_MASS;
+    int best = -1, best_level = -1;
+    for (int k = 0; k < n; ++k) {
+        int lv;
+        if ((axis_fields(axes[k], &lv) & VF_PARAM_BIT(f)) && lv >= best_level) {
+            best = axes[k];
+            best_level = lv;
+        }
     }
-}
-
-static void set_param(vf_params *p, int a, double v)
-{
-    switch (a) {
-    case VF_AX_K: p->k_n_per_m = v; break;
-    case VF_AX_OMEGA: p->omega_rad_s = v; break;
-    case VF_AX_B: p->b_n_s_per_m = v; break;
-    case VF_AX_OBJECT_MASS: p->object_mass_kg = v; break;
-    default: break;
-    }
+    return best;
 }
 
 vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
 {
     *bad = -1;
-    s->naxes = quantity_axes(s->quantity, s->order);
-    int used[VF_AX_COUNT] = {0};
-    for (int i = 0; i < s->naxes; ++i)
-        used[s->order[i]] = 1;
+    unsigned usable;
+    int own[3];
+    const int nown = quantity_axes(s->quantity, own, &usable);
+    int is_own[VF_AX_COUNT] = {0};
+    for (int i = 0; i < nown; ++i)
+        is_own[own[i]] = 1;
+    /* every axis given must be one the quantity uses */
     for (int a = 0; a < VF_AX_COUNT; ++a) {
-        if (s->axis_set[a] && !used[a]) {
+        if (!s->axis_set[a] || is_own[a])
+            continue;
+        int lv;
+        const unsigned fields = axis_fields(a, &lv);
+        if (!(fields & usable)) {
             *bad = a;
-            vf_msg(err, n, "is not an axis of quantity '%s' (its axes: %s%s%s%s%s)",
-                   vf_quantity_str(s->quantity), axis_names[s->order[0]],
-                   s->naxes > 1 ? ", " : "", s->naxes > 1 ? axis_names[s->order[1]] : "",
-                   s->naxes > 2 ? ", " : "", s->naxes > 2 ? axis_names[s->order[2]] : "");
+            char names[300] = "";
+            for (int i = 0; i < nown; ++i)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+                         i ? ", " : "", vf_study_axis_name(own[i]));
+            vf_msg(err, n,
+                   "is not an axis of quantity '%s' (its axes: %s, and the model parameters "
+                   "it uses)",
+                   vf_quantity_str(s->quantity), names);
+            return VF_ERR_INVALID_INPUT;
+        }
+    }
+    /* two axes of the same specificity naming one field */
+    for (int a = 0; a < VF_AX_COUNT; ++a) {
+        int la;
+        const unsigned fa = axis_fields(a, &la);
+        if (!s->axis_set[a] || !fa)
+            continue;
+        for (int b = a + 1; b < VF_AX_COUNT; ++b) {
+            int lb;
+            const unsigned fb = axis_fields(b, &lb);
+            if (!s->axis_set[b] || lb != la || !(fa & fb))
+                continue;
+            int f = 0;
+            while (!((fa & fb) & VF_PARAM_BIT(f)))
+                ++f;
+            *bad = b;
+            vf_msg(err, n,
+                   "sets %s, as --%s does, with the same specificity: give --%s on its own to "
+                   "say which",
+                   vf_param_name((vf_param_field)f), vf_study_axis_name(a),
+                   vf_param_name((vf_param_field)f));
             return VF_ERR_INVALID_INPUT;
         }
     }
@@ -116,70 +202,101 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
     }
     if (s->quantity == VF_Q_DESIGN && !s->axis_set[VF_AX_MARGIN])
         vf_axis_single(&s->axis[VF_AX_MARGIN], s->design.margin);
-    double total = 1.0;
-    for (int i = 0; i < s->naxes; ++i) {
-        const int a = s->order[i];
+    /* the quantity's own axes; the others in the order of their ids, those
+     * with a single value folded into the model (least specific first) */
+    s->naxes = 0;
+    for (int i = 0; i < nown; ++i) {
+        const int a = own[i];
         if (!s->axis_set[a])
-            vf_axis_single(&s->axis[a], param_of(&s->params, a));
-        total *= (double)s->axis[a].n;
+            vf_axis_single(&s->axis[a], vf_param_get(&s->params, (vf_param_field)a));
+        s->order[s->naxes++] = a;
     }
+    s->nown = nown;
+    for (int level = 0; level <= 2; ++level)
+        for (int a = 0; a < VF_AX_FORCE; ++a) {
+            int lv;
+            if (!s->axis_set[a] || is_own[a] || s->axis[a].n != 1 || !axis_fields(a, &lv) ||
+                lv != level)
+                continue;
+            const double v = vf_axis_value(&s->axis[a], 0);
+            apply_axes(&s->params, &a, &v, 1);
+        }
+    for (int a = 0; a < VF_AX_FORCE; ++a)
+        if (s->axis_set[a] && !is_own[a] && s->axis[a].n > 1)
+            s->order[s->naxes++] = a;
+    double total = 1.0;
+    for (int i = 0; i < s->naxes; ++i)
+        total *= (double)s->axis[s->order[i]].n;
     if (total > (double)VF_GRID_MAX_POINTS) {
         vf_msg(err, n, "the grid has %.0f points, more than the limit of %ld", total,
                VF_GRID_MAX_POINTS);
         return VF_ERR_INVALID_INPUT;
     }
-    /* every value of every axis in its domain: check the extremes against
-     * the model's validation (which names the problem, e.g. lift-off) */
+    /* force and margin */
     for (int i = 0; i < s->naxes; ++i) {
         const int a = s->order[i];
         double lo, hi;
         vf_axis_range(&s->axis[a], &lo, &hi);
-        if (a == VF_AX_FORCE) {
-            if (!(lo > 0.0)) {
-                *bad = a;
-                vf_msg(err, n, "'%s': forces must be > 0 N", s->axis[a].spec);
-                return VF_ERR_INVALID_INPUT;
-            }
-            continue;
+        if (a == VF_AX_FORCE && !(lo > 0.0)) {
+            *bad = a;
+            vf_msg(err, n, "'%s': forces must be > 0 N", s->axis[a].spec);
+            return VF_ERR_INVALID_INPUT;
         }
-        if (a == VF_AX_MARGIN) {
-            if (!(lo >= 0.0 && hi < 1.0)) {
-                *bad = a;
-                vf_msg(err, n, "'%s': margins must be in [0, 1)", s->axis[a].spec);
-                return VF_ERR_INVALID_INPUT;
-            }
-            continue;
-        }
-        for (int e = 0; e < 2; ++e) {
-            vf_params q = s->params;
-            set_param(&q, a, e ? hi : lo);
-            unsigned mask = VF_PARAM_BIT(axis_field(a));
-            if (a == VF_AX_OMEGA)
-                mask |= VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
-                        VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_g);
-            char m2[400];
-            const vf_status rc = vf_params_validate(&q, mask, NULL, m2, sizeof m2);
-            if (rc != VF_OK) {
-                *bad = a;
-                vf_msg(err, n, "'%s': %s", s->axis[a].spec, m2);
-                return rc;
-            }
+        if (a == VF_AX_MARGIN && !(lo >= 0.0 && hi < 1.0)) {
+            *bad = a;
+            vf_msg(err, n, "'%s': margins must be in [0, 1)", s->axis[a].spec);
+            return VF_ERR_INVALID_INPUT;
         }
     }
-    /* the rest of the model; a quantity validates what it uses */
-    unsigned mask = VF_PARAM_PLATFORM | VF_PARAM_OBJECT_FRICTION;
-    vf_param_field f;
-    char m2[400];
-    vf_status rc = vf_params_validate(&s->params, mask, &f, m2, sizeof m2);
-    if (rc == VF_OK && s->quantity != VF_Q_ONSET && !(s->params.mu_static_forward > 0.0) &&
-        !(s->params.mu_static_backward > 0.0)) {
-        rc = VF_ERR_INVALID_INPUT;
-        f = VF_PARAM_MU_SF;
-        vf_msg(m2, sizeof m2, "must be > 0 for a stick-slip push");
-    }
-    if (rc != VF_OK) {
-        vf_msg(err, n, "%s: %s", vf_param_name(f), m2);
-        return rc;
+    /* every model value in its domain at every corner of the grid: the
+     * constraints (bounds, kinetic <= static) are linear in each value, so
+     * the corners are the worst cases. Lift-off is not checked here: a
+     * point at or above it gets a row with status liftoff. */
+    int maxes[VF_AX_COUNT], nm = 0;
+    for (int i = 0; i < s->naxes; ++i)
+        if (s->order[i] < VF_AX_FORCE)
+            maxes[nm++] = s->order[i];
+    unsigned mask = (usable | VF_PARAM_PLATFORM | VF_PARAM_OBJECT_FRICTION) &
+                    ~VF_PARAM_BIT(VF_PARAM_OMEGA);
+    if (s->quantity == VF_Q_ONSET)
+        mask &= ~(VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b));
+    const long corners = nm < 20 ? 1L << nm : 1L << 20;
+    for (long c = 0; c < corners; ++c) {
+        double v[VF_AX_COUNT];
+        for (int k = 0; k < nm; ++k) {
+            double lo, hi;
+            vf_axis_range(&s->axis[maxes[k]], &lo, &hi);
+            v[k] = (c >> k) & 1 ? hi : lo;
+        }
+        vf_params q = s->params;
+        apply_axes(&q, maxes, v, nm);
+        vf_param_field f;
+        char m2[400];
+        vf_status rc = vf_params_validate(&q, mask, &f, m2, sizeof m2);
+        if (rc == VF_OK && (usable & VF_PARAM_BIT(VF_PARAM_OMEGA)) &&
+            !(q.omega_rad_s > 0.0 && isfinite(q.omega_rad_s))) {
+            rc = VF_ERR_INVALID_INPUT;
+            f = VF_PARAM_OMEGA;
+            vf_msg(m2, sizeof m2, "must be > 0 rad/s, got %.17g", q.omega_rad_s);
+        }
+        if (rc == VF_OK && s->quantity != VF_Q_ONSET && !(q.mu_static_forward > 0.0) &&
+            !(q.mu_static_backward > 0.0)) {
+            rc = VF_ERR_INVALID_INPUT;
+            f = VF_PARAM_MU_SF;
+            vf_msg(m2, sizeof m2, "must be > 0 for a stick-slip push");
+        }
+        if (rc != VF_OK) {
+            const int a = axis_of_field(maxes, nm, f);
+            if (a >= 0) {
+                *bad = a;
+                vf_msg(err, n, "'%s': %s%s%s", s->axis[a].spec,
+                       a >= VF_AX_ALIAS ? vf_param_name(f) : "", a >= VF_AX_ALIAS ? " " : "",
+                       m2);
+            } else {
+                vf_msg(err, n, "%s: %s", vf_param_name(f), m2);
+            }
+            return VF_ERR_INVALID_INPUT;
+        }
     }
     if (s->quantity == VF_Q_DESIGN) {
         vf_design_problem d = s->design;
@@ -202,27 +319,38 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
     return VF_OK;
 }
 
-static const char *columns(vf_quantity q)
+/* the columns of a quantity: its inputs, then the extra axes, then its
+ * outputs */
+static const char *const own_inputs[VF_Q_COUNT] = {
+    "index,k_n_per_m,b_n_s_per_m,omega_rad_s",
+    "index,omega_rad_s,b_n_s_per_m",
+    "index,k_n_per_m,b_n_s_per_m,force_target_n",
+    "index,object_mass_kg",
+    "index,margin,force_target_n",
+    "index,omega_rad_s",
+};
+static const char *const outputs[VF_Q_COUNT] = {
+    "status,x1_m,x2_m,x3_m,theta1_rad,theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n,"
+    "force_min_n,force_max_n,ripple,residual_norm,iterations,cycle_shape,stability,"
+    "return_map_slope,x1_rel_error_est",
+    "status,k_c_n_per_m,beyond_k_c,x1_at_k_c_m,force_mean_at_k_c_n,cycle_shape_at_k_c",
+    "status,omega_rad_s,force_mean_n,ripple,x1_m,iterations,cycle_shape",
+    "status,omega_c_min_rad_s,omega_onset_rad_s,omega_liftoff_rad_s,"
+    "omega_c_min_backward_rad_s,omega_locomotion_rad_s,locomotion_direction,onset_method",
+    "status,k_n_per_m,b_n_s_per_m,omega_rad_s,thickness_m,length_m,width_m,force_mean_n,ripple,"
+    "x1_m,k_c_n_per_m,stress_pa,safety_factor,deflection_m,violated_constraint,evaluations,"
+    "cycle_shape",
+    "status,drift_per_cycle_m,speed_m_s,direction,cycle_shape,cycles_to_settle",
+};
+
+static size_t columns(const vf_study *s, char *buf, size_t n)
 {
-    switch (q) {
-    case VF_Q_STEADY:
-        return "index,k_n_per_m,b_n_s_per_m,omega_rad_s,status,x1_m,x2_m,x3_m,theta1_rad,"
-               "theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n,force_min_n,force_max_n,"
-               "ripple,residual_norm,iterations";
-    case VF_Q_KC:
-        return "index,omega_rad_s,b_n_s_per_m,status,k_c_n_per_m,beyond_k_c,x1_at_k_c_m,"
-               "force_mean_at_k_c_n";
-    case VF_Q_OMEGA:
-        return "index,k_n_per_m,b_n_s_per_m,force_target_n,status,omega_rad_s,force_mean_n,"
-               "ripple,x1_m,iterations";
-    case VF_Q_DESIGN:
-        return "index,margin,force_target_n,status,k_n_per_m,b_n_s_per_m,omega_rad_s,"
-               "thickness_m,length_m,width_m,force_mean_n,ripple,x1_m,k_c_n_per_m,stress_pa,"
-               "safety_factor,deflection_m,violated_constraint,evaluations";
-    default:
-        return "index,object_mass_kg,status,omega_c_min_rad_s,omega_onset_rad_s,"
-               "omega_liftoff_rad_s";
-    }
+    size_t len = (size_t)snprintf(buf, n, "%s", own_inputs[s->quantity]);
+    for (int i = s->nown; i < s->naxes && len < n; ++i)
+        len += (size_t)snprintf(buf + len, n - len, ",%s", vf_study_axis_column(s->order[i]));
+    if (len < n)
+        len += (size_t)snprintf(buf + len, n - len, ",%s", outputs[s->quantity]);
+    return len;
 }
 
 /* the description lines without the id */
@@ -235,7 +363,7 @@ static size_t describe(const vf_study *s, char *buf, size_t n)
     for (int i = 0; i < s->naxes; ++i) {
         const int a = s->order[i];
         const int w = snprintf(grid + g, sizeof grid - g, "%s%s = %s (%ld)", i ? ", " : "",
-                               axis_names[a], s->axis[a].spec, s->axis[a].n);
+                               vf_study_axis_name(a), s->axis[a].spec, s->axis[a].n);
         if (w > 0 && g + (size_t)w < sizeof grid)
             g += (size_t)w;
     }
@@ -256,7 +384,7 @@ static size_t describe(const vf_study *s, char *buf, size_t n)
         "object_mu_static=%.17g object_mu_kinetic=%.17g (axes override these)\n"
         "# solver: residual_tol=%.17g max_iterations=%d min_phase_rad=%.17g guesses=%u\n%s",
         VF_VERSION, s->name, vf_quantity_str(s->quantity), grid, s->points, s->chains,
-        s->chain_length, axis_names[s->order[0]], p->M_kg, p->m_kg, p->r_m, p->mu_static_forward,
+        s->chain_length, vf_study_axis_name(s->order[0]), p->M_kg, p->m_kg, p->r_m, p->mu_static_forward,
         p->mu_kinetic_forward, p->mu_static_backward, p->mu_kinetic_backward, p->g_m_s2,
         p->k_n_per_m, p->b_n_s_per_m, p->object_mass_kg, p->omega_rad_s, p->object_mu_static,
         p->object_mu_kinetic, o->residual_tol,
@@ -277,10 +405,10 @@ unsigned long long vf_study_id(const vf_study *s)
 
 size_t vf_study_header(const vf_study *s, char *buf, size_t n)
 {
-    char d[4096];
+    char d[4096], cols[2048];
     describe(s, d, sizeof d);
-    return (size_t)snprintf(buf, n, "%s# study_id: %016llx\n%s\n", d, vf_study_id(s),
-                            columns(s->quantity));
+    columns(s, cols, sizeof cols);
+    return (size_t)snprintf(buf, n, "%s# study_id: %016llx\n%s\n", d, vf_study_id(s), cols);
 }
 
 void vf_text_free(vf_text *t)
@@ -342,27 +470,39 @@ static void end_row(vf_text *t)
 }
 
 static void point_params(const vf_study *s, long index, vf_params *p, double *force,
-                         double *margin)
+                         double *margin, double *value)
 {
     *p = s->params;
     *force = NAN;
     *margin = NAN;
     long r = index;
+    int axes[VF_AX_COUNT], nm = 0;
+    double v[VF_AX_COUNT];
     for (int i = 0; i < s->naxes; ++i) {
         const int a = s->order[i];
         const long j = r % s->axis[a].n;
         r /= s->axis[a].n;
-        const double v = vf_axis_value(&s->axis[a], j);
-        if (a == VF_AX_FORCE)
-            *force = v;
-        else if (a == VF_AX_MARGIN)
-            *margin = v;
-        else
-            set_param(p, a, v);
+        value[i] = vf_axis_value(&s->axis[a], j);
+        if (a == VF_AX_FORCE) {
+            *force = value[i];
+        } else if (a == VF_AX_MARGIN) {
+            *margin = value[i];
+        } else {
+            axes[nm] = a;
+            v[nm++] = value[i];
+        }
     }
+    apply_axes(p, axes, v, nm);
 }
 
-#define ROW_MAX 1024 /* longest row: 18 fields of at most 26 characters */
+#define ROW_MAX (1024 + 26 * VF_AX_COUNT) /* longest row: 30 fields of <= 26 characters,
+                                             a cycle shape and the axes */
+
+/* ",<shape>" with the shape or an empty field */
+static void put_shape(vf_text *t, const vf_steady *s, int ok)
+{
+    put_str(t, ok ? s->cycle_shape : "");
+}
 
 vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws, vf_text *out)
 {
@@ -370,13 +510,14 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
     vf_steady prev;
     int have = 0;
     vf_omega_scan *scan = NULL;
+    double value[VF_AX_COUNT];
     if (s->quantity == VF_Q_OMEGA) {
         scan = malloc(sizeof *scan);
         if (!scan)
             return VF_ERR_NO_MEMORY;
         vf_params p;
         double F, mg;
-        point_params(s, first, &p, &F, &mg);
+        point_params(s, first, &p, &F, &mg, value);
         if (vf_omega_scan_compute(ws, &p, &s->opts, scan) != VF_OK)
             scan->n = 0;
     }
@@ -384,12 +525,41 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         const long index = first + j;
         vf_params p;
         double F, mg;
-        point_params(s, index, &p, &F, &mg);
+        point_params(s, index, &p, &F, &mg, value);
         if (reserve(out, ROW_MAX) != 0) {
             free(scan);
             return VF_ERR_NO_MEMORY;
         }
         put_long(out, index, 1);
+        /* the quantity's inputs, then the extra axes */
+        switch (s->quantity) {
+        case VF_Q_STEADY:
+            put_num(out, p.k_n_per_m, 0);
+            put_num(out, p.b_n_s_per_m, 0);
+            put_num(out, p.omega_rad_s, 0);
+            break;
+        case VF_Q_KC:
+            put_num(out, p.omega_rad_s, 0);
+            put_num(out, p.b_n_s_per_m, 0);
+            break;
+        case VF_Q_OMEGA:
+            put_num(out, p.k_n_per_m, 0);
+            put_num(out, p.b_n_s_per_m, 0);
+            put_num(out, F, 0);
+            break;
+        case VF_Q_DESIGN:
+            put_num(out, mg, 0);
+            put_num(out, F, 0);
+            break;
+        case VF_Q_LOCOMOTION:
+            put_num(out, p.omega_rad_s, 0);
+            break;
+        default:
+            put_num(out, p.object_mass_kg, 0);
+            break;
+        }
+        for (int i = s->nown; i < s->naxes; ++i)
+            put_num(out, value[i], 0);
         switch (s->quantity) {
         case VF_Q_STEADY: {
             vf_steady st;
@@ -401,9 +571,6 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
                 prev = st;
                 have = 1;
             }
-            put_num(out, p.k_n_per_m, 0);
-            put_num(out, p.b_n_s_per_m, 0);
-            put_num(out, p.omega_rad_s, 0);
             put_str(out, vf_status_str(st.status));
             const double v[] = {st.x1_m, st.x2_m, st.x3_m, st.theta1_rad, st.theta2_rad,
                                 st.theta3_rad, st.force_mean_n, st.force_mean_eq30_n,
@@ -411,18 +578,22 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
             for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
                 put_num(out, v[i], 0);
             put_long(out, st.iterations, 0);
+            const int ok = st.status == VF_OK;
+            put_shape(out, &st, ok);
+            put_str(out, ok ? vf_stability_str(st.stability) : "");
+            put_num(out, ok ? st.return_map_slope : NAN, 0);
+            put_num(out, ok ? st.x1_rel_error_est : NAN, 0);
             break;
         }
         case VF_Q_KC: {
             vf_kc kc;
             const vf_status rc = vf_kc_compute(ws, &p, &s->opts, &kc);
-            put_num(out, p.omega_rad_s, 0);
-            put_num(out, p.b_n_s_per_m, 0);
             put_str(out, vf_status_str(rc));
             put_num(out, kc.k_c_n_per_m, 0);
             put_str(out, rc == VF_OK ? vf_status_str(kc.beyond) : "");
             put_num(out, rc == VF_OK ? kc.at_kc.x1_m : NAN, 0);
             put_num(out, rc == VF_OK ? kc.at_kc.force_mean_n : NAN, 0);
+            put_shape(out, &kc.at_kc, rc == VF_OK && isfinite(kc.k_c_n_per_m));
             break;
         }
         case VF_Q_OMEGA: {
@@ -430,15 +601,13 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
             const vf_status rc = scan->n ? vf_omega_for_force(ws, scan, &s->opts, F, &r)
                                          : VF_ERR_NO_LOCOMOTION;
             const int ok = rc == VF_OK;
-            put_num(out, p.k_n_per_m, 0);
-            put_num(out, p.b_n_s_per_m, 0);
-            put_num(out, F, 0);
             put_str(out, vf_status_str(rc));
             put_num(out, ok ? r.omega_rad_s : NAN, 0);
             put_num(out, ok ? r.state.force_mean_n : NAN, 0);
             put_num(out, ok ? r.state.ripple : NAN, 0);
             put_num(out, ok ? r.state.x1_m : NAN, 0);
             put_long(out, ok ? r.iterations : 0, 0);
+            put_shape(out, &r.state, ok);
             break;
         }
         case VF_Q_DESIGN: {
@@ -452,8 +621,6 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
             vf_design_result r;
             const vf_status rc = vf_design_solve(&d, &r);
             const int have = rc == VF_OK || rc == VF_ERR_INFEASIBLE;
-            put_num(out, mg, 0);
-            put_num(out, F, 0);
             put_str(out, vf_status_str(rc));
             const double v[] = {r.k_n_per_m, r.b_n_s_per_m, r.omega_rad_s, r.thickness_m,
                                 r.length_m, r.width_m, r.state.force_mean_n, r.state.ripple,
@@ -463,17 +630,36 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
                 put_num(out, have ? v[i] : NAN, 0);
             put_str(out, have ? r.violated : "");
             put_long(out, r.evaluations, 0);
+            put_shape(out, &r.state, have && r.state.status == VF_OK);
+            break;
+        }
+        case VF_Q_LOCOMOTION: {
+            vf_locomotion l;
+            const vf_status rc = vf_locomotion_compute(&p, 0.0, &l);
+            const int ok = rc == VF_OK;
+            put_str(out, vf_status_str(rc));
+            put_num(out, ok ? l.drift_per_cycle_m : NAN, 0);
+            put_num(out, ok ? l.speed_m_s : NAN, 0);
+            put_str(out, !ok ? "" : l.direction > 0 ? "forward" : l.direction < 0 ? "backward"
+                                                                                  : "none");
+            put_str(out, ok ? l.cycle_shape : "");
+            put_long(out, l.cycles_to_settle, 0);
             break;
         }
         default: {
             vf_onset on;
             const vf_status rc = vf_onset_compute(&p, p.object_mass_kg, &on);
             const int ok = rc == VF_OK || rc == VF_ERR_NO_LOCOMOTION;
-            put_num(out, p.object_mass_kg, 0);
             put_str(out, vf_status_str(rc));
             put_num(out, ok ? on.omega_c_min_rad_s : NAN, 0);
             put_num(out, ok ? on.omega_onset_rad_s : NAN, 0);
             put_num(out, ok ? on.omega_liftoff_rad_s : NAN, 0);
+            put_num(out, ok ? on.omega_c_min_backward_rad_s : NAN, 0);
+            put_num(out, ok ? on.omega_locomotion_rad_s : NAN, 0);
+            put_str(out, !ok ? "" : on.locomotion_direction > 0   ? "forward"
+                                  : on.locomotion_direction < 0 ? "backward"
+                                                                : "none");
+            put_str(out, ok ? vf_onset_method_str(on.method) : "");
             break;
         }
         }

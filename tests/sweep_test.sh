@@ -101,9 +101,12 @@ bad "--k: 'lin:1:2' is not lin:START:STOP:N" -- --quantity steady --k lin:1:2 "$
 bad "--k: 'log:-1:10:5': a log grid needs START > 0" -- --quantity steady --k log:-1:10:5 "${O[@]}"
 bad "--b: 'lin:0:1:0': N must be between 1 and" -- --quantity steady --b lin:0:1:0 "${O[@]}"
 bad "the grid has 1000000000000 points, more than the limit" -- --quantity steady --k log:1:10:10000 --omega lin:1000:1200:10000 --b log:0.01:1:10000 "${O[@]}"
-bad "--quantity: 'force' is not one of steady, kc, omega, onset, design" -- --quantity force "${O[@]}"
+bad "--quantity: 'force' is not one of steady, kc, omega, onset, design, locomotion" -- --quantity force "${O[@]}"
 bad "--k: is not an axis of quantity 'kc'" -- --quantity kc --k 150 "${O[@]}"
-bad "--omega: 'lin:1000:1300:5': .*lift-off" -- --quantity steady --omega lin:1000:1300:5 "${O[@]}"
+bad "--mu-kinetic: 'lin:[0-9.]*:[0-9.]*:4': mu-kinetic-forward must not exceed mu-static-forward" -- --quantity steady --k 150 --b 0.01 --omega 1050 --mu-static 0.5 --mu-kinetic lin:0.3:0.6:4 "${O[@]}"
+bad "--mu-static: sets mu-static-forward, as --mu-forward does" -- --quantity steady --k 150 --b 0.01 --omega 1050 --mu-forward 0.3,0.4 --mu-static 0.5 "${O[@]}"
+bad "--object-mu: is not an axis of quantity 'steady'" -- --quantity steady --k 150 --b 0.01 --omega 1050 --object-mu 0.3,0.4 "${O[@]}"
+bad "--M: '-1,2': must be > 0 kg" -- --quantity kc --b 0.01 --omega 1050 --M -1,2 "${O[@]}"
 bad "--k: 'lin:-5:100:3': must be > 0" -- --quantity steady --k lin:-5:100:3 "${O[@]}"
 bad "--force: is required for quantity 'omega'" -- --quantity omega --k 150 "${O[@]}"
 bad "missing required flag --out" -- --quantity steady --quiet
@@ -121,5 +124,13 @@ for s in "$(dirname "$0")"/../studies/*.ini; do
     "$V" sweep --study "$s" --out "$T/study.csv" --quiet --threads 2 || { echo "FAIL: $s"; fail=1; }
 done
 
+# a grid past lift-off: rows with status liftoff, not a refused study
+"$V" sweep --quantity steady --k 150 --b 0.01 --omega lin:1000:1300:5 --quiet --out "$T/lift.csv"; rc=$?
+check '[ $rc = 0 ] && [ "$(grep -c ",1300,liftoff,nan," "$T/lift.csv")" = 1 ] && [ "$(grep -c ",ok," "$T/lift.csv")" = 4 ]' "lift-off rows"
+# any model parameter is an axis, with its own column
+"$V" sweep --quantity kc --omega 1050 --b 0.01 --mu-forward 0.4,0.5 --mu-backward lin:0.5:0.6:2 --quiet --out "$T/mu.csv"; rc=$?
+check '[ $rc = 0 ] && grep -q "^index,omega_rad_s,b_n_s_per_m,mu_forward,mu_backward,status,k_c_n_per_m" "$T/mu.csv" && [ "$(grep -vc "^#" "$T/mu.csv")" = 5 ]' "friction axes of kc"
+"$V" sweep --quantity locomotion --omega lin:800:1200:3 --mu-forward 0.4 --mu-backward 0.6 --quiet --out "$T/loc.csv"; rc=$?
+check '[ $rc = 0 ] && grep -q "^0,800,ok,.*,forward,stick-fwd," "$T/loc.csv"' "locomotion sweep"
 [ $fail = 0 ] && echo "sweep: $n checks passed"
 exit $fail

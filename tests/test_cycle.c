@@ -11,6 +11,7 @@
 #include "../src/cycle.h"
 #include "reference/hybrid_ref.h"
 #include "testutil.h"
+#include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
 #include "vibroforce/sim.h"
 #include "vibroforce/steady.h"
@@ -432,19 +433,18 @@ static void test_onsets(void **st)
     for (int i = 0; i < 3; ++i) {
         vf_params q = b;
         q.omega_rad_s = ws_[i];
-        double d;
-        int per;
-        assert_int_equal(vf_free_drift_m(&q, 0.0, &d, &per), VF_OK);
-        assert_true(per);
-        assert_close(d, ref_drift(&b, ws_[i]), 1e-8, scale);
+        vf_locomotion l;
+        assert_int_equal(vf_locomotion_compute(&q, 0.0, &l), VF_OK);
+        assert_close(l.drift_per_cycle_m, ref_drift(&b, ws_[i]), 1e-8, scale);
+        assert_close(l.speed_m_s, l.drift_per_cycle_m * ws_[i] / (2.0 * PI), 1e-15, 0);
         q.object_mass_kg = 0.004;
         q.object_mu_static = 0.35;
         q.object_mu_kinetic = 0.3;
-        assert_int_equal(vf_free_drift_m(&q, 0.004, &d, &per), VF_OK);
+        assert_int_equal(vf_locomotion_compute(&q, 0.004, &l), VF_OK);
         ref_summary r;
         ref_simulate(&q, REF_CARRY, 0.0, 12, 4, 1e-12, NULL, NULL, &r);
-        assert_true(r.ok && per);
-        assert_close(d, r.drift_per_cycle_m, 1e-8, scale);
+        assert_true(r.ok);
+        assert_close(l.drift_per_cycle_m, r.drift_per_cycle_m, 1e-8, scale);
     }
     /* the paper's law keeps its merge onset */
     const vf_params c = law(150.0, 0.01, 900.0, 0.5, 0.5, 0.5, 0.5);

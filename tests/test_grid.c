@@ -124,11 +124,53 @@ static void test_study_rejects(void **st)
     assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
     assert_int_equal(bad, VF_AX_K);
     free(s);
+    /* a grid past lift-off is not refused: those points get rows with
+     * status liftoff */
     s = make_study();
     vf_axis_parse("lin:1000:1300:4", &s->axis[VF_AX_OMEGA], err, sizeof err);
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_LIFTOFF);
-    assert_int_equal(bad, VF_AX_OMEGA);
-    assert_non_null(strstr(err, "lift-off"));
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_OK);
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    vf_text t = {0};
+    assert_int_equal(vf_study_run_chain(s, 3, ws, &t), VF_OK); /* omega = 1300 */
+    assert_non_null(strstr(t.data, ",1300,liftoff,nan,"));
+    t.len = 0;
+    assert_int_equal(vf_study_run_chain(s, 1, ws, &t), VF_OK); /* omega = 1100 */
+    assert_null(strstr(t.data, "liftoff"));
+    vf_text_free(&t);
+    vf_steady_workspace_free(ws);
+    free(s);
+    /* a negative value and a kinetic coefficient above its static one, at
+     * any corner of the grid, name the axis */
+    s = make_study();
+    vf_axis_parse("lin:0.4:0.6:3", &s->axis[VF_AX_ALIAS + 4], err, sizeof err); /* mu-kinetic */
+    s->axis_set[VF_AX_ALIAS + 4] = 1;
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
+    assert_int_equal(bad, VF_AX_ALIAS + 4);
+    assert_non_null(strstr(err, "must not exceed"));
+    free(s);
+    s = make_study();
+    vf_axis_parse("-0.1,0.2", &s->axis[VF_PARAM_M], err, sizeof err);
+    s->axis_set[VF_PARAM_M] = 1;
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
+    assert_int_equal(bad, VF_PARAM_M);
+    free(s);
+    /* two shorthands of equal specificity naming one coefficient */
+    s = make_study();
+    vf_axis_parse("0.3,0.4", &s->axis[VF_AX_ALIAS + 1], err, sizeof err); /* mu-forward */
+    vf_axis_parse("0.5", &s->axis[VF_AX_ALIAS + 3], err, sizeof err);     /* mu-static */
+    s->axis_set[VF_AX_ALIAS + 1] = s->axis_set[VF_AX_ALIAS + 3] = 1;
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
+    free(s);
+    /* the more specific axis wins whatever the order: mu-forward sets both
+     * forward coefficients, mu-static-forward overrides the static one */
+    s = make_study();
+    vf_axis_parse("0.3,0.35", &s->axis[VF_AX_ALIAS + 1], err, sizeof err);
+    vf_axis_parse("0.45", &s->axis[VF_PARAM_MU_SF], err, sizeof err);
+    s->axis_set[VF_AX_ALIAS + 1] = s->axis_set[VF_PARAM_MU_SF] = 1;
+    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_OK);
+    assert_true(s->params.mu_static_forward == 0.45); /* a single value: the model's */
+    assert_int_equal(s->naxes, 4);                   /* k, omega, b, mu-forward */
+    assert_int_equal(s->points, 36);
     free(s);
     s = make_study();
     vf_axis_parse("lin:1:2:100000", &s->axis[VF_AX_K], err, sizeof err);

@@ -72,13 +72,6 @@ double vf_omega_c_min_dir_rad_s(const vf_params *p, double object_mass_kg, int d
 vf_status vf_onset_compute(const vf_params *p, double object_mass_kg,
                            vf_onset *out);
 
-/* The drift per cycle of the free platform (carrying an object of mass
- * object_mass_kg as above) once its motion is periodic, at p's omega,
- * from the event-driven simulator. *periodic is 0 if 64 cycles did not
- * make the motion repeat. */
-vf_status vf_free_drift_m(const vf_params *p, double object_mass_kg,
-                          double *drift_m, int *periodic);
-
 #ifdef __cplusplus
 }
 #endif

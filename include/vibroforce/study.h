@@ -1,19 +1,27 @@
 /* study.h - a parameter study: which quantity, over which grid, with which
  * model and solver settings, and how each point becomes one CSV row.
  *
- * Quantities and their axes, innermost (the continuation chain) first:
- *   steady  k x omega x b       steady state (steady.h); chains along k
- *   kc      omega x b           critical stiffness (inverse.h)
- *   omega   force x k x b       speed for a mean force (eq 31); chains
- *                               along force share one speed scan
- *   onset   object-mass         omega_c_min, onset, lift-off (onset.h)
- *   design  margin x force      the best design (design.h) for each
- *                               attachment margin and target force
- * An axis a quantity uses but the study does not give is the single value
- * of the model parameter. Point i has axis indices i0 + n0 (i1 + n1 i2).
- * A chain is computed from its first point on, each point starting from
- * the last certified one before it, so its rows depend on the grid alone:
- * the same bytes whatever the number of threads or shards.
+ * Quantities and their own axes, innermost (the continuation chain) first:
+ *   steady      k x omega x b       steady state (steady.h); chains along k
+ *   kc          omega x b           critical stiffness (inverse.h)
+ *   omega       force x k x b       speed for a mean force (eq 31); chains
+ *                                   along force share one speed scan
+ *   onset       object-mass         omega_c_min, onset, lift-off (onset.h)
+ *   design      margin x force      the best design (design.h) for each
+ *                                   attachment margin and target force
+ *   locomotion  omega               the free platform's cycle and speed
+ * Every other model parameter the quantity uses can be an axis too: M, m,
+ * r, g, the friction coefficients and their shorthands (params.h,
+ * vf_param_alias: where two axes name one field the more specific wins),
+ * object-mass and the object's coefficients. Those extra axes are outer to
+ * the quantity's own, in the order of their ids, and each adds a CSV
+ * column after the quantity's inputs; an extra axis with a single value
+ * is simply the model's value. An axis of the quantity's own that the
+ * study does not give is the single value of the model parameter. Point i
+ * has axis indices i0 + n0 (i1 + n1 (i2 + ...)). A chain is computed from
+ * its first point on, each point starting from the last certified one
+ * before it, so its rows depend on the grid alone: the same bytes
+ * whatever the number of threads or shards.
  */
 #ifndef VIBROFORCE_STUDY_H
 #define VIBROFORCE_STUDY_H
@@ -33,15 +41,20 @@ typedef enum vf_quantity {
     VF_Q_KC,
     VF_Q_OMEGA,
     VF_Q_ONSET,
-    VF_Q_DESIGN
+    VF_Q_DESIGN,
+    VF_Q_LOCOMOTION,
+    VF_Q_COUNT
 } vf_quantity;
 
+/* Axis ids: a model field (vf_param_field), a shorthand (VF_AX_ALIAS +
+ * its index in vf_param_aliases), the target force or the margin. */
 enum {
-    VF_AX_K = 0,
-    VF_AX_OMEGA,
-    VF_AX_B,
-    VF_AX_OBJECT_MASS,
-    VF_AX_FORCE,
+    VF_AX_K = VF_PARAM_k,
+    VF_AX_OMEGA = VF_PARAM_OMEGA,
+    VF_AX_B = VF_PARAM_b,
+    VF_AX_OBJECT_MASS = VF_PARAM_OBJECT_MASS,
+    VF_AX_ALIAS = VF_PARAM_COUNT,
+    VF_AX_FORCE = VF_AX_ALIAS + VF_PARAM_NALIASES,
     VF_AX_MARGIN,
     VF_AX_COUNT
 };
@@ -56,21 +69,29 @@ typedef struct vf_study {
     vf_axis axis[VF_AX_COUNT];
     int axis_set[VF_AX_COUNT]; /* given by the study (file or flags) */
     /* filled by vf_study_check */
-    int order[3], naxes;       /* the quantity's axes, innermost first */
+    int order[VF_AX_COUNT], naxes; /* the axes, innermost first */
+    int nown;                  /* the first nown of them are the quantity's own */
     long points, chain_length, chains;
 } vf_study;
 
 const char *vf_quantity_str(vf_quantity q);
 /* 0 on success */
 int vf_quantity_parse(const char *s, vf_quantity *q);
-/* "k", "omega", "b", "object-mass", "force", "margin" */
+/* The flag name of an axis: "k", "mu-forward", "object-mass", "force"... */
 const char *vf_study_axis_name(int axis);
+/* The id of an axis name, -1 if none. */
+int vf_study_axis_from_name(const char *name);
+/* Its CSV column: "k_n_per_m", "mu_forward", "force_target_n"... */
+const char *vf_study_axis_column(int axis);
 
 /* Completes and validates a study: axes the quantity does not use are an
  * error, missing ones take the parameter's value, every value must be in
- * its domain (omega below lift-off, k > 0, ...), at most 10^9 points.
- * On failure VF_ERR_INVALID_INPUT or VF_ERR_LIFTOFF with the axis in
- * *bad_axis (-1 if about the study as a whole) and a message in err. */
+ * its domain at every corner of the grid (k > 0, 0 <= kinetic <= static
+ * friction, ...), at most 10^9 points. A speed at or above lift-off is
+ * not an error: its points get rows with status liftoff. Two axes of the
+ * same specificity naming one field are an error. On failure
+ * VF_ERR_INVALID_INPUT with the axis in *bad_axis (-1 if about the study
+ * as a whole) and a message in err. */
 vf_status vf_study_check(vf_study *s, int *bad_axis, char *err, size_t n);
 
 /* The CSV header: '#' comment lines (tool version, study, grid, model,

@@ -14,15 +14,23 @@
 static const char help[] =
     "Usage: vibroforce sweep [--study FILE.ini] [OPTION]... --out FILE.csv\n"
     "Run a parameter study to CSV: one row per grid point, each with its status.\n\n"
-    "      --study FILE       INI study: [study] name quantity, [grid] k omega b\n"
-    "                         object-mass force, [solver] residual_tol max_iterations,\n"
-    "                         and the model sections [platform] [manipulator] [object]\n"
+    "      --study FILE       INI study: [study] name quantity, [grid] the axes,\n"
+    "                         [solver] residual_tol max_iterations, [design], and the\n"
+    "                         model sections [platform] [manipulator] [object]\n"
     "      --quantity Q       steady (k x omega x b), kc (omega x b), omega\n"
-    "                         (force x k x b), onset (object-mass) or design\n"
-    "                         (margin x force; settings in the file's [design])\n"
+    "                         (force x k x b), onset (object-mass), design (margin x\n"
+    "                         force; settings in the file's [design]) or locomotion\n"
+    "                         (omega: the free platform's drift and speed)\n"
     "      --k, --omega, --b, --object-mass, --force, --margin GRID\n"
+    "      --M, --m, --r, --g, --mu, --mu-forward, --mu-backward, --mu-static,\n"
+    "      --mu-kinetic, --mu-static-forward, --mu-kinetic-forward,\n"
+    "      --mu-static-backward, --mu-kinetic-backward, --object-mu,\n"
+    "      --object-mu-static, --object-mu-kinetic GRID\n"
     "                         an axis: a value, a list a,b,c, lin:START:STOP:N or\n"
-    "                         log:START:STOP:N (flags override the study file)\n"
+    "                         log:START:STOP:N (flags override the study file). Axes\n"
+    "                         beyond the quantity's own are outer axes with a column\n"
+    "                         each; of two axes naming one coefficient the more\n"
+    "                         specific wins\n"
     "      --out FILE.csv     the result; it appears only when complete, rows are\n"
     "                         written to FILE.csv.partial meanwhile\n"
     "      --resume           continue FILE.csv.partial after an interruption\n"
@@ -32,8 +40,7 @@ static const char help[] =
     "                         vibroforce merge)\n"
     "      --name NAME        the study's name when there is no --study file\n"
     "      --quiet            no progress on stderr\n"
-    "      --params FILE, --M, --m, --r, --g, --mu and the friction flags\n"
-    "                         the model, as elsewhere\n"
+    "      --params FILE      the model, as elsewhere\n"
     "      --help             show this help\n\n"
     "Interrupting (SIGINT, SIGTERM) finishes the rows in flight and exits 130 / 143;\n"
     "--resume then gives the same bytes as an uninterrupted run.\n";
@@ -60,7 +67,6 @@ typedef struct {
 } study_load;
 
 static const char *const study_keys[] = {"name", "quantity", "description", NULL};
-static const char *const grid_keys[] = {"k", "omega", "b", "object-mass", "force", "margin", NULL};
 static const char *const solver_keys[] = {"residual_tol", "max_iterations", NULL};
 
 static int study_key(void *user, const char *section, const char *key, const char *value,
@@ -72,7 +78,8 @@ static int study_key(void *user, const char *section, const char *key, const cha
             snprintf(L->s->name, sizeof L->s->name, "%s", value);
         } else if (strcmp(key, "quantity") == 0) {
             if (vf_quantity_parse(value, &L->s->quantity) != 0) {
-                snprintf(err, n, "'%s' is not one of steady, kc, omega, onset, design", value);
+                snprintf(err, n, "'%s' is not one of steady, kc, omega, onset, design, locomotion",
+                         value);
                 return -1;
             }
             L->quantity_set = 1;
@@ -81,13 +88,13 @@ static int study_key(void *user, const char *section, const char *key, const cha
         return 0; /* description: for people */
     }
     if (strcmp(section, "grid") == 0) {
-        for (int a = 0; a < VF_AX_COUNT; ++a)
-            if (strcmp(key, vf_study_axis_name(a)) == 0) {
-                if (vf_axis_parse(value, &L->s->axis[a], err, n) != VF_OK)
-                    return -1;
-                L->s->axis_set[a] = 1;
-                snprintf(L->axis_origin[a], sizeof L->axis_origin[a], "%s: [grid] %s", where, key);
-            }
+        const int a = vf_study_axis_from_name(key);
+        if (a >= 0) {
+            if (vf_axis_parse(value, &L->s->axis[a], err, n) != VF_OK)
+                return -1;
+            L->s->axis_set[a] = 1;
+            snprintf(L->axis_origin[a], sizeof L->axis_origin[a], "%s: [grid] %s", where, key);
+        }
         return 0;
     }
     if (strcmp(section, "design") == 0) {
@@ -123,25 +130,25 @@ extern const cli_ini_section cli_param_sections[3];
 
 int cmd_sweep(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        CLI_PLATFORM_OPTIONS,
-        CLI_OBJECT_FRICTION_OPTIONS,
+    /* every axis is a flag (a single value is the model's value) */
+    static const struct option fixed[] = {
+        {"params", required_argument, 0, OPT_PARAMS},
         {"study", required_argument, 0, OPT_STUDY},
         {"quantity", required_argument, 0, OPT_QUANTITY},
-        {"k", required_argument, 0, OPT_AXIS_FIRST + VF_AX_K},
-        {"omega", required_argument, 0, OPT_AXIS_FIRST + VF_AX_OMEGA},
-        {"b", required_argument, 0, OPT_AXIS_FIRST + VF_AX_B},
-        {"object-mass", required_argument, 0, OPT_AXIS_FIRST + VF_AX_OBJECT_MASS},
-        {"force", required_argument, 0, OPT_AXIS_FIRST + VF_AX_FORCE},
-        {"margin", required_argument, 0, OPT_AXIS_FIRST + VF_AX_MARGIN},
         {"out", required_argument, 0, OPT_OUT},
         {"resume", no_argument, 0, OPT_RESUME},
         {"threads", required_argument, 0, OPT_THREADS},
         {"shard", required_argument, 0, OPT_SHARD},
         {"name", required_argument, 0, OPT_NAME},
         {"quiet", no_argument, 0, OPT_QUIET},
-        {"help", no_argument, 0, OPT_HELP},
-        {0, 0, 0, 0}};
+        {"help", no_argument, 0, OPT_HELP}};
+    const int nfixed = sizeof fixed / sizeof fixed[0];
+    struct option opts[sizeof fixed / sizeof fixed[0] + VF_AX_COUNT + 1];
+    memcpy(opts, fixed, sizeof fixed);
+    for (int a = 0; a < VF_AX_COUNT; ++a)
+        opts[nfixed + a] = (struct option){vf_study_axis_name(a), required_argument, 0,
+                                           OPT_AXIS_FIRST + a};
+    opts[nfixed + VF_AX_COUNT] = (struct option){0, 0, 0, 0};
     cli_params cp;
     cli_params_init(&cp);
     vf_study *s = calloc(1, sizeof *s);
@@ -227,6 +234,10 @@ int cmd_sweep(int argc, char **argv)
     }
     cp.ini_layer = CLI_LAYER_STUDY;
     if (study_path) {
+        const char *grid_keys[VF_AX_COUNT + 1];
+        for (int a = 0; a < VF_AX_COUNT; ++a)
+            grid_keys[a] = vf_study_axis_name(a);
+        grid_keys[VF_AX_COUNT] = NULL;
         const cli_ini_section secs[] = {
             {"study", study_keys},           {"grid", grid_keys},
             {"solver", solver_keys},         {"design", cli_design_keys},
@@ -245,7 +256,7 @@ int cmd_sweep(int argc, char **argv)
         snprintf(s->name, sizeof s->name, "%s", name);
     if (quantity_text) {
         if (vf_quantity_parse(quantity_text, &s->quantity) != 0) {
-            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design",
+            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design, locomotion",
                       quantity_text);
             goto done;
         }
