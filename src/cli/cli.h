@@ -181,6 +181,7 @@ void cli_print_version(FILE *f);
 /* Subcommands */
 int cmd_simulate(int argc, char **argv);
 int cmd_onset(int argc, char **argv);
+int cmd_locomotion(int argc, char **argv);
 int cmd_steady(int argc, char **argv);
 int cmd_kc(int argc, char **argv);
 int cmd_omega(int argc, char **argv);

@@ -162,6 +162,8 @@ int cmd_design(int argc, char **argv)
         cli_json_str(&j, "violated_constraint", r.violated);
         cli_json_str(&j, "nlopt_result", r.nlopt_result_str);
         cli_json_int(&j, "evaluations", r.evaluations);
+        cli_json_str(&j, "cycle_shape", r.state.cycle_shape);
+        cli_json_model(&j, &p.params);
         cli_json_end(&j);
     } else {
         printf("design for %.6g N +- %.3g N (minimize %s): %s%s%s\n", force, p.force_tol_n,
@@ -173,9 +175,11 @@ int cmd_design(int argc, char **argv)
         printf("  motor speed     omega = %.8g rad/s\n", r.omega_rad_s);
         printf("  flexure         t = %.4g um, l = %.4g mm, B = %.4g mm (E = %.3g Pa)\n",
                1e6 * r.thickness_m, 1e3 * r.length_m, 1e3 * r.width_m, p.E_pa);
-        printf("  steady push     %s: mean %.6g N, min / max %.6g / %.6g N, ripple %.4g %%\n",
+        printf("  steady push     %s: mean %.6g N, min / max %.6g / %.6g N, ripple %.4g %%, "
+               "cycle %s\n",
                vf_status_str(r.state.status), r.state.force_mean_n, r.state.force_min_n,
-               r.state.force_max_n, 100.0 * r.state.ripple);
+               r.state.force_max_n, 100.0 * r.state.ripple,
+               r.state.cycle_shape[0] ? r.state.cycle_shape : "-");
         printf("  attachment      k_c = %.6g N/m at this speed and damping: k / k_c = %.4g "
                "(required <= %.4g)\n",
                r.k_c_n_per_m, r.k_n_per_m / r.k_c_n_per_m, 1.0 - p.margin);

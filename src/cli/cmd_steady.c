@@ -34,6 +34,14 @@ static const char omega_help[] =
 
 enum { OPT_FORCE = OPT_COMMAND_FIRST };
 
+/* the spring force at which the drive just breaks forward static friction:
+ * where a push without backward slips ends (steady.c, static_push) */
+static double static_limit_n(const vf_params *p)
+{
+    const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p), mu = p->mu_static_forward;
+    return A * sqrt(1.0 + mu * mu) - mu * W;
+}
+
 /* the shared option loop; `force` is NULL for commands without --force */
 static int parse(int argc, char **argv, const char *cmd, const char *help,
                  cli_params *cp, int *json, double *force)
@@ -101,6 +109,8 @@ int cmd_steady(int argc, char **argv)
         cli_json_str(&j, "damping", vf_damping_str(vf_damping_of(&cp.p)));
         cli_json_num(&j, "omega_onset_rad_s", onset);
         cli_json_cycle(&j, &s);
+        if (st == VF_ERR_STATIC_PUSH)
+            cli_json_num(&j, "force_static_limit_n", static_limit_n(&cp.p));
         cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else {
@@ -110,6 +120,10 @@ int cmd_steady(int argc, char **argv)
         cli_print_steady(stdout, &s, 2);
         if (st == VF_ERR_BELOW_ONSET)
             printf("  net locomotion starts at %.10g rad/s (vibroforce onset)\n", onset);
+        if (st == VF_ERR_STATIC_PUSH)
+            printf("  the push ends static, with a force of at least %.9g N (approached from\n"
+                   "  below by ever smaller forward slips where kinetic = static friction)\n",
+                   static_limit_n(&cp.p));
     }
     return cli_exit_for(st);
 }
@@ -150,14 +164,17 @@ int cmd_kc(int argc, char **argv)
         if (st == VF_OK) {
             cli_json_num(&j, "x1_at_k_c_m", kc.at_kc.x1_m);
             cli_json_num(&j, "force_mean_at_k_c_n", kc.at_kc.force_mean_n);
+            cli_json_str(&j, "cycle_shape_at_k_c", kc.at_kc.cycle_shape);
         }
+        cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else if (st == VF_OK) {
         printf("k_c = %.10g N/m at omega = %g rad/s, b = %g N s/m\n", kc.k_c_n_per_m,
                cp.p.omega_rad_s, cp.p.b_n_s_per_m);
         printf("  permissible range 0 < k < k_c; just above k_c: %s\n",
                vf_status_message(kc.beyond));
-        printf("  at k_c: x1 = %.3e m, mean force %.6g N\n", kc.at_kc.x1_m, kc.at_kc.force_mean_n);
+        printf("  at k_c: x1 = %.3e m, mean force %.6g N, cycle %s\n", kc.at_kc.x1_m,
+               kc.at_kc.force_mean_n, kc.at_kc.cycle_shape);
     } else {
         printf("no k_c: %s (%s)\n", vf_status_message(st), vf_status_str(st));
         if (st == VF_ERR_BELOW_ONSET)
@@ -217,7 +234,9 @@ int cmd_omega(int argc, char **argv)
             cli_json_num(&j, "ripple", res.state.ripple);
             cli_json_num(&j, "x1_m", res.state.x1_m);
             cli_json_int(&j, "iterations", res.iterations);
+            cli_json_cycle(&j, &res.state);
         }
+        cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else if (st == VF_OK) {
         printf("omega = %.10g rad/s gives a mean force of %g N (k = %g N/m, b = %g N s/m)\n",

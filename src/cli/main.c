@@ -17,6 +17,7 @@ typedef struct {
 static const command commands[] = {
     {"simulate", cmd_simulate, "event-driven simulation of the hybrid model; trace to CSV"},
     {"onset", cmd_onset, "omega_c_min (eq 7), the locomotion onset and lift-off"},
+    {"locomotion", cmd_locomotion, "the free platform's steady cycle, drift and speed"},
     {"steady", cmd_steady, "certified steady state against a wall (eqs 22-27, 29-30)"},
     {"kc", cmd_kc, "critical stiffness k_c: the permissible range 0 < k < k_c"},
     {"omega", cmd_omega, "motor speed for a target mean force (eq 31)"},

@@ -3,6 +3,7 @@ cli_sources = files(
   'cli_common.c',
   'ini_file.c',
   'cmd_onset.c',
+  'cmd_locomotion.c',
   'cmd_simulate.c',
   'cmd_steady.c',
   'cmd_flexure.c',
