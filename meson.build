@@ -21,7 +21,7 @@ thread_dep = dependency('threads')
 
 # Ceres 2.1 from Debian: the cmake package links the static libceres.a
 # without SuiteSparse, so the SuiteSparse libraries are added explicitly
-# (see BUILD-NOTES).
+# (see docs/build.md).
 suitesparse_deps = []
 foreach lib : ['spqr', 'cholmod', 'cxsparse', 'ccolamd', 'camd', 'colamd',
                'amd', 'suitesparseconfig']

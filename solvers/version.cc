@@ -1,5 +1,5 @@
 // version.cc - which Ceres is linked, and whether its SuiteSparse backend is
-// there (the link quirk of BUILD-NOTES would drop it silently).
+// there (the link quirk of docs/build.md would drop it silently).
 #include <ceres/ceres.h>
 
 #include "solvers.h"

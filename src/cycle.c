@@ -1,5 +1,5 @@
 /* cycle.c - periodic pushes against a wall of any mode sequence (cycle.h;
- * docs/model.md section 10): the periodicity conditions of a fixed
+ * docs/model.md section 8): the periodicity conditions of a fixed
  * sequence of sticks and slips built from the closed-form phases of
  * eqs 15 / 19 (phase.c) with exact Jacobians, solved by Ceres, certified
  * by the closed forms, their stability from the Jacobian, and the

@@ -1,5 +1,5 @@
 /* cycle.h - periodic pushes against a wall of any mode sequence
- * (docs/model.md section 10): the periodicity conditions of a fixed
+ * (docs/model.md section 8): the periodicity conditions of a fixed
  * sequence of stick and slip phases with exact Jacobians, their
  * certification, the stability of the orbit, and the discovery of the
  * sequence from the event-driven simulator. Not installed: steady.h is

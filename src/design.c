@@ -1,6 +1,6 @@
 /* design.c - inverse design with NLopt (design.h): eq 35 for the flexure,
  * the certified steady state of eqs 22-30 for the force and ripple, and
- * k_c (MODEL.md section 5) for the attachment margin.
+ * k_c (docs/model.md section 5) for the attachment margin.
  *
  * Variables u = (omega, log10 b, log10 t, log10 l, log10 B); one whose
  * range is a single value is fixed and left out of the search.

@@ -1,4 +1,4 @@
-/* inverse.c - k_c (MODEL.md section 5, Fig. 11) and the speed for a target
+/* inverse.c - k_c (docs/model.md section 5, Fig. 11) and the speed for a target
  * mean force (eq 31, Fig. 15); see inverse.h.
  *
  * k_c: the permissible range is found by continuation in k from a soft

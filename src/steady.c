@@ -1,4 +1,4 @@
-/* steady.c - steady state against a wall (steady.h; MODEL.md sections 5-6):
+/* steady.c - steady state against a wall (steady.h; docs/model.md sections 5-6):
  * eqs 22-27 solved by Ceres (solvers/lsq.h) from physics-based guesses,
  * certified by the closed forms, with the force of eqs 29-30.
  *

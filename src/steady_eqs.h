@@ -5,7 +5,7 @@
  * Unknowns, nondimensional: z = (x1/L, x2/L, x3/L, theta1, theta2, theta3)
  * and, for (31), z[6] = omega / omega_ref. L = 2 m r / M is the amplitude of
  * the drive's free displacement, so the z are O(1..1000) whatever the units.
- * Angles are absolute motor angles (MODEL.md section 5).
+ * Angles are absolute motor angles (docs/model.md section 5).
  */
 #ifndef VIBROFORCE_STEADY_EQS_H
 #define VIBROFORCE_STEADY_EQS_H

@@ -1,5 +1,5 @@
 /* test_cycle.c - periodic pushes of every shape under the general friction
- * law (cycle.c, steady.c, onset.c; docs/model.md sections 2 and 10)
+ * law (cycle.c, steady.c, onset.c; docs/model.md sections 2 and 8)
  * against independent evidence: the cycle the event-driven simulator
  * settles into from rest, CVODE's integration of the same hybrid model
  * with its own friction law (tests/reference), the simulator's return map

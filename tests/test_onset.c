@@ -1,5 +1,5 @@
 /* test_onset.c - eqs 6 and 7, lift-off and the locomotion onset
- * (onset.c, MODEL.md section 2) against independent evidence: eq 6
+ * (onset.c, docs/model.md section 2) against independent evidence: eq 6
  * minimised numerically, CVODE integration of the free slip, and the exact
  * scaling of every critical speed with sqrt(W_eff / 2 m r). */
 #include <string.h>

@@ -1,5 +1,5 @@
 /* test_steady.c - steady state, k_c, speed for a force and flexure
- * (steady.c, steady_eqs.c, inverse.c, flexure.c; MODEL.md sections 5-7)
+ * (steady.c, steady_eqs.c, inverse.c, flexure.c; docs/model.md sections 5-7)
  * against independent evidence: the cycle the hybrid simulator settles
  * into from rest, CVODE's integration of the same model, finite
  * differences of the residuals, and roots of (22)-(27) that are not the
@@ -211,7 +211,7 @@ static void test_vs_cvode(void **st)
     assert_close(r.force_mean_n, s.force_mean_n, 1e-7, 0);
 }
 
-/* MODEL.md section 9's point (a sanity check of the reading of the model;
+/* docs/model.md section 10's point (a sanity check of the reading of the model;
  * the tests above are the independent evidence). */
 static void test_section9_sanity(void **st)
 {
@@ -380,7 +380,7 @@ static void test_kc(void **st)
     assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
     p.k_n_per_m = kcv * (1.0 + 1e-9);
     assert_true(vf_steady_solve_from(ws, &p, &opt, &kc.at_kc, &s) != VF_OK);
-    /* at k_c the minimum deformation has fallen to 0 (MODEL section 5):
+    /* at k_c the minimum deformation has fallen to 0 (docs/model.md section 5):
      * with damping it is the force k x + b v that touches 0 first, late in
      * the reverse slip, while x1 is a few 1e-12 m: zero on the scale of the
      * slip x2 - x1 (~4 um) */

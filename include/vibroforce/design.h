@@ -1,7 +1,7 @@
 /* design.h - inverse design: the manipulator (damping b and an aluminium
  * flexure of thickness t, length l, width B, so k = E B t^3 / (4 l^3),
  * eq 35) and the motor speed omega that give a target mean force with
- * limited ripple, a margin below k_c (MODEL.md section 5) and a flexure
+ * limited ripple, a margin below k_c (docs/model.md section 5) and a flexure
  * that neither yields nor bends beyond linear beam theory.
  *
  * Constraints, each <= 0 when met:

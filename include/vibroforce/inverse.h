@@ -1,4 +1,4 @@
-/* inverse.h - the design questions of MODEL.md sections 5-6: the critical
+/* inverse.h - the design questions of docs/model.md sections 5-6: the critical
  * stiffness k_c (Fig. 11; the permissible range is 0 < k < k_c) and the
  * motor speed whose certified steady state has a target mean force
  * (eq 31, Fig. 15).

@@ -1,7 +1,7 @@
 /* status.h - the one result code of every vibroforce call.
  *
  * Convention (after NLopt): VF_OK is 0, failures are negative. A steady
- * state that fails a physical check (MODEL.md section 5) is a failure code
+ * state that fails a physical check (docs/model.md section 5) is a failure code
  * naming that check, never a number that looks like a result.
  */
 #ifndef VIBROFORCE_STATUS_H
@@ -21,7 +21,7 @@ typedef enum vf_status {
     VF_ERR_NO_MEMORY = -4,        /* an allocation failed */
     VF_ERR_IO = -5,               /* a file could not be read or written */
 
-    /* steady state (MODEL section 5): which check failed */
+    /* steady state (docs/model.md section 5): which check failed */
     VF_ERR_NOT_CONVERGED = -10,   /* residuals of (22)-(27) not at solver tolerance */
     VF_ERR_BELOW_ONSET = -11,     /* omega at or below the locomotion onset: no steady push */
     VF_ERR_DETACHES = -12,        /* x1 <= 0 or k x + b v <= 0 somewhere: contact lost */

@@ -1,4 +1,4 @@
-/* steady.h - the periodic push against a wall (docs/model.md sections 5, 6 and 10):
+/* steady.h - the periodic push against a wall (docs/model.md sections 5, 6 and 8):
  * the six conditions (22)-(27) solved as nonlinear least squares by Ceres,
  * then certified against every physical check, and the transmitted force
  * of eqs 29-30.
@@ -10,7 +10,7 @@
  * first (the fast path). Where it does not certify, a periodic push of any
  * other shape (continuous slip, a stick at reversal, several slip
  * episodes: cycle.c) is found from the event-driven simulator and solved
- * with its mode sequence fixed (docs/model.md section 10).
+ * with its mode sequence fixed (docs/model.md section 8).
  *
  * A result is VF_OK only when it is certified: residuals at tolerance,
  * every phase longer than min_phase_rad and the phases filling one period,

@@ -1,6 +1,6 @@
 /* cli.h - what every vibroforce subcommand shares: exit codes, error
  * messages, strict number parsing, the parameter flags and --params INI
- * file (MODEL.md section 1) with the origin of every value, and JSON output.
+ * file (docs/model.md section 1) with the origin of every value, and JSON output.
  */
 #ifndef VIBROFORCE_CLI_H
 #define VIBROFORCE_CLI_H

@@ -1,6 +1,6 @@
 /* cli_common.c - shared CLI plumbing (cli.h): messages, strict numbers,
  * the parameter flags and the [platform] / [manipulator] / [object] INI
- * file of MODEL.md section 1, JSON output and exit codes. */
+ * file of docs/model.md section 1, JSON output and exit codes. */
 #include "cli.h"
 
 #include <errno.h>

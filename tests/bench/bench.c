@@ -8,6 +8,11 @@
  *   steady_cold_points_per_s   certified steady states per second, independent
  *                          points (k 10..2000 N/m, b 1e-3..0.1 N s/m, omega
  *                          1000..1250 rad/s, pseudo-random), default guesses
+ *   steady_aniso_cold_points_per_s   the same independent points under a
+ *                          direction-dependent, static > kinetic friction law
+ *                          (mu_static/kinetic forward 0.45/0.4, backward
+ *                          0.55/0.5): every cycle shape, the general solver
+ *                          where the paper's does not certify
  *   steady_warm_points_per_s   certified points per second of a 1000-point k
  *                          sweep (10..5000 N/m at omega 1100, b 0.01), each
  *                          started from its neighbour
@@ -114,6 +119,27 @@ static void bench_steady(int quick)
     }
     report("steady_cold_points_per_s", ok / (now_s() - t0));
     report("steady_cold_certified_fraction", (double)ok / n);
+
+    vf_params pa = p;
+    pa.mu_static_forward = 0.45;
+    pa.mu_kinetic_forward = 0.4;
+    pa.mu_static_backward = 0.55;
+    pa.mu_kinetic_backward = 0.5;
+    pa.k_n_per_m = 150.0; /* the guess table of this law, once */
+    pa.b_n_s_per_m = 0.01;
+    pa.omega_rad_s = 1100.0;
+    vf_steady_solve(ws, &pa, &o, &s);
+    seed = 0x9e3779b97f4a7c15ull;
+    ok = 0;
+    t0 = now_s();
+    for (int i = 0; i < n; ++i) {
+        pa.k_n_per_m = 10.0 * pow(200.0, uniform(&seed));
+        pa.b_n_s_per_m = 1e-3 * pow(100.0, uniform(&seed));
+        pa.omega_rad_s = 1000.0 + 250.0 * uniform(&seed);
+        ok += vf_steady_solve(ws, &pa, &o, &s) == VF_OK;
+    }
+    report("steady_aniso_cold_points_per_s", ok / (now_s() - t0));
+    report("steady_aniso_cold_certified_fraction", (double)ok / n);
 
     const int reps = quick ? 2 : 40;
     ok = 0;

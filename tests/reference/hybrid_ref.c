@@ -1,6 +1,6 @@
 /* hybrid_ref.c - TEST-ONLY numerical integration of the hybrid model and
  * of single phases with SUNDIALS CVODE; see hybrid_ref.h. Written from the
- * equations of motion (eqs 8-14 of the paper, MODEL.md section 3), not from
+ * equations of motion (eqs 8-14 of the paper, docs/model.md section 3), not from
  * the library's closed forms. The friction law is that of docs/model.md
  * section 2: static coefficients for breaking away, kinetic ones while
  * slipping, each of its direction; the object has its own pair. */

@@ -1,4 +1,4 @@
-/* hybrid_ref.h - TEST-ONLY reference for the hybrid model of MODEL.md
+/* hybrid_ref.h - TEST-ONLY reference for the hybrid model of docs/model.md
  * section 3 (docs/model.md): the equations of motion integrated numerically by SUNDIALS
  * CVODE (Adams, Newton, rtol 1e-12) with CVODE's own root finding for every
  * mode switch. It shares no code with src/sim.c or src/signal.c, so it is
@@ -46,7 +46,7 @@ int ref_oscillator(double m, double c, double k, double F0, double Fc,
                    double *integral);
 
 /* The free platform's first forward slip from rest at angle theta_s in
- * normalised form (MODEL section 2): y'' = rho (sin - mu cos) - mu in the
+ * normalised form (docs/model.md section 2): y'' = rho (sin - mu cos) - mu in the
  * angle; returns the angle where its velocity returns to 0. */
 double ref_free_slip_end(double rho, double mu, double theta_s, double rtol);
 
