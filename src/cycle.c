@@ -328,10 +328,13 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
         if (dir < 0 && vf_signal_first_crossing(&Fs[i], 1.0, tau, &root))
             return out->status = VF_ERR_DETACHES;
     }
-    /* the invariants of a certified push */
-    if (!(isfinite(out->force_mean_n) && isfinite(fmn) && isfinite(fmx) && fmn > 0.0 &&
+    /* the invariants of a certified push (a minimum force at or below zero
+     * is a contact lost by less than the contact check's rounding level) */
+    if (!(isfinite(out->force_mean_n) && isfinite(fmn) && isfinite(fmx) &&
           fmn <= out->force_mean_n && out->force_mean_n <= fmx))
         return out->status = VF_ERR_NOT_CONVERGED;
+    if (!(fmn > 0.0))
+        return out->status = VF_ERR_DETACHES;
     return out->status = VF_OK;
 }
 

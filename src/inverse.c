@@ -73,6 +73,8 @@ vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p0,
         ks.p.k_n_per_m = ks.k_ok;
         rc = vf_steady_solve(ws, &ks.p, o, &ks.ok);
     }
+    if (rc == VF_ERR_STATIC_PUSH)
+        return out->status = rc; /* static for every k: no k_c to find */
     if (rc != VF_OK) {
         out->beyond = rc;
         return out->status = VF_ERR_NO_PERMISSIBLE_K;

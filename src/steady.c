@@ -209,11 +209,15 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
      * v >= 0 and x >= x1 > 0 already) */
     if (vf_signal_first_crossing(&Fr, 1.0, tau3, &root))
         return out->status = VF_ERR_DETACHES;
-    /* the invariants of a certified push */
+    /* the invariants of a certified push: the force range just computed
+     * must agree with the contact check (a minimum at or below zero is a
+     * contact lost by less than the check's rounding level) */
     if (!(isfinite(out->force_mean_n) && isfinite(out->force_min_n) &&
-          isfinite(out->force_max_n) && out->force_min_n > 0.0 &&
-          out->force_min_n <= out->force_mean_n && out->force_mean_n <= out->force_max_n))
+          isfinite(out->force_max_n) && out->force_min_n <= out->force_mean_n &&
+          out->force_mean_n <= out->force_max_n))
         return out->status = VF_ERR_NOT_CONVERGED;
+    if (!(out->force_min_n > 0.0))
+        return out->status = VF_ERR_DETACHES;
     return out->status = VF_OK;
 }
 
@@ -679,8 +683,8 @@ static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
     shoot_root roots[3];
     const int nz = (o->guesses & VF_GUESS_SHOOT) ? guess_shooting(p, roots, 3) : 0;
     for (int i = 0; i < nz; ++i) {
-        if (!roots[i].paper)
-            continue;
+        /* every root, also one that stuck at theta2: the paper's system from
+         * it says which check fails, and its four-phase cycle comes later */
         solve_from_z(ws, p, o, roots[i].z, &trial);
         consider(out, &trial, &have);
         if (out->status == VF_OK)

@@ -589,7 +589,10 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
             vf_kc kc;
             const vf_status rc = vf_kc_compute(ws, &p, &s->opts, &kc);
             put_str(out, vf_status_str(rc));
-            put_num(out, kc.k_c_n_per_m, 0);
+            if (rc == VF_OK && isinf(kc.k_c_n_per_m))
+                put_str(out, "inf"); /* attached up to 1e9 N/m: no finite k_c */
+            else
+                put_num(out, kc.k_c_n_per_m, 0);
             put_str(out, rc == VF_OK ? vf_status_str(kc.beyond) : "");
             put_num(out, rc == VF_OK ? kc.at_kc.x1_m : NAN, 0);
             put_num(out, rc == VF_OK ? kc.at_kc.force_mean_n : NAN, 0);

@@ -30,6 +30,20 @@ for s in studies/*.ini; do
     printf "  %-24s %7d rows\n" "$name" "$(grep -vc '^#' "$OUT/$name.csv" | awk '{print $1 - 1}')"
 done
 
+echo "== k_c at 900 rad/s against the direction dependence of friction (vibroforce sweep)"
+for mf in 0.3 0.4 0.5; do
+    # mu_backward = mu_forward + 1e-4 ... 0.32, log-spaced
+    list=$(awk -v m="$mf" 'BEGIN { for (i = 0; i < 40; i++) printf "%s%.10g", (i ? "," : ""), m + 1e-4 * 10 ^ (i * 3.5 / 39) }')
+    rm -f "$OUT/friction_kc_line_$mf.csv.partial"
+    "$V" sweep --quantity kc --omega 900 --b 0.01 --mu-forward "$mf" --mu-backward "$list" \
+        --name "friction_kc_line_$mf" --out "$OUT/friction_kc_line_$mf.csv" --quiet
+    printf "  %-24s %7d rows\n" "friction_kc_line_$mf" 40
+done
+rm -f "$OUT/friction_kc_one_mu.csv.partial"
+"$V" sweep --quantity kc --omega 900 --b 0.01 --mu lin:0.34:0.39:26 --name friction_kc_one_mu \
+    --out "$OUT/friction_kc_one_mu.csv" --quiet
+printf "  %-24s %7d rows\n" "friction_kc_one_mu" 26
+
 echo "== simulations (vibroforce simulate)"
 "$V" simulate --params studies/trace_needle.ini --cycles 3000 --trace-cycles 5 \
     --samples-per-cycle 400 --out "$OUT/trace_needle.csv" --json >"$OUT/trace_needle.json"
@@ -83,6 +97,17 @@ row "ripple at that design" "about 10 % (experiment)" "$(awk -v r="$rip" 'BEGIN{
 row "largest mean force below lift-off (k = 150)" "300 mN (experiments)" "$(awk -v f="$fmax" 'BEGIN{printf "%.1f mN", 1000*f}')"
 row "Table III flexure, eq 35" "130 N/m" "$(printf '%.2f N/m' "$(echo "$flex" | jnum k_n_per_m)")"
 row "thickness for 130 N/m (E, l, B of Table III)" "100 um" "$(awk -v t="$t130" 'BEGIN{printf "%.1f um", 1e6*t}')"
+an=$("$V" onset --mu-forward 0.4 --mu-backward 0.6 --json)
+lo=$("$V" locomotion --omega 900 --mu-forward 0.4 --mu-backward 0.6 --json)
+sk=$("$V" onset --mu-static 0.5 --mu-kinetic 0.4 --json)
+# where k_c(900 rad/s) crosses 980 N/m: COL of the crossing, interpolated in log k_c
+cross980() { grep -v '^#' "$1" | awk -F, -v col="$2" -v off="$3" 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == col) c = i; if ($i == "k_c_n_per_m") kc = i; if ($i == "status") st = i }; next }
+    $st == "ok" && $kc + 0 > 0 { x = $c - off; y = log($kc); if (have && (py - log(980)) * (y - log(980)) <= 0) { printf "%.5g", px + (x - px) * (log(980) - py) / (y - py); exit } px = x; py = y; have = 1 }'; }
+dmu=$(cross980 "$OUT/friction_kc_line_0.4.csv" mu_backward 0.4)
+mu1=$(cross980 "$OUT/friction_kc_one_mu.csv" mu 0)
+row "robot walks at 800-900 rad/s (Experiments 1, 2)" "yes" "$(printf 'with mu_f 0.4, mu_b 0.6: from %.1f rad/s, %.3g um per cycle at 900' "$(echo "$an" | jnum omega_onset_rad_s)" "$(awk -v d="$(echo "$lo" | jnum drift_per_cycle_m)" 'BEGIN{print 1e6*d}')")"
+row "static 0.5 / kinetic 0.4, one coefficient each" "(not in the paper)" "$(printf 'walks %s from %.1f, forward from %.1f rad/s' "$(echo "$sk" | jstr locomotion_direction)" "$(echo "$sk" | jnum omega_locomotion_rad_s)" "$(echo "$sk" | jnum omega_onset_rad_s)")"
+row "k_c = 980 N/m at 900 rad/s (Fig. 11)" "980 N/m" "one coefficient $mu1, or mu_f 0.4 with mu_b higher by $dmu"
 dz=$("$V" design --force 0.03 --json)
 row "a 30 mN design, minimum ripple (vibroforce design)" "k 130-150 N/m, b 0.01" "$(printf 'k %.3g N/m, b %.2g N s/m, omega %.2f rad/s, ripple %.3f %%' "$(echo "$dz" | jnum k_n_per_m)" "$(echo "$dz" | jnum b_n_s_per_m)" "$(echo "$dz" | jnum omega_rad_s)" "$(awk -v r="$(echo "$dz" | jnum ripple)" 'BEGIN{print 100*r}')")"
 echo "(see README.md, 'The paper's numbers and the tool's', for why they differ)"
