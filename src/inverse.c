@@ -296,6 +296,7 @@ vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
      * lowest certified speed is the scan's edge (between scan points) or
      * the previous scan point; the target is looked for from there up. */
     double w_low = NAN; /* the lowest certified speed of any branch */
+    vf_status below_low = VF_ERR_DETACHES; /* the status just below it */
     for (int i = 0; i < scan->n; ++i) {
         const vf_steady *s = &scan->state[i];
         const double w = scan->omega_rad_s[i];
@@ -309,8 +310,10 @@ vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
         } else {
             wa = scan->edge_rad_s[i];
             a = &scan->edge[i];
-            if (isnan(w_low) || wa < w_low)
+            if (isnan(w_low) || wa < w_low) {
                 w_low = wa;
+                below_low = i > 0 ? scan->state[i - 1].status : VF_ERR_BELOW_ONSET;
+            }
         }
         if ((a->force_mean_n - F) * (s->force_mean_n - F) <= 0.0 && a->status == VF_OK)
             return solve_bracket(&wk, wa, a, w, s, out);
@@ -322,5 +325,9 @@ vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
      * onset's doing; above it, the manipulator is past k_c there. */
     if (!isnan(w_low) && w_low <= scan->onset_rad_s * (1.0 + 1e-9))
         return out->status = VF_ERR_FORCE_BELOW_ONSET;
+    /* below the lowest branch the push is static: F is the force a static
+     * push ends at, at a lower speed (the caller can say which) */
+    if (below_low == VF_ERR_STATIC_PUSH)
+        return out->status = VF_ERR_STATIC_PUSH;
     return out->status = VF_ERR_DETACHES;
 }

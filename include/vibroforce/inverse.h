@@ -63,7 +63,8 @@ typedef struct vf_omega_result {
  * above every certified force below lift-off, VF_ERR_FORCE_BELOW_ONSET
  * below every certified force when the lowest branch starts at the onset,
  * VF_ERR_DETACHES when F is below the force at the lower edge of every
- * branch (lower speeds: k past k_c). This assumes the certified mean force
+ * branch (lower speeds: k past k_c), VF_ERR_STATIC_PUSH when the speeds
+ * below that edge give a static push (steady.h) instead. This assumes the certified mean force
  * rises with omega along a branch, as it does in the paper's model. */
 vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
                              const vf_steady_options *o, double force_n,

@@ -169,7 +169,8 @@ void cli_json_bool(cli_json *j, const char *key, int v);
 void cli_json_end(cli_json *j);
 /* The key of a value the caller writes itself (an array). */
 void cli_json_key(cli_json *j, const char *key);
-/* Every model parameter under its column name (M_kg, mu_static_forward...). */
+/* "model": an object with every model parameter under its column name
+ * (M_kg, mu_static_forward...), the inputs the result is for. */
 void cli_json_model(cli_json *j, const vf_params *p);
 
 /* Exit code for a computed status. */

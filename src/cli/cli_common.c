@@ -429,8 +429,12 @@ void cli_json_end(cli_json *j)
 
 void cli_json_model(cli_json *j, const vf_params *p)
 {
+    cli_json_key(j, "model");
+    cli_json m;
+    cli_json_begin(&m, j->f);
     for (int f = 0; f < VF_PARAM_COUNT; ++f)
-        cli_json_num(j, vf_param_column((vf_param_field)f), vf_param_get(p, (vf_param_field)f));
+        cli_json_num(&m, vf_param_column((vf_param_field)f), vf_param_get(p, (vf_param_field)f));
+    fputc('}', j->f);
 }
 
 int cli_exit_for(vf_status s)

@@ -245,6 +245,13 @@ int cmd_omega(int argc, char **argv)
     } else {
         printf("no speed for %g N: %s (%s)\n", force, vf_status_message(st), vf_status_str(st));
         printf("  largest certified mean force below lift-off: %.6g N\n", fmax);
+        if (st == VF_ERR_STATIC_PUSH) {
+            /* F_f(omega) = A sqrt(1 + mu_sf^2) - mu_sf W = force */
+            const double mu = cp.p.mu_static_forward, W = vf_weight_n(&cp.p);
+            const double A = (force + mu * W) / sqrt(1.0 + mu * mu);
+            printf("  a static push ends at %g N or more from omega = %.10g rad/s\n", force,
+                   sqrt(A / (2.0 * cp.p.m_kg * cp.p.r_m)));
+        }
     }
     return cli_exit_for(st);
 }

@@ -66,8 +66,11 @@ void cli_print_steady(FILE *f, const vf_steady *s, int in)
     fprintf(f, "%*stheta1, 2, 3      %.9f, %.9f, %.9f rad (%.4f, %.4f, %.4f deg)\n", in, "",
             s->theta1_rad, s->theta2_rad, s->theta3_rad, s->theta1_rad * deg,
             s->theta2_rad * deg, s->theta3_rad * deg);
-    fprintf(f, "%*sforce mean        %.9g N (exact period mean); eq 30 gives %.9g N\n", in, "",
-            s->force_mean_n, s->force_mean_eq30_n);
+    if (isnan(s->force_mean_eq30_n))
+        fprintf(f, "%*sforce mean        %.9g N (exact period mean)\n", in, "", s->force_mean_n);
+    else
+        fprintf(f, "%*sforce mean        %.9g N (exact period mean); eq 30 gives %.9g N\n", in,
+                "", s->force_mean_n, s->force_mean_eq30_n);
     fprintf(f, "%*sforce min / max   %.9g / %.9g N, ripple %.4g %%\n", in, "", s->force_min_n,
             s->force_max_n, 100.0 * s->ripple);
     fprintf(f, "%*sresidual norm     %.2e after %d iterations\n", in, "", s->residual_norm,
