@@ -621,48 +621,72 @@ static void consider(vf_steady *out, const vf_steady *trial, int *have)
     *have = 1;
 }
 
-/* A cycle of any shape from the simulator: from rest at (theta0, x0),
- * simulate a few cycles, solve the sequence of the last one with Ceres
- * and certify; if that does not certify (the motion has not settled),
- * carry on from where it stopped, for ten and then a hundred times as
- * long. Returns 1 with a certified *out; 0 otherwise, *lost set if the
- * simulated tip lost contact. */
+/* A cycle of any shape from the simulator: from rest at each start
+ * (theta, x), simulate a few cycles, solve the sequence of the last one
+ * with Ceres and certify. Where that does not certify (the motion has not
+ * settled, or the last cycle had no switch at all, as in a slow
+ * spring-mass oscillation under low friction), go on from where it
+ * stopped for ten and then a hundred times as long. Returns 1 with a
+ * certified *out; 0 otherwise, *lost set if the simulated tip lost
+ * contact and no run ended in an attached cycle. */
+typedef struct {
+    double th, x;
+    int dead, lost;
+    int attached; /* its last run ended in an attached cycle that did not certify */
+} sim_start;
+
 static int discover(vf_steady_workspace *ws, const vf_params *p, const vf_steady_options *o,
-                    double theta0, double x0, vf_steady *out, int *have, int *lost)
+                    sim_start *st, int ns, vf_steady *out, int *have, int *lost)
 {
-    *lost = 0;
     long cycles = 24;
     for (int stage = 0; stage < 3; ++stage, cycles *= 10) {
-        vf_cycle c;
-        const int r = vf_cycle_discover(p, theta0, x0, cycles, &c, lost);
-        if (r <= 0)
-            return 0;
-        vf_cycle start = c;
-        vf_steady trial;
-        if (vf_cycle_solve(ws->tinyn, p, o, &c, &trial) == VF_OK) {
-            *out = trial;
-            *have = 1;
-            return 1;
+        for (int i = 0; i < ns; ++i) {
+            if (st[i].dead)
+                continue;
+            vf_cycle c;
+            const int r = vf_cycle_discover(p, st[i].th, st[i].x, cycles, &c, &st[i].lost);
+            st[i].attached = 0;
+            if (r < 0 || st[i].lost) {
+                st[i].dead = 1;
+                continue;
+            }
+            if (r == 0)
+                continue; /* no cycle yet: a longer run from the same start */
+            st[i].attached = 1;
+            const vf_cycle start = c;
+            vf_steady trial;
+            if (vf_cycle_solve(ws->tinyn, p, o, &c, &trial) == VF_OK) {
+                *out = trial;
+                *have = 1;
+                return 1;
+            }
+            consider(out, &trial, have);
+            /* the next stage goes on from the last boundary seen (v = 0) */
+            st[i].th = start.theta[0];
+            st[i].x = start.x[0];
         }
-        consider(out, &trial, have);
-        /* the next stage goes on from the last boundary seen (v = 0) */
-        theta0 = start.theta[0];
-        x0 = start.x[0];
     }
+    /* where the runs ended: lost from some start, and none ended in an
+     * attached cycle (a transient may pass through one) */
+    int attached = 0;
+    *lost = 0;
+    for (int i = 0; i < ns; ++i) {
+        *lost |= st[i].lost;
+        attached |= st[i].attached;
+    }
+    *lost &= !attached;
     return 0;
 }
 
-/* where a discovery starts when nothing better is known: the best rejected
- * root if it is in contact, else a static preload of half the drive */
-static void discovery_start(const vf_params *p, const vf_steady *best, double *th, double *x)
+/* a start for the simulator if the state is in contact */
+static int add_start(sim_start *st, int n, double th, double x)
 {
-    if (isfinite(best->theta1_rad) && best->x1_m > 0.0 && isfinite(best->x1_m)) {
-        *th = best->theta1_rad;
-        *x = best->x1_m;
-    } else {
-        *th = 0.5 * VF_PI;
-        *x = 0.5 * vf_drive_amplitude_n(p) / p->k_n_per_m;
-    }
+    if (!(x > 0.0) || !isfinite(x) || !isfinite(th))
+        return n;
+    st[n].th = th;
+    st[n].x = x;
+    st[n].dead = st[n].lost = st[n].attached = 0;
+    return n + 1;
 }
 
 /* The paper's shape from the soft-spring and shooting guesses, then every
@@ -674,7 +698,8 @@ static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
 {
     double z[6];
     vf_steady trial;
-    if ((o->guesses & VF_GUESS_SOFT) && guess_soft_spring(ws, p, z)) {
+    const int have_soft = (o->guesses & VF_GUESS_SOFT) && guess_soft_spring(ws, p, z);
+    if (have_soft) {
         solve_from_z(ws, p, o, z, &trial);
         consider(out, &trial, &have);
         if (out->status == VF_OK)
@@ -715,16 +740,20 @@ static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
         consider(out, &trial, &have);
     }
     if (o->guesses & VF_GUESS_DISCOVER) {
-        int lost = 0;
-        const vf_steady best = *out;
-        if (g && g->nphases >= 2 && isfinite(g->phase[0].x_m) && g->phase[0].x_m > 0.0 &&
-            discover(ws, p, o, g->phase[0].theta_rad, g->phase[0].x_m, out, &have, &lost))
+        /* from the neighbour, the soft-spring guess, the best rejected root
+         * and a static preload of half the drive, in that order */
+        sim_start st[4];
+        int ns = 0, lost = 0;
+        const double L = vf_steady_length_scale(p);
+        if (g && g->nphases >= 2)
+            ns = add_start(st, ns, g->phase[0].theta_rad, g->phase[0].x_m);
+        if (have_soft)
+            ns = add_start(st, ns, z[3], z[0] * L);
+        ns = add_start(st, ns, out->theta1_rad, out->x1_m);
+        ns = add_start(st, ns, 0.5 * VF_PI, 0.5 * vf_drive_amplitude_n(p) / p->k_n_per_m);
+        if (discover(ws, p, o, st, ns, out, &have, &lost))
             return VF_OK;
-        double th0, x0;
-        discovery_start(p, &best, &th0, &x0);
-        if (discover(ws, p, o, th0, x0, out, &have, &lost))
-            return VF_OK;
-        /* the simulated push lets go: no attached cycle to be found there */
+        /* the simulated push lets go, and no run ended attached */
         if (lost && out->status != VF_OK)
             out->status = VF_ERR_DETACHES;
     }
