@@ -739,6 +739,11 @@ static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
         }
         consider(out, &trial, &have);
     }
+    /* A converged root of the paper's shape whose contact is lost is the
+     * physical answer where the cycle has that shape: the push lets go.
+     * Every other rejection says the shape is wrong: look for another. */
+    if (out->status == VF_ERR_DETACHES)
+        return out->status;
     if (o->guesses & VF_GUESS_DISCOVER) {
         /* from the neighbour, the soft-spring guess, the best rejected root
          * and a static preload of half the drive, in that order */
