@@ -172,10 +172,47 @@ expect 2 "^vibroforce: --omega-range: 1300 rad/s is at or above lift-off" -- des
 expect 2 "missing required flag --force" -- design --margin 0.2
 expect 2 "^vibroforce: --k: design chooses it" -- design --force 0.03 --k 150
 
+# the friction law's flags and keys: kinetic <= static, named; the most
+# specific setting wins whatever the order; flags override the file
+printf '[platform]\nmu_static = 0.3\nmu_kinetic = 0.4\n' >"$T/kin.ini"
+printf '[platform]\nmu_forward = 0.3\nmu_static = 0.4\n' >"$T/tie.ini"
+printf '[platform]\nmu_static_forward = 0.6\nmu = 0.55\n[object]\nmu_kinetic = 0.2\n' >"$T/spec.ini"
+expect 2 "^vibroforce: --mu-kinetic: mu-kinetic-forward must not exceed mu-static-forward = 0.3" -- onset --mu-static 0.3 --mu-kinetic 0.4
+expect 2 "^vibroforce: --mu-kinetic-backward: must not exceed mu-static-backward = 0.5" -- steady --k 150 --b 0.01 --omega 1050 --mu-kinetic-backward 0.6
+expect 2 "^vibroforce: --mu-forward and --mu-static both set mu-static-forward" -- onset --mu-forward 0.3 --mu-static 0.4
+expect 2 "^vibroforce: --mu-kinetic-backward: must be >= 0, got -1" -- onset --mu-kinetic-backward -1
+expect 2 "^vibroforce: --mu-static-forward: 'nan' is not a finite number" -- onset --mu-static-forward nan
+expect 2 "^vibroforce: --object-mu-kinetic: must not exceed object-mu-static = 0.5" -- simulate --object-mu-kinetic 0.6 "${O[@]}"
+expect 2 "kin.ini:3: \[platform\] mu_kinetic: mu-kinetic-forward must not exceed" -- onset --params "$T/kin.ini"
+expect 2 "tie.ini:2: \[platform\] mu_forward and .*tie.ini:3: \[platform\] mu_static both set mu-static-forward" -- onset --params "$T/tie.ini"
+expect_ok onset --mu-static-forward 0.45 --mu-forward 0.4 --json
+grep -q '"mu_static_forward": 0.45000000000000001, "mu_kinetic_forward": 0.40000000000000002' "$T/stdout" || { echo "FAIL: specific flag before a shorthand"; cat "$T/stdout"; fail=1; }
+expect_ok onset --params "$T/spec.ini" --json
+grep -q '"mu_static_forward": 0.59999999999999998, "mu_kinetic_forward": 0.55000000000000004, "mu_static_backward": 0.55000000000000004' "$T/stdout" &&
+    grep -q '"object_mu_static": 0.55000000000000004, "object_mu_kinetic": 0.20000000000000001' "$T/stdout" ||
+    { echo "FAIL: specific key after mu in a file"; cat "$T/stdout"; fail=1; }
+expect_ok onset --params "$T/spec.ini" --mu 0.4 --json
+grep -q '"mu_static_forward": 0.40000000000000002' "$T/stdout" || { echo "FAIL: --mu over the file's specific key"; cat "$T/stdout"; fail=1; }
+expect_ok onset --mu-forward 0.4 --mu-backward 0.6 --json
+grep -q '"omega_onset_rad_s": 768.22' "$T/stdout" && grep -q '"locomotion_direction": "forward", "onset_method": "breakaway"' "$T/stdout" ||
+    { echo "FAIL: onset with direction-dependent friction"; cat "$T/stdout"; fail=1; }
+expect_ok locomotion --omega 900 --mu-forward 0.4 --mu-backward 0.6 --json
+for key in status drift_per_cycle_m speed_m_s direction cycle_shape phases; do
+    grep -q "\"$key\": " "$T/stdout" || { echo "FAIL: locomotion --json lacks $key"; fail=1; }
+done
+grep -q '"direction": "forward"' "$T/stdout" || { echo "FAIL: locomotion direction"; cat "$T/stdout"; fail=1; }
+expect 2 "missing required flag --omega" -- locomotion --mu 0.4
+expect_ok steady --k 7934.14 --b 0.0213199 --omega 1236.61 --mu 0.3 --json
+grep -q '"status": "ok"' "$T/stdout" && grep -q '"cycle_shape": "fwd-rev"' "$T/stdout" ||
+    { echo "FAIL: continuous slip"; cat "$T/stdout"; fail=1; }
+n=$((n + 1)); "$V" steady --k 300 --b 0.02 --omega 800 --mu-forward 0.3 --mu-backward 0.7 --json >"$T/stdout" 2>"$T/stderr"; rc=$?
+[ $rc = 3 ] && grep -q '"status": "static_push"' "$T/stdout" && grep -q '"force_static_limit_n": 0.1423' "$T/stdout" ||
+    { echo "FAIL: static push rc $rc"; cat "$T/stdout"; fail=1; }
+
 expect_ok --help
 expect_ok --version
 grep -q "Ceres 2" "$T/stdout" || { echo "FAIL: --version"; fail=1; }
-for c in simulate onset steady kc omega flexure sweep design; do
+for c in simulate onset locomotion steady kc omega flexure sweep design; do
     expect_ok "$c" --help
     grep -q "^Usage: vibroforce $c" "$T/stdout" || { echo "FAIL: $c --help"; fail=1; }
 done
