@@ -3,14 +3,17 @@
  *
  * k_c: the permissible range is found by continuation in k from a soft
  * manipulator (k = 1 N/m, where the spring force hardly varies and the
- * steady state is certified in the whole speed range above the onset)
- * upward in steps of 25 %, each solve warm-started from the previous one,
- * until the certification first fails; then bisection in log k between
- * the last certified and the first rejected stiffness until they agree to
- * 1e-10. Since each bisection solve starts from the certified neighbour,
- * it follows the same branch of solutions to the boundary, where the
- * minimum deformation x1 (or, with damping, the minimum of k x + b v)
- * falls to zero.
+ * steady state is certified in the whole speed range above the onset), or
+ * from just below a neighbour's k_c, upward (doubling while the
+ * attachment margin F_min / F_mean is wide, then in steps of 25 %), each
+ * solve warm-started from the previous one, until the certification first
+ * fails; then the bracket between the last certified and the first
+ * rejected stiffness is closed to 1e-10 by false position on the margin
+ * in log k. The margin is smooth across k_c: past it the paper's branch
+ * continues with F_min < 0. Since each solve starts from the certified
+ * neighbour, it follows the same branch of solutions to the boundary,
+ * where the minimum deformation x1 (or, with damping, the minimum of
+ * k x + b v) falls to zero.
  *
  * omega for a force: the certified mean force is computed on a grid of
  * speeds between the onset and lift-off (continuation along the grid); the
@@ -28,32 +31,109 @@
 #include "steady_eqs.h"
 
 /* One step of the k_c search: solve at k from the certified neighbour and
- * move the bracket [k_ok, k_bad] accordingly. Returns 1 if certified. */
+ * move the bracket [k_ok, k_bad] accordingly. Returns 1 if certified. The
+ * bad side keeps the attachment margin F_min / F_mean of the root it
+ * converged to (the paper's branch continues past k_c with F_min < 0), NaN
+ * if it did not converge. */
 typedef struct {
     vf_steady_workspace *ws;
     const vf_steady_options *o;
     vf_params p;
     vf_steady ok;
-    double k_ok, k_bad;
+    double k_ok, k_bad, m_ok, m_bad;
     vf_status bad_status;
 } kc_search;
 
+static double margin_of(const vf_steady *s)
+{
+    const double m = s->force_min_n / s->force_mean_n;
+    return isfinite(m) && s->residual_norm <= 1e-10 ? m : NAN;
+}
+
 static int kc_try(kc_search *s, double k)
 {
-    vf_steady trial;
+    /* the neighbour's branch first: where it is not certified, its root
+     * (if it converged) gives the margin across k_c; a full solve then
+     * decides whether any other root is certified at k */
+    vf_steady_options warm = *s->o;
+    warm.guesses = VF_GUESS_WARM;
+    vf_steady trial, cont;
     s->p.k_n_per_m = k;
-    if (vf_steady_solve_from(s->ws, &s->p, s->o, &s->ok, &trial) == VF_OK) {
+    if (vf_steady_solve_from(s->ws, &s->p, &warm, &s->ok, &cont) == VF_OK ||
+        vf_steady_solve_from(s->ws, &s->p, s->o, &s->ok, &trial) == VF_OK) {
         s->k_ok = k;
-        s->ok = trial;
+        s->ok = cont.status == VF_OK ? cont : trial;
+        s->m_ok = margin_of(&s->ok);
         return 1;
     }
     s->k_bad = k;
     s->bad_status = trial.status;
+    s->m_bad = margin_of(&cont);
     return 0;
 }
 
-vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p0,
-                        const vf_steady_options *o, vf_kc *out)
+/* The largest certified k: march up from the certified start (doubling
+ * while the margin F_min / F_mean is wide, 25 % steps once it narrows),
+ * then close the bracket to 1e-10 by false position on the margin in log k
+ * (Illinois) where the bad side converged to the continued branch, else
+ * by bisection. */
+static vf_status kc_search_run(kc_search *ks, vf_kc *out)
+{
+    double k_prev = NAN, m_prev = NAN;
+    for (;;) {
+        if (!(ks->k_ok < 1e9))
+            break;
+        /* double while the margin is wide; where it narrows, aim a little
+         * past where the last two margins extrapolate to zero (log k) */
+        double step = log(ks->m_ok > 0.5 ? 2.0 : 1.25);
+        if (isfinite(m_prev) && isfinite(ks->m_ok) && m_prev > ks->m_ok && ks->m_ok > 0.0) {
+            const double d = (log(ks->k_ok) - log(k_prev)) * ks->m_ok / (m_prev - ks->m_ok);
+            step = fmin(log(2.0), fmax(1.1 * d, 1e-6));
+        }
+        k_prev = ks->k_ok;
+        m_prev = ks->m_ok;
+        if (!kc_try(ks, ks->k_ok * exp(step)))
+            break;
+    }
+    if (isnan(ks->k_bad)) {
+        /* attached up to 1e9 N/m: no finite k_c */
+        out->k_c_n_per_m = INFINITY;
+        out->at_kc = ks->ok;
+        return out->status = VF_OK;
+    }
+    /* Illinois false position on the margin in log k: the end that stays
+     * twice in a row has its value halved; bisection where the margin is
+     * not known on both sides */
+    double fa = ks->m_ok, fb = ks->m_bad;
+    int last = 0; /* +1: the last step moved the certified end, -1 the other */
+    for (int it = 0; it < 200 && ks->k_bad / ks->k_ok - 1.0 > 1e-10; ++it) {
+        const double a = log(ks->k_ok), b = log(ks->k_bad);
+        double x = 0.5 * (a + b);
+        if (isfinite(fa) && isfinite(fb) && fa > 0.0 && fb <= 0.0) {
+            x = a + (b - a) * fa / (fa - fb);
+            const double lo = a + 1e-4 * (b - a), hi = b - 1e-4 * (b - a);
+            x = x < lo ? lo : (x > hi ? hi : x);
+        }
+        if (kc_try(ks, exp(x))) {
+            fa = ks->m_ok;
+            if (last > 0)
+                fb *= 0.5;
+            last = 1;
+        } else {
+            fb = ks->m_bad;
+            if (last < 0)
+                fa *= 0.5;
+            last = -1;
+        }
+    }
+    out->k_c_n_per_m = ks->k_ok;
+    out->beyond = ks->bad_status;
+    out->at_kc = ks->ok;
+    return out->status = VF_OK;
+}
+
+vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p0,
+                             const vf_steady_options *o, const vf_kc *near, vf_kc *out)
 {
     memset(out, 0, sizeof *out);
     out->k_c_n_per_m = NAN;
@@ -65,8 +145,20 @@ vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p0,
         return out->status = rc;
     if (!(p.omega_rad_s > vf_steady_onset_rad_s(ws, &p)))
         return out->status = VF_ERR_BELOW_ONSET;
+    kc_search ks = {ws, o, p, {0}, 1.0, NAN, NAN, NAN, VF_OK};
+    /* a neighbour's k_c (the next speed or damping of a sweep): start
+     * just below it, from its state */
+    if (near && near->status == VF_OK && isfinite(near->k_c_n_per_m) &&
+        near->at_kc.status == VF_OK) {
+        ks.p.k_n_per_m = 0.8 * near->k_c_n_per_m;
+        if (vf_steady_solve_from(ws, &ks.p, o, &near->at_kc, &ks.ok) == VF_OK) {
+            ks.k_ok = ks.p.k_n_per_m;
+            ks.m_ok = margin_of(&ks.ok);
+            return kc_search_run(&ks, out);
+        }
+        ks.p.k_n_per_m = 1.0;
+    }
     /* a soft start that is certified */
-    kc_search ks = {ws, o, p, {0}, 1.0, NAN, VF_OK};
     rc = vf_steady_solve(ws, &ks.p, o, &ks.ok);
     for (int i = 0; rc != VF_OK && i < 6; ++i) {
         ks.k_ok /= 10.0;
@@ -79,25 +171,14 @@ vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p0,
         out->beyond = rc;
         return out->status = VF_ERR_NO_PERMISSIBLE_K;
     }
-    /* march up in steps of 25 % */
-    while (ks.k_ok < 1e9 && kc_try(&ks, ks.k_ok * 1.25))
-        ;
-    if (isnan(ks.k_bad)) {
-        /* attached up to 1e9 N/m: no finite k_c */
-        out->k_c_n_per_m = INFINITY;
-        out->at_kc = ks.ok;
-        return out->status = VF_OK;
-    }
-    /* bisect in log k */
-    while (ks.k_bad / ks.k_ok - 1.0 > 1e-10)
-        kc_try(&ks, sqrt(ks.k_ok * ks.k_bad));
-    const double k_ok = ks.k_ok;
-    const vf_status bad_status = ks.bad_status;
-    const vf_steady ok = ks.ok;
-    out->k_c_n_per_m = k_ok;
-    out->beyond = bad_status;
-    out->at_kc = ok;
-    return out->status = VF_OK;
+    ks.m_ok = margin_of(&ks.ok);
+    return kc_search_run(&ks, out);
+}
+
+vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
+                        const vf_steady_options *o, vf_kc *out)
+{
+    return vf_kc_compute_from(ws, p, o, NULL, out);
 }
 
 typedef struct {

@@ -311,9 +311,10 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
-    s->chain_length = (s->quantity == VF_Q_STEADY || s->quantity == VF_Q_OMEGA)
-                          ? s->axis[s->order[0]].n
-                          : 1;
+    s->chain_length =
+        (s->quantity == VF_Q_STEADY || s->quantity == VF_Q_OMEGA || s->quantity == VF_Q_KC)
+            ? s->axis[s->order[0]].n
+            : 1;
     s->points = (long)total;
     s->chains = s->points / s->chain_length;
     return VF_OK;
@@ -508,7 +509,8 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
 {
     const long first = c * s->chain_length;
     vf_steady prev;
-    int have = 0;
+    vf_kc prev_kc;
+    int have = 0, have_kc = 0;
     vf_omega_scan *scan = NULL;
     double value[VF_AX_COUNT];
     if (s->quantity == VF_Q_OMEGA) {
@@ -587,7 +589,11 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         }
         case VF_Q_KC: {
             vf_kc kc;
-            const vf_status rc = vf_kc_compute(ws, &p, &s->opts, &kc);
+            const vf_status rc = vf_kc_compute_from(ws, &p, &s->opts, have_kc ? &prev_kc : NULL, &kc);
+            if (rc == VF_OK && isfinite(kc.k_c_n_per_m)) {
+                prev_kc = kc;
+                have_kc = 1;
+            }
             put_str(out, vf_status_str(rc));
             if (rc == VF_OK && isinf(kc.k_c_n_per_m))
                 put_str(out, "inf"); /* attached up to 1e9 N/m: no finite k_c */

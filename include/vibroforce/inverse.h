@@ -22,10 +22,16 @@ typedef struct vf_kc {
 /* k_c at p->omega_rad_s and p->b_n_s_per_m (p->k_n_per_m is ignored), to
  * 1e-10 relative. VF_ERR_BELOW_ONSET at or below the locomotion onset,
  * VF_ERR_NO_PERMISSIBLE_K if not even a very soft manipulator stays
- * attached. Continuation from a soft manipulator upward, then bisection
- * on the certification itself. */
+ * attached, VF_ERR_STATIC_PUSH where the push is static for every k.
+ * Continuation from a soft manipulator upward, then false position on
+ * the attachment margin, with the certification deciding each side. */
 vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
                         const vf_steady_options *o, vf_kc *out);
+
+/* The same, starting just below `near`, the k_c of a neighbouring speed or
+ * damping (NULL or not ok: as vf_kc_compute). */
+vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p,
+                             const vf_steady_options *o, const vf_kc *near, vf_kc *out);
 
 /* Certified mean force over the speed range (onset, lift-off) at fixed
  * k and b, computed once and reused for any number of target forces. */

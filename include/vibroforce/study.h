@@ -3,7 +3,8 @@
  *
  * Quantities and their own axes, innermost (the continuation chain) first:
  *   steady      k x omega x b       steady state (steady.h); chains along k
- *   kc          omega x b           critical stiffness (inverse.h)
+ *   kc          omega x b           critical stiffness (inverse.h); chains
+ *                                   along omega, each from its neighbour's
  *   omega       force x k x b       speed for a mean force (eq 31); chains
  *                                   along force share one speed scan
  *   onset       object-mass         omega_c_min, onset, lift-off (onset.h)
