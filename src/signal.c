@@ -2,6 +2,13 @@
  * constant and sinusoidal parts of the solutions of eqs 15 and 19 in every
  * damping regime, with exact derivatives, integrals and derivative bounds,
  * and the certified first-crossing locator that finds every mode switch.
+ *
+ * Every search is bounded: first_crossing takes at most
+ * VF_SIGNAL_STEP_BUDGET bracketing steps (and 200 refinement steps per
+ * root), vf_signal_range shares one such budget over all its searches.
+ * Where the coefficients have lost the digits a decision needs (heavily
+ * overdamped phases: the slow mode is the small difference of numbers of
+ * the size of the fast one) the searches say so instead of deciding.
  */
 #include "vibroforce/signal.h"
 
@@ -82,7 +89,7 @@ void vf_signal_zero(vf_signal *s, double alpha_1_s, double wn2_1_s2,
     s->p0 = s->p1 = s->p2 = 0.0;
     s->P = s->Q = 0.0;
     s->omega_rad_s = omega_rad_s;
-    s->mag = 0.0;
+    s->mag = s->err = s->err_mode = 0.0;
 }
 
 /* A bound on how fast any part of s can change, 1/s: differentiating
@@ -151,7 +158,13 @@ void vf_signal_deriv(const vf_signal *in, vf_signal *out)
     out->p2 = 0.0;
     out->P = w * Q;
     out->Q = -w * P;
-    out->mag = in->mag * rate_bound(in);
+    /* err: the mode part grows with the mode's own rate; the rest (free
+     * motion and sinusoids: p0, p1, P, Q) with the sinusoid's */
+    const double rate = rate_bound(in), em = in->err_mode * (fabs(a) + sqrt(fabs(q)));
+    const double er = (in->err - in->err_mode) * (w != 0.0 ? fabs(w) : rate);
+    out->mag = in->mag * rate;
+    out->err_mode = em;
+    out->err = em + er;
 }
 
 vf_status vf_signal_axpy(double a, const vf_signal *x, vf_signal *y)
@@ -176,6 +189,8 @@ vf_status vf_signal_axpy(double a, const vf_signal *x, vf_signal *y)
     y->p1 += a * x->p1;
     y->p2 += a * x->p2;
     y->mag += fabs(a) * x->mag;
+    y->err += fabs(a) * x->err;
+    y->err_mode += fabs(a) * x->err_mode;
     return VF_OK;
 }
 
@@ -187,6 +202,7 @@ void vf_signal_add_angle_sinusoid(vf_signal *s, double A_cos, double B_sin,
     s->Q += -A_cos * s0 + B_sin * c0;
     s->p0 += c;
     s->mag += fabs(A_cos) + fabs(B_sin) + fabs(c);
+    s->err += fabs(A_cos) + fabs(B_sin) + fabs(c);
 }
 
 void vf_signal_shift(const vf_signal *in, double t0, vf_signal *out)
@@ -339,7 +355,8 @@ static double max_step(const vf_signal *s, double tau_max)
 
 /* Zero of sign*y in [a, b] with fa = sign*y(a) > 0 > fb: Newton steps kept
  * inside the bracket, bisection when Newton leaves it. Returns the iterate
- * with the smallest |y|. */
+ * with the smallest |y|. At most 200 steps: bisection alone halves the
+ * bracket to the spacing of doubles in fewer. */
 static double refine_root(const vf_signal *s, double sign, double a, double b,
                           double fa, double fb)
 {
@@ -376,14 +393,59 @@ static double refine_root(const vf_signal *s, double sign, double a, double b,
     return best;
 }
 
-int vf_signal_first_crossing(const vf_signal *s, double sign, double tau_max,
-                             double *tau_root)
+/* every coefficient, and the mode's q and rate, finite */
+static int finite_signal(const vf_signal *s)
 {
-    if (!(tau_max > 0.0))
+    const double q = mode_q(s->alpha_1_s, s->wn2_1_s2);
+    return isfinite(s->alpha_1_s) && isfinite(s->wn2_1_s2) && isfinite(q) &&
+           isfinite(s->C) && isfinite(s->D) && isfinite(s->p0) && isfinite(s->p1) &&
+           isfinite(s->p2) && isfinite(s->P) && isfinite(s->Q) &&
+           isfinite(s->omega_rad_s) && isfinite(s->mag) && isfinite(s->err) &&
+           isfinite(rate_bound(s));
+}
+
+double vf_signal_rounding_level(const vf_signal *s, double t0, double t1)
+{
+    const double scale = vf_signal_deriv_bound(s, 0, t0, t1);
+    return 32.0 * DBL_EPSILON * fmax(scale, s->mag);
+}
+
+/* 1 if a rounding level rho of y on [t0, t1] is small enough to decide
+ * on (see VF_SIGNAL_RESOLUTION): against `known`, a size already seen,
+ * and only if that is not enough against the largest |y| at 17 points of
+ * [t0, t0 + T], T = max(t1 - t0, 2 pi / omega), so that a short interval
+ * that starts at a structural zero is judged by what the signal does. The
+ * points are spread by the golden ratio, not evenly, so that they cannot
+ * all fall on zeros of a sinusoid whose period divides T. */
+static int resolved(const vf_signal *s, double t0, double t1, double rho, double known)
+{
+    if (rho <= VF_SIGNAL_RESOLUTION * known)
+        return 1;
+    if (!(rho < INFINITY))
         return 0;
+    double T = t1 - t0;
+    if (s->omega_rad_s > 0.0)
+        T = fmax(T, 2.0 * VF_PI / s->omega_rad_s);
+    double size = known, u = 0.0;
+    for (int i = 0; i <= 16; ++i, u += 0.6180339887498949) {
+        u -= floor(u);
+        size = fmax(size, fabs(vf_signal_value(s, t0 + T * u)));
+    }
+    return rho <= VF_SIGNAL_RESOLUTION * size;
+}
+
+/* first_crossing with a shared step budget, decremented per step */
+static vf_signal_result crossing(const vf_signal *s, double sign, double tau_max,
+                                 double *tau_root, long *budget)
+{
+    *tau_root = NAN;
+    if (!(tau_max > 0.0))
+        return VF_SIGNAL_NO_CROSSING;
+    if (!finite_signal(s) || !isfinite(tau_max))
+        return VF_SIGNAL_UNDECIDED;
     const double scale = vf_signal_deriv_bound(s, 0, 0.0, tau_max);
     if (scale == 0.0)
-        return 0;
+        return VF_SIGNAL_NO_CROSSING;
     const double noise = 32.0 * DBL_EPSILON * fmax(scale, s->mag);
     const double hmax = max_step(s, tau_max);
     const double hmin = 64.0 * DBL_EPSILON * tau_max;
@@ -392,10 +454,14 @@ int vf_signal_first_crossing(const vf_signal *s, double sign, double tau_max,
     double g0 = sign * g[0], g1 = sign * g[1], g2 = sign * g[2];
     if (g0 < -noise) {
         *tau_root = 0.0;
-        return 1;
+        return VF_SIGNAL_CROSSING;
     }
+    if (!resolved(s, 0.0, tau_max, 32.0 * DBL_EPSILON * fmax(scale, s->err), fabs(g0)))
+        return VF_SIGNAL_UNDECIDED;
     double tau = 0.0, h = hmax;
     while (tau < tau_max) {
+        if (--*budget < 0)
+            return VF_SIGNAL_GAVE_UP;
         if (h > tau_max - tau)
             h = tau_max - tau;
         const double t1 = tau + h;
@@ -411,7 +477,7 @@ int vf_signal_first_crossing(const vf_signal *s, double sign, double tau_max,
                 if (g1 + B2 * h < 0.0 || h <= hmin) {
                     *tau_root = (g0 <= 0.0) ? tau
                                             : refine_root(s, sign, tau, t1, g0, fr);
-                    return 1;
+                    return VF_SIGNAL_CROSSING;
                 }
             } else if (h <= hmin) {
                 advance = 1; /* a tangency below the rounding level */
@@ -430,12 +496,37 @@ int vf_signal_first_crossing(const vf_signal *s, double sign, double tau_max,
             h *= 0.5;
         }
     }
-    return 0;
+    return VF_SIGNAL_NO_CROSSING;
 }
 
-void vf_signal_range(const vf_signal *s, double t0, double t1, double *min,
-                     double *max, double *tau_min, double *tau_max)
+vf_signal_result vf_signal_first_crossing(const vf_signal *s, double sign,
+                                          double tau_max, double *tau_root)
 {
+    long budget = VF_SIGNAL_STEP_BUDGET;
+    return crossing(s, sign, tau_max, tau_root, &budget);
+}
+
+vf_status vf_signal_status(vf_signal_result r)
+{
+    return r == VF_SIGNAL_GAVE_UP ? VF_ERR_BUDGET
+                                  : (r == VF_SIGNAL_UNDECIDED ? VF_ERR_PRECISION : VF_OK);
+}
+
+static void set_if(double *p, double v)
+{
+    if (p)
+        *p = v;
+}
+
+vf_signal_result vf_signal_range(const vf_signal *s, double t0, double t1, double *min,
+                                 double *max, double *tau_min, double *tau_max)
+{
+    set_if(min, NAN);
+    set_if(max, NAN);
+    set_if(tau_min, NAN);
+    set_if(tau_max, NAN);
+    if (!finite_signal(s) || !isfinite(t0) || !isfinite(t1))
+        return VF_SIGNAL_UNDECIDED;
     double y0 = vf_signal_value(s, t0), y1 = vf_signal_value(s, t1);
     double mn = y0, mx = y0, amn = t0, amx = t0;
     if (y1 < mn) {
@@ -446,29 +537,50 @@ void vf_signal_range(const vf_signal *s, double t0, double t1, double *min,
         mx = y1;
         amx = t1;
     }
+    const double len = t1 - t0;
+    const double scale = vf_signal_deriv_bound(s, 0, t0, t1);
+    if (len > 0.0 && scale > 0.0 &&
+        !resolved(s, t0, t1, 32.0 * DBL_EPSILON * fmax(scale, s->err), fmax(fabs(y0), fabs(y1))))
+        return VF_SIGNAL_UNDECIDED;
     vf_signal d;
     vf_signal_deriv(s, &d);
-    const double len = t1 - t0;
-    const double dnoise = 32.0 * DBL_EPSILON * fmax(vf_signal_deriv_bound(&d, 0, t0, t1), d.mag);
+    const double dnoise = vf_signal_rounding_level(&d, t0, t1);
+    long budget = VF_SIGNAL_STEP_BUDGET;
     double u = 0.0;
-    for (int iter = 0; iter < 100000 && u < len; ++iter) {
+    while (u < len) {
+        if (--budget < 0)
+            return VF_SIGNAL_GAVE_UP;
         vf_signal du;
         vf_signal_shift(&d, t0 + u, &du);
         double dd[3];
         vf_signal_eval(&du, 0.0, 2, dd);
-        /* which way y' leaves u: the first derivative above rounding */
+        /* which way y' leaves u: the first derivative above rounding. At
+         * a root just located, y' is also off by its slope times the
+         * spacing of doubles at t0 + u, where the root had to be rounded
+         * to: below that, the sign of y' is the side the rounding fell on
+         * and y'' tells the way */
+        const double dnoise_u = fmax(dnoise, 8.0 * DBL_EPSILON * fabs(t0 + u) * fabs(dd[1]));
         double sign = 0.0;
         for (int i = 0; i < 3 && sign == 0.0; ++i) {
-            if (fabs(dd[i]) > dnoise * (i == 0 ? 1.0 : 0.0) && dd[i] != 0.0)
+            if (fabs(dd[i]) > dnoise_u * (i == 0 ? 1.0 : 0.0) && dd[i] != 0.0)
                 sign = (dd[i] > 0.0) ? 1.0 : -1.0;
         }
-        if (sign == 0.0)
-            break;
+        if (sign == 0.0) {
+            /* y' within rounding of 0 and its next two derivatives exactly
+             * 0: only a y' that is identically 0 (a constant y) does that;
+             * anything else is not resolved */
+            if (vf_signal_deriv_bound(&d, 0, t0 + u, t1) == 0.0)
+                break;
+            return VF_SIGNAL_UNDECIDED;
+        }
         double r;
-        if (!vf_signal_first_crossing(&du, sign, len - u, &r))
+        const vf_signal_result c = crossing(&du, sign, len - u, &r, &budget);
+        if (c < 0)
+            return c;
+        if (c == VF_SIGNAL_NO_CROSSING)
             break;
-        if (r <= 0.0)
-            r = 64.0 * DBL_EPSILON * (len > 0.0 ? len : 1.0);
+        if (r <= 0.0 || t0 + (u + r) == t0 + u) /* always move on */
+            r = fmax(r, 64.0 * DBL_EPSILON * (len > 0.0 ? len : 1.0));
         u += r;
         if (u >= len)
             break;
@@ -482,14 +594,11 @@ void vf_signal_range(const vf_signal *s, double t0, double t1, double *min,
             amx = t0 + u;
         }
     }
-    if (min)
-        *min = mn;
-    if (max)
-        *max = mx;
-    if (tau_min)
-        *tau_min = amn;
-    if (tau_max)
-        *tau_max = amx;
+    set_if(min, mn);
+    set_if(max, mx);
+    set_if(tau_min, amn);
+    set_if(tau_max, amx);
+    return VF_SIGNAL_OK;
 }
 
 vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
@@ -497,6 +606,7 @@ vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
                         vf_signal *out)
 {
     if (!(m > 0.0) || !(c >= 0.0) || !(k >= 0.0) || (k == 0.0 && c != 0.0) ||
+        !isfinite(m) || !isfinite(c) || !isfinite(k) ||
         !isfinite(F0) || !isfinite(Fc) || !isfinite(Fs) || !isfinite(omega) ||
         !isfinite(y0) || !isfinite(v0))
         return VF_ERR_INVALID_INPUT;
@@ -510,16 +620,35 @@ vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
     if (Fc != 0.0 || Fs != 0.0) {
         const double K = k - m * omega * omega, Cw = c * omega;
         const double det = K * K + Cw * Cw;
-        if (!(det > 0.0) || !isfinite(det))
-            return VF_ERR_RESONANCE;
-        out->P = (K * Fc - Cw * Fs) / det;
-        out->Q = (K * Fs + Cw * Fc) / det;
+        if (det >= DBL_MIN && isfinite(det)) {
+            out->P = (K * Fc - Cw * Fs) / det;
+            out->Q = (K * Fs + Cw * Fc) / det;
+        } else {
+            /* K^2 + Cw^2 overflows or is subnormal (c or k beyond ~1e150,
+             * or tiny): the same quotient with K and Cw scaled by the larger */
+            const double sc = fmax(fabs(K), fabs(Cw));
+            if (sc == 0.0)
+                return VF_ERR_RESONANCE;
+            if (!isfinite(sc))
+                return VF_ERR_PRECISION;
+            const double Kn = K / sc, Cn = Cw / sc, dn = Kn * Kn + Cn * Cn;
+            out->P = (Kn * Fc - Cn * Fs) / dn / sc;
+            out->Q = (Kn * Fs + Cn * Fc) / dn / sc;
+        }
     }
     /* homogeneous part takes up the initial conditions */
     const double h0 = y0 - (out->p0 + out->P);
     const double hd0 = v0 - (out->p1 + omega * out->Q);
     out->mag = fabs(y0) + fabs(out->p0) + fabs(out->P) + fabs(out->Q) +
                (fabs(v0) + fabs(F0) / m) / (rate_bound(out) + 1e-300);
+    /* err: the sizes that cancel in C = y0 - p0 - P and in D = v0 - p1 -
+     * omega Q + alpha C, in metres (the velocities over the fastest rate;
+     * mag above also adds F0 / m over it, an acceleration over a rate, and
+     * stays as it is because it sets the rounding level of every decision).
+     * With a spring they all sit in the mode; without one in p0 and p1. */
+    out->err = fabs(y0) + fabs(out->p0) + fabs(out->P) + fabs(out->Q) +
+               (fabs(v0) + fabs(omega * out->Q)) / (rate_bound(out) + 1e-300);
+    out->err_mode = (k > 0.0) ? out->err : 0.0;
     if (k > 0.0) {
         out->C = h0;
         out->D = hd0 + out->alpha_1_s * h0;
@@ -527,5 +656,9 @@ vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
         out->p0 += h0;
         out->p1 += hd0;
     }
+    /* c / 2m, k / m, alpha^2 - k / m or a coefficient beyond the range of
+     * doubles: the phase has no representation (never a NaN result) */
+    if (!finite_signal(out))
+        return VF_ERR_PRECISION;
     return VF_OK;
 }

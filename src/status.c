@@ -18,6 +18,8 @@ static const status_row rows[] = {
     {VF_ERR_RESONANCE, "resonance", "undamped manipulator driven exactly at its natural frequency"},
     {VF_ERR_NO_MEMORY, "no_memory", "out of memory"},
     {VF_ERR_IO, "io_error", "a file could not be read or written"},
+    {VF_ERR_PRECISION, "precision_lost", "the parameters are so extreme that the closed-form solution loses the digits the check needs: no verdict"},
+    {VF_ERR_BUDGET, "work_limit", "a search of the closed-form solution ran out of its step budget (far too many oscillations per cycle): no verdict"},
     {VF_ERR_NOT_CONVERGED, "not_converged", "the steady-state equations (22)-(27) were not solved to tolerance"},
     {VF_ERR_BELOW_ONSET, "below_onset", "the speed is at or below the locomotion onset: the platform cannot sustain a push"},
     {VF_ERR_DETACHES, "detaches", "the manipulator would lose contact (minimum deformation or force <= 0)"},

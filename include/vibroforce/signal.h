@@ -37,7 +37,14 @@ typedef struct vf_signal {
     double P, Q;        /* sinusoid coefficients */
     double omega_rad_s; /* sinusoid angular frequency */
     double mag;         /* size of the terms the coefficients were computed
-                           from: sets the rounding level (see first_crossing) */
+                           from: sets the rounding level (see first_crossing);
+                           differentiating multiplies it by the fastest rate */
+    double err, err_mode; /* the same size followed part by part: err_mode, the
+                           part in the mode coefficients, is multiplied by the
+                           mode's own rate alpha + sqrt|q| when differentiated,
+                           the rest (err - err_mode) by omega. A
+                           tighter estimate than mag, used to judge whether a
+                           search can decide (VF_SIGNAL_RESOLUTION) */
 } vf_signal;
 
 /* A zero signal whose mode has rate alpha and wn2, sinusoid frequency omega. */
@@ -78,26 +85,89 @@ double vf_signal_integral(const vf_signal *s, double tau0_s, double tau1_s);
 double vf_signal_deriv_bound(const vf_signal *s, int n, double tau0_s,
                              double tau1_s);
 
+/* Outcome of the searches below. A negative value is not a decision:
+ * the caller must treat it as neither "crossing" nor "no crossing" and
+ * report it (vibroforce maps it to VF_ERR_PRECISION or VF_ERR_BUDGET). */
+typedef enum vf_signal_result {
+    VF_SIGNAL_GAVE_UP = -2,   /* the work budget (VF_SIGNAL_STEP_BUDGET steps) ran
+                                 out first: too many oscillations in the interval */
+    VF_SIGNAL_UNDECIDED = -1, /* precision lost: the rounding level of y is more than
+                                 VF_SIGNAL_RESOLUTION of the size y reaches, or a
+                                 coefficient or the interval is not finite */
+    VF_SIGNAL_NO_CROSSING = 0,/* first_crossing: sign * y >= -rounding level throughout */
+    VF_SIGNAL_OK = 0,         /* range: min and max found */
+    VF_SIGNAL_CROSSING = 1    /* first_crossing: a crossing, located */
+} vf_signal_result;
+
+/* The status of a search result: VF_ERR_BUDGET for VF_SIGNAL_GAVE_UP,
+ * VF_ERR_PRECISION for VF_SIGNAL_UNDECIDED, VF_OK for a decision. */
+vf_status vf_signal_status(vf_signal_result r);
+
+/* Steps (bracketing steps of first_crossing, summed over all the searches
+ * of one vf_signal_range call) before a search gives up. A step covers at
+ * most an eighth of an oscillation, so one first_crossing covers some 2000
+ * oscillations of the drive or of the mode, and a range, which locates two
+ * extrema per oscillation, some 1300. The model needs far fewer: the
+ * largest counts over the paper's studies, the test suite and the
+ * simulations are about 450 steps for one search and 320 for one range. */
+#define VF_SIGNAL_STEP_BUDGET 20000L
+
+/* Largest rounding level, as a fraction of the size y reaches, at which a
+ * search still decides: a decision then rests on values with at least six
+ * significant digits. Only parameters far outside the physical range
+ * (damping ratios near 1e7 and beyond, where the slow and fast modes of an
+ * overdamped phase differ by more than the digits a double holds) reach it. */
+#define VF_SIGNAL_RESOLUTION 1e-6
+
+/* The rounding level of y on [tau0, tau1]: 32 eps times the larger of the
+ * size of its terms there (vf_signal_deriv_bound of order 0) and `mag`, a
+ * bound with a wide margin on the error of any value of y computed there.
+ * Values within it of 0 cannot be told from 0. (Whether a search can
+ * decide at all is judged on the same expression with `err` in place of
+ * `mag`, which does not charge the slow mode of a soft spring with the
+ * drive's rate.) */
+double vf_signal_rounding_level(const vf_signal *s, double tau0_s, double tau1_s);
+
 /* First tau in (0, tau_max] at which sign * y(tau) drops below zero, given
  * that sign * y >= 0 just after tau = 0 (up to rounding, see below).
- * Returns 1 and *tau_root (located to a few ulp) if there is one, 0 if
- * sign * y stays >= 0 on the whole interval. Dips shallower than the
- * rounding level of y (32 eps times the larger of its terms and `mag`,
- * the size of what its coefficients were computed from) are not
- * crossings. */
-int vf_signal_first_crossing(const vf_signal *s, double sign, double tau_max_s,
-                             double *tau_root_s);
+ * Returns VF_SIGNAL_CROSSING with *tau_root (located to a few ulp) if
+ * there is one, VF_SIGNAL_NO_CROSSING if sign * y stays >= -rho on the
+ * whole interval, where rho = vf_signal_rounding_level(s, 0, tau_max):
+ * dips shallower than the rounding level are not crossings. A crossing is
+ * reported only where sign * y < -rho, so it is certain.
+ * Before deciding it checks that the decision can be trusted: rho (with
+ * err for mag) must be at most VF_SIGNAL_RESOLUTION times the size y reaches (the largest |y|
+ * over the interval and over one period 2 pi / omega of its sinusoid
+ * frequency, so that a signal starting at a structural zero, a velocity at
+ * the start of a slip, is judged by what it does after). If it is not,
+ * the coefficients have lost the digits the answer depends on and the
+ * result is VF_SIGNAL_UNDECIDED; after VF_SIGNAL_STEP_BUDGET steps it is
+ * VF_SIGNAL_GAVE_UP. On every result but VF_SIGNAL_CROSSING, *tau_root is
+ * NaN. tau_max <= 0 or NaN: VF_SIGNAL_NO_CROSSING (an empty interval). */
+vf_signal_result vf_signal_first_crossing(const vf_signal *s, double sign,
+                                          double tau_max_s, double *tau_root_s);
 
 /* Minimum and maximum of y over [tau0, tau1] from its endpoints and the
- * roots of y' (all of them, located in turn). Any output may be NULL. */
-void vf_signal_range(const vf_signal *s, double tau0_s, double tau1_s,
-                     double *min, double *max, double *tau_min_s,
-                     double *tau_max_s);
+ * roots of y' (all of them, located in turn by first_crossing, sharing one
+ * budget of VF_SIGNAL_STEP_BUDGET steps). Returns VF_SIGNAL_OK, or
+ * VF_SIGNAL_UNDECIDED / VF_SIGNAL_GAVE_UP as first_crossing does (y or y'
+ * not resolved, budget spent), in which case every output is NaN. Any
+ * output may be NULL.
+ * Consistency with first_crossing: the values are those of the same
+ * closed form, so if first_crossing(s, +1, ...) finds no crossing on the
+ * interval, min >= -rho, and if it finds one, min < 0 (the caller that
+ * needs y > 0 therefore checks min > 0 as well: a min in [-rho, 0] is a
+ * touch of zero within rounding). */
+vf_signal_result vf_signal_range(const vf_signal *s, double tau0_s, double tau1_s,
+                                 double *min, double *max, double *tau_min_s,
+                                 double *tau_max_s);
 
 /* Solution of m y'' + c y' + k y = F0 + Fc cos(omega tau) + Fs sin(omega tau)
  * with y(0) = y0, y'(0) = v0. Requires m > 0, c >= 0, k >= 0, and c = 0
  * whenever k = 0 (free motion). VF_ERR_RESONANCE if c = 0 and k = m omega^2
- * with a nonzero sinusoid. */
+ * with a nonzero sinusoid. VF_ERR_PRECISION if the solution cannot be
+ * represented: a rate (c / 2m, k / m, their combination q) or a
+ * coefficient overflows, as with c or k near 1e150 and beyond. */
 vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
                         double Fs, double omega_rad_s, double y0, double v0,
                         vf_signal *out);

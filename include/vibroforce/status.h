@@ -20,6 +20,10 @@ typedef enum vf_status {
     VF_ERR_RESONANCE = -3,        /* b = 0 and k = M omega^2: no periodic particular solution */
     VF_ERR_NO_MEMORY = -4,        /* an allocation failed */
     VF_ERR_IO = -5,               /* a file could not be read or written */
+    VF_ERR_PRECISION = -6,        /* the parameters are so extreme that the closed forms lose
+                                     the digits a check needs (or overflow): no verdict */
+    VF_ERR_BUDGET = -7,           /* a closed-form search ran out of its step budget (thousands
+                                     of oscillations per cycle): no verdict */
 
     /* steady state (MODEL section 5): which check failed */
     VF_ERR_NOT_CONVERGED = -10,   /* residuals of (22)-(27) not at solver tolerance */
