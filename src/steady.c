@@ -149,9 +149,9 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     const double k = p->k_n_per_m, w = p->omega_rad_s;
     const double mu = p->mu_static_forward, mub = p->mu_static_backward;
     vf_signal xf, xr, Ff, Fr, vf, vr;
-    if (vf_phase_slip(p, 1, th1, x1, 0.0, &xf) != VF_OK ||
-        vf_phase_slip(p, -1, th2, x2, 0.0, &xr) != VF_OK)
-        return out->status = VF_ERR_RESONANCE;
+    if ((rc = vf_phase_slip(p, 1, th1, x1, 0.0, &xf)) != VF_OK ||
+        (rc = vf_phase_slip(p, -1, th2, x2, 0.0, &xr)) != VF_OK)
+        return out->status = rc; /* resonance, or a phase that overflows */
     force_signal(p, &xf, &Ff);
     force_signal(p, &xr, &Fr);
     vf_signal_deriv(&xf, &vf);
@@ -164,14 +164,20 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
         out->force_mean_n = mean;
         out->force_mean_eq30_n = mean30;
     }
+    /* a range that cannot be decided (signal.h) leaves the force range NaN
+     * and, if every check below passes, is the status */
+    vf_signal_result range_rc = VF_SIGNAL_OK;
     if (tau2 > 0.0 && tau3 > 0.0) {
         double fmin1, fmax1, fmin2, fmax2;
-        vf_signal_range(&Ff, 0.0, tau2, &fmin1, &fmax1, NULL, NULL);
-        vf_signal_range(&Fr, 0.0, tau3, &fmin2, &fmax2, NULL, NULL);
+        range_rc = vf_signal_range(&Ff, 0.0, tau2, &fmin1, &fmax1, NULL, NULL);
+        if (range_rc == VF_SIGNAL_OK)
+            range_rc = vf_signal_range(&Fr, 0.0, tau3, &fmin2, &fmax2, NULL, NULL);
         const double fs = k * x1; /* stick */
-        out->force_min_n = fmin(fs, fmin(fmin1, fmin2));
-        out->force_max_n = fmax(fs, fmax(fmax1, fmax2));
-        out->ripple = (out->force_max_n - out->force_min_n) / out->force_mean_n;
+        if (range_rc == VF_SIGNAL_OK) {
+            out->force_min_n = fmin(fs, fmin(fmin1, fmin2));
+            out->force_max_n = fmax(fs, fmax(fmax1, fmax2));
+            out->ripple = (out->force_max_n - out->force_min_n) / out->force_mean_n;
+        }
     }
 
     if (!(out->residual_norm <= o->residual_tol))
@@ -185,14 +191,19 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     if (!(cos(th1) + mu * sin(th1) > 0.0))
         return out->status = VF_ERR_FALLING_SIDE;
     double root;
+    vf_signal_result c;
+    /* a search that cannot decide (signal.h) is its own status, not a verdict */
+#define VF_CHECK(call, fail)                                                  \
+    if ((c = (call)) < 0)                                                     \
+        return out->status = vf_signal_status(c);                             \
+    if (c == VF_SIGNAL_CROSSING)                                              \
+        return out->status = (fail)
     /* v > 0 strictly inside the forward phase: its first zero is theta2 */
-    if (vf_signal_first_crossing(&vf, 1.0, tau2 * (1.0 - 1e-9), &root))
-        return out->status = VF_ERR_VELOCITY_SIGN;
+    VF_CHECK(vf_signal_first_crossing(&vf, 1.0, tau2 * (1.0 - 1e-9), &root), VF_ERR_VELOCITY_SIGN);
     /* at theta2 static friction cannot hold: the net force pulls back */
     if (!(A * sin(th2) - k * x2 + mub * (W + A * cos(th2)) < -1e-12 * A))
         return out->status = VF_ERR_NO_REVERSE_SLIP;
-    if (vf_signal_first_crossing(&vr, -1.0, tau3 * (1.0 - 1e-9), &root))
-        return out->status = VF_ERR_VELOCITY_SIGN;
+    VF_CHECK(vf_signal_first_crossing(&vr, -1.0, tau3 * (1.0 - 1e-9), &root), VF_ERR_VELOCITY_SIGN);
     /* stick over [theta3, theta1 + 2 pi]: mu_sf N - (A sin - k x1) >= 0 and
      * mu_sb N + (A sin - k x1) >= 0, as functions of the angle since theta3
      * (unit "frequency") */
@@ -202,14 +213,30 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     vf_signal_add_angle_sinusoid(&gf, mu * A, -A, th3, mu * W + k * x1);
     vf_signal_zero(&gr, 0.0, 0.0, 1.0);
     vf_signal_add_angle_sinusoid(&gr, mub * A, A, th3, mub * W - k * x1);
-    if (vf_signal_first_crossing(&gf, 1.0, Lstick * (1.0 - 1e-8), &root) ||
-        vf_signal_first_crossing(&gr, 1.0, Lstick, &root))
-        return out->status = VF_ERR_STICK_VIOLATED;
+    VF_CHECK(vf_signal_first_crossing(&gf, 1.0, Lstick * (1.0 - 1e-8), &root), VF_ERR_STICK_VIOLATED);
+    VF_CHECK(vf_signal_first_crossing(&gr, 1.0, Lstick, &root), VF_ERR_STICK_VIOLATED);
     /* contact: k x + b v > 0 through the reverse phase (in the forward phase
      * v >= 0 and x >= x1 > 0 already) */
-    if (vf_signal_first_crossing(&Fr, 1.0, tau3, &root))
-        return out->status = VF_ERR_DETACHES;
+    VF_CHECK(vf_signal_first_crossing(&Fr, 1.0, tau3, &root), VF_ERR_DETACHES);
+#undef VF_CHECK
     (void)x3;
+    /* the invariants of an ok, checked on the numbers reported: every
+     * output finite, 0 < F_min <= F_mean <= F_max. A minimum force <= 0
+     * that the contact check let through is a touch of zero within its
+     * rounding level: the manipulator is at the edge of detaching */
+    if (range_rc != VF_SIGNAL_OK)
+        return out->status = vf_signal_status(range_rc);
+    const double outs[] = {out->x1_m, out->x2_m, out->x3_m, out->theta1_rad,
+                           out->theta2_rad, out->theta3_rad, out->force_mean_n,
+                           out->force_mean_eq30_n, out->force_min_n, out->force_max_n,
+                           out->ripple, out->residual_norm};
+    for (size_t i = 0; i < sizeof outs / sizeof outs[0]; ++i)
+        if (!isfinite(outs[i]))
+            return out->status = VF_ERR_PRECISION;
+    if (!(out->force_min_n > 0.0))
+        return out->status = VF_ERR_DETACHES;
+    if (!(out->force_min_n <= out->force_mean_n && out->force_mean_n <= out->force_max_n))
+        return out->status = VF_ERR_PRECISION;
     return out->status = VF_OK;
 }
 
