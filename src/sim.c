@@ -307,6 +307,18 @@ static void fill_row(const model *m, const state *st, long cycle, double phi,
     row->cycle = cycle;
 }
 
+/* once per separation: with d at 0 to rounding, d may be seen to fall
+ * through 0 again at the start of the next phase */
+static void count_separation(vf_sim_summary *sum, int in_tail, int *tip_out)
+{
+    if (*tip_out)
+        return;
+    *tip_out = 1;
+    ++sum->separations;
+    if (in_tail)
+        ++sum->tail_separations;
+}
+
 static void state_at(const vf_signal *xM, const vf_signal *xO, double tau,
                      state *st)
 {
@@ -379,6 +391,7 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
     const int spc = o->samples_per_cycle;
     int sample_i = 0;
     long cycle = 0, events_this_cycle = 0, zero_run = 0;
+    int tip_out = o->gap_m > 0.0; /* apart since the last separation (or the start) */
     double phi = 0.0;
     watch wl[8];
     while (cycle < o->cycles) {
@@ -391,7 +404,10 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
         int kind = EK_HORIZON;
         for (int i = 0; i < nw; ++i) {
             double r;
-            if (vf_signal_first_crossing(&wl[i].g, 1.0, tau, &r) && r < tau) {
+            const vf_signal_result c = vf_signal_first_crossing(&wl[i].g, 1.0, tau, &r);
+            if (c < 0) /* no decision: the next event cannot be placed */
+                return vf_signal_status(c);
+            if (c == VF_SIGNAL_CROSSING && r < tau) {
                 tau = r;
                 kind = wl[i].kind;
             }
@@ -408,7 +424,15 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
                 vf_signal_axpy(m.k, &d, &F);
                 vf_signal_axpy(m.b, &dd, &F);
                 force_integral += vf_signal_integral(&F, 0.0, tau);
-                vf_signal_range(&F, 0.0, tau, &fmin, &fmax, NULL, NULL);
+                const vf_signal_result c = vf_signal_range(&F, 0.0, tau, &fmin, &fmax, NULL, NULL);
+                if (c < 0)
+                    return vf_signal_status(c);
+                /* the loss watch ends the phase where k d + b d' falls to 0,
+                 * so a lower value is a touch of 0 within rounding, which
+                 * the force law makes 0; anything deeper would mean the
+                 * watch and the range disagree */
+                if (fmin < -vf_signal_rounding_level(&F, 0.0, tau))
+                    return VF_ERR_PRECISION;
                 if (fmin < 0.0)
                     fmin = 0.0;
             }
@@ -476,17 +500,26 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
         case EK_LOSS:
             st.contact = 0;
             ++sum.contact_losses;
+            /* without damping the force falls to 0 with the deformation:
+             * the tip leaves at once (with damping, d > 0 here and EK_GEOM
+             * marks the separation if d does fall through 0) */
+            if (st.xM - st.xO <= 0.0)
+                count_separation(&sum, in_tail, &tip_out);
             ev = VF_EV_CONTACT_LOSS;
             break;
         case EK_MAKE:
         case EK_REENGAGE:
             st.contact = 1;
+            tip_out = 0;
             ++sum.contacts_made;
             if (in_tail)
                 ++sum.tail_contacts_made;
             ev = VF_EV_CONTACT_MADE;
             break;
-        default: /* EK_GEOM: only which function to watch changes */
+        case EK_GEOM: /* d fell through 0 out of contact: the tip leaves */
+            count_separation(&sum, in_tail, &tip_out);
+            break;
+        default:
             break;
         }
         /* a change of force can break a body that was stuck */
@@ -518,6 +551,18 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
     sum.impacts_per_s = sum.tail_contacts_made / tail_time;
     sum.drift_per_cycle_m = (st.xM - x_tail_start) / o->tail_cycles;
     sum.x_platform_end_m = st.xM;
+    /* an ok summary is finite with 0 <= min <= mean <= max: anything else
+     * is rounding that swamped the closed forms, never a result. The mean
+     * is a sum of phase integrals over the tail: it may pass a bound it
+     * equals (a force constant over the tail) by the rounding of that sum */
+    const double mean_tol = 1e-12 * sum.force_max_n;
+    if (!isfinite(sum.force_mean_n) || !isfinite(sum.force_min_n) ||
+        !isfinite(sum.force_max_n) || !isfinite(sum.impacts_per_s) ||
+        !isfinite(sum.drift_per_cycle_m) || !isfinite(sum.x_platform_end_m) ||
+        !(0.0 <= sum.force_min_n && sum.force_min_n <= sum.force_max_n) ||
+        !(sum.force_mean_n >= sum.force_min_n - mean_tol &&
+          sum.force_mean_n <= sum.force_max_n + mean_tol))
+        return VF_ERR_PRECISION;
     if (out)
         *out = sum;
     return VF_OK;

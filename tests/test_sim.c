@@ -262,6 +262,24 @@ static void test_free_object_vs_cvode(void **st)
     assert_true(s.x_platform_end_m > 1e-4); /* it really pushes it along */
 }
 
+/* The lowest k d + b d' over the rows with contact, from the rows' state. */
+typedef struct {
+    double k, b, worst, fmax;
+    long contact_rows;
+} no_pull_log;
+
+static int check_no_pull(void *user, const vf_sim_row *r)
+{
+    no_pull_log *l = user;
+    if (!r->contact)
+        return 0;
+    const double F = l->k * r->deformation_m + l->b * (r->v_platform_m_s - r->v_object_m_s);
+    if (l->contact_rows++ == 0 || F < l->worst)
+        l->worst = F;
+    l->fmax = fmax(l->fmax, F);
+    return 0;
+}
+
 /* The stiff pin against a free object (Fig. 7): impacts, and no pulling. */
 static void test_pin_free_object(void **st)
 {
@@ -275,9 +293,21 @@ static void test_pin_free_object(void **st)
     o.tail_cycles = 100;
     o.samples_per_cycle = 16;
     vf_sim_summary s;
-    assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &s), VF_OK);
+    static no_pull_log np;
+    memset(&np, 0, sizeof np);
+    np.k = p.k_n_per_m;
+    np.b = p.b_n_s_per_m;
+    assert_int_equal(vf_simulate(&p, &o, check_no_pull, &np, &s), VF_OK);
     assert_true(s.contact_losses > 5);
-    assert_true(s.force_min_n >= 0.0);
+    /* no pulling, from the rows' own state: while in contact the force law
+     * k d + b d' stays >= 0 (to the rounding of the located loss) */
+    assert_true(np.contact_rows > 200);
+    assert_true(np.worst >= -1e-9 * np.fmax);
+    /* bouncing in the tail: the force is 0 while apart, so the minimum is
+     * exactly 0 and the mean lies strictly between */
+    assert_true(s.tail_separations > 0);
+    assert_true(s.force_min_n == 0.0);
+    assert_true(s.force_mean_n > 0.0 && s.force_mean_n < s.force_max_n);
     ref_summary r;
     ref_simulate(&p, REF_OBJECT, 0.0, 40, 10, 1e-12, NULL, NULL, &r);
     vf_sim_summary s40;
@@ -286,6 +316,40 @@ static void test_pin_free_object(void **st)
     assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &s40), VF_OK);
     /* early on, before bouncing decorrelates the two, they agree */
     assert_close(s40.x_platform_end_m, r.x_platform_end_m, 1e-4, 0);
+}
+
+/* The force falling to 0 and the tip leaving are counted apart: with
+ * damping the force lets go while the tip is still pressed in (k = 5000,
+ * b = 20: once a cycle, never separating), without damping both happen
+ * together, and in between each loss may or may not end in a separation.
+ * Both counts against CVODE's integration of the same model. */
+static void test_losses_and_separations(void **st)
+{
+    (void)st;
+    const double ks[] = {5000.0, 20000.0, 2.5e6, 2.5e6};
+    const double bs[] = {20.0, 5.0, 200.0, 0.0};
+    const double ws[] = {1100.0, 1100.0, 1050.0, 1050.0};
+    /* the pin's bouncing decorrelates the two integrations after some 40
+     * cycles (test_pin_free_object), the others settle into one cycle */
+    const long cycles[] = {200, 200, 40, 40};
+    long seen_touching = 0, seen_apart = 0;
+    for (int i = 0; i < 4; ++i) {
+        vf_params p = needle(ks[i], bs[i], ws[i]);
+        vf_sim_summary s;
+        run(&p, VF_TARGET_WALL, cycles[i], 10, NULL, NULL, &s);
+        ref_summary r;
+        ref_simulate(&p, REF_WALL, 0.0, cycles[i], 10, 1e-12, NULL, NULL, &r);
+        assert_true(r.ok);
+        assert_int_equal(s.contact_losses, r.contact_losses);
+        assert_int_equal(s.separations, r.separations);
+        assert_true(s.separations <= s.contact_losses && s.tail_separations <= s.separations);
+        if (bs[i] == 0.0)
+            assert_int_equal(s.separations, s.contact_losses);
+        seen_touching += s.contact_losses - s.separations;
+        seen_apart += s.separations;
+    }
+    /* both kinds occur */
+    assert_true(seen_touching >= 150 && seen_apart >= 150);
 }
 
 static void test_invalid_options(void **st)
@@ -323,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_events_located_exactly),
         cmocka_unit_test(test_free_object_vs_cvode),
         cmocka_unit_test(test_pin_free_object),
+        cmocka_unit_test(test_losses_and_separations),
         cmocka_unit_test(test_invalid_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -32,8 +32,11 @@ typedef enum vf_sim_event {
     VF_EV_PLATFORM_BREAK,    /* static friction on the platform broke */
     VF_EV_OBJECT_STOP,
     VF_EV_OBJECT_BREAK,
-    VF_EV_CONTACT_LOSS,      /* k d + b d' fell to 0: the manipulator lets go */
-    VF_EV_CONTACT_MADE,      /* the tip reached the object (an impact if d' > 0) */
+    VF_EV_CONTACT_LOSS,      /* k d + b d' fell to 0: the manipulator lets go
+                                (the tip may still touch: see vf_sim_summary) */
+    VF_EV_CONTACT_MADE,      /* the force starts again: the tip reached the object
+                                (an impact if d' > 0) or, still touching, k d + b d'
+                                turned positive */
     VF_EV_START              /* the initial state, t = 0 */
 } vf_sim_event;
 
@@ -68,11 +71,17 @@ typedef struct vf_sim_row {
  * VF_ERR_INTERRUPTED. */
 typedef int (*vf_sim_callback)(void *user, const vf_sim_row *row);
 
+/* Contact is counted two ways. The force k d + b d' falling to 0 ends the
+ * push (contact_losses: the manipulator stops transmitting force), but with
+ * damping the tip is then still pressed in (d > 0) and the force may rise
+ * again without any impact (a contact made with d > 0). The tip separates
+ * only when the deformation d itself falls below 0 (separations); the next
+ * contact made is then an impact. Without damping the two coincide. */
 typedef struct vf_sim_summary {
     double force_mean_n;     /* exact time mean over the tail */
-    double force_min_n, force_max_n;
-    long contact_losses;     /* whole run */
-    long contacts_made;      /* whole run */
+    double force_min_n, force_max_n; /* over the tail, 0 while not pushing */
+    long contact_losses;     /* whole run: times the force fell to 0 (tip may still touch) */
+    long contacts_made;      /* whole run: times the force started again, impact or not */
     long tail_contacts_made;
     double impacts_per_s;    /* contacts made per second over the tail */
     long cycles;             /* simulated */
@@ -80,11 +89,19 @@ typedef struct vf_sim_summary {
     long events;             /* mode switches, whole run */
     double drift_per_cycle_m;/* platform displacement per cycle over the tail */
     double x_platform_end_m;
+    long separations;        /* whole run: times the tip left the object (d fell below 0) */
+    long tail_separations;   /* the same over the tail */
 } vf_sim_summary;
 
 /* Runs from rest at t = 0 (theta = 0) with the platform gap_m behind the
  * object. `row_cb` may be NULL; it gets event rows and, if
- * samples_per_cycle > 0, uniform samples. */
+ * samples_per_cycle > 0, uniform samples. Bounded: every phase search
+ * is (signal.h), and a cycle holds at most max_events_per_cycle events.
+ * Returns VF_OK with *out filled (finite, 0 <= min <= mean <= max up to
+ * the rounding of the mean's sum), or a failure and *out untouched:
+ * VF_ERR_RESONANCE, VF_ERR_PRECISION (a phase that cannot be represented
+ * or whose next event cannot be decided: b or k at extreme values),
+ * VF_ERR_BUDGET, VF_ERR_EVENT_LIMIT, VF_ERR_INTERRUPTED or an input error. */
 vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
                       vf_sim_callback row_cb, void *user,
                       vf_sim_summary *out);

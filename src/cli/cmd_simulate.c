@@ -184,6 +184,10 @@ int cmd_simulate(int argc, char **argv)
         cli_json_int(&j, "contacts_made", s.contacts_made);
         cli_json_num(&j, "impacts_per_s", s.impacts_per_s);
         cli_json_num(&j, "drift_per_cycle_m", s.drift_per_cycle_m);
+        /* contact_losses counts the force falling to 0; separations the
+         * tip leaving the object (deformation below 0), see sim.h */
+        cli_json_int(&j, "separations", s.separations);
+        cli_json_int(&j, "tail_separations", s.tail_separations);
         cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else {
@@ -196,8 +200,11 @@ int cmd_simulate(int argc, char **argv)
         printf("  impacts          %.6g per second (%ld contacts made in the tail)\n",
                s.impacts_per_s, s.tail_contacts_made);
         printf("  platform drift   %.6g m per cycle\n", s.drift_per_cycle_m);
-        printf("whole run: %ld contact losses, %ld contacts made, %ld mode switches\n",
-               s.contact_losses, s.contacts_made, s.events);
+        printf("  separations      %ld in the tail (the tip left the object)\n",
+               s.tail_separations);
+        printf("whole run: %ld contact losses (the force fell to 0), %ld separations "
+               "(the tip left the object), %ld contacts made, %ld mode switches\n",
+               s.contact_losses, s.separations, s.contacts_made, s.events);
     }
     return 0;
 }

@@ -185,6 +185,7 @@ void ref_simulate(const vf_params *p, ref_target target, double gap, long cycles
 
     const double T = 2.0 * PI / c.w;
     double t = 0.0, I_tail = 0.0, x_tail = yd[0];
+    int apart = gap > 0.0; /* the tip is off the object since the last separation */
     const long tail_start = cycles - tail;
     out->ok = 1;
     for (long cyc = 0; cyc < cycles; ++cyc) {
@@ -239,12 +240,23 @@ void ref_simulate(const vf_params *p, ref_target target, double gap, long cycles
             case K_LOSS:
                 c.contact = 0;
                 out->contact_losses++;
+                if (yd[0] - yd[2] <= 0.0 && !apart) { /* b = 0: d and F reach 0 together */
+                    apart = 1;
+                    out->separations++;
+                }
                 ev = 5;
                 break;
             case K_MAKE:
             case K_REENGAGE:
                 c.contact = 1;
+                apart = 0;
                 ev = 6;
+                break;
+            case K_GEOM: /* d fell through 0 out of contact */
+                if (!apart) {
+                    apart = 1;
+                    out->separations++;
+                }
                 break;
             default:
                 break;

@@ -26,6 +26,7 @@ typedef struct ref_summary {
     double force_mean_n;      /* exact (quadrature) mean over the tail */
     double drift_per_cycle_m; /* platform displacement per cycle over the tail */
     long contact_losses;
+    long separations;         /* the tip left the object: d fell below 0 */
     long events;
     double x_platform_end_m, x_object_end_m;
     int ok;                   /* 0 if CVODE failed */
