@@ -1,10 +1,12 @@
 /* test_design.c - inverse design (design.c) against independent evidence:
  * a dense grid of certified steady states, the eq-31 speed solver, and the
- * same problem on another number of threads. */
+ * same problem on another number of threads; the flexure it sizes (eq 35)
+ * at the ends of the range of doubles, against long double. */
 #include <string.h>
 
 #include "testutil.h"
 #include "vibroforce/design.h"
+#include "vibroforce/flexure.h"
 #include "vibroforce/inverse.h"
 
 /* the flexure of Table III's material giving k = 150 N/m, held fixed */
@@ -119,7 +121,13 @@ static void test_threads_do_not_matter(void **st)
     assert_int_equal(vf_design_solve(&p, &a), VF_OK);
     p.threads = 3;
     assert_int_equal(vf_design_solve(&p, &b), VF_OK);
-    assert_memory_equal(&a.k_n_per_m, &b.k_n_per_m, 6 * sizeof(double));
+    /* the design itself, field by field and to the bit */
+    const double *fa[] = {&a.k_n_per_m, &a.b_n_s_per_m, &a.omega_rad_s,
+                          &a.thickness_m, &a.length_m, &a.width_m};
+    const double *fb[] = {&b.k_n_per_m, &b.b_n_s_per_m, &b.omega_rad_s,
+                          &b.thickness_m, &b.length_m, &b.width_m};
+    for (int i = 0; i < 6; ++i)
+        assert_memory_equal(fa[i], fb[i], sizeof(double));
     assert_true(a.state.ripple == b.state.ripple && a.evaluations == b.evaluations);
     /* every constraint holds at the default design */
     for (int i = 0; i < VF_DESIGN_NCONS; ++i)
@@ -127,6 +135,69 @@ static void test_threads_do_not_matter(void **st)
     assert_true(a.safety_factor >= p.safety);
     assert_true(a.deflection_m <= p.max_deflection * a.length_m * (1 + 1e-6));
     assert_true(a.state.ripple <= p.max_ripple);
+}
+
+/* The flexure the design sizes (eq 35) where doubles run out: where the
+ * formula as written over- or underflows on the way but the result is a
+ * normal double, the result is still right (against long double, whose
+ * exponent range holds every intermediate here); where the result itself
+ * is beyond the range of doubles, every solve direction refuses with NaN
+ * in the field, never inf or 0 (flexure --E 1e300 --length 1e-300
+ * --thickness 1 --width 1 printed inf). */
+static void test_flexure_extremes(void **st)
+{
+    (void)st;
+    /* {E, l, t, B}: E B t^3 overflows, or l^3 underflows, k is fine */
+    const double cases[][4] = {{1e300, 1e100, 1e100, 1.0}, {1e-10, 1e-110, 1e-110, 1.0},
+                               {70e9, 1e-120, 1e-120, 8e-3}, {1e200, 1e90, 1e90, 1e-150}};
+    for (int c = 0; c < 4; ++c) {
+        const double E = cases[c][0], l = cases[c][1], t = cases[c][2], B = cases[c][3];
+        const long double kref = (long double)E * B * t * t * t / (4.0L * l * l * l);
+        vf_flexure f = {E, l, t, B, NAN};
+        assert_int_equal(vf_flexure_solve(&f, VF_FLEX_NONE), VF_OK);
+        assert_close(f.k_n_per_m, (double)kref, 4e-16, 0);
+        /* each inversion recovers the value it replaced */
+        const vf_flexure ref = f;
+        for (int u = VF_FLEX_E; u <= VF_FLEX_WIDTH; ++u) {
+            vf_flexure g = ref;
+            double *field = u == VF_FLEX_E ? &g.E_pa
+                            : u == VF_FLEX_LENGTH ? &g.length_m
+                            : u == VF_FLEX_THICKNESS ? &g.thickness_m : &g.width_m;
+            const double want = *field;
+            *field = NAN;
+            assert_int_equal(vf_flexure_solve(&g, (vf_flexure_unknown)u), VF_OK);
+            assert_close(*field, want, 1e-15, 0);
+        }
+    }
+    /* results beyond the range of doubles: k = 2.5e599, 2.5e-601 */
+    vf_flexure f = {1e300, 1e-300, 1.0, 1.0, NAN};
+    assert_int_equal(vf_flexure_solve(&f, VF_FLEX_NONE), VF_ERR_INVALID_INPUT);
+    assert_true(isnan(f.k_n_per_m));
+    f = (vf_flexure){1e-300, 1e300, 1.0, 1.0, NAN};
+    assert_int_equal(vf_flexure_solve(&f, VF_FLEX_NONE), VF_ERR_INVALID_INPUT);
+    assert_true(isnan(f.k_n_per_m));
+    /* and each inversion: E = 4e600, l = cbrt(2.5e899), t = cbrt(4e-900), B = 4e900 */
+    f = (vf_flexure){NAN, 1e300, 1e-100, 1.0, 1.0};
+    assert_int_equal(vf_flexure_solve(&f, VF_FLEX_E), VF_ERR_INVALID_INPUT);
+    assert_true(isnan(f.E_pa));
+    f = (vf_flexure){1e300, NAN, 1e300, 1e300, 1e-1};
+    assert_int_equal(vf_flexure_solve(&f, VF_FLEX_LENGTH), VF_ERR_INVALID_INPUT);
+    assert_true(isnan(f.length_m));
+    f = (vf_flexure){1e300, 1e-300, NAN, 1e300, 1e-1};
+    assert_int_equal(vf_flexure_solve(&f, VF_FLEX_THICKNESS), VF_ERR_INVALID_INPUT);
+    assert_true(isnan(f.thickness_m));
+    f = (vf_flexure){1e-300, 1e300, 1e-1, NAN, 1.0};
+    assert_int_equal(vf_flexure_solve(&f, VF_FLEX_WIDTH), VF_ERR_INVALID_INPUT);
+    assert_true(isnan(f.width_m));
+    /* the tip stress: 6 P l / (B t^2) = 6e600 is refused by its caller
+     * (not normal), 6e-300 with B t^2 = 1e-301 underflowing on the way is
+     * right */
+    f = (vf_flexure){70e9, 1e300, 1.0, 1.0, 1.0};
+    assert_false(isfinite(vf_flexure_tip_stress_pa(&f, 1e300)));
+    f = (vf_flexure){70e9, 1e-300, 1e-160, 1e19, 1.0};
+    const long double sref = 6.0L * (long double)0.1 * (long double)f.length_m /
+                             ((long double)f.width_m * f.thickness_m * f.thickness_m);
+    assert_close(vf_flexure_tip_stress_pa(&f, 0.1), (double)sref, 4e-16, 0);
 }
 
 static void test_bad_problems(void **st)
@@ -164,6 +235,7 @@ int main(void)
         cmocka_unit_test(test_unreachable_force),
         cmocka_unit_test(test_threads_do_not_matter),
         cmocka_unit_test(test_bad_problems),
+        cmocka_unit_test(test_flexure_extremes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,7 @@
 /* cmd_flexure.c - `vibroforce flexure`: the needle's aluminium base as a
  * cantilever sheet, k = E B t^3 / (4 l^3) (eqs 32-35), solved for k or for
  * the one geometry value left out, with the tip stress 6 P l / (B t^2). */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -95,13 +96,34 @@ int cmd_flexure(int argc, char **argv)
         cli_error("--yield: needs --force-max to compute a stress");
         return EXIT_BAD_INPUT;
     }
+    static const char *const solved[] = {"k", "E", "length", "thickness", "width"};
+    static const char *const formula[] = {"E B t^3 / (4 l^3)", "4 k l^3 / (B t^3)",
+                                          "cbrt(E B t^3 / (4 k))", "cbrt(4 k l^3 / (E B))",
+                                          "4 k l^3 / (E t^3)"};
+    /* the flags given, for messages: "--E 1e300 --length 1e-300 ..." */
+    char given[512] = "";
+    for (int i = 0; i < 7; ++i)
+        if (set[i] && i != 6) {
+            const size_t len = strlen(given);
+            snprintf(given + len, sizeof given - len, "%s--%s %g", len ? " " : "", names[i], v[i]);
+        }
     if (vf_flexure_solve(&f, u) != VF_OK) {
-        cli_error("flexure: the values do not give a positive finite result");
+        cli_error("flexure: %s = %s is beyond the range of doubles (not a finite number "
+                  "above 2.2e-308) with %s", u == VF_FLEX_NONE ? "k" : solved[u], formula[u],
+                  given);
         return EXIT_BAD_INPUT;
     }
     const double stress = set[5] ? vf_flexure_tip_stress_pa(&f, v[5]) : NAN;
+    const double deflection = set[5] ? v[5] / f.k_n_per_m : NAN;
     const double safety = set[6] ? v[6] / stress : NAN;
-    static const char *const solved[] = {"k", "E", "length", "thickness", "width"};
+    if (set[5] && !(isfinite(stress) && stress >= DBL_MIN && isfinite(deflection) &&
+                    deflection >= DBL_MIN && (!set[6] || (isfinite(safety) && safety >= DBL_MIN)))) {
+        cli_error("flexure: the tip stress 6 P l / (B t^2), deflection P / k or safety factor "
+                  "is beyond the range of doubles with %s%s%g (l = %g m, t = %g m, B = %g m, "
+                  "k = %g N/m)", given, set[6] ? " --yield " : "", set[6] ? v[6] : 0.0,
+                  f.length_m, f.thickness_m, f.width_m, f.k_n_per_m);
+        return EXIT_BAD_INPUT;
+    }
     if (json) {
         cli_json j;
         cli_json_begin(&j, stdout);
@@ -114,7 +136,7 @@ int cmd_flexure(int argc, char **argv)
         cli_json_num(&j, "width_m", f.width_m);
         if (set[5]) {
             cli_json_num(&j, "force_max_n", v[5]);
-            cli_json_num(&j, "deflection_m", v[5] / f.k_n_per_m);
+            cli_json_num(&j, "deflection_m", deflection);
             cli_json_num(&j, "stress_pa", stress);
         }
         if (set[6])
@@ -126,7 +148,7 @@ int cmd_flexure(int argc, char **argv)
                f.thickness_m, f.width_m);
         if (set[5])
             printf("  at P = %g N: tip deflection %.4g m, stress 6 P l / (B t^2) = %.6g Pa\n",
-                   v[5], v[5] / f.k_n_per_m, stress);
+                   v[5], deflection, stress);
         if (set[6])
             printf("  safety factor yield / stress = %.4g%s\n", safety,
                    safety < 1.0 ? "  (YIELDS: the sheet would deform plastically)" : "");
