@@ -105,7 +105,7 @@ static void test_free_platform_drift_above_onset(void **st)
     (void)st;
     vf_params p = needle(150.0, 0.01, 0.0);
     vf_onset on;
-    vf_onset_compute(&p, 0.0, &on);
+    assert_int_equal(vf_onset_compute(&p, 0.0, &on), VF_OK);
     const double ws[] = {on.omega_onset_rad_s * 1.01, 1050.0, 1200.0};
     for (int i = 0; i < 3; ++i) {
         p.omega_rad_s = ws[i];

@@ -301,7 +301,7 @@ static void test_failure_statuses(void **st)
     o.tail_cycles = 100;
     o.samples_per_cycle = 0;
     vf_sim_summary sum;
-    vf_simulate(&p, &o, NULL, NULL, &sum);
+    assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &sum), VF_OK);
     assert_true(sum.tail_contacts_made > 0 && sum.force_min_n == 0.0);
     /* low friction, high speed: the platform never sticks (the simulator
      * shows forward and reverse slips back to back) */
@@ -309,7 +309,7 @@ static void test_failure_statuses(void **st)
     assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_NO_STICK);
     /* a perturbed true root is not at tolerance */
     p = pt(300.0, 0.02, 1120.0, 0.5);
-    vf_steady_solve(ws, &p, &opt, &s);
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
     const double xs[3] = {s.x1_m, s.x2_m, s.x3_m * (1 + 1e-6)};
     const double ths[3] = {s.theta1_rad, s.theta2_rad, s.theta3_rad};
     vf_steady s2;
@@ -342,7 +342,7 @@ static void test_no_reverse_slip(void **st)
     so.tail_cycles = 100;
     so.samples_per_cycle = 0;
     vf_sim_summary sum;
-    vf_simulate(&p, &so, NULL, NULL, &sum);
+    assert_int_equal(vf_simulate(&p, &so, NULL, NULL, &sum), VF_OK);
     assert_true(sum.tail_contacts_made >= 90);
 }
 
@@ -394,10 +394,10 @@ static void test_kc(void **st)
     o.samples_per_cycle = 0;
     vf_sim_summary sum;
     p.k_n_per_m = 0.95 * kcv;
-    vf_simulate(&p, &o, NULL, NULL, &sum);
+    assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &sum), VF_OK);
     assert_true(sum.force_min_n > 0.0 && sum.tail_contacts_made == 0);
     p.k_n_per_m = 1.1 * kcv;
-    vf_simulate(&p, &o, NULL, NULL, &sum);
+    assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &sum), VF_OK);
     assert_true(sum.tail_contacts_made > 0);
     /* k_c grows with the speed (Fig. 11's permissible range widens) */
     p.omega_rad_s = 1150.0;
@@ -434,7 +434,7 @@ static void test_omega_for_force(void **st)
         o.tail_cycles = 1;
         o.samples_per_cycle = 0;
         vf_sim_summary sum;
-        vf_simulate(&q, &o, NULL, NULL, &sum);
+        assert_int_equal(vf_simulate(&q, &o, NULL, NULL, &sum), VF_OK);
         assert_close(sum.force_mean_n, targets[i], 1e-7, 0);
     }
     vf_omega_result r;
@@ -443,7 +443,7 @@ static void test_omega_for_force(void **st)
     /* k_c falls to 0 at the onset, so the smallest force a manipulator can
      * push with steadily is where k = k_c(omega): below it, it detaches */
     p.k_n_per_m = 5000.0;
-    vf_omega_scan_compute(ws, &p, &opt, &scan);
+    assert_int_equal(vf_omega_scan_compute(ws, &p, &opt, &scan), VF_OK);
     assert_int_equal(vf_omega_for_force(ws, &scan, &opt, 1e-4, &r), VF_ERR_DETACHES);
 }
 
