@@ -167,7 +167,10 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     /* a range that cannot be decided (signal.h) leaves the force range NaN
      * and, if every check below passes, is the status */
     vf_signal_result range_rc = VF_SIGNAL_OK;
+    double frho = NAN; /* the rounding level of the force values */
     if (tau2 > 0.0 && tau3 > 0.0) {
+        frho = fmax(vf_signal_rounding_level(&Ff, 0.0, tau2),
+                    vf_signal_rounding_level(&Fr, 0.0, tau3));
         double fmin1, fmax1, fmin2, fmax2;
         range_rc = vf_signal_range(&Ff, 0.0, tau2, &fmin1, &fmax1, NULL, NULL);
         if (range_rc == VF_SIGNAL_OK)
@@ -221,9 +224,10 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
 #undef VF_CHECK
     (void)x3;
     /* the invariants of an ok, checked on the numbers reported: every
-     * output finite, 0 < F_min <= F_mean <= F_max. A minimum force <= 0
-     * that the contact check let through is a touch of zero within its
-     * rounding level: the manipulator is at the edge of detaching */
+     * output finite, 0 < F_min <= F_mean <= F_max, and F_min above the
+     * rounding level of the force, so that it is positive beyond doubt. A
+     * smaller minimum that the contact check let through is a touch of
+     * zero within rounding: the manipulator is at the edge of detaching */
     if (range_rc != VF_SIGNAL_OK)
         return out->status = vf_signal_status(range_rc);
     const double outs[] = {out->x1_m, out->x2_m, out->x3_m, out->theta1_rad,
@@ -233,7 +237,7 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
     for (size_t i = 0; i < sizeof outs / sizeof outs[0]; ++i)
         if (!isfinite(outs[i]))
             return out->status = VF_ERR_PRECISION;
-    if (!(out->force_min_n > 0.0))
+    if (!(out->force_min_n > frho))
         return out->status = VF_ERR_DETACHES;
     if (!(out->force_min_n <= out->force_mean_n && out->force_mean_n <= out->force_max_n))
         return out->status = VF_ERR_PRECISION;
