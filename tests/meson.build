@@ -29,3 +29,9 @@ test('cli', find_program('bash'),
 test('sweep', find_program('bash'),
   args: [files('sweep_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 600)
+
+# what every ok promises, over random points of the whole input domain
+test('property', executable('test_property', 'test_property.c',
+    include_directories: [inc, include_directories('.')],
+    dependencies: test_deps),
+  env: test_env, timeout: 600)
