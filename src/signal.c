@@ -411,14 +411,17 @@ double vf_signal_rounding_level(const vf_signal *s, double t0, double t1)
 }
 
 /* 1 if a rounding level rho of y on [t0, t1] is small enough to decide
- * on (see VF_SIGNAL_RESOLUTION): against `known`, a size already seen,
- * and only if that is not enough against the largest |y| at 17 points of
- * [t0, t0 + T], T = max(t1 - t0, 2 pi / omega), so that a short interval
- * that starts at a structural zero is judged by what the signal does. The
- * points are spread by the golden ratio, not evenly, so that they cannot
- * all fall on zeros of a sinusoid whose period divides T. */
+ * on (see VF_SIGNAL_RESOLUTION): against `known`, a size already seen, or
+ * the sinusoid's amplitude (at least max(|P|, |Q|)), which y reaches once
+ * its mode has decayed and which is computed to a few ulp; only if that is
+ * not enough against the largest |y| at 17 points of [t0, t0 + T],
+ * T = max(t1 - t0, 2 pi / omega), so that a short interval that starts at
+ * a structural zero is judged by what the signal does. The points are
+ * spread by the golden ratio, not evenly, so that they cannot all fall on
+ * zeros of a sinusoid whose period divides T. */
 static int resolved(const vf_signal *s, double t0, double t1, double rho, double known)
 {
+    known = fmax(known, fmax(fabs(s->P), fabs(s->Q)));
     if (rho <= VF_SIGNAL_RESOLUTION * known)
         return 1;
     if (!(rho < INFINITY))
