@@ -35,3 +35,8 @@ test('property', executable('test_property', 'test_property.c',
     include_directories: [inc, include_directories('.')],
     dependencies: test_deps),
   env: test_env, timeout: 600)
+
+# the extreme inputs of every command, under timeout, with their invariants
+test('extreme', find_program('bash'),
+  args: [files('extreme_test.sh'), vibroforce_exe.full_path()],
+  depends: vibroforce_exe, timeout: 600)
