@@ -244,6 +244,10 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
     double len[VF_CYCLE_MAX_PHASES];
     int ordered = 1;
     double integral = 0.0, fmn = INFINITY, fmx = -INFINITY;
+    /* a range that cannot be decided (signal.h) leaves the force range NaN
+     * and, if every check below passes, is the status */
+    vf_signal_result range_rc = VF_SIGNAL_OK;
+    double frho = 0.0; /* the rounding level of the force values */
     double Iphase[VF_CYCLE_MAX_PHASES];
     for (int i = 0; i < n; ++i) {
         len[i] = phase_len(c, i);
@@ -253,14 +257,17 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
             fmn = fmin(fmn, k * c->x[i]);
             fmx = fmax(fmx, k * c->x[i]);
         } else {
-            if (vf_phase_slip(p, c->mode[i], c->theta[i], c->x[i], 0.0, &xs[i]) != VF_OK)
-                return out->status = VF_ERR_RESONANCE;
+            if ((rc = vf_phase_slip(p, c->mode[i], c->theta[i], c->x[i], 0.0, &xs[i])) != VF_OK)
+                return out->status = rc; /* resonance, or a phase that overflows */
             vf_phase_force_signal(p, &xs[i], &Fs[i]);
             const double tau = len[i] / w;
             Iphase[i] = tau > 0.0 ? w * vf_signal_integral(&Fs[i], 0.0, tau) : 0.0;
             if (tau > 0.0) {
                 double a, b;
-                vf_signal_range(&Fs[i], 0.0, tau, &a, &b, NULL, NULL);
+                const vf_signal_result rr = vf_signal_range(&Fs[i], 0.0, tau, &a, &b, NULL, NULL);
+                if (rr != VF_SIGNAL_OK && range_rc == VF_SIGNAL_OK)
+                    range_rc = rr;
+                frho = fmax(frho, vf_signal_rounding_level(&Fs[i], 0.0, tau));
                 fmn = fmin(fmn, a);
                 fmx = fmax(fmx, b);
             }
@@ -268,9 +275,11 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
         integral += Iphase[i];
     }
     out->force_mean_n = integral / VF_TWO_PI;
-    out->force_min_n = fmn;
-    out->force_max_n = fmx;
-    out->ripple = (fmx - fmn) / out->force_mean_n;
+    if (range_rc == VF_SIGNAL_OK) {
+        out->force_min_n = fmn;
+        out->force_max_n = fmx;
+        out->ripple = (fmx - fmn) / out->force_mean_n;
+    }
     if (n == 3 && c->mode[0] == 1 && c->mode[1] == -1 && c->mode[2] == 0)
         out->force_mean_eq30_n = 0.5 * (Iphase[0] / len[0] + Iphase[1] / len[1]);
 
@@ -282,6 +291,13 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
         if (!(c->x[i] > 0.0))
             return out->status = VF_ERR_DETACHES;
     double root;
+    vf_signal_result cr;
+    /* a search that cannot decide (signal.h) is its own status, not a verdict */
+#define VF_CHECK(call, fail)                                                  \
+    if ((cr = (call)) < 0)                                                    \
+        return out->status = vf_signal_status(cr);                            \
+    if (cr == VF_SIGNAL_CROSSING)                                             \
+        return out->status = (fail)
     for (int i = 0; i < n; ++i) {
         const int j = (i + 1) % n, next = c->mode[j];
         const double the = c->theta[i] + len[i];
@@ -301,9 +317,8 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
             vf_signal_add_angle_sinusoid(&gr, mus_b * A, A, c->theta[i], mus_b * W - k * xs0);
             const double lf = next > 0 ? len[i] * (1.0 - 1e-8) : len[i];
             const double lr = next < 0 ? len[i] * (1.0 - 1e-8) : len[i];
-            if (vf_signal_first_crossing(&gf, 1.0, lf, &root) ||
-                vf_signal_first_crossing(&gr, 1.0, lr, &root))
-                return out->status = VF_ERR_STICK_VIOLATED;
+            VF_CHECK(vf_signal_first_crossing(&gf, 1.0, lf, &root), VF_ERR_STICK_VIOLATED);
+            VF_CHECK(vf_signal_first_crossing(&gr, 1.0, lr, &root), VF_ERR_STICK_VIOLATED);
             continue;
         }
         const int dir = c->mode[i];
@@ -311,8 +326,8 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
         vf_signal v;
         vf_signal_deriv(&xs[i], &v);
         /* the velocity keeps its sign strictly inside the slip */
-        if (vf_signal_first_crossing(&v, dir, tau * (1.0 - 1e-9), &root))
-            return out->status = VF_ERR_VELOCITY_SIGN;
+        VF_CHECK(vf_signal_first_crossing(&v, dir, tau * (1.0 - 1e-9), &root),
+                 VF_ERR_VELOCITY_SIGN);
         /* a reversal without a stick: the net force must break static
          * friction the other way at once */
         const double xe = c->x[j];
@@ -325,16 +340,24 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
         }
         /* contact: in a forward slip x grows from x_i > 0 and v > 0, so
          * k x + b v > 0; in a reverse slip the force must be checked */
-        if (dir < 0 && vf_signal_first_crossing(&Fs[i], 1.0, tau, &root))
-            return out->status = VF_ERR_DETACHES;
+        if (dir < 0) {
+            VF_CHECK(vf_signal_first_crossing(&Fs[i], 1.0, tau, &root), VF_ERR_DETACHES);
+        }
     }
-    /* the invariants of a certified push (a minimum force at or below zero
-     * is a contact lost by less than the contact check's rounding level) */
-    if (!(isfinite(out->force_mean_n) && isfinite(fmn) && isfinite(fmx) &&
-          fmn <= out->force_mean_n && out->force_mean_n <= fmx))
-        return out->status = VF_ERR_NOT_CONVERGED;
-    if (!(fmn > 0.0))
+#undef VF_CHECK
+    /* the invariants of an ok, on the numbers reported: every output
+     * finite, 0 < F_min <= F_mean <= F_max, and F_min above the rounding
+     * level of the force (a smaller minimum that the contact check let
+     * through touches zero within rounding: the edge of detaching) */
+    if (range_rc != VF_SIGNAL_OK)
+        return out->status = vf_signal_status(range_rc);
+    if (!(isfinite(out->force_mean_n) && isfinite(fmn) && isfinite(fmx) && isfinite(out->ripple) &&
+          isfinite(out->x1_m) && isfinite(out->theta3_rad)))
+        return out->status = VF_ERR_PRECISION;
+    if (!(fmn > frho))
         return out->status = VF_ERR_DETACHES;
+    if (!(fmn <= out->force_mean_n && out->force_mean_n <= fmx))
+        return out->status = VF_ERR_PRECISION;
     return out->status = VF_OK;
 }
 

@@ -88,7 +88,7 @@ static int free_slip(double rho, double mu, double *th_s, double *th_e)
         return 0;
     vf_signal_deriv(&y, &v);
     double u;
-    if (!vf_signal_first_crossing(&v, 1.0, 4.0 * VF_TWO_PI, &u))
+    if (vf_signal_first_crossing(&v, 1.0, 4.0 * VF_TWO_PI, &u) != VF_SIGNAL_CROSSING)
         return 0;
     *th_s = ths;
     *th_e = ths + u;
