@@ -141,6 +141,17 @@ vf_status vf_design_check(const vf_design_problem *p, const char **what, char *m
             hi[0], vf_omega_liftoff_rad_s(&p->params));
     if (!finite_pos(p->E_pa))
         BAD("E", "must be > 0 Pa, got %g", p->E_pa);
+    /* the flexure's stiffness k = E B t^3 / (4 l^3) at the corners of the
+     * box (its extremes) must be a number: E = 1e-300 would make every k
+     * underflow, and the design would be "infeasible" for no physical reason */
+    for (int c = 0; c < 8 && p->E_pa > 0.0; ++c) {
+        vf_flexure fx = {p->E_pa, c & 1 ? p->len_hi : p->len_lo, c & 2 ? p->t_hi : p->t_lo,
+                         c & 4 ? p->width_hi : p->width_lo, NAN};
+        if (vf_flexure_solve(&fx, VF_FLEX_NONE) != VF_OK)
+            BAD("E", "%g Pa with these thickness, length and width ranges gives a stiffness "
+                     "beyond the range of doubles",
+                p->E_pa);
+    }
     if (!finite_pos(p->yield_pa))
         BAD("yield", "must be > 0 Pa, got %g", p->yield_pa);
     if (!finite_pos(p->safety))

@@ -44,6 +44,12 @@ typedef struct {
     vf_status bad_status;
 } kc_search;
 
+/* statuses that say the solver could not decide, not what the physics is */
+static int undecided(vf_status s)
+{
+    return s == VF_ERR_NOT_CONVERGED || s == VF_ERR_PRECISION || s == VF_ERR_BUDGET;
+}
+
 static double margin_of(const vf_steady *s)
 {
     const double m = s->force_min_n / s->force_mean_n;
@@ -129,6 +135,12 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
     out->k_c_n_per_m = ks->k_ok;
     out->beyond = ks->bad_status;
     out->at_kc = ks->ok;
+    /* just above the bracket the solver must have said why: a failure to
+     * decide there is not a boundary */
+    if (undecided(ks->bad_status)) {
+        out->k_c_n_per_m = NAN;
+        return out->status = ks->bad_status;
+    }
     return out->status = VF_OK;
 }
 
@@ -167,6 +179,8 @@ vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p0,
     }
     if (rc == VF_ERR_STATIC_PUSH)
         return out->status = rc; /* static for every k: no k_c to find */
+    if (undecided(rc))
+        return out->status = rc; /* not a proof that nothing stays attached */
     if (rc != VF_OK) {
         out->beyond = rc;
         return out->status = VF_ERR_NO_PERMISSIBLE_K;
@@ -371,8 +385,23 @@ vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
             fmax = fmax > scan->state[i].force_mean_n ? fmax : scan->state[i].force_mean_n;
             any_ok = 1;
         }
-    if (!any_ok)
-        return out->status = VF_ERR_DETACHES;
+    if (!any_ok) {
+        /* a verdict only where the scan's own statuses are one: every speed
+         * detaches (or gives a static push); else the first status that is
+         * not (a failure to decide is not a proof) */
+        vf_status why = VF_ERR_DETACHES;
+        for (int i = 0; i < scan->n; ++i) {
+            const vf_status si = scan->state[i].status;
+            if (si == VF_ERR_STATIC_PUSH && why == VF_ERR_DETACHES)
+                why = si;
+            else if (si != VF_ERR_DETACHES && si != VF_ERR_STATIC_PUSH &&
+                     si != VF_ERR_BELOW_ONSET) {
+                why = si;
+                break;
+            }
+        }
+        return out->status = why;
+    }
     /* Walk up the scan. Each run of certified speeds is a branch; its
      * lowest certified speed is the scan's edge (between scan points) or
      * the previous scan point; the target is looked for from there up. */

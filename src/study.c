@@ -207,7 +207,9 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
     s->naxes = 0;
     for (int i = 0; i < nown; ++i) {
         const int a = own[i];
-        if (!s->axis_set[a])
+        /* a model field the study does not give: the model's value (force is
+         * required; the margin came from [design] above) */
+        if (!s->axis_set[a] && a < VF_PARAM_COUNT)
             vf_axis_single(&s->axis[a], vf_param_get(&s->params, (vf_param_field)a));
         s->order[s->naxes++] = a;
     }
@@ -574,13 +576,14 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
                 have = 1;
             }
             put_str(out, vf_status_str(st.status));
+            /* a rejected root is not a result: NaN in every result column */
+            const int ok = st.status == VF_OK;
             const double v[] = {st.x1_m, st.x2_m, st.x3_m, st.theta1_rad, st.theta2_rad,
                                 st.theta3_rad, st.force_mean_n, st.force_mean_eq30_n,
                                 st.force_min_n, st.force_max_n, st.ripple, st.residual_norm};
             for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
-                put_num(out, v[i], 0);
+                put_num(out, ok ? v[i] : NAN, 0);
             put_long(out, st.iterations, 0);
-            const int ok = st.status == VF_OK;
             put_shape(out, &st, ok);
             put_str(out, ok ? vf_stability_str(st.stability) : "");
             put_num(out, ok ? st.return_map_slope : NAN, 0);

@@ -185,7 +185,7 @@ for k in 1e-6 1e12 1e20 1e300; do t 3 "$NOT_OK" omega --k "$k" --force 0.03 --b 
 t 3 "$NOT_OK" omega --k 150 --force 0.03 --b 1e12 --json
 t 3 '"status": "force_unreachable"' omega --k 150 --force 1e300 --b 0.01 --json
 t 3 "$NOT_OK" omega --k 150 --force 1e-300 --b 0.01 --json
-t 3 "$NOT_OK" design --force 0.03 --E 1e-300 --json
+t 2 'beyond the range of doubles' design --force 0.03 --E 1e-300 --json
 t 3 "$NOT_OK" design --force 0.03 --E 1e300 --json
 t 3 "$NOT_OK" design --force 1e300 --json
 t 0 '"status": "ok"' design --force 0.03 --b-range 1e-300:1e300 --json

@@ -10,7 +10,33 @@ void cli_json_steady(cli_json *j, const vf_steady *s)
     cli_json_steady_fields(j, s);
 }
 
+static void steady_values(cli_json *j, const vf_steady *s);
+
 void cli_json_steady_fields(cli_json *j, const vf_steady *s)
+{
+    /* a rejected root is not a result: null in every result key, and the
+     * root under "rejected" for diagnosis */
+    if (s->status == VF_OK) {
+        steady_values(j, s);
+        return;
+    }
+    vf_steady none = *s;
+    none.x1_m = none.x2_m = none.x3_m = NAN;
+    none.theta1_rad = none.theta2_rad = none.theta3_rad = NAN;
+    none.force_mean_n = none.force_mean_eq30_n = none.force_min_n = none.force_max_n = NAN;
+    none.ripple = none.residual_norm = NAN;
+    steady_values(j, &none);
+    if (isfinite(s->x1_m) || isfinite(s->force_mean_n)) {
+        cli_json_key(j, "rejected");
+        cli_json r;
+        cli_json_begin(&r, j->f);
+        steady_values(&r, s);
+        cli_json_str(&r, "cycle_shape", s->cycle_shape);
+        fputc('}', j->f);
+    }
+}
+
+static void steady_values(cli_json *j, const vf_steady *s)
 {
     cli_json_num(j, "x1_m", s->x1_m);
     cli_json_num(j, "x2_m", s->x2_m);
@@ -34,6 +60,16 @@ static const char *mode_name(int m)
 
 void cli_json_cycle(cli_json *j, const vf_steady *s)
 {
+    if (s->status != VF_OK) {
+        /* no cycle to report (a rejected root's is under "rejected") */
+        cli_json_str(j, "cycle_shape", "");
+        cli_json_str(j, "stability", "unknown");
+        cli_json_num(j, "return_map_slope", NAN);
+        cli_json_num(j, "x1_rel_error_est", NAN);
+        cli_json_key(j, "phases");
+        fputs("[]", j->f);
+        return;
+    }
     cli_json_str(j, "cycle_shape", s->cycle_shape);
     cli_json_str(j, "stability", vf_stability_str(s->stability));
     cli_json_num(j, "return_map_slope", s->return_map_slope);
