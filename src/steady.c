@@ -480,6 +480,7 @@ typedef struct {
     double A, W, R, phi;
     double th[3], x2, x3;
     int stuck_at_th2; /* the last shot stuck at theta2 before slipping back */
+    int undecided;    /* a shot's search could not decide (signal.h): stop shooting */
     double th2_rev;   /* where it broke back */
 } shoot_ctx;
 
@@ -498,7 +499,9 @@ static double shoot(double x1, void *user)
     if (vf_phase_slip(p, 1, c->th[0], x1, 0.0, &x) != VF_OK)
         return NAN;
     vf_signal_deriv(&x, &v);
-    if (vf_signal_first_crossing(&v, 1.0, 4.0 * VF_TWO_PI / w, &tau) != VF_SIGNAL_CROSSING)
+    vf_signal_result r = vf_signal_first_crossing(&v, 1.0, 4.0 * VF_TWO_PI / w, &tau);
+    c->undecided |= r < 0;
+    if (r != VF_SIGNAL_CROSSING)
         return NAN;
     c->th[1] = c->th[0] + w * tau;
     c->x2 = vf_signal_value(&x, tau);
@@ -516,7 +519,9 @@ static double shoot(double x1, void *user)
     if (vf_phase_slip(p, -1, thr, c->x2, 0.0, &x) != VF_OK)
         return NAN;
     vf_signal_deriv(&x, &v);
-    if (vf_signal_first_crossing(&v, -1.0, 4.0 * VF_TWO_PI / w, &tau) != VF_SIGNAL_CROSSING)
+    r = vf_signal_first_crossing(&v, -1.0, 4.0 * VF_TWO_PI / w, &tau);
+    c->undecided |= r < 0;
+    if (r != VF_SIGNAL_CROSSING)
         return NAN;
     c->th[2] = thr + w * tau;
     c->x3 = vf_signal_value(&x, tau);
@@ -532,6 +537,7 @@ static double shoot_init(shoot_ctx *c, const vf_params *p)
     c->W = vf_weight_n(p);
     c->R = c->A * sqrt(1.0 + mu * mu);
     c->phi = atan(mu);
+    c->undecided = 0;
     return (c->R - mu * c->W) / p->k_n_per_m;
 }
 
@@ -567,7 +573,7 @@ static int guess_shooting(const vf_params *p, shoot_root *roots, int max)
     const int n = 32;
     int found = 0;
     double xa = 1e-9 * xmax, fa = shoot(xa, &c);
-    for (int i = 1; i <= n && found < max; ++i) {
+    for (int i = 1; i <= n && found < max && !c.undecided; ++i) {
         const double xb = (i == n) ? xmax * (1.0 - 1e-9) : xmax * i / n;
         const double fb = shoot(xb, &c);
         if (!isnan(fa) && !isnan(fb) && (fa > 0.0) != (fb > 0.0)) {
