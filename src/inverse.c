@@ -195,6 +195,18 @@ vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
     return vf_kc_compute_from(ws, p, o, NULL, out);
 }
 
+vf_status vf_kc_from_state(vf_steady_workspace *ws, const vf_params *p,
+                           const vf_steady_options *o, const vf_steady *ok, vf_kc *out)
+{
+    memset(out, 0, sizeof *out);
+    out->k_c_n_per_m = NAN;
+    out->beyond = VF_OK;
+    if (ok->status != VF_OK)
+        return out->status = VF_ERR_INVALID_INPUT;
+    kc_search ks = {ws, o, *p, *ok, p->k_n_per_m, NAN, margin_of(ok), NAN, VF_OK};
+    return kc_search_run(&ks, out);
+}
+
 typedef struct {
     const vf_params *p;
     double F, wref;

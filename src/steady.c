@@ -543,6 +543,12 @@ static double shoot_init(shoot_ctx *c, const vf_params *p)
 
 /* x3 - x1 < 0 at x1 = 0+: the exact one-cycle map with the lightest
  * contact ends with less deformation than it started with. */
+static int shoot_retreats(const vf_params *p);
+int vf_steady_lightest_contact_retreats(const vf_params *p)
+{
+    return shoot_retreats(p);
+}
+
 static int shoot_retreats(const vf_params *p)
 {
     shoot_ctx c;

@@ -57,4 +57,9 @@ int vf_steady_residuals7(const vf_params *p, double force_target_n,
 int vf_steady_mean_force(const vf_params *p, const double z[6], double *mean,
                          double *mean_eq30);
 
+/* 1 if the exact one-cycle map of the paper's shape, started from the
+ * lightest contact (x1 -> 0+), ends with less deformation than it started
+ * with: the platform retreats from the wall (steady.c). */
+int vf_steady_lightest_contact_retreats(const vf_params *p);
+
 #endif

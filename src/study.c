@@ -9,7 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cycle.h"
 #include "internal.h"
+#include "steady_eqs.h"
 #include "vibroforce/inverse.h"
 #include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
@@ -507,12 +509,70 @@ static void put_shape(vf_text *t, const vf_steady *s, int ok)
     put_str(t, ok ? s->cycle_shape : "");
 }
 
+/* A steady chain runs along k at fixed everything else, and the
+ * permissible range is 0 < k < k_c (docs/model.md section 5). Past the
+ * chain's first point that detaches (by the full solve), a point with a
+ * larger k therefore lies beyond k_c too and needs only its own check: the
+ * detaching root continued to its k and certified as detaching, or, where
+ * that branch has ended, the lightest contact retreating from the wall.
+ * Anything else (an attached point, a check that does not confirm) gets
+ * the full solve. */
+typedef struct {
+    vf_steady prev;     /* the last certified state */
+    int have;
+    double k_prev;      /* the k of the last point, to know the chain ascends */
+    double k_detach;    /* the first detaching k of the chain, NaN if none yet */
+    vf_steady beyond;   /* the detaching branch, at the last point checked */
+    int have_beyond;
+} steady_chain;
+
+static void steady_point(vf_steady_workspace *ws, const vf_steady_options *o, const vf_params *p,
+                         steady_chain *c, vf_steady *st)
+{
+    const double k = p->k_n_per_m;
+    const int ascending = !isnan(c->k_prev) && k > c->k_prev;
+    c->k_prev = k;
+    if (ascending && k > c->k_detach) {
+        if (c->have_beyond) {
+            vf_steady_options warm = *o;
+            warm.guesses = VF_GUESS_WARM;
+            if (vf_steady_solve_from(ws, p, &warm, &c->beyond, st) == VF_ERR_DETACHES) {
+                c->beyond = *st;
+                return;
+            }
+        }
+        if (vf_steady_lightest_contact_retreats(p)) {
+            vf_steady_clear(st, p->omega_rad_s);
+            st->status = VF_ERR_DETACHES;
+            return;
+        }
+    }
+    const vf_status rc = c->have ? vf_steady_solve_from(ws, p, o, &c->prev, st)
+                                 : vf_steady_solve(ws, p, o, st);
+    if (rc == VF_OK) {
+        c->prev = *st;
+        c->have = 1;
+        c->k_detach = NAN; /* attached again: the shortcut needs a new anchor */
+        c->have_beyond = 0;
+        return;
+    }
+    if (rc == VF_ERR_DETACHES && isnan(c->k_detach)) {
+        c->k_detach = k;
+        if (st->residual_norm <= o->residual_tol) {
+            c->beyond = *st;
+            c->have_beyond = 1;
+        }
+    }
+}
+
 vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws, vf_text *out)
 {
     const long first = c * s->chain_length;
-    vf_steady prev;
     vf_kc prev_kc;
-    int have = 0, have_kc = 0;
+    int have_kc = 0;
+    steady_chain chain;
+    memset(&chain, 0, sizeof chain);
+    chain.k_prev = chain.k_detach = NAN;
     vf_omega_scan *scan = NULL;
     double value[VF_AX_COUNT];
     if (s->quantity == VF_Q_OMEGA) {
@@ -567,14 +627,7 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         switch (s->quantity) {
         case VF_Q_STEADY: {
             vf_steady st;
-            if (have)
-                vf_steady_solve_from(ws, &p, &s->opts, &prev, &st);
-            else
-                vf_steady_solve(ws, &p, &s->opts, &st);
-            if (st.status == VF_OK) {
-                prev = st;
-                have = 1;
-            }
+            steady_point(ws, &s->opts, &p, &chain, &st);
             put_str(out, vf_status_str(st.status));
             /* a rejected root is not a result: NaN in every result column */
             const int ok = st.status == VF_OK;

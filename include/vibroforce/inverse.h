@@ -28,6 +28,11 @@ typedef struct vf_kc {
 vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
                         const vf_steady_options *o, vf_kc *out);
 
+/* The same, marching up from `ok`, a certified state at p's k (the last
+ * attached point of a sweep along k). */
+vf_status vf_kc_from_state(vf_steady_workspace *ws, const vf_params *p,
+                           const vf_steady_options *o, const vf_steady *ok, vf_kc *out);
+
 /* The same, starting just below `near`, the k_c of a neighbouring speed or
  * damping (NULL or not ok: as vf_kc_compute). */
 vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p,

@@ -21,6 +21,14 @@
  *                          100 omega (1000..1250 rad/s) x 100 b (1e-3..1 N s/m,
  *                          log) on all cores, CSV written to a temporary
  *                          folder; peak RSS of the sweep process (the only child)
+ *   steady_detaches_points_per_s, steady_edge_certified_points_per_s
+ *                          10^4 points of a steady study in continuation chains
+ *                          (vf_study_run_chain, one core): k log:20000:200000:100
+ *                          x omega lin:1000:1250:100, b = 0.01 (90 % detach), and
+ *                          k log:10:3000:100 on the same speeds (all certified)
+ *   sweep_1e6_edge_wall_s  `vibroforce sweep` of k log:100:30000:100 x omega
+ *                          lin:980:1250:100 x b log:0.001:1:100 on all cores: a grid
+ *                          that leaves the permissible range
  *   design_wall_s, design_evals_per_s   the default design problem (30 mN,
  *                          ripple <= 5 %, margin 0.2, ...; vibroforce design
  *                          --force 0.03) on all cores
@@ -36,6 +44,7 @@
 #include "vibroforce/sim.h"
 #include "vibroforce/steady.h"
 #include "vibroforce/design.h"
+#include "vibroforce/study.h"
 #include <math.h>
 #include <stdint.h>
 
@@ -163,19 +172,76 @@ static void bench_steady(int quick)
     vf_steady_workspace_free(ws);
 }
 
+/* a steady study run chain by chain on this thread: points per second */
+static double study_rate(const char *k_axis, long *points)
+{
+    vf_study *s = calloc(1, sizeof *s);
+    if (!s)
+        return -1.0;
+    vf_params_default(&s->params);
+    s->params.b_n_s_per_m = 0.01;
+    vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    s->quantity = VF_Q_STEADY;
+    char err[512];
+    vf_axis_parse(k_axis, &s->axis[VF_AX_K], err, sizeof err);
+    vf_axis_parse("lin:1000:1250:100", &s->axis[VF_AX_OMEGA], err, sizeof err);
+    s->axis_set[VF_AX_K] = s->axis_set[VF_AX_OMEGA] = 1;
+    int bad;
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    vf_text t = {0};
+    double rate = -1.0;
+    if (ws && vf_study_check(s, &bad, err, sizeof err) == VF_OK) {
+        const double t0 = now_s();
+        for (long c = 0; c < s->chains; ++c) {
+            t.len = 0;
+            vf_study_run_chain(s, c, ws, &t);
+        }
+        rate = s->points / (now_s() - t0);
+        *points = s->points;
+    }
+    vf_text_free(&t);
+    vf_steady_workspace_free(ws);
+    free(s);
+    return rate;
+}
+
+static void bench_edge(int quick)
+{
+    (void)quick;
+    long n;
+    report("steady_detaches_points_per_s", study_rate("log:20000:200000:100", &n));
+    report("steady_edge_certified_points_per_s", study_rate("log:10:3000:100", &n));
+}
+
 /* the real command, end to end: a child process, timed, with its peak RSS */
+static void run_sweep(int quick, const char *kax, const char *wax, const char *bax,
+                      const char *wall_key, const char *rate_key, const char *rss_key);
+
 static void bench_sweep(int quick)
+{
+    const char *nk = quick ? "20" : "100";
+    char kax[64], wax[64], bax[64];
+    snprintf(kax, sizeof kax, "log:10:5000:%s", nk);
+    snprintf(wax, sizeof wax, "lin:1000:1250:%s", nk);
+    snprintf(bax, sizeof bax, "log:0.001:1:%s", nk);
+    run_sweep(quick, kax, wax, bax, quick ? "sweep_8e3_wall_s" : "sweep_1e6_wall_s",
+              quick ? "sweep_8e3_points_per_s" : "sweep_1e6_points_per_s",
+              quick ? "sweep_8e3_peak_rss_mb" : "sweep_1e6_peak_rss_mb");
+    snprintf(kax, sizeof kax, "log:100:30000:%s", nk);
+    snprintf(wax, sizeof wax, "lin:980:1250:%s", nk);
+    run_sweep(quick, kax, wax, bax, quick ? "sweep_8e3_edge_wall_s" : "sweep_1e6_edge_wall_s",
+              NULL, quick ? "sweep_8e3_edge_peak_rss_mb" : "sweep_1e6_edge_peak_rss_mb");
+}
+
+static void run_sweep(int quick, const char *kax, const char *wax, const char *bax,
+                      const char *wall_key, const char *rate_key, const char *rss_key)
 {
     char dir[] = "/tmp/vibroforce-bench-XXXXXX";
     if (!mkdtemp(dir))
         return;
     char out[256];
     snprintf(out, sizeof out, "%s/sweep.csv", dir);
-    const char *nk = quick ? "20" : "100";
-    char kax[64], wax[64], bax[64];
-    snprintf(kax, sizeof kax, "log:10:5000:%s", nk);
-    snprintf(wax, sizeof wax, "lin:1000:1250:%s", nk);
-    snprintf(bax, sizeof bax, "log:0.001:1:%s", nk);
     const double t0 = now_s();
     const pid_t pid = fork();
     if (pid == 0) {
@@ -192,9 +258,11 @@ static void bench_sweep(int quick)
     }
     const double wall = now_s() - t0;
     const double points = quick ? 8000.0 : 1e6;
-    report(quick ? "sweep_8e3_wall_s" : "sweep_1e6_wall_s", wall);
-    report(quick ? "sweep_8e3_points_per_s" : "sweep_1e6_points_per_s", points / wall);
-    report(quick ? "sweep_8e3_peak_rss_mb" : "sweep_1e6_peak_rss_mb", ru.ru_maxrss / 1024.0);
+    report(wall_key, wall);
+    if (rate_key)
+        report(rate_key, points / wall);
+    /* the largest child so far: the first sweep's, then the larger of both */
+    report(rss_key, ru.ru_maxrss / 1024.0);
     unlink(out);
     rmdir(dir);
 }
@@ -223,6 +291,7 @@ typedef struct {
 static const bench benches[] = {
     {"sim", bench_sim},
     {"steady", bench_steady},
+    {"edge", bench_edge},
     {"sweep", bench_sweep},
     {"design", bench_design},
 };
@@ -241,7 +310,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--help") == 0) {
             puts("Usage: vibroforce-bench [--json] [--quick] [--only NAME]\n"
                  "Throughput of vibroforce's hot paths on this machine.\n"
-                 "Benchmarks: sim steady sweep design");
+                 "Benchmarks: sim steady edge sweep design");
             return 0;
         } else {
             fprintf(stderr, "vibroforce-bench: unknown argument '%s'\n", argv[i]);
