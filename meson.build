@@ -49,6 +49,7 @@ lib_sources = files(
   'src/steady.c',
   'src/cycle.c',
   'src/inverse.c',
+  'src/kc_curve.c',
   'src/flexure.c',
   'src/grid.c',
   'src/study.c',

@@ -30,6 +30,12 @@ for s in studies/*.ini; do
     printf "  %-24s %7d rows\n" "$name" "$(grep -vc '^#' "$OUT/$name.csv" | awk '{print $1 - 1}')"
 done
 
+echo "== k_c(omega) traced by continuation, three dampings (vibroforce kc --omega-range)"
+for b in 0.001 0.01 0.1; do
+    "$V" kc --omega-range onset:liftoff --b "$b" --out "$OUT/kc_vs_omega_b$b.csv" >/dev/null
+    printf "  %-24s %7d points\n" "kc_vs_omega_b$b" "$(grep -vc '^#' "$OUT/kc_vs_omega_b$b.csv" | awk '{print $1 - 1}')"
+done
+
 echo "== k_c at 900 rad/s against the direction dependence of friction (vibroforce sweep)"
 for mf in 0.3 0.4 0.5; do
     # mu_backward = mu_forward + 1e-4 ... 0.32, log-spaced

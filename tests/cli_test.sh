@@ -131,6 +131,39 @@ grep -qE '"status": "ok", "k_c_n_per_m": 1166[0-9]' "$T/stdout" || { echo "FAIL:
 n=$((n + 1)); "$V" kc --omega 900 --b 0.01 --json >"$T/stdout" 2>"$T/stderr"; rc=$?
 [ $rc = 3 ] && grep -q '"status": "below_onset"' "$T/stdout" || { echo "FAIL: kc below onset"; fail=1; }
 expect 2 "missing required flag --b" -- kc --omega 1050
+# the k_c curve: bad ranges name the flag and write nothing
+KO=(--out "$T/out.csv")
+expect 2 "omega-range: LO must be < HI" -- kc --omega-range 1100:1000 --b 0.01 "${KO[@]}"
+expect 2 "omega-range: LO must be < HI" -- kc --omega-range 1000:1000 --b 0.01 "${KO[@]}"
+expect 2 "omega-range: HI 1300 rad/s is at or above lift-off" -- kc --omega-range 1000:1300 --b 0.01 "${KO[@]}"
+expect 2 "omega-range: cannot be given together with --omega" -- kc --omega-range 1000:1100 --omega 1050 --b 0.01 "${KO[@]}"
+expect 2 "b-range: cannot be given together with --b" -- kc --b-range 0:1 --b 0.01 --omega 1050 "${KO[@]}"
+expect 2 "omega-range: '1000' is not LO:HI" -- kc --omega-range 1000 --b 0.01 "${KO[@]}"
+expect 2 "omega-range: LO 'x' " -- kc --omega-range x:1100 --b 0.01 "${KO[@]}"
+expect 2 "omega-range: HI 'nan' " -- kc --omega-range 1000:nan --b 0.01 "${KO[@]}"
+expect 2 "b-range: LO must be >= 0" -- kc --b-range -1:1 --omega 1050 "${KO[@]}"
+expect 2 "only one of --omega-range and --b-range" -- kc --omega-range 1000:1100 --b-range 0:1 "${KO[@]}"
+expect 2 "omega-range: HI 950 rad/s is at or below the locomotion onset" -- kc --omega-range 900:950 --b 0.01 "${KO[@]}"
+expect 2 "--out: only with --omega-range or --b-range" -- kc --omega 1050 --b 0.01 "${KO[@]}"
+expect 2 "missing required flag --b" -- kc --omega-range 1000:1100 "${KO[@]}"
+# a LO below the onset is not an error: the curve starts at the onset and says so
+n=$((n + 1))
+if "$V" kc --omega-range 900:1000 --b 0.01 --out "$T/kcc.csv" >"$T/stdout" 2>"$T/stderr"; then
+    head -1 "$T/stdout" | grep -q "from omega = 975.5[0-9]* (onset" &&
+        grep -q "the curve starts where k_c falls to 0" "$T/stdout" &&
+        [ "$(grep -v '^#' "$T/kcc.csv" | sed -n 2p | cut -d, -f4)" = onset ] &&
+        [ "$(tail -1 "$T/kcc.csv" | cut -d, -f1,4)" = "1000,end" ] ||
+        { echo "FAIL: kc --omega-range 900:1000"; cat "$T/stdout"; head -6 "$T/kcc.csv"; fail=1; }
+else
+    echo "FAIL: kc --omega-range 900:1000 exited non-zero"; cat "$T/stderr"; fail=1
+fi
+# to stdout without --out; the summary goes to stderr
+n=$((n + 1))
+"$V" kc --b-range 0:1 --omega 1100 >"$T/stdout" 2>"$T/stderr" &&
+    grep -q '^omega_rad_s,b_n_s_per_m,k_c_n_per_m,event' "$T/stdout" &&
+    grep -q 'points from b = 0 (start' "$T/stderr" &&
+    [ "$(tail -1 "$T/stdout" | cut -d, -f2,4)" = "1,end" ] ||
+    { echo "FAIL: kc --b-range to stdout"; cat "$T/stderr"; fail=1; }
 expect_ok omega --force 0.03 --k 150 --b 0.01 --json
 grep -qE '"status": "ok", "omega_rad_s": 1071\.85' "$T/stdout" || { echo "FAIL: omega"; cat "$T/stdout"; fail=1; }
 n=$((n + 1)); "$V" omega --force 0.5 --k 150 --b 0.01 --json >"$T/stdout" 2>"$T/stderr"; rc=$?

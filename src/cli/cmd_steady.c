@@ -1,12 +1,16 @@
 /* cmd_steady.c - `vibroforce steady`, `vibroforce kc` and `vibroforce
  * omega`: the certified steady state (eqs 22-30), the critical stiffness
- * (Fig. 11) and the speed for a target mean force (eq 31). */
+ * (Fig. 11), its curve k_c(omega) or k_c(b) (kc_curve.h) and the speed for
+ * a target mean force (eq 31). */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
+#include "../atomic_file.h"
 #include "cli.h"
 #include "steady_out.h"
 #include "vibroforce/inverse.h"
+#include "vibroforce/kc_curve.h"
 #include "vibroforce/phase.h"
 
 static const char steady_help[] =
@@ -21,9 +25,21 @@ static const char steady_help[] =
 
 static const char kc_help[] =
     "Usage: vibroforce kc --omega W --b B [OPTION]...\n"
+    "       vibroforce kc --omega-range LO:HI --b B [--out FILE.csv] [OPTION]...\n"
+    "       vibroforce kc --b-range LO:HI --omega W [--out FILE.csv] [OPTION]...\n"
     "Critical stiffness k_c: the largest k with a certified steady push at this\n"
-    "speed and damping (the minimum deformation x1 falls to 0 there). The\n"
-    "permissible range is 0 < k < k_c. Below the locomotion onset there is none.\n\n";
+    "speed and damping (the minimum contact force falls to 0 there). The\n"
+    "permissible range is 0 < k < k_c. Below the locomotion onset there is none.\n"
+    "With a range, traces the curve k_c(omega) or k_c(b) by pseudo-arclength\n"
+    "continuation with step-size control and writes it as CSV (to stdout without\n"
+    "--out): one row per point, with the step it took and the events where the\n"
+    "curve starts, ends or changes: onset (k_c falls to 0 there; a LO below it\n"
+    "starts the curve there), start, end, k_c_zero (k_c falls to 0 before HI),\n"
+    "shape_change (the cycle at k_c changed shape), stopped (could not go on).\n\n"
+    "      --omega-range LO:HI  rad/s, LO < HI < lift-off; HI may be `liftoff`\n"
+    "                           (just below it), LO may be `onset`\n"
+    "      --b-range LO:HI      N s/m, 0 <= LO < HI (log-spaced steps if LO > 0)\n"
+    "      --out FILE.csv       the curve; it appears only when complete\n\n";
 
 static const char omega_help[] =
     "Usage: vibroforce omega --force F --k K --b B [OPTION]...\n"
@@ -32,7 +48,7 @@ static const char omega_help[] =
     "started from a certified scan of speeds between the onset and lift-off.\n\n"
     "      --force F          target mean force, N (> 0)\n\n";
 
-enum { OPT_FORCE = OPT_COMMAND_FIRST };
+enum { OPT_FORCE = OPT_COMMAND_FIRST, OPT_OMEGA_RANGE, OPT_B_RANGE, OPT_OUT };
 
 /* the spring force at which the drive just breaks forward static friction:
  * where a push without backward slips ends (steady.c, static_push) */
@@ -128,14 +144,302 @@ int cmd_steady(int argc, char **argv)
     return cli_exit_for(st);
 }
 
+/* ---- vibroforce kc --omega-range / --b-range: the curve ----------------- */
+
+typedef struct {
+    const char *text;    /* as given, for messages */
+    const char *flag;    /* "omega-range" or "b-range" */
+    double lo, hi;
+    int lo_onset, hi_liftoff; /* the keywords */
+} kc_range;
+
+static int parse_range(const char *flag, const char *text, kc_range *r)
+{
+    r->text = text;
+    r->flag = flag;
+    r->lo_onset = r->hi_liftoff = 0;
+    const char *colon = strchr(text, ':');
+    char lo_s[64], why[120];
+    if (!colon || (size_t)(colon - text) >= sizeof lo_s || strchr(colon + 1, ':')) {
+        cli_error("--%s: '%s' is not LO:HI", flag, text);
+        return -1;
+    }
+    memcpy(lo_s, text, (size_t)(colon - text));
+    lo_s[colon - text] = 0;
+    const char *hi_s = colon + 1;
+    const int is_omega = strcmp(flag, "omega-range") == 0;
+    if (is_omega && strcmp(lo_s, "onset") == 0) {
+        r->lo_onset = 1;
+        r->lo = NAN;
+    } else if (cli_parse_double(lo_s, &r->lo, why, sizeof why) != 0) {
+        cli_error("--%s: LO '%s' %s", flag, lo_s, why);
+        return -1;
+    }
+    if (is_omega && strcmp(hi_s, "liftoff") == 0) {
+        r->hi_liftoff = 1;
+        r->hi = NAN;
+    } else if (cli_parse_double(hi_s, &r->hi, why, sizeof why) != 0) {
+        cli_error("--%s: HI '%s' %s", flag, hi_s, why);
+        return -1;
+    }
+    if (!r->lo_onset && !r->hi_liftoff && !(r->lo < r->hi)) {
+        cli_error("--%s: LO must be < HI, got %s", flag, text);
+        return -1;
+    }
+    if (!r->lo_onset && (is_omega ? !(r->lo > 0.0) : !(r->lo >= 0.0))) {
+        cli_error("--%s: LO must be %s, got %s", flag, is_omega ? "> 0 rad/s" : ">= 0 N s/m",
+                  lo_s);
+        return -1;
+    }
+    return 0;
+}
+
+typedef struct {
+    FILE *f;
+    int hi_liftoff, along_omega;
+    long n;
+    vf_kc_point first, last;
+    long nfold;
+    double fold_x[4], fold_k[4]; /* the first folds, for the summary */
+} curve_out;
+
+static const char *event_name(const curve_out *co, vf_kc_event e)
+{
+    return e == VF_KC_EV_END && co->hi_liftoff ? "liftoff" : vf_kc_event_str(e);
+}
+
+static int curve_row(void *user, const vf_kc_point *pt)
+{
+    curve_out *co = user;
+    if (co->n == 0)
+        co->first = *pt;
+    co->last = *pt;
+    co->n++;
+    if (pt->event == VF_KC_EV_FOLD && co->nfold < 4) {
+        co->fold_x[co->nfold] = co->along_omega ? pt->omega_rad_s : pt->b_n_s_per_m;
+        co->fold_k[co->nfold++] = pt->k_c_n_per_m;
+    }
+    char k[32];
+    if (isinf(pt->k_c_n_per_m))
+        snprintf(k, sizeof k, "inf");
+    else
+        snprintf(k, sizeof k, "%.17g", pt->k_c_n_per_m);
+    fprintf(co->f, "%.17g,%.17g,%s,%s,%s,%.6g,%d,%s,%.17g,%.17g,%.17g\n", pt->omega_rad_s,
+            pt->b_n_s_per_m, k, event_name(co, pt->event), vf_status_str(pt->status),
+            pt->step, pt->solves, pt->at_kc.cycle_shape, pt->at_kc.x1_m, pt->at_kc.force_mean_n,
+            pt->at_kc.force_min_n);
+    return ferror(co->f) ? 1 : 0;
+}
+
+static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char *out_path)
+{
+    const int along_omega = strcmp(r->flag, "omega-range") == 0;
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    if (!ws) {
+        cli_error("kc: out of memory");
+        return EXIT_RUNTIME;
+    }
+    vf_params *p = &cp->p;
+    const double onset = vf_steady_onset_rad_s(ws, p), lift = vf_omega_liftoff_rad_s(p);
+    double lo = r->lo, hi = r->hi;
+    if (r->lo_onset)
+        lo = onset;
+    if (r->hi_liftoff)
+        hi = lift * (1.0 - 1e-9);
+    if (along_omega && !(lo < hi)) {
+        cli_error("--omega-range: LO must be < HI, got %s (%.10g:%.10g rad/s)", r->text, lo, hi);
+        vf_steady_workspace_free(ws);
+        return EXIT_BAD_INPUT;
+    }
+    if (along_omega && !(hi < lift)) {
+        cli_error("--omega-range: HI %.10g rad/s is at or above lift-off (omega_liftoff = %.10g "
+                  "rad/s): the platform would hop; use HI = liftoff to trace to just below it",
+                  hi, lift);
+        vf_steady_workspace_free(ws);
+        return EXIT_BAD_INPUT;
+    }
+    if (along_omega && !(hi > onset)) {
+        cli_error("--omega-range: HI %.10g rad/s is at or below the locomotion onset (%.10g "
+                  "rad/s): there is no k_c to trace",
+                  hi, onset);
+        vf_steady_workspace_free(ws);
+        return EXIT_BAD_INPUT;
+    }
+    vf_atomic_file af;
+    char err[4200];
+    FILE *f = stdout;
+    if (out_path) {
+        if (vf_atomic_open(&af, out_path, err, sizeof err) != 0) {
+            cli_error("kc: --out: %s", err);
+            vf_steady_workspace_free(ws);
+            return EXIT_BAD_INPUT;
+        }
+        f = af.f;
+    }
+    fprintf(f,
+            "# vibroforce %s kc: k_c(%s) at %s = %.17g, traced by pseudo-arclength "
+            "continuation from %.17g to %.17g%s\n"
+            "# omega_onset_rad_s=%.17g omega_liftoff_rad_s=%.17g M_kg=%.17g m_kg=%.17g r_m=%.17g "
+            "mu_static_forward=%.17g mu_kinetic_forward=%.17g mu_static_backward=%.17g "
+            "mu_kinetic_backward=%.17g g_m_s2=%.17g\n"
+            "# event: onset (k_c falls to 0 just below: no k stays attached there), start, end, "
+            "liftoff (just below lift-off), k_c_zero (k_c falls to 0 just above), shape_change, "
+            "fold (the boundary turns back: k_c jumps), jump (the first point past a fold), "
+            "k_c_inf (no finite k_c: attached up to 1e9 N/m), stopped; status: ok, or why the point before was left undecided or the curve "
+            "stopped; step: the normalised arclength step that reached the point\n"
+            "omega_rad_s,b_n_s_per_m,k_c_n_per_m,event,status,step,solves,cycle_shape_at_k_c,"
+            "x1_at_k_c_m,force_mean_at_k_c_n,force_min_at_k_c_n\n",
+            VF_VERSION, along_omega ? "omega" : "b", along_omega ? "b" : "omega",
+            along_omega ? p->b_n_s_per_m : p->omega_rad_s, lo, hi,
+            along_omega ? " rad/s" : " N s/m", onset, lift, p->M_kg, p->m_kg, p->r_m,
+            p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
+            p->mu_kinetic_backward, p->g_m_s2);
+    vf_steady_options o;
+    vf_steady_options_default(&o);
+    curve_out co;
+    memset(&co, 0, sizeof co);
+    co.f = f;
+    co.hi_liftoff = r->hi_liftoff;
+    co.along_omega = along_omega;
+    const vf_status st = vf_kc_curve(ws, p, &o, along_omega ? VF_KC_ALONG_OMEGA : VF_KC_ALONG_B,
+                                     lo, hi, curve_row, &co);
+    vf_steady_workspace_free(ws);
+    if (st == VF_ERR_INVALID_INPUT || st == VF_ERR_LIFTOFF) {
+        if (out_path)
+            vf_atomic_abort(&af);
+        cli_error("--%s: %s (%s)", r->flag, vf_status_message(st), vf_status_str(st));
+        return EXIT_BAD_INPUT;
+    }
+    if (co.n == 0) {
+        /* no curve at all: no file */
+        if (out_path)
+            vf_atomic_abort(&af);
+        cli_error("kc: no k_c curve over %s: %s (%s)", r->text, vf_status_message(st),
+                  vf_status_str(st));
+        return cli_exit_for(st);
+    }
+    if (out_path && vf_atomic_commit(&af, err, sizeof err) != 0) {
+        cli_error("kc: %s", err);
+        return EXIT_RUNTIME;
+    } else if (!out_path && (fflush(stdout) != 0 || ferror(stdout))) {
+        cli_error("kc: writing the curve to stdout failed");
+        return EXIT_RUNTIME;
+    }
+    FILE *s = out_path ? stdout : stderr;
+    if (json && out_path) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", vf_status_str(st));
+        cli_json_str(&j, "along", along_omega ? "omega" : "b");
+        cli_json_int(&j, "points", co.n);
+        cli_json_str(&j, "first_event", event_name(&co, co.first.event));
+        cli_json_str(&j, "first_status", vf_status_str(co.first.status));
+        cli_json_num(&j, "first_omega_rad_s", co.first.omega_rad_s);
+        cli_json_num(&j, "first_b_n_s_per_m", co.first.b_n_s_per_m);
+        cli_json_num(&j, "first_k_c_n_per_m", co.first.k_c_n_per_m);
+        cli_json_str(&j, "last_event", event_name(&co, co.last.event));
+        cli_json_str(&j, "last_status", vf_status_str(co.last.status));
+        cli_json_num(&j, "last_omega_rad_s", co.last.omega_rad_s);
+        cli_json_num(&j, "last_b_n_s_per_m", co.last.b_n_s_per_m);
+        cli_json_num(&j, "last_k_c_n_per_m", co.last.k_c_n_per_m);
+        cli_json_num(&j, "omega_onset_rad_s", onset);
+        cli_json_num(&j, "omega_liftoff_rad_s", lift);
+        cli_json_str(&j, "out", out_path);
+        cli_json_model(&j, p);
+        cli_json_end(&j);
+    } else {
+        const char *x = along_omega ? "omega" : "b";
+        const double x0 = along_omega ? co.first.omega_rad_s : co.first.b_n_s_per_m;
+        const double x1 = along_omega ? co.last.omega_rad_s : co.last.b_n_s_per_m;
+        fprintf(s, "k_c(%s): %ld points from %s = %.10g (%s, k_c = %.6g N/m) to %.10g (%s, "
+                   "k_c = %.6g N/m)%s%s\n",
+                x, co.n, x, x0, event_name(&co, co.first.event), co.first.k_c_n_per_m, x1,
+                event_name(&co, co.last.event), co.last.k_c_n_per_m, out_path ? " -> " : "",
+                out_path ? out_path : "");
+        if (co.first.event == VF_KC_EV_ONSET)
+            fprintf(s, "  the curve starts where k_c falls to 0%s%s; the locomotion onset is "
+                       "%.10g rad/s\n",
+                    co.first.status == VF_OK ? "" : ", below it undecided: ",
+                    co.first.status == VF_OK ? "" : vf_status_message(co.first.status), onset);
+        if (co.first.event == VF_KC_EV_INF || co.last.event == VF_KC_EV_INF)
+            fprintf(s, "  the curve ends where k_c becomes infinite (attached up to 1e9 N/m)\n");
+        for (long i = 0; i < co.nfold; ++i)
+            fprintf(s, "  the boundary folds at %s = %.10g (k_c = %.6g N/m): a band of detaching k "
+                       "closes there and k_c jumps; k just above the band stays attached\n",
+                    x, co.fold_x[i], co.fold_k[i]);
+        if (co.last.event == VF_KC_EV_ZERO)
+            fprintf(s, "  k_c falls to 0 just past the last point: no stiffness stays attached "
+                       "beyond it\n");
+        if (st != VF_OK)
+            fprintf(s, "  the curve stopped: %s (%s)\n", vf_status_message(st), vf_status_str(st));
+    }
+    return cli_exit_for(st);
+}
+
 int cmd_kc(int argc, char **argv)
 {
     cli_params cp;
     cli_params_init(&cp);
     int json = 0;
-    const int r = parse(argc, argv, "kc", kc_help, &cp, &json, NULL);
-    if (r)
-        return r > 0 ? 0 : EXIT_BAD_INPUT;
+    static const struct option opts[] = {CLI_PARAM_OPTIONS,
+                                         {"omega-range", required_argument, 0, OPT_OMEGA_RANGE},
+                                         {"b-range", required_argument, 0, OPT_B_RANGE},
+                                         {"out", required_argument, 0, OPT_OUT},
+                                         {0, 0, 0, 0}};
+    kc_range range;
+    int have_range = 0;
+    const char *out_path = NULL;
+    int c;
+    while ((c = cli_getopt(argc, argv, opts, "kc")) != -1) {
+        const int h = cli_common_option(&cp, c, optarg, &json, kc_help);
+        if (h == CLI_EXIT_HELP)
+            return 0;
+        if (h == CLI_EXIT_BAD)
+            return EXIT_BAD_INPUT;
+        if (h == CLI_HANDLED)
+            continue;
+        if (c == OPT_OMEGA_RANGE || c == OPT_B_RANGE) {
+            const char *flag = c == OPT_OMEGA_RANGE ? "omega-range" : "b-range";
+            if (have_range) {
+                cli_error("--%s: only one of --omega-range and --b-range, once", flag);
+                return EXIT_BAD_INPUT;
+            }
+            if (parse_range(flag, optarg, &range) != 0)
+                return EXIT_BAD_INPUT;
+            have_range = 1;
+            continue;
+        }
+        if (c == OPT_OUT) {
+            if (!*optarg) {
+                cli_error("--out: empty path");
+                return EXIT_BAD_INPUT;
+            }
+            out_path = strcmp(optarg, "-") == 0 ? NULL : optarg;
+            continue;
+        }
+        return EXIT_BAD_INPUT;
+    }
+    if (cli_no_positionals(argc, argv, "kc") != 0)
+        return EXIT_BAD_INPUT;
+    if (out_path && !have_range) {
+        cli_error("--out: only with --omega-range or --b-range (a single k_c prints to stdout)");
+        return EXIT_BAD_INPUT;
+    }
+    if (have_range) {
+        const int along_omega = strcmp(range.flag, "omega-range") == 0;
+        const vf_param_field swept = along_omega ? VF_PARAM_OMEGA : VF_PARAM_b;
+        if (cp.layer[CLI_LAYER_FLAGS][swept].level >= 0) {
+            cli_error("--%s: cannot be given together with --%s", range.flag,
+                      along_omega ? "omega" : "b");
+            return EXIT_BAD_INPUT;
+        }
+        const unsigned mask = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k) & ~VF_PARAM_BIT(swept);
+        if (cli_params_finish(&cp, mask) != 0 ||
+            cli_params_require(&cp, VF_PARAM_BIT(along_omega ? VF_PARAM_b : VF_PARAM_OMEGA)) != 0 ||
+            cli_require_friction(&cp) != 0)
+            return EXIT_BAD_INPUT;
+        return kc_curve_run(&cp, &range, json, out_path);
+    }
     const unsigned mask = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k);
     if (cli_params_finish(&cp, mask) != 0 ||
         cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||

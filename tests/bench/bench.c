@@ -29,6 +29,12 @@
  *   sweep_1e6_edge_wall_s  `vibroforce sweep` of k log:100:30000:100 x omega
  *                          lin:980:1250:100 x b log:0.001:1:100 on all cores: a grid
  *                          that leaves the permissible range
+ *   kc_points_per_s        k_c per second in a kc study (vf_study_run_chain, one
+ *                          core): omega lin:1000:1250:100 x b log:0.001:1:10,
+ *                          each chain continued along omega from its neighbour
+ *   kc_curve_wall_s, kc_curve_points_per_s   vf_kc_curve from below the onset to
+ *                          just below lift-off at b = 0.01 (one core), and the
+ *                          points it took per second
  *   design_wall_s, design_evals_per_s   the default design problem (30 mN,
  *                          ripple <= 5 %, margin 0.2, ...; vibroforce design
  *                          --force 0.03) on all cores
@@ -45,6 +51,7 @@
 #include "vibroforce/steady.h"
 #include "vibroforce/design.h"
 #include "vibroforce/study.h"
+#include "vibroforce/kc_curve.h"
 #include <math.h>
 #include <stdint.h>
 
@@ -214,6 +221,59 @@ static void bench_edge(int quick)
     report("steady_edge_certified_points_per_s", study_rate("log:10:3000:100", &n));
 }
 
+static int count_point(void *user, const vf_kc_point *pt)
+{
+    (void)pt;
+    ++*(long *)user;
+    return 0;
+}
+
+static void bench_kc(int quick)
+{
+    vf_study *s = calloc(1, sizeof *s);
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    if (!s || !ws) {
+        free(s);
+        vf_steady_workspace_free(ws);
+        return;
+    }
+    vf_params_default(&s->params);
+    vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    s->quantity = VF_Q_KC;
+    char err[512];
+    vf_axis_parse(quick ? "lin:1000:1250:20" : "lin:1000:1250:100", &s->axis[VF_AX_OMEGA], err,
+                  sizeof err);
+    vf_axis_parse("log:0.001:1:10", &s->axis[VF_AX_B], err, sizeof err);
+    s->axis_set[VF_AX_OMEGA] = s->axis_set[VF_AX_B] = 1;
+    int bad;
+    vf_text t = {0};
+    if (vf_study_check(s, &bad, err, sizeof err) == VF_OK) {
+        const double t0 = now_s();
+        for (long c = 0; c < s->chains; ++c) {
+            t.len = 0;
+            vf_study_run_chain(s, c, ws, &t);
+        }
+        report("kc_points_per_s", s->points / (now_s() - t0));
+    }
+    vf_text_free(&t);
+    free(s);
+    vf_params p;
+    vf_params_default(&p);
+    p.b_n_s_per_m = 0.01;
+    vf_steady_options o;
+    vf_steady_options_default(&o);
+    long n = 0;
+    const double t0 = now_s();
+    if (vf_kc_curve(ws, &p, &o, VF_KC_ALONG_OMEGA, 900.0, 0.999999999 * vf_omega_liftoff_rad_s(&p),
+                    count_point, &n) == VF_OK) {
+        const double wall = now_s() - t0;
+        report("kc_curve_wall_s", wall);
+        report("kc_curve_points_per_s", n / wall);
+    }
+    vf_steady_workspace_free(ws);
+}
+
 /* the real command, end to end: a child process, timed, with its peak RSS */
 static void run_sweep(int quick, const char *kax, const char *wax, const char *bax,
                       const char *wall_key, const char *rate_key, const char *rss_key);
@@ -292,6 +352,7 @@ static const bench benches[] = {
     {"sim", bench_sim},
     {"steady", bench_steady},
     {"edge", bench_edge},
+    {"kc", bench_kc},
     {"sweep", bench_sweep},
     {"design", bench_design},
 };
@@ -310,7 +371,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--help") == 0) {
             puts("Usage: vibroforce-bench [--json] [--quick] [--only NAME]\n"
                  "Throughput of vibroforce's hot paths on this machine.\n"
-                 "Benchmarks: sim steady edge sweep design");
+                 "Benchmarks: sim steady edge kc sweep design");
             return 0;
         } else {
             fprintf(stderr, "vibroforce-bench: unknown argument '%s'\n", argv[i]);
