@@ -11,9 +11,17 @@
  *     plus -F0) cancel. Then x1 = F0/k - (forward slip)/2 and the slip
  *     angles of that free motion start Ceres. Divided by W, the free motion
  *     depends only on rho = A/W, mu and f0 = F0/W (angles exactly,
- *     displacements in units of W/(M omega^2)), so the workspace tabulates
- *     f0, the angles and the forward slip against rho once per mu and a
- *     cold guess is an interpolation.
+ *     displacements in units of W/(M omega^2)), so the workspace keeps
+ *     f0, the angles and the forward slip on a fixed grid of rho for the
+ *     last friction law, each node solved the first time a guess needs it,
+ *     and a cold guess is the node nearest its rho (spacing 0.0025; linear
+ *     interpolation saved 2 % of a sweep's instructions but needs two
+ *     nodes). A node is a pure function of (mu, rho): the guess, and so
+ *     every result, does not depend on what the workspace was asked
+ *     before (a sweep's threads and a resumed run agree to the bit). A
+ *     sweep fills the grid once; a Monte Carlo with a new law at every
+ *     call pays one node solve per point (about 0.16 M instructions), where
+ *     a table per law cost 160 of them.
  *  2. Shooting on the exact dynamics: from stick at x1, the first slip
  *     onset (23), the forward phase to its first v = 0, the reverse phase
  *     to its first v = 0 give x3(x1); Brent's method on x3(x1) - x1 gives
@@ -46,20 +54,22 @@ void vf_steady_options_default(vf_steady_options *o)
     o->guesses = VF_GUESS_ALL;
 }
 
-/* the soft-spring guess against rho = A/W for one friction law (see the top) */
-#define SOFT_N 160
+/* the soft-spring guess against rho = A/W for one friction law (see the
+ * top): node i at rho = i / (SOFT_N - 1); state 0 not solved yet, 1 solved,
+ * 2 no soft-spring cycle there (below the onset, or at lift-off) */
+#define SOFT_N 401
 typedef struct {
-    int built;
-    double mu[4], rho0, rho1; /* the platform's four coefficients */
+    int have_mu;
+    double mu[4]; /* the law the nodes are for */
+    unsigned char state[SOFT_N];
     double f0[SOFT_N], th[SOFT_N][3], yf[SOFT_N];
-    int ok[SOFT_N];
 } soft_table;
 
 struct vf_steady_workspace {
     vf_tiny6 *tiny;
     vf_tinyn *tinyn; /* the periodic orbits of other shapes (cycle.c) */
-    double onset_key[8]; /* M, m, r, g and the friction of the cached onset */
-    double onset_rad_s;
+    double onset_key[4]; /* the friction law of the cached onset */
+    double onset_ratio;  /* its drive ratio A / W (vf_steady_onset_rad_s) */
     soft_table soft;
 };
 
@@ -76,7 +86,7 @@ vf_steady_workspace *vf_steady_workspace_new(void)
         free(ws);
         return NULL;
     }
-    ws->onset_rad_s = NAN;
+    ws->onset_ratio = NAN;
     return ws;
 }
 
@@ -89,17 +99,32 @@ void vf_steady_workspace_free(vf_steady_workspace *ws)
     free(ws);
 }
 
+/* The onset depends on the platform only through the drive ratio
+ * rho = A / W at which it happens, and that is a function of the friction
+ * law alone (docs/model.md section 2: in x M omega^2 / W the free
+ * platform's equation has rho and the coefficients as its only
+ * parameters). So the ratio is computed once per friction law, on one
+ * canonical platform (a pure function of the law, whatever was asked
+ * before), and scaled: omega_onset = sqrt(rho_onset W / (2 m r)). */
 double vf_steady_onset_rad_s(vf_steady_workspace *ws, const vf_params *p)
 {
-    const double key[8] = {p->M_kg, p->m_kg, p->r_m, p->g_m_s2, p->mu_static_forward,
-                           p->mu_kinetic_forward, p->mu_static_backward, p->mu_kinetic_backward};
-    if (memcmp(key, ws->onset_key, sizeof key) != 0 || isnan(ws->onset_rad_s)) {
+    const double key[4] = {p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
+                           p->mu_kinetic_backward};
+    if (memcmp(key, ws->onset_key, sizeof key) != 0 || isnan(ws->onset_ratio)) {
+        vf_params c;
+        vf_params_default(&c);
+        c.mu_static_forward = key[0];
+        c.mu_kinetic_forward = key[1];
+        c.mu_static_backward = key[2];
+        c.mu_kinetic_backward = key[3];
         vf_onset on;
-        const vf_status s = vf_onset_compute(p, 0.0, &on);
-        ws->onset_rad_s = (s == VF_OK) ? on.omega_onset_rad_s : INFINITY;
+        const vf_status s = vf_onset_compute(&c, 0.0, &on);
+        ws->onset_ratio = (s == VF_OK) ? on.drive_ratio_onset : INFINITY;
         memcpy(ws->onset_key, key, sizeof key);
     }
-    return ws->onset_rad_s;
+    if (!isfinite(ws->onset_ratio))
+        return INFINITY;
+    return sqrt(ws->onset_ratio * vf_weight_n(p) / (2.0 * p->m_kg * p->r_m));
 }
 
 const char *vf_stability_str(vf_stability s)
@@ -408,17 +433,20 @@ static void platform_mu(const vf_params *p, double mu[4])
     mu[3] = p->mu_kinetic_backward;
 }
 
-static void soft_table_build(soft_table *t, const double mu[4], double rho_onset)
+/* node i of the table for mu, solved if it was not: 1 if it has a cycle */
+static int soft_node(soft_table *t, const double mu[4], int i)
 {
-    memcpy(t->mu, mu, sizeof t->mu);
-    t->rho0 = rho_onset * (1.0 + 1e-6);
-    t->rho1 = 1.0;
-    t->built = 1;
-    for (int i = 0; i < SOFT_N; ++i) {
+    if (!t->have_mu || memcmp(t->mu, mu, sizeof t->mu) != 0) {
+        memcpy(t->mu, mu, sizeof t->mu);
+        memset(t->state, 0, sizeof t->state);
+        t->have_mu = 1;
+    }
+    if (t->state[i] == 0) {
         soft_ctx c;
-        const double rho = t->rho0 + (t->rho1 - t->rho0) * i / (SOFT_N - 1.0);
-        t->ok[i] = (i < SOFT_N - 1) && soft_solve(rho, mu, &c);
-        if (t->ok[i]) {
+        const double rho = (double)i / (SOFT_N - 1.0);
+        const int ok = i > 0 && i < SOFT_N - 1 && soft_solve(rho, mu, &c);
+        t->state[i] = ok ? 1 : 2;
+        if (ok) {
             t->f0[i] = c.f0;
             t->th[i][0] = c.th1;
             t->th[i][1] = c.th2;
@@ -426,6 +454,7 @@ static void soft_table_build(soft_table *t, const double mu[4], double rho_onset
             t->yf[i] = c.yf;
         }
     }
+    return t->state[i] == 1;
 }
 
 static int guess_soft_spring(vf_steady_workspace *ws, const vf_params *p, double z[6])
@@ -434,22 +463,15 @@ static int guess_soft_spring(vf_steady_workspace *ws, const vf_params *p, double
     soft_table *t = &ws->soft;
     double mu[4];
     platform_mu(p, mu);
-    if (!t->built || memcmp(t->mu, mu, sizeof mu) != 0) {
-        const double onset = vf_steady_onset_rad_s(ws, p);
-        if (!isfinite(onset))
-            return 0;
-        soft_table_build(t, mu, 2.0 * p->m_kg * p->r_m * onset * onset / W);
-    }
-    const double u = (rho - t->rho0) / (t->rho1 - t->rho0) * (SOFT_N - 1.0);
-    const int i = (int)floor(u);
+    const int i = (int)lround(rho * (SOFT_N - 1.0));
     double f0, th[3], yf;
-    if (i >= 0 && i + 1 < SOFT_N && t->ok[i] && t->ok[i + 1]) {
-        const double fr = u - i;
-        f0 = t->f0[i] + fr * (t->f0[i + 1] - t->f0[i]);
-        yf = t->yf[i] + fr * (t->yf[i + 1] - t->yf[i]);
+    if (i >= 0 && i < SOFT_N && soft_node(t, mu, i)) {
+        f0 = t->f0[i];
+        yf = t->yf[i];
         for (int j = 0; j < 3; ++j)
-            th[j] = t->th[i][j] + fr * (t->th[i + 1][j] - t->th[i][j]);
+            th[j] = t->th[i][j];
     } else {
+        /* next to the onset or lift-off: this rho's own soft cycle */
         soft_ctx c;
         if (!soft_solve(rho, mu, &c))
             return 0;
@@ -609,8 +631,26 @@ static int guess_shooting(const vf_params *p, shoot_root *roots, int max)
 
 /* ---- driver ------------------------------------------------------------ */
 
-static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady *out)
+/* is the onset of p's friction law cached? */
+static int onset_cached(const vf_steady_workspace *ws, const vf_params *p)
 {
+    const double key[4] = {p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
+                           p->mu_kinetic_backward};
+    return !isnan(ws->onset_ratio) && memcmp(key, ws->onset_key, sizeof key) == 0;
+}
+
+/* The checks before any solve. The onset (one search per friction law,
+ * about 0.5 M instructions) is left *pending when it is not cached and
+ * nothing else needs it yet: a certified push exists only above the onset
+ * (docs/model.md section 5), so it is computed after the solve, and only
+ * if the solve did not certify (onset_verdict). A sweep, whose friction
+ * law stays, always has it cached and rejects points below the onset
+ * before solving; a Monte Carlo over mu does not pay for it at the points
+ * that certify. */
+static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady *out,
+                          int *pending)
+{
+    *pending = 0;
     vf_steady_clear(out, p->omega_rad_s);
     vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
     if (rc == VF_OK && !(p->mu_static_forward > 0.0) && !(p->mu_static_backward > 0.0))
@@ -620,8 +660,6 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
     if (rc == VF_OK && p->b_n_s_per_m == 0.0 &&
         fabs(p->k_n_per_m - p->M_kg * p->omega_rad_s * p->omega_rad_s) <= 1e-12 * p->k_n_per_m)
         rc = VF_ERR_RESONANCE;
-    if (rc == VF_OK && !(p->omega_rad_s > vf_steady_onset_rad_s(ws, p)))
-        rc = VF_ERR_BELOW_ONSET;
     /* The spring force at which the drive can just break forward, F_f, and
      * above which it breaks backward somewhere in the cycle, F_b. If
      * F_f <= F_b, no deformation the forward ratchet reaches lets the
@@ -634,10 +672,28 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
         const double muf = p->mu_static_forward, mub = p->mu_static_backward;
         const double Ff = A * sqrt(1.0 + muf * muf) - muf * W;
         const double Fb = mub * W - A * sqrt(1.0 + mub * mub);
-        if (Ff > 0.0 && Ff <= Fb)
+        const int static_push = Ff > 0.0 && Ff <= Fb;
+        /* below the onset comes first */
+        if (!static_push && !onset_cached(ws, p))
+            *pending = 1;
+        else if (!(p->omega_rad_s > vf_steady_onset_rad_s(ws, p)))
+            rc = VF_ERR_BELOW_ONSET;
+        if (rc == VF_OK && static_push)
             rc = VF_ERR_STATIC_PUSH;
     }
     return out->status = rc;
+}
+
+/* after a solve whose onset check was pending: a point at or below the
+ * onset that did not certify is below_onset, as precheck would have said */
+static vf_status onset_verdict(vf_steady_workspace *ws, const vf_params *p, vf_steady *out,
+                               int pending)
+{
+    if (pending && out->status != VF_OK && !(p->omega_rad_s > vf_steady_onset_rad_s(ws, p))) {
+        vf_steady_clear(out, p->omega_rad_s);
+        out->status = VF_ERR_BELOW_ONSET;
+    }
+    return out->status;
 }
 
 /* A rejected root is kept only if no attempt did better; "better" is the
@@ -803,17 +859,30 @@ static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
 vf_status vf_steady_solve(vf_steady_workspace *ws, const vf_params *p,
                           const vf_steady_options *o, vf_steady *out)
 {
-    if (precheck(ws, p, out) != VF_OK)
+    int pending;
+    if (precheck(ws, p, out, &pending) != VF_OK)
         return out->status;
-    return cold(ws, p, o, NULL, out, 0);
+    cold(ws, p, o, NULL, out, 0);
+    return onset_verdict(ws, p, out, pending);
 }
+
+static vf_status solve_from(vf_steady_workspace *ws, const vf_params *p,
+                            const vf_steady_options *o, const vf_steady *g, vf_steady *out);
 
 vf_status vf_steady_solve_from(vf_steady_workspace *ws, const vf_params *p,
                                const vf_steady_options *o, const vf_steady *g,
                                vf_steady *out)
 {
-    if (precheck(ws, p, out) != VF_OK)
+    int pending;
+    if (precheck(ws, p, out, &pending) != VF_OK)
         return out->status;
+    solve_from(ws, p, o, g, out);
+    return onset_verdict(ws, p, out, pending);
+}
+
+static vf_status solve_from(vf_steady_workspace *ws, const vf_params *p,
+                            const vf_steady_options *o, const vf_steady *g, vf_steady *out)
+{
     int have = 0;
     if (o->guesses & VF_GUESS_WARM) {
         vf_cycle c;

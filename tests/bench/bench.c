@@ -13,6 +13,10 @@
  *                          (mu_static/kinetic forward 0.45/0.4, backward
  *                          0.55/0.5): every cycle shape, the general solver
  *                          where the paper's does not certify
+ *   steady_random_platform_points_per_s   independent points where every model
+ *                          parameter changes at every call: the four friction
+ *                          coefficients (static 0.45..0.55, kinetic 85..100 %
+ *                          of it), M, m, r within 5 %, and k, b, omega as above
  *   steady_warm_points_per_s   certified points per second of a 1000-point k
  *                          sweep (10..5000 N/m at omega 1100, b 0.01), each
  *                          started from its neighbour
@@ -156,6 +160,32 @@ static void bench_steady(int quick)
     }
     report("steady_aniso_cold_points_per_s", ok / (now_s() - t0));
     report("steady_aniso_cold_certified_fraction", (double)ok / n);
+
+    /* every model parameter new at every call, as in a Monte Carlo over
+     * tolerances: the four coefficients independently (static 0.45..0.55,
+     * kinetic 85..100 % of it), M, m, r within 5 %, and k, b, omega as
+     * above */
+    vf_params p0;
+    vf_params_default(&p0);
+    seed = 0x9e3779b97f4a7c15ull;
+    ok = 0;
+    t0 = now_s();
+    for (int i = 0; i < n; ++i) {
+        vf_params q = p0;
+        q.mu_static_forward = 0.45 + 0.1 * uniform(&seed);
+        q.mu_kinetic_forward = q.mu_static_forward * (0.85 + 0.15 * uniform(&seed));
+        q.mu_static_backward = 0.45 + 0.1 * uniform(&seed);
+        q.mu_kinetic_backward = q.mu_static_backward * (0.85 + 0.15 * uniform(&seed));
+        q.M_kg *= 0.95 + 0.1 * uniform(&seed);
+        q.m_kg *= 0.95 + 0.1 * uniform(&seed);
+        q.r_m *= 0.95 + 0.1 * uniform(&seed);
+        q.k_n_per_m = 10.0 * pow(200.0, uniform(&seed));
+        q.b_n_s_per_m = 1e-3 * pow(100.0, uniform(&seed));
+        q.omega_rad_s = 1000.0 + 250.0 * uniform(&seed);
+        ok += vf_steady_solve(ws, &q, &o, &s) == VF_OK;
+    }
+    report("steady_random_platform_points_per_s", ok / (now_s() - t0));
+    report("steady_random_platform_certified_fraction", (double)ok / n);
 
     const int reps = quick ? 2 : 40;
     ok = 0;
