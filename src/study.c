@@ -5,6 +5,7 @@
 #include "vibroforce/study.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -225,62 +226,108 @@ static const char *columns(vf_quantity q)
     }
 }
 
-/* the description lines without the id */
-static size_t describe(const vf_study *s, char *buf, size_t n)
+/* Where the description goes: into a caller's buffer as snprintf would
+ * (at most n bytes, NUL-terminated, the whole length counted) and/or into
+ * the FNV-1a hash that is the study id. Nothing is cut on the way, so the
+ * id covers every value of every axis, however long the header. */
+typedef struct {
+    char *buf;
+    size_t n, len;
+    int hash;
+    unsigned long long h;
+} sink;
+
+static void emit(sink *k, const char *p, size_t l)
 {
-    const vf_params *p = &s->params;
+    if (k->hash)
+        for (size_t i = 0; i < l; ++i) {
+            k->h ^= (unsigned char)p[i];
+            k->h *= 1099511628211ull;
+        }
+    if (k->buf && k->n > 0 && k->len < k->n - 1) {
+        const size_t room = k->n - 1 - k->len, c = l < room ? l : room;
+        memcpy(k->buf + k->len, p, c);
+        k->buf[k->len + c] = '\0';
+    }
+    k->len += l;
+}
+
+static void emitf(sink *k, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void emitf(sink *k, const char *fmt, ...)
+{
+    char tmp[512]; /* one fragment: a number, a name (< 128), a key */
+    va_list ap;
+    va_start(ap, fmt);
+    const int w = vsnprintf(tmp, sizeof tmp, fmt, ap);
+    va_end(ap);
+    if (w > 0)
+        emit(k, tmp, (size_t)w < sizeof tmp ? (size_t)w : sizeof tmp - 1);
+}
+
+static void emits(sink *k, const char *str)
+{
+    emit(k, str, strlen(str));
+}
+
+/* an axis as it was given, from its values (its spec may be cut) */
+static void emit_axis(sink *k, const vf_axis *ax)
+{
+    if (ax->kind != VF_AXIS_LIST) {
+        emitf(k, "%s:%.17g:%.17g:%ld", ax->kind == VF_AXIS_LOG ? "log" : "lin", ax->start,
+              ax->stop, ax->n);
+        return;
+    }
+    for (long i = 0; i < ax->n; ++i)
+        emitf(k, "%s%.17g", i ? "," : "", ax->list[i]);
+}
+
+/* the description lines without the id */
+static void describe(const vf_study *s, sink *k)
+{
     const vf_steady_options *o = &s->opts;
-    char grid[1400] = "";
-    size_t g = 0;
+    emitf(k, "# vibroforce %s sweep\n# study: ", VF_VERSION);
+    emits(k, s->name);
+    emitf(k, ", quantity %s\n# grid: ", vf_quantity_str(s->quantity));
     for (int i = 0; i < s->naxes; ++i) {
         const int a = s->order[i];
-        const int w = snprintf(grid + g, sizeof grid - g, "%s%s = %s (%ld)", i ? ", " : "",
-                               axis_names[a], s->axis[a].spec, s->axis[a].n);
-        if (w > 0 && g + (size_t)w < sizeof grid)
-            g += (size_t)w;
+        emitf(k, "%s%s = ", i ? ", " : "", axis_names[a]);
+        emit_axis(k, &s->axis[a]);
+        emitf(k, " (%ld)", s->axis[a].n);
     }
-    char dline[1400] = "";
+    emitf(k, "; %ld points in %ld chains of %ld (each chain continued along %s)\n# model:",
+          s->points, s->chains, s->chain_length, axis_names[s->order[0]]);
+    for (int f = 0; f < VF_PARAM_COUNT; ++f)
+        emitf(k, " %s=%.17g", vf_param_column((vf_param_field)f),
+              vf_param_get(&s->params, (vf_param_field)f));
+    emitf(k, " (axes override these)\n# solver: residual_tol=%.17g max_iterations=%d "
+             "min_phase_rad=%.17g guesses=%u\n",
+          o->residual_tol, o->max_iterations, o->min_phase_rad, o->guesses);
     if (s->quantity == VF_Q_DESIGN) {
-        char d[1200];
+        char d[2048]; /* about 20 numbers of at most 24 characters and their keys */
         vf_design_describe(&s->design, d, sizeof d);
-        snprintf(dline, sizeof dline, "# design: %s\n", d);
+        emitf(k, "# design: ");
+        emits(k, d);
+        emits(k, "\n");
     }
-    return (size_t)snprintf(
-        buf, n,
-        "# vibroforce %s sweep\n"
-        "# study: %s, quantity %s\n"
-        "# grid: %s; %ld points in %ld chains of %ld (each chain continued along %s)\n"
-        "# model: M_kg=%.17g m_kg=%.17g r_m=%.17g mu_static_forward=%.17g "
-        "mu_kinetic_forward=%.17g mu_static_backward=%.17g mu_kinetic_backward=%.17g "
-        "g_m_s2=%.17g k_n_per_m=%.17g b_n_s_per_m=%.17g object_mass_kg=%.17g omega_rad_s=%.17g "
-        "object_mu_static=%.17g object_mu_kinetic=%.17g (axes override these)\n"
-        "# solver: residual_tol=%.17g max_iterations=%d min_phase_rad=%.17g guesses=%u\n%s",
-        VF_VERSION, s->name, vf_quantity_str(s->quantity), grid, s->points, s->chains,
-        s->chain_length, axis_names[s->order[0]], p->M_kg, p->m_kg, p->r_m, p->mu_static_forward,
-        p->mu_kinetic_forward, p->mu_static_backward, p->mu_kinetic_backward, p->g_m_s2,
-        p->k_n_per_m, p->b_n_s_per_m, p->object_mass_kg, p->omega_rad_s, p->object_mu_static,
-        p->object_mu_kinetic, o->residual_tol,
-        o->max_iterations, o->min_phase_rad, o->guesses, dline);
 }
 
 unsigned long long vf_study_id(const vf_study *s)
 {
-    char buf[4096];
-    const size_t len = describe(s, buf, sizeof buf);
-    unsigned long long h = 1469598103934665603ull;
-    for (size_t i = 0; i < len && i < sizeof buf; ++i) {
-        h ^= (unsigned char)buf[i];
-        h *= 1099511628211ull;
-    }
-    return h;
+    sink k = {NULL, 0, 0, 1, 1469598103934665603ull};
+    describe(s, &k);
+    return k.h;
 }
 
 size_t vf_study_header(const vf_study *s, char *buf, size_t n)
 {
-    char d[4096];
-    describe(s, d, sizeof d);
-    return (size_t)snprintf(buf, n, "%s# study_id: %016llx\n%s\n", d, vf_study_id(s),
-                            columns(s->quantity));
+    sink k = {buf, n, 0, 0, 0};
+    if (buf && n > 0)
+        buf[0] = '\0';
+    describe(s, &k);
+    emitf(&k, "# study_id: %016llx\n", vf_study_id(s));
+    emits(&k, columns(s->quantity));
+    emits(&k, "\n");
+    return k.len;
 }
 
 void vf_text_free(vf_text *t)

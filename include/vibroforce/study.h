@@ -73,12 +73,14 @@ const char *vf_study_axis_name(int axis);
  * *bad_axis (-1 if about the study as a whole) and a message in err. */
 vf_status vf_study_check(vf_study *s, int *bad_axis, char *err, size_t n);
 
-/* The CSV header: '#' comment lines (tool version, study, grid, model,
- * solver, a study id that identifies them) and the column line. Returns
- * its length; writes at most n bytes (NUL-terminated). */
+/* The CSV header: '#' comment lines (tool version, study, grid with every
+ * value of every axis, model, solver, a study id that identifies them) and
+ * the column line. Returns its whole length, as snprintf does, and writes
+ * at most n bytes (NUL-terminated): vf_study_header(s, NULL, 0) + 1 is
+ * the size it needs. Nothing in it is ever cut short. */
 size_t vf_study_header(const vf_study *s, char *buf, size_t n);
 
-/* The id written in the header (FNV-1a of the description). */
+/* The id written in the header (FNV-1a of the whole description). */
 unsigned long long vf_study_id(const vf_study *s);
 
 /* Growable text that chains append their rows to. */
