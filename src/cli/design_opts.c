@@ -2,6 +2,7 @@
 #include "design_opts.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -11,25 +12,34 @@ const char *const cli_design_keys[] = {
     "length-range", "width-range", "E", "yield", "safety", "max-deflection", "minimize",
     "starts", "global", NULL};
 
+/* LO:HI or one value; the text is copied whole, never cut */
 static int parse_range(const char *v, double *lo, double *hi, char *err, size_t n)
 {
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", v);
+    char *buf = strdup(v);
+    if (!buf) {
+        snprintf(err, n, "out of memory");
+        return -1;
+    }
     char *colon = strchr(buf, ':');
     if (!colon) {
-        if (cli_parse_double(buf, lo, err, n) != 0)
+        const int r = cli_parse_double(buf, lo, err, n);
+        free(buf);
+        if (r != 0)
             return -1;
         *hi = *lo;
         return 0;
     }
     *colon = '\0';
     if (!buf[0] || !colon[1]) {
+        free(buf);
         snprintf(err, n, "'%s' is an empty range (LO:HI)", v);
         return -1;
     }
     char why[200];
-    if (cli_parse_double(buf, lo, why, sizeof why) != 0 ||
-        cli_parse_double(colon + 1, hi, why, sizeof why) != 0) {
+    const int bad = cli_parse_double(buf, lo, why, sizeof why) != 0 ||
+                    cli_parse_double(colon + 1, hi, why, sizeof why) != 0;
+    free(buf);
+    if (bad) {
         snprintf(err, n, "'%s' is not LO:HI (%s)", v, why);
         return -1;
     }
