@@ -20,8 +20,22 @@ enum {
     EXIT_SIGTERM = 143
 };
 
-/* "vibroforce: <message>" on stderr, one line. */
+/* "vibroforce: <message>" on stderr, on one line whatever the message
+ * holds: control characters (a newline in a file name or a flag's value)
+ * are shown as \xNN. The first error of a run decides the JSON error
+ * object and, for cli_error_io, the exit code (cli_finish). */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* The same for an I/O failure (a file that cannot be opened, read or
+ * written, a full disk): the run exits 1 even where the command returns 2
+ * for every failure of its input (a --params file that cannot be read). */
+void cli_error_io(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* "vibroforce: warning: <message>" on stderr; not an error. */
+void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* What main() returns for a command that returned rc: rc, or 1 when rc is
+ * 2 and the first error was an I/O failure, or 1 when stdout could not be
+ * written. With json set, a failure (1 or 2) that printed no JSON object
+ * prints one: {"status": "invalid_input" | "io_error", "message": ...}. */
+int cli_finish(int rc, int json);
 
 /* Strict parse of a finite double: the whole string, no overflow, no NaN
  * or infinity. 0 on success; otherwise -1 and a reason in why. */

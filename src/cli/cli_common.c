@@ -13,14 +13,76 @@
 #include "../../solvers/solvers.h"
 #include "ini_file.h"
 
+/* the first error of the run: its kind and its message */
+enum { ERR_NONE = 0, ERR_INPUT, ERR_IO };
+static int first_kind;
+static char first_msg[1024];
+static int json_on_stdout; /* a JSON object was printed on stdout */
+
+/* one line: every control character becomes \xNN */
+static void report(int kind, const char *prefix, const char *fmt, va_list ap)
+{
+    char raw[4096], line[4 * sizeof raw];
+    vsnprintf(raw, sizeof raw, fmt, ap);
+    size_t o = 0;
+    for (const unsigned char *p = (const unsigned char *)raw; *p; ++p) {
+        if (*p < 0x20 || *p == 0x7f)
+            o += (size_t)snprintf(line + o, sizeof line - o, "\\x%02x", *p);
+        else
+            line[o++] = (char)*p;
+    }
+    line[o] = '\0';
+    fprintf(stderr, "vibroforce: %s%s\n", prefix, line);
+    if (kind != ERR_NONE && first_kind == ERR_NONE) {
+        first_kind = kind;
+        const size_t l = o < sizeof first_msg - 1 ? o : sizeof first_msg - 1;
+        memcpy(first_msg, line, l);
+        first_msg[l] = '\0';
+    }
+}
+
 void cli_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("vibroforce: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    report(ERR_INPUT, "", fmt, ap);
     va_end(ap);
+}
+
+void cli_error_io(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    report(ERR_IO, "", fmt, ap);
+    va_end(ap);
+}
+
+void cli_warn(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    report(ERR_NONE, "warning: ", fmt, ap);
+    va_end(ap);
+}
+
+int cli_finish(int rc, int json)
+{
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        cli_error_io("cannot write to stdout: %s", strerror(errno));
+        if (rc == 0 || rc == EXIT_NOT_OK)
+            rc = EXIT_RUNTIME;
+    }
+    if (rc == EXIT_BAD_INPUT && first_kind == ERR_IO)
+        rc = EXIT_RUNTIME;
+    if (json && !json_on_stdout && (rc == EXIT_RUNTIME || rc == EXIT_BAD_INPUT)) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", rc == EXIT_RUNTIME ? "io_error" : "invalid_input");
+        cli_json_str(&j, "message", first_msg[0] ? first_msg : "failed");
+        cli_json_end(&j);
+        fflush(stdout);
+    }
+    return rc;
 }
 
 int cli_parse_double(const char *text, double *out, char *why, size_t n)
@@ -374,6 +436,8 @@ int cli_getopt(int argc, char **argv, const struct option *opts, const char *cmd
 
 void cli_json_begin(cli_json *j, FILE *f)
 {
+    if (f == stdout)
+        json_on_stdout = 1;
     j->f = f;
     j->n = 0;
     fputc('{', f);
@@ -403,10 +467,13 @@ void cli_json_str(cli_json *j, const char *k, const char *v)
 {
     key(j, k);
     fputc('"', j->f);
-    for (const char *s = v; *s; ++s) {
+    for (const unsigned char *s = (const unsigned char *)v; *s; ++s) {
         if (*s == '"' || *s == '\\')
-            fputc('\\', j->f);
-        fputc(*s, j->f);
+            fprintf(j->f, "\\%c", *s);
+        else if (*s < 0x20 || *s == 0x7f)
+            fprintf(j->f, "\\u%04x", *s);
+        else
+            fputc(*s, j->f);
     }
     fputc('"', j->f);
 }

@@ -1,8 +1,10 @@
 /* main.c - the vibroforce command: dispatches to one subcommand per design
  * question (simulate, onset, steady, kc, omega, flexure, sweep, merge,
- * design). Library calls never print; the commands decide what to print
- * and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
- * status, 1 an I/O failure). */
+ * design). Library calls never print; the commands decide what to
+ * print and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
+ * status, 1 an I/O failure); cli_finish makes the code of an I/O failure 1
+ * wherever it was found and gives --json its error object. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -38,8 +40,10 @@ static void usage(FILE *f)
         fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
     fputs("\n  vibroforce COMMAND --help   options of one command\n"
           "  vibroforce --version        versions of vibroforce and its libraries\n\n"
-          "Exit status: 0 ok, 1 I/O failure, 2 bad input, 3 a computed result\n"
-          "whose status is not ok (not converged, not physical, ...).\n",
+          "Exit status: 0 ok, 1 I/O failure (or out of memory), 2 bad input, 3 a\n"
+          "computed result whose status is not ok (not converged, not physical, ...),\n"
+          "130 / 143 a sweep interrupted by SIGINT / SIGTERM. With --json a failure\n"
+          "also prints {\"status\": ..., \"message\": ...}.\n",
           f);
 }
 
@@ -57,9 +61,16 @@ int main(int argc, char **argv)
         cli_print_version(stdout);
         return 0;
     }
+    /* a file size limit (ulimit -f) is a write error to report, not a
+     * signal that kills the run without a word */
+    signal(SIGXFSZ, SIG_IGN);
+    int json = 0;
+    for (int i = 2; i < argc && strcmp(argv[i], "--") != 0; ++i)
+        if (strcmp(argv[i], "--json") == 0)
+            json = 1;
     for (int i = 0; i < ncommands; ++i)
         if (strcmp(argv[1], commands[i].name) == 0)
-            return commands[i].run(argc - 1, argv + 1);
+            return cli_finish(commands[i].run(argc - 1, argv + 1), json);
     cli_error("unknown command '%s' (see vibroforce --help)", argv[1]);
     return EXIT_BAD_INPUT;
 }
