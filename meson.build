@@ -43,7 +43,6 @@ lib_sources = files(
   'src/phase_paper.c',
   'src/onset.c',
   'src/sim.c',
-  'src/atomic_file.c',
   'src/steady_eqs.c',
   'src/steady.c',
   'src/inverse.c',

@@ -79,7 +79,7 @@ expect 2 "option '--k' needs a value" -- simulate "${O[@]}" --k
 expect 2 "--target: 'floor' is not one of wall, object, none" -- simulate --target floor "${O[@]}"
 expect 2 "--gap: must be >= 0 m" -- simulate --gap -1e-3 "${O[@]}"
 expect 2 "--cycles: '0' is outside" -- simulate --cycles 0 --out "$T/out.csv"
-expect 2 "cannot create output file '$T/missing/dir/x.csv'" -- simulate --k 150 --b 0.01 --omega 1050 --cycles 5 --tail-cycles 5 --out "$T/missing/dir/x.csv"
+expect 1 "cannot create '$T/missing/dir/x.csv'" -- simulate --k 150 --b 0.01 --omega 1050 --cycles 5 --tail-cycles 5 --out "$T/missing/dir/x.csv"
 expect 2 "unknown command 'simulat'" -- simulat
 expect 2 "unexpected argument 'extra'" -- onset extra
 

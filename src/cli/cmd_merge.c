@@ -2,15 +2,18 @@
  * one study into the file a single run writes, byte for byte. The parts
  * must share the header (shard line aside: same study, grid, model, solver
  * and version) and together hold every row exactly once; otherwise the
- * error names the gap or the overlap, and OUT is not touched. Streams the
- * rows: memory does not grow with the study. */
+ * error names the gap or the overlap, and OUT is not touched (it is written
+ * under a temporary name, out_file.h). Streams the rows: memory does not
+ * grow with the study. */
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
-#include "../atomic_file.h"
 #include "cli.h"
+#include "out_file.h"
 #include "sweep_run.h"
 
 static const char help[] =
@@ -98,9 +101,9 @@ int cmd_merge(int argc, char **argv)
     const int np = argc - 2;
     part *P = calloc((size_t)np, sizeof *P);
     int rc = EXIT_BAD_INPUT;
-    char err[5000];
-    vf_atomic_file af;
-    af.f = NULL;
+    char err[PATH_MAX + 200];
+    cli_out af;
+    memset(&af, 0, sizeof af);
     if (!P) {
         cli_error("merge: out of memory");
         return EXIT_RUNTIME;
@@ -109,9 +112,12 @@ int cmd_merge(int argc, char **argv)
         P[i].path = argv[i + 2];
         P[i].f = fopen(P[i].path, "r");
         if (!P[i].f) {
-            cli_error("merge: cannot open '%s': %s", P[i].path, strerror(errno));
+            cli_error_io("merge: cannot open '%s': %s", P[i].path, strerror(errno));
             goto done;
         }
+        struct stat st;
+        if (fstat(fileno(P[i].f), &st) == 0)
+            cli_input_note(&st, P[i].path);
         if (read_header(&P[i], err, sizeof err) != 0) {
             cli_error("merge: %s", err);
             goto done;
@@ -130,10 +136,14 @@ int cmd_merge(int argc, char **argv)
         goto done;
     }
     qsort(P, (size_t)np, sizeof *P, by_first);
-    if (vf_atomic_open(&af, out, err, sizeof err) != 0) {
-        cli_error("merge: %s", err);
+    if ((rc = cli_out_open(&af, out, err, sizeof err)) != 0) {
+        if (rc == EXIT_RUNTIME)
+            cli_error_io("merge: %s", err);
+        else
+            cli_error("merge: %s", err);
         goto done;
     }
+    rc = EXIT_BAD_INPUT;
     fputs(P[0].header, af.f);
     long expect = 0;
     const char *prev_path = NULL;
@@ -171,14 +181,14 @@ int cmd_merge(int argc, char **argv)
                   prev_path ? prev_path : "the last part");
         goto done;
     }
-    if (vf_atomic_commit(&af, err, sizeof err) != 0) {
-        cli_error("merge: %s", err);
+    if (cli_out_commit(&af, err, sizeof err) != 0) {
+        cli_error_io("merge: %s", err);
         rc = EXIT_RUNTIME;
         goto done;
     }
     rc = 0;
 done:
-    vf_atomic_abort(&af);
+    cli_out_abort(&af);
     for (int i = 0; i < np; ++i) {
         if (P[i].f)
             fclose(P[i].f);

@@ -1,11 +1,14 @@
 /* cmd_simulate.c - `vibroforce simulate`: the event-driven hybrid model
  * (sim.h; MODEL.md section 3) from rest, an optional trace CSV, and a
  * summary of the last --tail-cycles cycles. */
+#include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
-#include "../atomic_file.h"
 #include "cli.h"
+#include "out_file.h"
 #include "vibroforce/sim.h"
 
 static const char help[] =
@@ -20,7 +23,8 @@ static const char help[] =
     "      --tail-cycles N       summary over the last N cycles (default 10)\n"
     "      --samples-per-cycle N uniform trace rows per cycle (default 64; 0: events only)\n"
     "      --out FILE.csv        write the trace (t_s, theta_rad, x_platform_m, ...);\n"
-    "                            without it no trace is written\n"
+    "                            without it no trace is written; - for stdout (the\n"
+    "                            summary then goes to stderr)\n"
     "      --trace-cycles N      write only the rows of the last N cycles\n\n";
 
 enum { OPT_TARGET = OPT_COMMAND_FIRST, OPT_GAP, OPT_CYCLES, OPT_TAIL, OPT_SPC, OPT_OUT, OPT_TRACE_CYCLES };
@@ -28,6 +32,7 @@ enum { OPT_TARGET = OPT_COMMAND_FIRST, OPT_GAP, OPT_CYCLES, OPT_TAIL, OPT_SPC, O
 typedef struct {
     FILE *f;
     long from_cycle;
+    int err; /* errno of a failed write, -1 if unknown */
 } trace_out;
 
 static int write_row(void *user, const vf_sim_row *r)
@@ -40,7 +45,10 @@ static int write_row(void *user, const vf_sim_row *r)
             r->theta_rad, r->x_platform_m, r->v_platform_m_s, r->x_object_m,
             r->v_object_m_s, r->deformation_m, r->force_n, r->platform_mode,
             r->object_mode, r->contact);
-    return ferror(f) ? 1 : 0;
+    if (!ferror(f))
+        return 0;
+    ((trace_out *)user)->err = errno ? errno : -1;
+    return 1;
 }
 
 int cmd_simulate(int argc, char **argv)
@@ -129,12 +137,21 @@ int cmd_simulate(int argc, char **argv)
         cli_error("--tail-cycles: %ld is more than --cycles %ld", o.tail_cycles, o.cycles);
         return EXIT_BAD_INPUT;
     }
-    vf_atomic_file af;
-    char err[4200];
+    cli_out af;
+    char err[PATH_MAX + 200];
     if (out_path) {
-        if (vf_atomic_open(&af, out_path, err, sizeof err) != 0) {
-            cli_error("simulate: %s", err);
-            return EXIT_BAD_INPUT;
+        /* checked and opened before the run, so that a bad --out costs nothing */
+        const int orc = cli_out_open(&af, out_path, err, sizeof err);
+        if (orc != 0) {
+            if (orc == EXIT_RUNTIME)
+                cli_error_io("simulate: --out: %s", err);
+            else
+                cli_error("simulate: --out: %s", err);
+            return orc;
+        }
+        if (af.t.kind == CLI_TARGET_STDOUT) {
+            fflush(stdout);
+            dup2(2, 1); /* the trace has stdout: the summary goes to stderr */
         }
         const vf_params *p = &cp.p;
         fprintf(af.f,
@@ -156,13 +173,19 @@ int cmd_simulate(int argc, char **argv)
                 p->object_mass_kg, p->omega_rad_s, p->object_mu_static, p->object_mu_kinetic);
     }
     vf_sim_summary s;
-    trace_out to = {out_path ? af.f : NULL, trace_cycles > 0 ? o.cycles - trace_cycles : 0};
+    trace_out to = {out_path ? af.f : NULL, trace_cycles > 0 ? o.cycles - trace_cycles : 0, 0};
     const vf_status st = vf_simulate(&cp.p, &o, out_path ? write_row : NULL, &to, &s);
+    if (out_path && to.err) {
+        cli_error_io("simulate: writing '%s' failed: %s", out_path,
+                     to.err > 0 ? strerror(to.err) : "write error");
+        cli_out_abort(&af);
+        return EXIT_RUNTIME;
+    }
     if (out_path) {
         if (st != VF_OK) {
-            vf_atomic_abort(&af);
-        } else if (vf_atomic_commit(&af, err, sizeof err) != 0) {
-            cli_error("simulate: %s", err);
+            cli_out_abort(&af);
+        } else if (cli_out_commit(&af, err, sizeof err) != 0) {
+            cli_error_io("simulate: %s", err);
             return EXIT_RUNTIME;
         }
     }

@@ -12,6 +12,7 @@ cli_sources = files(
   'cmd_merge.c',
   'cmd_design.c',
   'design_opts.c',
+  'out_file.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,

@@ -24,8 +24,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "../atomic_file.h"
 #include "cli.h"
+#include "out_file.h"
 
 static volatile sig_atomic_t got_signal;
 
@@ -338,7 +338,7 @@ int sweep_run(const vf_study *s, const sweep_run_options *o)
         cli_error("sweep: cannot rename '%s' to '%s': %s", partial, o->out, strerror(errno));
         return EXIT_RUNTIME;
     }
-    vf_fsync_parent(o->out);
+    cli_fsync_parent(o->out);
     if (!o->quiet && isatty(2))
         fprintf(stderr, "%ld rows in %.2f s -> %s\n", total_rows, now_s() - t0, o->out);
     return 0;
