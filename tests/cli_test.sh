@@ -53,7 +53,7 @@ printf '[platform]\nM = 0.12\nM = 0.13\n' >"$T/dup.ini"
 printf '[manipulator]\nk = 150\nb = 0.01\n[platform]\nomega = 1050\n' >"$T/good.ini"
 
 O=(--out "$T/out.csv" --cycles 20)
-expect 2 "cannot open params file '$T/nope.ini': No such file" -- simulate --params "$T/nope.ini" "${O[@]}"
+expect 1 "cannot open params file '$T/nope.ini': No such file" -- simulate --params "$T/nope.ini" "${O[@]}"
 expect 2 "abc.ini:3: .*mu.*'abc' is not a number" -- simulate --params "$T/abc.ini" "${O[@]}"
 expect 2 "huge.ini:3: .*mu.*out of range" -- simulate --params "$T/huge.ini" "${O[@]}"
 expect 2 "key.ini:3: unknown key 'foo' in section \[platform\]" -- simulate --params "$T/key.ini" "${O[@]}"

@@ -316,9 +316,10 @@ int cli_params_load(cli_params *cp)
     if (cp->params_path) {
         char err[1024];
         cp->ini_layer = CLI_LAYER_PARAMS;
-        if (cli_ini_load("params file", cp->params_path, cli_param_sections, 3, cli_params_ini_key,
-                         cp, err, sizeof err) != 0) {
-            cli_error("%s", err);
+        const int r = cli_ini_load("params file", cp->params_path, cli_param_sections, 3,
+                                   cli_params_ini_key, cp, err, sizeof err);
+        if (r != 0) {
+            cli_ini_report(r, err);
             return -1;
         }
         cp->params_path = NULL; /* loaded once */

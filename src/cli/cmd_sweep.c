@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "ini_file.h"
 #include "design_opts.h"
+#include "out_file.h"
 #include "sweep_run.h"
 
 static const char help[] =
@@ -57,6 +58,7 @@ typedef struct {
     char axis_origin[VF_AX_COUNT][600];
     char quantity_origin[600];
     int quantity_set;
+    char design_where[600]; /* where a [design] key is, "" if none */
 } study_load;
 
 static const char *const study_keys[] = {"name", "quantity", "description", NULL};
@@ -69,6 +71,8 @@ static int study_key(void *user, const char *section, const char *key, const cha
     study_load *L = user;
     if (strcmp(section, "study") == 0) {
         if (strcmp(key, "name") == 0) {
+            if (cli_text_check(value, sizeof L->s->name, err, n) != 0)
+                return -1;
             snprintf(L->s->name, sizeof L->s->name, "%s", value);
         } else if (strcmp(key, "quantity") == 0) {
             if (vf_quantity_parse(value, &L->s->quantity) != 0) {
@@ -91,6 +95,8 @@ static int study_key(void *user, const char *section, const char *key, const cha
         return 0;
     }
     if (strcmp(section, "design") == 0) {
+        if (!L->design_where[0])
+            snprintf(L->design_where, sizeof L->design_where, "%s", where);
         if (cli_design_set(&L->s->design, key, value, err, n) != 0)
             return -1;
         if (strcmp(key, "margin") == 0 && !L->s->axis_set[VF_AX_MARGIN])
@@ -219,9 +225,10 @@ int cmd_sweep(int argc, char **argv)
         cp.params_path = NULL;
         char err[1024];
         cp.ini_layer = CLI_LAYER_PARAMS;
-        if (cli_ini_load("params file", pp, cli_param_sections, 3, cli_params_ini_key, &cp, err,
-                         sizeof err) != 0) {
-            cli_error("%s", err);
+        const int r = cli_ini_load("params file", pp, cli_param_sections, 3, cli_params_ini_key,
+                                   &cp, err, sizeof err);
+        if (r != 0) {
+            cli_ini_report(r, err);
             goto done;
         }
     }
@@ -233,16 +240,23 @@ int cmd_sweep(int argc, char **argv)
             cli_param_sections[0],           cli_param_sections[1],
             cli_param_sections[2]};
         char err[1024];
-        if (cli_ini_load("study file", study_path, secs, 7, study_key, &L, err, sizeof err) != 0) {
-            cli_error("%s", err);
+        const int r = cli_ini_load("study file", study_path, secs, 7, study_key, &L, err, sizeof err);
+        if (r != 0) {
+            cli_ini_report(r, err);
             goto done;
         }
     }
     if (cli_params_load(&cp) != 0)
         goto done;
     s->params = cp.p;
-    if (name)
+    if (name) {
+        char why[200];
+        if (cli_text_check(name, sizeof s->name, why, sizeof why) != 0) {
+            cli_error("--name: %s", why);
+            goto done;
+        }
         snprintf(s->name, sizeof s->name, "%s", name);
+    }
     if (quantity_text) {
         if (vf_quantity_parse(quantity_text, &s->quantity) != 0) {
             cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design",
@@ -254,6 +268,11 @@ int cmd_sweep(int argc, char **argv)
     }
     if (!L.quantity_set) {
         cli_error("sweep: missing --quantity (or [study] quantity in --study)");
+        goto done;
+    }
+    if (L.design_where[0] && s->quantity != VF_Q_DESIGN) {
+        cli_error("%s: [design] applies to quantity design only, and this study's is %s (%s)",
+                  L.design_where, vf_quantity_str(s->quantity), L.quantity_origin);
         goto done;
     }
     for (int a = 0; a < VF_AX_COUNT; ++a) {
