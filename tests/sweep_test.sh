@@ -107,12 +107,15 @@ bad "--omega: 'lin:1000:1300:5': .*lift-off" -- --quantity steady --omega lin:10
 bad "--k: 'lin:-5:100:3': must be > 0" -- --quantity steady --k lin:-5:100:3 "${O[@]}"
 bad "--force: is required for quantity 'omega'" -- --quantity omega --k 150 "${O[@]}"
 bad "missing required flag --out" -- --quantity steady --quiet
-bad "cannot create '$T/no/such/dir/x.csv.partial'" -- --quantity steady --k 150 --omega 1050 --b 0.01 --out "$T/no/such/dir/x.csv"
 printf '[study]\nquantity = steady\n[grid]\nk = 150\nstiffness = 3\n' >"$T/study.ini"
 bad "study.ini:5: unknown key 'stiffness' in section \[grid\]" -- --study "$T/study.ini" "${O[@]}"
 printf '[study]\nquantity = steady\n[grid]\nk = lin:1:2\n' >"$T/study2.ini"
 bad "study2.ini:4: \[grid\] k: 'lin:1:2' is not lin:START:STOP:N" -- --study "$T/study2.ini" "${O[@]}"
 bad "--shard: '5/4' is not I/N" -- --quantity steady --shard 5/4 "${O[@]}"
+
+# an output that cannot be created is an I/O failure: exit 1
+"$V" sweep --quantity steady --k 150 --omega 1050 --b 0.01 --out "$T/no/such/dir/x.csv" 2>"$T/err"; rc=$?
+check '[ $rc = 1 ] && grep -q "cannot create .$T/no/such/dir/x.csv.partial." "$T/err"' "sweep into a missing folder (rc $rc)"
 
 # every study file of the repository is valid and runs its quantity
 for s in "$(dirname "$0")"/../studies/*.ini; do

@@ -1,90 +1,132 @@
 /* cmd_merge.c - `vibroforce merge OUT PART...`: joins the shard files of
- * one study into the file a single run writes, byte for byte. The parts
- * must share the header (shard line aside: same study, grid, model, solver
- * and version) and together hold every row exactly once; otherwise the
- * error names the gap or the overlap, and OUT is not touched (it is written
- * under a temporary name, out_file.h). Streams the rows: memory does not
- * grow with the study. */
+ * one study into the file a single run writes, byte for byte. Each part is
+ * read with the reader that --resume and verify use (sweep_file.h): its
+ * header must be the others' (shard line aside: same study, grid, model,
+ * solver and version), its rows in order and well formed, and the checksum
+ * of its end line must match them, so a part that was changed, cut short
+ * or is still being written is refused. Together the parts must hold every
+ * row exactly once; otherwise the error names the gap or the overlap. OUT
+ * is written under a temporary name (out_file.h) and is not touched by a
+ * failure. Streams the rows: memory does not grow with the study. */
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "out_file.h"
-#include "sweep_run.h"
+#include "sweep_file.h"
 
 static const char help[] =
     "Usage: vibroforce merge OUT.csv PART.csv...\n"
     "Join the parts of a sharded study (vibroforce sweep --shard I/N) into OUT,\n"
     "the same bytes a single run writes. Refuses parts of different studies,\n"
-    "gaps and overlaps.\n";
+    "gaps, overlaps, and parts whose rows do not match their checksum. OUT may\n"
+    "be - (stdout); it must not be one of the parts.\n";
 
 typedef struct {
     const char *path;
-    FILE *f;
-    char *header;   /* without the shard line */
-    long first;     /* index of its first row, -1 if none */
-    char *line;     /* the first row, already read */
-    size_t cap;
+    int fd;
+    sweep_reader r;
+    sweep_header h;
 } part;
-
-/* Reads the header lines (comments and the column line) of a part. */
-static int read_header(part *p, char *err, size_t n)
-{
-    size_t cap = 0, len = 0;
-    char *h = NULL;
-    for (;;) {
-        const ssize_t r = getline(&p->line, &p->cap, p->f);
-        if (r <= 0) {
-            snprintf(err, n, "'%s' ends before its column line: not a sweep file", p->path);
-            free(h);
-            return -1;
-        }
-        const int comment = p->line[0] == '#';
-        if (!(comment && strncmp(p->line, SWEEP_SHARD_PREFIX, strlen(SWEEP_SHARD_PREFIX)) == 0)) {
-            if (len + (size_t)r + 1 > cap) {
-                cap = 2 * (len + (size_t)r + 1);
-                char *nh = realloc(h, cap);
-                if (!nh) {
-                    free(h);
-                    return -1;
-                }
-                h = nh;
-            }
-            memcpy(h + len, p->line, (size_t)r + 1);
-            len += (size_t)r;
-        }
-        if (!comment)
-            break;
-    }
-    if (len == 0 || strncmp(h, "# vibroforce ", 13) != 0) {
-        snprintf(err, n, "'%s' is not a vibroforce sweep file", p->path);
-        free(h);
-        return -1;
-    }
-    p->header = h;
-    const ssize_t r = getline(&p->line, &p->cap, p->f);
-    p->first = (r > 0) ? strtol(p->line, NULL, 10) : -1;
-    if (r <= 0)
-        p->line[0] = '\0';
-    return 0;
-}
-
-/* total rows, from "# grid: ...; N points in ..." */
-static long header_points(const char *h)
-{
-    const char *g = strstr(h, "\n# grid: ");
-    const char *pts = g ? strstr(g, "; ") : NULL;
-    return pts ? strtol(pts + 2, NULL, 10) : -1;
-}
 
 static int by_first(const void *a, const void *b)
 {
     const part *x = a, *y = b;
-    return (x->first > y->first) - (x->first < y->first);
+    return (x->h.first_row > y->h.first_row) - (x->h.first_row < y->h.first_row);
+}
+
+/* the "# study_id: ..." line of a header, for messages */
+static const char *id_of(const sweep_header *h)
+{
+    const char *a = strstr(h->text, "# study_id: ");
+    return a ? a + 2 : "no id";
+}
+
+/* Opens part p and reads its header; 0 or the exit code after the
+ * message. */
+static int open_part(part *p)
+{
+    char why[1200];
+    p->fd = open(p->path, O_RDONLY | O_NOCTTY | O_CLOEXEC);
+    struct stat st;
+    if (p->fd < 0 || fstat(p->fd, &st) != 0) {
+        cli_error_io("merge: cannot open '%s': %s", p->path, strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        cli_error("merge: '%s' is a folder, not a sweep file", p->path);
+        return EXIT_BAD_INPUT;
+    }
+    cli_input_note(&st, p->path);
+    sweep_reader_fd(&p->r, p->fd);
+    if (sweep_header_read(&p->r, p->path, &p->h, why, sizeof why) != 0) {
+        if (p->r.err && p->r.err != EFBIG)
+            cli_error_io("merge: %s", why);
+        else
+            cli_error("merge: %s", why);
+        return p->r.err && p->r.err != EFBIG ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+    }
+    return 0;
+}
+
+/* Copies the rows of p (its header's range) to f and checks its end
+ * line; *h is the output's checksum so far. 0 or the exit code. */
+static int copy_rows(part *p, FILE *f, unsigned long long *h)
+{
+    const sweep_header *H = &p->h;
+    unsigned long long hp = sweep_file_seed(H->study_id);
+    const char *line;
+    ssize_t l;
+    char why[300];
+    for (long idx = H->first_row; idx <= H->last_row; ++idx) {
+        if ((l = sweep_getline(&p->r, &line)) < 0)
+            goto read_error;
+        if (l == 0 || strncmp(line, SWEEP_END_PREFIX, strlen(SWEEP_END_PREFIX)) == 0) {
+            cli_error("merge: '%s' ends before its row %ld: an unfinished shard (finish it with "
+                      "vibroforce sweep --resume)",
+                      p->path, idx);
+            return EXIT_BAD_INPUT;
+        }
+        if (sweep_row_check(line, (size_t)l, idx, H->fields, why, sizeof why) != 0) {
+            cli_error("merge: '%s': %s", p->path, why);
+            return EXIT_BAD_INPUT;
+        }
+        hp = sweep_hash(hp, line, (size_t)l);
+        *h = sweep_hash(*h, line, (size_t)l);
+        if (fwrite(line, 1, (size_t)l, f) != (size_t)l)
+            return -1;
+    }
+    if ((l = sweep_getline(&p->r, &line)) < 0)
+        goto read_error;
+    long a, b;
+    unsigned long long he;
+    if (l == 0 || sweep_end_parse(line, (size_t)l, &a, &b, &he) != 0) {
+        cli_error("merge: '%s' has %s after its row %ld: not a finished sweep file", p->path,
+                  l == 0 ? "no end line" : "something else than its end line", H->last_row);
+        return EXIT_BAD_INPUT;
+    }
+    if (a != H->first_row || b != H->last_row || he != hp) {
+        cli_error("merge: '%s': its rows do not match its end line (rows %ld..%ld, checksum "
+                  "%016llx): the file was changed after it was written",
+                  p->path, a, b, he);
+        return EXIT_BAD_INPUT;
+    }
+    if ((l = sweep_getline(&p->r, &line)) < 0)
+        goto read_error;
+    if (l > 0) {
+        cli_error("merge: '%s' goes on after its end line", p->path);
+        return EXIT_BAD_INPUT;
+    }
+    return 0;
+read_error:
+    cli_error_io("merge: cannot read '%s': %s", p->path, strerror(p->r.err));
+    return EXIT_RUNTIME;
 }
 
 int cmd_merge(int argc, char **argv)
@@ -102,41 +144,30 @@ int cmd_merge(int argc, char **argv)
     part *P = calloc((size_t)np, sizeof *P);
     int rc = EXIT_BAD_INPUT;
     char err[PATH_MAX + 200];
-    cli_out af;
-    memset(&af, 0, sizeof af);
+    cli_out o;
+    memset(&o, 0, sizeof o);
     if (!P) {
-        cli_error("merge: out of memory");
+        cli_error_io("merge: out of memory");
         return EXIT_RUNTIME;
     }
+    for (int i = 0; i < np; ++i)
+        P[i].fd = -1;
     for (int i = 0; i < np; ++i) {
         P[i].path = argv[i + 2];
-        P[i].f = fopen(P[i].path, "r");
-        if (!P[i].f) {
-            cli_error_io("merge: cannot open '%s': %s", P[i].path, strerror(errno));
+        if ((rc = open_part(&P[i])) != 0)
             goto done;
-        }
-        struct stat st;
-        if (fstat(fileno(P[i].f), &st) == 0)
-            cli_input_note(&st, P[i].path);
-        if (read_header(&P[i], err, sizeof err) != 0) {
-            cli_error("merge: %s", err);
-            goto done;
-        }
-        if (i > 0 && strcmp(P[i].header, P[0].header) != 0) {
-            const char *a = strstr(P[0].header, "# study_id: ");
-            const char *b = strstr(P[i].header, "# study_id: ");
+        rc = EXIT_BAD_INPUT;
+        if (i > 0 && (P[i].h.len != P[0].h.len || memcmp(P[i].h.text, P[0].h.text, P[0].h.len))) {
             cli_error("merge: '%s' and '%s' come from different studies (%.28s vs %.28s)",
-                      P[0].path, P[i].path, a ? a + 2 : "no id", b ? b + 2 : "no id");
+                      P[0].path, P[i].path, id_of(&P[0].h), id_of(&P[i].h));
             goto done;
         }
     }
-    const long total = header_points(P[0].header);
-    if (total < 0) {
-        cli_error("merge: '%s' has no point count in its header", P[0].path);
-        goto done;
-    }
+    const long total = P[0].h.points;
     qsort(P, (size_t)np, sizeof *P, by_first);
-    if ((rc = cli_out_open(&af, out, err, sizeof err)) != 0) {
+    /* the output is checked (not an input, a place that can be written)
+     * before any row is copied */
+    if ((rc = cli_out_open(&o, out, err, sizeof err)) != 0) {
         if (rc == EXIT_RUNTIME)
             cli_error_io("merge: %s", err);
         else
@@ -144,36 +175,31 @@ int cmd_merge(int argc, char **argv)
         goto done;
     }
     rc = EXIT_BAD_INPUT;
-    fputs(P[0].header, af.f);
+    unsigned long long h = sweep_file_seed(P[0].h.study_id);
+    if (fwrite(P[0].h.text, 1, P[0].h.len, o.f) != P[0].h.len)
+        goto write_error;
     long expect = 0;
     const char *prev_path = NULL;
     for (int i = 0; i < np; ++i) {
-        if (P[i].first < 0)
-            continue; /* a part without rows */
-        ssize_t r = (ssize_t)strlen(P[i].line);
-        while (r > 0) {
-            if (P[i].line[r - 1] != '\n') {
-                cli_error("merge: '%s' ends with an incomplete row (an interrupted shard? "
-                          "finish it with vibroforce sweep --resume)",
-                          P[i].path);
-                goto done;
-            }
-            const long idx = strtol(P[i].line, NULL, 10);
-            if (idx > expect) {
-                cli_error("merge: rows %ld..%ld are missing (%s%s%s'%s')", expect, idx - 1,
-                          prev_path ? "between '" : "before ", prev_path ? prev_path : "",
-                          prev_path ? "' and " : "", P[i].path);
-                goto done;
-            }
-            if (idx < expect) {
-                cli_error("merge: row %ld is in more than one part (again in '%s')", idx,
-                          P[i].path);
-                goto done;
-            }
-            fwrite(P[i].line, 1, (size_t)r, af.f);
-            ++expect;
-            r = getline(&P[i].line, &P[i].cap, P[i].f);
+        const long first = P[i].h.first_row;
+        if (first > expect) {
+            cli_error("merge: rows %ld..%ld are missing (%s%s%s'%s')", expect, first - 1,
+                      prev_path ? "between '" : "before ", prev_path ? prev_path : "",
+                      prev_path ? "' and " : "", P[i].path);
+            goto done;
         }
+        if (first < expect) {
+            cli_error("merge: row %ld is in more than one part (again in '%s')", first,
+                      P[i].path);
+            goto done;
+        }
+        const int c = copy_rows(&P[i], o.f, &h);
+        if (c < 0)
+            goto write_error;
+        if ((rc = c) != 0)
+            goto done;
+        rc = EXIT_BAD_INPUT;
+        expect = P[i].h.last_row + 1;
         prev_path = P[i].path;
     }
     if (expect != total) {
@@ -181,19 +207,26 @@ int cmd_merge(int argc, char **argv)
                   prev_path ? prev_path : "the last part");
         goto done;
     }
-    if (cli_out_commit(&af, err, sizeof err) != 0) {
+    char end[128];
+    const size_t el = sweep_end_line(end, sizeof end, 0, total - 1, h);
+    if (fwrite(end, 1, el, o.f) != el)
+        goto write_error;
+    if ((rc = cli_out_commit(&o, err, sizeof err)) != 0) {
         cli_error_io("merge: %s", err);
-        rc = EXIT_RUNTIME;
         goto done;
     }
     rc = 0;
+    goto done;
+write_error:
+    cli_error_io("merge: writing '%s' failed: %s", out, strerror(errno));
+    rc = EXIT_RUNTIME;
 done:
-    cli_out_abort(&af);
+    cli_out_abort(&o);
     for (int i = 0; i < np; ++i) {
-        if (P[i].f)
-            fclose(P[i].f);
-        free(P[i].header);
-        free(P[i].line);
+        if (P[i].fd >= 0)
+            close(P[i].fd);
+        sweep_reader_free(&P[i].r);
+        sweep_header_free(&P[i].h);
     }
     free(P);
     return rc;

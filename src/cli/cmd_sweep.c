@@ -25,7 +25,8 @@ static const char help[] =
     "                         an axis: a value, a list a,b,c, lin:START:STOP:N or\n"
     "                         log:START:STOP:N (flags override the study file)\n"
     "      --out FILE.csv     the result; it appears only when complete, rows are\n"
-    "                         written to FILE.csv.partial meanwhile\n"
+    "                         written to FILE.csv.partial meanwhile; - (stdout),\n"
+    "                         a device or a pipe is written through\n"
     "      --resume           continue FILE.csv.partial after an interruption\n"
     "      --threads N        worker threads (default: all cores); the output is\n"
     "                         byte-identical for every N\n"
@@ -36,8 +37,10 @@ static const char help[] =
     "      --params FILE, --M, --m, --r, --g, --mu and the friction flags\n"
     "                         the model, as elsewhere\n"
     "      --help             show this help\n\n"
-    "Interrupting (SIGINT, SIGTERM) finishes the rows in flight and exits 130 / 143;\n"
-    "--resume then gives the same bytes as an uninterrupted run.\n";
+    "Interrupting (SIGINT, SIGTERM) gives the chains in flight 3 s to finish, writes\n"
+    "what is complete and exits 130 / 143; --resume then gives the same bytes as an\n"
+    "uninterrupted run (it checks every chain against its checksum and recomputes\n"
+    "from the first that does not match).\n";
 
 enum {
     OPT_STUDY = OPT_COMMAND_FIRST,

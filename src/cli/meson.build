@@ -13,6 +13,7 @@ cli_sources = files(
   'cmd_design.c',
   'design_opts.c',
   'out_file.c',
+  'sweep_file.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,

@@ -6,7 +6,8 @@
 #include "vibroforce/study.h"
 
 typedef struct sweep_run_options {
-    const char *out;   /* final file; rows go to "<out>.partial" until done */
+    const char *out;   /* final file ("<out>.partial" until done), or "-",
+                          a device or a pipe: written through */
     int threads;       /* >= 1 */
     int quiet;         /* no progress even on a terminal */
     int resume;        /* continue "<out>.partial" */
@@ -14,12 +15,9 @@ typedef struct sweep_run_options {
 } sweep_run_options;
 
 /* Returns the process exit code: 0 done, 2 bad input (message printed),
- * 1 I/O failure, 130 / 143 interrupted by SIGINT / SIGTERM with a
- * resumable partial file left behind. */
+ * 1 an I/O failure, out of memory, or another run writing the same output,
+ * 130 / 143 interrupted by SIGINT / SIGTERM with a resumable partial file
+ * left behind (the files are sweep_file.h's). */
 int sweep_run(const vf_study *s, const sweep_run_options *o);
-
-/* The shard line written before the column line of a shard's file; merge
- * drops it. */
-#define SWEEP_SHARD_PREFIX "# shard: "
 
 #endif

@@ -1,0 +1,525 @@
+/* sweep_file.c - reading and checking sweep CSV files (sweep_file.h): the
+ * checksums, a line reader that never trusts a length or a byte, the
+ * header and row checks shared by --resume, merge and verify, and the scan
+ * of a partial file. */
+#include "sweep_file.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+
+#define FNV_OFFSET 1469598103934665603ull
+#define FNV_PRIME 1099511628211ull
+
+unsigned long long sweep_hash(unsigned long long h, const void *p, size_t n)
+{
+    const unsigned char *c = p;
+    for (size_t i = 0; i < n; ++i) {
+        h ^= c[i];
+        h *= FNV_PRIME;
+    }
+    return h;
+}
+
+/* a number's 8 bytes, least significant first, so that the seed does not
+ * depend on the machine */
+static unsigned long long hash_u64(unsigned long long h, unsigned long long v)
+{
+    unsigned char b[8];
+    for (int i = 0; i < 8; ++i)
+        b[i] = (unsigned char)(v >> (8 * i));
+    return sweep_hash(h, b, sizeof b);
+}
+
+unsigned long long sweep_file_seed(unsigned long long study_id)
+{
+    return hash_u64(FNV_OFFSET, study_id);
+}
+
+unsigned long long sweep_chain_seed(unsigned long long study_id, long chain)
+{
+    return hash_u64(hash_u64(FNV_OFFSET, study_id), (unsigned long long)chain);
+}
+
+size_t sweep_end_line(char *buf, size_t n, long first, long last, unsigned long long h)
+{
+    const int w = snprintf(buf, n, SWEEP_END_PREFIX "rows %ld..%ld, checksum %016llx\n", first,
+                           last, h);
+    return w > 0 ? (size_t)w : 0;
+}
+
+/* a decimal long at *p (no sign, no leading zero but "0"); advances p */
+static int scan_long(const char **p, const char *z, long *v)
+{
+    const char *s = *p;
+    if (s >= z || *s < '0' || *s > '9' || (*s == '0' && s + 1 < z && s[1] >= '0' && s[1] <= '9'))
+        return -1;
+    long x = 0;
+    for (; s < z && *s >= '0' && *s <= '9'; ++s) {
+        if (x > (LONG_MAX - (*s - '0')) / 10)
+            return -1;
+        x = 10 * x + (*s - '0');
+    }
+    *p = s;
+    *v = x;
+    return 0;
+}
+
+static int scan_lit(const char **p, const char *z, const char *lit)
+{
+    const size_t l = strlen(lit);
+    if ((size_t)(z - *p) < l || memcmp(*p, lit, l) != 0)
+        return -1;
+    *p += l;
+    return 0;
+}
+
+static int scan_hex16(const char **p, const char *z, unsigned long long *v)
+{
+    if (z - *p < 16)
+        return -1;
+    unsigned long long x = 0;
+    for (int i = 0; i < 16; ++i) {
+        const char c = (*p)[i];
+        const int d = (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : -1;
+        if (d < 0)
+            return -1;
+        x = (x << 4) | (unsigned)d;
+    }
+    *p += 16;
+    *v = x;
+    return 0;
+}
+
+int sweep_end_parse(const char *line, size_t len, long *first, long *last,
+                    unsigned long long *h)
+{
+    const char *p = line, *z = line + len;
+    if (scan_lit(&p, z, SWEEP_END_PREFIX "rows ") || scan_long(&p, z, first) ||
+        scan_lit(&p, z, "..") || scan_long(&p, z, last) || scan_lit(&p, z, ", checksum ") ||
+        scan_hex16(&p, z, h) || scan_lit(&p, z, "\n") || p != z)
+        return -1;
+    return 0;
+}
+
+char *sweep_header_make(const vf_study *s, long shard_i, long shard_n, size_t *len)
+{
+    const size_t hl = vf_study_header(s, NULL, 0);
+    char shard[256] = "";
+    if (shard_n > 1) {
+        const long C = s->chains, c0 = C * (shard_i - 1) / shard_n, c1 = C * shard_i / shard_n;
+        snprintf(shard, sizeof shard, SWEEP_SHARD_PREFIX "%ld/%ld, chains %ld..%ld, rows %ld..%ld\n",
+                 shard_i, shard_n, c0, c1 - 1, c0 * s->chain_length, c1 * s->chain_length - 1);
+    }
+    const size_t sl = strlen(shard);
+    char *h = malloc(hl + sl + 1);
+    if (!h)
+        return NULL;
+    vf_study_header(s, h, hl + 1);
+    /* the shard line goes just before the column line */
+    char *cols = h + hl - 1;
+    while (cols > h && cols[-1] != '\n')
+        --cols;
+    memmove(cols + sl, cols, (size_t)(h + hl + 1 - cols));
+    memcpy(cols, shard, sl);
+    *len = hl + sl;
+    return h;
+}
+
+void sweep_reader_fd(sweep_reader *r, int fd)
+{
+    memset(r, 0, sizeof *r);
+    r->fd = fd;
+}
+
+void sweep_reader_mem(sweep_reader *r, const char *data, size_t len)
+{
+    memset(r, 0, sizeof *r);
+    r->fd = -1;
+    r->mem = data;
+    r->mem_len = len;
+}
+
+void sweep_reader_free(sweep_reader *r)
+{
+    free(r->buf);
+    free(r->line);
+    r->buf = r->line = NULL;
+}
+
+/* refills the buffer; 0 at the end, -1 on an error */
+static int fill(sweep_reader *r)
+{
+    if (r->eof)
+        return 0;
+    if (!r->buf) {
+        r->cap = 1 << 16;
+        if (!(r->buf = malloc(r->cap))) {
+            r->err = ENOMEM;
+            return -1;
+        }
+    }
+    r->start = r->end = 0;
+    if (r->fd < 0) {
+        const size_t left = r->mem_len - r->mem_pos, c = left < r->cap ? left : r->cap;
+        memcpy(r->buf, r->mem + r->mem_pos, c);
+        r->mem_pos += c;
+        r->end = c;
+    } else {
+        ssize_t g;
+        do
+            g = read(r->fd, r->buf, r->cap);
+        while (g < 0 && errno == EINTR);
+        if (g < 0) {
+            r->err = errno;
+            return -1;
+        }
+        r->end = (size_t)g;
+    }
+    if (r->end == 0)
+        r->eof = 1;
+    return r->end > 0;
+}
+
+/* 1 if the buffer has bytes to read (refilled if need be), 0 at the end,
+ * -1 on an error */
+static int more(sweep_reader *r)
+{
+    return r->start < r->end ? 1 : fill(r);
+}
+
+ssize_t sweep_getline(sweep_reader *r, const char **out)
+{
+    size_t len = 0;
+    for (int f; (f = more(r)) != 0;) {
+        if (f < 0)
+            return -1;
+        const char *a = r->buf + r->start;
+        const char *nl = memchr(a, '\n', r->end - r->start);
+        const size_t take = nl ? (size_t)(nl - a) + 1 : r->end - r->start;
+        if (len + take > (size_t)SWEEP_LINE_MAX) {
+            r->err = EFBIG;
+            return -1;
+        }
+        if (len + take + 1 > r->line_cap) {
+            size_t cap = r->line_cap ? r->line_cap : 256;
+            while (cap < len + take + 1)
+                cap *= 2;
+            char *nlb = realloc(r->line, cap);
+            if (!nlb) {
+                r->err = ENOMEM;
+                return -1;
+            }
+            r->line = nlb;
+            r->line_cap = cap;
+        }
+        memcpy(r->line + len, a, take);
+        len += take;
+        r->start += take;
+        if (nl)
+            break;
+    }
+    if (len == 0)
+        return 0;
+    r->line[len] = '\0';
+    r->offset += (long long)len;
+    r->lineno++;
+    *out = r->line;
+    return (ssize_t)len;
+}
+
+ssize_t sweep_read(sweep_reader *r, char *out, size_t n)
+{
+    size_t got = 0;
+    for (int f; got < n && (f = more(r)) != 0;) {
+        if (f < 0)
+            return -1;
+        const size_t avail = r->end - r->start, c = avail < n - got ? avail : n - got;
+        memcpy(out + got, r->buf + r->start, c);
+        r->start += c;
+        got += c;
+    }
+    r->offset += (long long)got;
+    return (ssize_t)got;
+}
+
+/* the first control character of [p, p + n), or -1 */
+static long control_at(const char *p, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        const unsigned char c = (unsigned char)p[i];
+        if (c < 0x20 || c == 0x7f)
+            return (long)i;
+    }
+    return -1;
+}
+
+void sweep_header_free(sweep_header *h)
+{
+    free(h->text);
+    free(h->shard_line);
+    memset(h, 0, sizeof *h);
+}
+
+#define MAX_HEADER_LINES 64
+
+int sweep_header_read(sweep_reader *r, const char *name, sweep_header *h, char *why, size_t n)
+{
+    memset(h, 0, sizeof *h);
+    size_t cap = 0;
+    int have_id = 0, have_grid = 0;
+    for (int i = 0;; ++i) {
+        const char *line;
+        const ssize_t l = sweep_getline(r, &line);
+        if (l < 0) {
+            snprintf(why, n, "cannot read '%s': %s", name, strerror(r->err));
+            goto fail;
+        }
+        if (l == 0 || line[l - 1] != '\n') {
+            snprintf(why, n, "'%s' ends %s: not a finished sweep file", name,
+                     i ? "inside its header" : "before its first line");
+            goto fail;
+        }
+        const long c = control_at(line, (size_t)l - 1);
+        if (c >= 0) {
+            snprintf(why, n, "'%s' line %d: control character 0x%02x in the header", name, i + 1,
+                     (unsigned char)line[c]);
+            goto fail;
+        }
+        if (i == 0 && (strncmp(line, "# vibroforce ", 13) != 0 || l < 20 ||
+                       memcmp(line + l - 7, " sweep\n", 7) != 0)) {
+            snprintf(why, n, "'%s' is not a vibroforce sweep file (its first line is not "
+                             "'# vibroforce VERSION sweep')", name);
+            goto fail;
+        }
+        if (i >= MAX_HEADER_LINES) {
+            snprintf(why, n, "'%s' has more than %d header lines", name, MAX_HEADER_LINES);
+            goto fail;
+        }
+        const char *z = line + l;
+        if (strncmp(line, SWEEP_SHARD_PREFIX, strlen(SWEEP_SHARD_PREFIX)) == 0) {
+            const char *p = line + strlen(SWEEP_SHARD_PREFIX);
+            long si, sn, ca, cb;
+            if (h->shard_line || scan_long(&p, z, &si) || scan_lit(&p, z, "/") ||
+                scan_long(&p, z, &sn) || scan_lit(&p, z, ", chains ") || scan_long(&p, z, &ca) ||
+                scan_lit(&p, z, "..") || scan_long(&p, z, &cb) || scan_lit(&p, z, ", rows ") ||
+                scan_long(&p, z, &h->first_row) || scan_lit(&p, z, "..") ||
+                scan_long(&p, z, &h->last_row) || scan_lit(&p, z, "\n") || p != z) {
+                snprintf(why, n, "'%s' line %d: not a shard line", name, i + 1);
+                goto fail;
+            }
+            if (!(h->shard_line = strdup(line)))
+                goto nomem;
+            h->shard_i = si;
+            h->shard_n = sn;
+            continue;
+        }
+        if (h->len + (size_t)l + 1 > cap) {
+            cap = 2 * (h->len + (size_t)l + 1);
+            char *nt = realloc(h->text, cap);
+            if (!nt)
+                goto nomem;
+            h->text = nt;
+        }
+        memcpy(h->text + h->len, line, (size_t)l + 1);
+        h->len += (size_t)l;
+        if (line[0] != '#') {
+            if (strncmp(line, "index,", 6) != 0) {
+                snprintf(why, n, "'%s' line %d: expected a column line starting 'index,'", name,
+                         i + 1);
+                goto fail;
+            }
+            h->fields = 1;
+            for (const char *p = line; p < z; ++p)
+                h->fields += *p == ',';
+            break;
+        }
+        const char *p = line;
+        if (scan_lit(&p, z, "# study_id: ") == 0) {
+            if (have_id || scan_hex16(&p, z, &h->study_id) || scan_lit(&p, z, "\n") || p != z) {
+                snprintf(why, n, "'%s' line %d: not a study_id line", name, i + 1);
+                goto fail;
+            }
+            have_id = 1;
+        } else if (scan_lit(&p, z, "# grid: ") == 0) {
+            const char *q = memchr(p, ';', (size_t)(z - p));
+            if (have_grid || !q || scan_lit(&q, z, "; ") || scan_long(&q, z, &h->points) ||
+                scan_lit(&q, z, " points in ") || scan_long(&q, z, &h->chains) ||
+                scan_lit(&q, z, " chains of ") || scan_long(&q, z, &h->chain_length) ||
+                h->chain_length < 1 || h->points < 1 || h->chains > h->points / h->chain_length ||
+                h->chains * h->chain_length != h->points) {
+                snprintf(why, n, "'%s' line %d: not a grid line", name, i + 1);
+                goto fail;
+            }
+            have_grid = 1;
+        }
+    }
+    if (!have_id || !have_grid) {
+        snprintf(why, n, "'%s' has no %s line in its header", name, have_id ? "grid" : "study_id");
+        goto fail;
+    }
+    if (!h->shard_line) {
+        h->first_row = 0;
+        h->last_row = h->points - 1;
+        h->shard_i = h->shard_n = 1;
+    } else if (!(h->first_row <= h->last_row && h->last_row < h->points &&
+                 h->first_row % h->chain_length == 0 &&
+                 (h->last_row + 1) % h->chain_length == 0)) {
+        snprintf(why, n, "'%s': its shard line names rows outside the study's %ld", name,
+                 h->points);
+        goto fail;
+    }
+    return 0;
+nomem:
+    snprintf(why, n, "reading '%s': out of memory", name);
+fail:
+    sweep_header_free(h);
+    return -1;
+}
+
+int sweep_row_check(const char *line, size_t len, long index, int fields, char *why, size_t n)
+{
+    if (len == 0 || line[len - 1] != '\n') {
+        snprintf(why, n, "row %ld is incomplete (it has no end of line)", index);
+        return -1;
+    }
+    char idx[32];
+    const int il = snprintf(idx, sizeof idx, "%ld,", index);
+    if (len < (size_t)il || memcmp(line, idx, (size_t)il) != 0) {
+        long i = 0;
+        while ((size_t)i < len - 1 && i < 24 && line[i] != ',' && line[i] >= 0x20)
+            ++i;
+        snprintf(why, n, "row %ld expected, found a line starting '%.*s'", index, (int)i, line);
+        return -1;
+    }
+    const long c = control_at(line, len - 1);
+    if (c >= 0) {
+        snprintf(why, n, "row %ld: control character 0x%02x at column %ld", index,
+                 (unsigned char)line[c], c + 1);
+        return -1;
+    }
+    int commas = 0;
+    for (size_t i = 0; i + 1 < len; ++i)
+        commas += line[i] == ',';
+    if (commas + 1 != fields) {
+        snprintf(why, n, "row %ld has %d fields, the column line %d", index, commas + 1, fields);
+        return -1;
+    }
+    return 0;
+}
+
+int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *header, size_t hl,
+                       unsigned long long study_id, long c0, long c1, long chain_length,
+                       sweep_scan *sc, int *err)
+{
+    memset(sc, 0, sizeof *sc);
+    const char *line;
+    ssize_t l;
+    /* the header, byte for byte; a part of it (a header torn by a full
+     * disk or a kill) is a fresh start */
+    size_t got = 0;
+    while (got < hl) {
+        if ((l = sweep_getline(rows, &line)) < 0)
+            goto read_error;
+        if (l == 0)
+            return 0; /* FRESH */
+        if ((size_t)l > hl - got || memcmp(header + got, line, (size_t)l) != 0) {
+            sc->state = SWEEP_SCAN_OTHER;
+            return 0;
+        }
+        got += (size_t)l;
+    }
+    sc->state = SWEEP_SCAN_ROWS;
+    sc->keep = (long long)hl;
+    sc->h = sweep_file_seed(study_id);
+    int fields = 1;
+    for (size_t i = hl - 1; i > 0 && header[i - 1] != '\n'; --i)
+        fields += header[i - 1] == ',';
+    unsigned long long hf = sc->h;
+    long long off = sc->keep;
+    char why[300];
+    for (long c = c0; c < c1; ++c) {
+        unsigned long long hc = sweep_chain_seed(study_id, c);
+        for (long j = 0; j < chain_length; ++j) {
+            if ((l = sweep_getline(rows, &line)) < 0)
+                goto read_error;
+            if (l == 0)
+                goto no_records; /* ends here: the rest is to compute */
+            sc->past_header = 1;
+            if (line[l - 1] != '\n')
+                goto no_records; /* a torn last row, after a kill */
+            if (sweep_row_check(line, (size_t)l, c * chain_length + j, fields, why, sizeof why)) {
+                snprintf(sc->damage, sizeof sc->damage, "%s", why);
+                goto no_records;
+            }
+            hc = sweep_hash(hc, line, (size_t)l);
+            hf = sweep_hash(hf, line, (size_t)l);
+            off += l;
+        }
+        if (!sums)
+            continue; /* no records: only a complete file can be kept */
+        char rec[SWEEP_SUM_RECORD + 1], want[SWEEP_SUM_RECORD + 1];
+        const ssize_t g = sweep_read(sums, rec, SWEEP_SUM_RECORD);
+        if (g < 0) {
+            *err = sums->err;
+            return -1;
+        }
+        snprintf(want, sizeof want, "%016llx\n", hc);
+        if (g < SWEEP_SUM_RECORD) {
+            /* killed between a chain's rows and its record: only the last
+             * chain can be without one */
+            if ((l = sweep_getline(rows, &line)) < 0)
+                goto read_error;
+            if (l > 0)
+                snprintf(sc->damage, sizeof sc->damage,
+                         "rows %ld and after have no checksum records", c * chain_length);
+            return 0;
+        }
+        if (memcmp(rec, want, SWEEP_SUM_RECORD) != 0) {
+            snprintf(sc->damage, sizeof sc->damage,
+                     "rows %ld..%ld (chain %ld) do not match their checksum", c * chain_length,
+                     (c + 1) * chain_length - 1, c);
+            return 0;
+        }
+        sc->chains++;
+        sc->keep = off;
+        sc->h = hf;
+    }
+    /* every chain is there: the end line, if written, is the last line */
+    if ((l = sweep_getline(rows, &line)) < 0)
+        goto read_error;
+    long a, b;
+    unsigned long long he;
+    if (l > 0 && sweep_end_parse(line, (size_t)l, &a, &b, &he) == 0 && a == c0 * chain_length &&
+        b == c1 * chain_length - 1 && he == hf) {
+        const char *rest;
+        const ssize_t l2 = sweep_getline(rows, &rest);
+        if (l2 < 0)
+            goto read_error;
+        if (l2 == 0) {
+            sc->complete = 1;
+            sc->chains = c1 - c0;
+            sc->keep = off;
+            sc->h = hf;
+            return 0;
+        }
+    }
+    if (!sums)
+        goto no_records;
+    if (l > 0)
+        snprintf(sc->damage, sizeof sc->damage, "it has more after its last row %ld",
+                 c1 * chain_length - 1);
+    return 0;
+no_records:
+    if (!sums && sc->past_header && !sc->damage[0])
+        snprintf(sc->damage, sizeof sc->damage, "its checksum records are missing");
+    return 0;
+read_error:
+    *err = rows->err;
+    return -1;
+}
