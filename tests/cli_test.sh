@@ -175,7 +175,7 @@ expect 2 "^vibroforce: --k: design chooses it" -- design --force 0.03 --k 150
 expect_ok --help
 expect_ok --version
 grep -q "Ceres 2" "$T/stdout" || { echo "FAIL: --version"; fail=1; }
-for c in simulate onset steady kc omega flexure sweep design; do
+for c in simulate onset steady kc omega flexure sweep merge design verify; do
     expect_ok "$c" --help
     grep -q "^Usage: vibroforce $c" "$T/stdout" || { echo "FAIL: $c --help"; fail=1; }
 done

@@ -200,5 +200,6 @@ int cmd_flexure(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
 int cmd_design(int argc, char **argv);
+int cmd_verify(int argc, char **argv);
 
 #endif

@@ -1,6 +1,6 @@
 /* main.c - the vibroforce command: dispatches to one subcommand per design
  * question (simulate, onset, steady, kc, omega, flexure, sweep, merge,
- * design). Library calls never print; the commands decide what to
+ * design, verify). Library calls never print; the commands decide what to
  * print and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
  * status, 1 an I/O failure); cli_finish makes the code of an I/O failure 1
  * wherever it was found and gives --json its error object. */
@@ -26,6 +26,7 @@ static const command commands[] = {
     {"sweep", cmd_sweep, "(k, omega, b) studies to CSV: threads, resume, shards"},
     {"merge", cmd_merge, "join the shards of one study into the single-run file"},
     {"design", cmd_design, "inverse design with NLopt under force/ripple/stress limits"},
+    {"verify", cmd_verify, "check a sweep file's rows and recompute a sample of them"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];
 
@@ -41,9 +42,9 @@ static void usage(FILE *f)
     fputs("\n  vibroforce COMMAND --help   options of one command\n"
           "  vibroforce --version        versions of vibroforce and its libraries\n\n"
           "Exit status: 0 ok, 1 I/O failure (or out of memory), 2 bad input, 3 a\n"
-          "computed result whose status is not ok (not converged, not physical, ...),\n"
-          "130 / 143 a sweep interrupted by SIGINT / SIGTERM. With --json a failure\n"
-          "also prints {\"status\": ..., \"message\": ...}.\n",
+          "computed result whose status is not ok (not converged, not physical, ...)\n"
+          "or a file that does not verify, 130 / 143 a sweep interrupted by SIGINT /\n"
+          "SIGTERM. With --json a failure also prints {\"status\": ..., \"message\": ...}.\n",
           f);
 }
 

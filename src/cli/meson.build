@@ -14,6 +14,7 @@ cli_sources = files(
   'design_opts.c',
   'out_file.c',
   'sweep_file.c',
+  'cmd_verify.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,

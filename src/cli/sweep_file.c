@@ -1,7 +1,7 @@
 /* sweep_file.c - reading and checking sweep CSV files (sweep_file.h): the
  * checksums, a line reader that never trusts a length or a byte, the
- * header and row checks shared by --resume, merge and verify, and the scan
- * of a partial file. */
+ * header and row checks shared by --resume, merge and verify, the scan of
+ * a partial file, and the study rebuilt from a header for verify. */
 #include "sweep_file.h"
 
 #include <errno.h>
@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "vibroforce/design.h"
 
 #define FNV_OFFSET 1469598103934665603ull
 #define FNV_PRIME 1099511628211ull
@@ -522,4 +523,324 @@ no_records:
 read_error:
     *err = rows->err;
     return -1;
+}
+
+/* ---- the study of a header, for verify ---- */
+
+/* a whole token [a, z) as a double / a long */
+static int tok_double(const char *a, const char *z, double *v)
+{
+    char buf[64];
+    const size_t l = (size_t)(z - a);
+    if (l == 0 || l >= sizeof buf)
+        return -1;
+    memcpy(buf, a, l);
+    buf[l] = '\0';
+    char *e;
+    errno = 0;
+    *v = strtod(buf, &e);
+    return (*e != '\0' || errno == ERANGE) ? -1 : 0;
+}
+
+static int tok_long(const char *a, const char *z, long *v)
+{
+    const char *p = a;
+    int neg = 0;
+    if (p < z && *p == '-')
+        neg = 1, ++p;
+    if (scan_long(&p, z, v) || p != z)
+        return -1;
+    if (neg)
+        *v = -*v;
+    return 0;
+}
+
+/* the next " key=value" of a line: key [ka, kz), value [va, vz) */
+static int next_pair(const char **p, const char *z, const char **ka, const char **kz,
+                     const char **va, const char **vz)
+{
+    const char *s = *p;
+    while (s < z && *s == ' ')
+        ++s;
+    const char *e = s;
+    while (e < z && *e != ' ')
+        ++e;
+    const char *eq = memchr(s, '=', (size_t)(e - s));
+    if (s == e || !eq)
+        return -1;
+    *ka = s, *kz = eq, *va = eq + 1, *vz = e;
+    *p = e;
+    return 0;
+}
+
+static int key_is(const char *ka, const char *kz, const char *k)
+{
+    return (size_t)(kz - ka) == strlen(k) && memcmp(ka, k, (size_t)(kz - ka)) == 0;
+}
+
+static int set_model(vf_params *p, const char *ka, const char *kz, const char *va, const char *vz)
+{
+    double v;
+    for (int f = 0; f < VF_PARAM_COUNT; ++f)
+        if (key_is(ka, kz, vf_param_column((vf_param_field)f))) {
+            if (tok_double(va, vz, &v))
+                return -1;
+            vf_param_set(p, (vf_param_field)f, v);
+            return 0;
+        }
+    return -1;
+}
+
+static int set_solver(vf_steady_options *o, const char *ka, const char *kz, const char *va,
+                      const char *vz)
+{
+    long l;
+    if (key_is(ka, kz, "residual_tol"))
+        return tok_double(va, vz, &o->residual_tol);
+    if (key_is(ka, kz, "min_phase_rad"))
+        return tok_double(va, vz, &o->min_phase_rad);
+    if (key_is(ka, kz, "max_iterations") && tok_long(va, vz, &l) == 0 && l >= 0 &&
+        l <= 1000000) {
+        o->max_iterations = (int)l;
+        return 0;
+    }
+    if (key_is(ka, kz, "guesses") && tok_long(va, vz, &l) == 0 && l >= 0 && l <= 0xffff) {
+        o->guesses = (unsigned)l;
+        return 0;
+    }
+    return -1;
+}
+
+static int set_design(vf_design_problem *d, const char *ka, const char *kz, const char *va,
+                      const char *vz)
+{
+    static const struct {
+        const char *key;
+        size_t lo, hi; /* offsets of the double(s); hi == lo for one */
+    } num[] = {
+        {"force_tol_n", offsetof(vf_design_problem, force_tol_n), offsetof(vf_design_problem, force_tol_n)},
+        {"max_ripple", offsetof(vf_design_problem, max_ripple), offsetof(vf_design_problem, max_ripple)},
+        {"margin", offsetof(vf_design_problem, margin), offsetof(vf_design_problem, margin)},
+        {"omega_range", offsetof(vf_design_problem, omega_lo), offsetof(vf_design_problem, omega_hi)},
+        {"b_range", offsetof(vf_design_problem, b_lo), offsetof(vf_design_problem, b_hi)},
+        {"thickness_range", offsetof(vf_design_problem, t_lo), offsetof(vf_design_problem, t_hi)},
+        {"length_range", offsetof(vf_design_problem, len_lo), offsetof(vf_design_problem, len_hi)},
+        {"width_range", offsetof(vf_design_problem, width_lo), offsetof(vf_design_problem, width_hi)},
+        {"E_pa", offsetof(vf_design_problem, E_pa), offsetof(vf_design_problem, E_pa)},
+        {"yield_pa", offsetof(vf_design_problem, yield_pa), offsetof(vf_design_problem, yield_pa)},
+        {"safety", offsetof(vf_design_problem, safety), offsetof(vf_design_problem, safety)},
+        {"max_deflection", offsetof(vf_design_problem, max_deflection), offsetof(vf_design_problem, max_deflection)},
+    };
+    char *base = (char *)d;
+    for (size_t i = 0; i < sizeof num / sizeof num[0]; ++i) {
+        if (!key_is(ka, kz, num[i].key))
+            continue;
+        if (num[i].lo == num[i].hi)
+            return tok_double(va, vz, (double *)(void *)(base + num[i].lo));
+        const char *colon = memchr(va, ':', (size_t)(vz - va));
+        return (!colon || tok_double(va, colon, (double *)(void *)(base + num[i].lo)) ||
+                tok_double(colon + 1, vz, (double *)(void *)(base + num[i].hi)))
+                   ? -1
+                   : 0;
+    }
+    long l;
+    if (key_is(ka, kz, "minimize")) {
+        char obj[32];
+        const size_t ol = (size_t)(vz - va);
+        if (ol >= sizeof obj)
+            return -1;
+        memcpy(obj, va, ol);
+        obj[ol] = '\0';
+        return vf_objective_parse(obj, &d->objective);
+    }
+    int *ip = key_is(ka, kz, "starts")    ? &d->starts
+              : key_is(ka, kz, "global")  ? &d->global
+              : key_is(ka, kz, "maxeval") ? &d->maxeval
+                                          : NULL;
+    if (!ip || tok_long(va, vz, &l) || l < -1000000000L || l > 1000000000L)
+        return -1;
+    *ip = (int)l;
+    return 0;
+}
+
+/* the axes of a grid line's first part: "k = SPEC (N), omega = ...";
+ * -2 with why on failure */
+static int set_grid(vf_study *s, const char *p, const char *z, char *why, size_t n)
+{
+    while (p < z) {
+        const char *end = p;
+        while (end < z && !(end[0] == ',' && end + 1 < z && end[1] == ' '))
+            ++end;
+        const char *eq = NULL, *par = NULL;
+        for (const char *q = p; q + 2 < end; ++q)
+            if (!eq && memcmp(q, " = ", 3) == 0)
+                eq = q;
+        for (const char *q = end - 1; q > p; --q)
+            if (q[0] == '(' && q[-1] == ' ') {
+                par = q - 1;
+                break;
+            }
+        long cnt;
+        if (!eq || !par || par < eq + 3 || end[-1] != ')' || tok_long(par + 2, end - 1, &cnt)) {
+            snprintf(why, n, "its grid line is not 'AXIS = VALUES (N), ...'");
+            return -2;
+        }
+        int a = 0;
+        while (a < VF_AX_COUNT && !key_is(p, eq, vf_study_axis_name(a)))
+            ++a;
+        const size_t sl = (size_t)(par - (eq + 3));
+        char *spec = malloc(sl + 1);
+        if (a == VF_AX_COUNT || s->axis_set[a] || !spec) {
+            free(spec);
+            snprintf(why, n, "its grid line has an unknown or repeated axis '%.*s'",
+                     (int)(eq - p) < 40 ? (int)(eq - p) : 40, p);
+            return -2;
+        }
+        memcpy(spec, eq + 3, sl);
+        spec[sl] = '\0';
+        char err[300];
+        const vf_status st = vf_axis_parse(spec, &s->axis[a], err, sizeof err);
+        free(spec);
+        if (st != VF_OK || s->axis[a].n != cnt) {
+            snprintf(why, n, "its grid line: axis %s: %s", vf_study_axis_name(a),
+                     st != VF_OK ? err : "the count does not match the values");
+            return -2;
+        }
+        s->axis_set[a] = 1;
+        p = end < z ? end + 2 : z;
+    }
+    return 0;
+}
+
+static int parse_line(vf_study *s, const char *a, const char *z, int *have_q, char *why,
+                      size_t n)
+{
+    const char *p = a, *ka, *kz, *va, *vz;
+    if (scan_lit(&p, z, "# vibroforce ") == 0) {
+        const char *v = p, *ve = z - 6; /* " sweep" */
+        if (ve < v || memcmp(ve, " sweep", 6) != 0)
+            return -1;
+        if ((size_t)(ve - v) != strlen(VF_VERSION) || memcmp(v, VF_VERSION, (size_t)(ve - v))) {
+            snprintf(why, n, "it was written by vibroforce %.*s and this is %s: rows computed by "
+                             "another version are not comparable",
+                     (int)(ve - v) < 40 ? (int)(ve - v) : 40, v, VF_VERSION);
+            return -2;
+        }
+        return 0;
+    }
+    if (scan_lit(&p, z, "# study: ") == 0) {
+        const char *q = NULL;
+        for (const char *c = p; c + 11 <= z; ++c)
+            if (memcmp(c, ", quantity ", 11) == 0)
+                q = c;
+        if (!q || (size_t)(q - p) >= sizeof s->name)
+            return -1;
+        memcpy(s->name, p, (size_t)(q - p));
+        s->name[q - p] = '\0';
+        char qt[32];
+        const size_t ql = (size_t)(z - (q + 11));
+        if (ql >= sizeof qt)
+            return -1;
+        memcpy(qt, q + 11, ql);
+        qt[ql] = '\0';
+        if (vf_quantity_parse(qt, &s->quantity))
+            return -1;
+        *have_q = 1;
+        return 0;
+    }
+    if (scan_lit(&p, z, "# grid: ") == 0) {
+        const char *semi = memchr(p, ';', (size_t)(z - p));
+        return semi ? set_grid(s, p, semi, why, n) : -1;
+    }
+    if (scan_lit(&p, z, "# model:") == 0) {
+        static const char tail[] = " (axes override these)";
+        const size_t tl = sizeof tail - 1;
+        if ((size_t)(z - p) < tl || memcmp(z - tl, tail, tl) != 0)
+            return -1;
+        z -= tl;
+        while (p < z)
+            if (next_pair(&p, z, &ka, &kz, &va, &vz) || set_model(&s->params, ka, kz, va, vz))
+                return -1;
+        return 0;
+    }
+    if (scan_lit(&p, z, "# solver:") == 0) {
+        while (p < z)
+            if (next_pair(&p, z, &ka, &kz, &va, &vz) || set_solver(&s->opts, ka, kz, va, vz))
+                return -1;
+        return 0;
+    }
+    if (scan_lit(&p, z, "# design:") == 0) {
+        while (p < z)
+            if (next_pair(&p, z, &ka, &kz, &va, &vz) || set_design(&s->design, ka, kz, va, vz))
+                return -1;
+        return 0;
+    }
+    if (scan_lit(&p, z, "# study_id: ") == 0 || *a != '#')
+        return 0; /* the id and the columns are checked by the regenerated header */
+    return -1;
+}
+
+int sweep_header_study(const sweep_header *h, vf_study *s, char *why, size_t n)
+{
+    memset(s, 0, sizeof *s);
+    vf_params_default(&s->params);
+    vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    int have_q = 0, line = 0;
+    for (const char *a = h->text; a < h->text + h->len;) {
+        const char *z = memchr(a, '\n', (size_t)(h->text + h->len - a));
+        if (!z)
+            z = h->text + h->len;
+        ++line;
+        const int r = parse_line(s, a, z, &have_q, why, n);
+        if (r == -1)
+            snprintf(why, n, "its header line %d is not one this vibroforce writes", line);
+        if (r)
+            return -1;
+        a = z + 1;
+    }
+    if (!have_q) {
+        snprintf(why, n, "its header has no study line");
+        return -1;
+    }
+    int bad;
+    char err[600];
+    if (vf_study_check(s, &bad, err, sizeof err) != VF_OK) {
+        snprintf(why, n, "its header describes a study this vibroforce refuses: %s", err);
+        return -1;
+    }
+    if (h->shard_n < 1 || h->shard_i < 1 || h->shard_i > h->shard_n || h->shard_n > s->chains) {
+        snprintf(why, n, "its shard line names shard %ld of %ld of a study of %ld chains",
+                 h->shard_i, h->shard_n, s->chains);
+        return -2;
+    }
+    size_t L;
+    char *mine = sweep_header_make(s, h->shard_i, h->shard_n, &L);
+    if (!mine) {
+        snprintf(why, n, "out of memory");
+        return -1;
+    }
+    /* the file's header with its shard line back in place */
+    const size_t sl = h->shard_line ? strlen(h->shard_line) : 0;
+    int r = 0;
+    if (L != h->len + sl) {
+        r = -2;
+    } else {
+        size_t cols = h->len - 1;
+        while (cols > 0 && h->text[cols - 1] != '\n')
+            --cols;
+        r = memcmp(mine, h->text, cols) || (sl && memcmp(mine + cols, h->shard_line, sl)) ||
+                    memcmp(mine + cols + sl, h->text + cols, h->len - cols)
+                ? -2
+                : 0;
+    }
+    if (r) {
+        int ln = 1;
+        for (size_t i = 0; i < L && i < h->len && mine[i] == h->text[i]; ++i)
+            ln += mine[i] == '\n';
+        snprintf(why, n, "its header line %d is not what its own study gives (a header changed "
+                         "after it was written, or a study id that does not belong to it)", ln);
+    }
+    free(mine);
+    return r;
 }

@@ -104,4 +104,10 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
                        unsigned long long study_id, long c0, long c1, long chain_length,
                        sweep_scan *sc, int *err);
 
+/* Rebuilds the study a header describes and checks that it is the one:
+ * its header regenerated (shard line included) is the same bytes, study id
+ * included. 0; -1 with why if the header cannot be read as one this
+ * version writes; -2 with why if it can but is not its study's own. */
+int sweep_header_study(const sweep_header *h, vf_study *s, char *why, size_t n);
+
 #endif
