@@ -29,3 +29,12 @@ test('cli', find_program('bash'),
 test('sweep', find_program('bash'),
   args: [files('sweep_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 600)
+
+# faults on demand (LD_PRELOAD) for the catalogue of bad input and faults
+fault_lib = shared_module('vffault', 'fault/fault.c',
+  include_directories: inc,
+  dependencies: [cc.find_library('dl', required: false), thread_dep])
+
+test('files', find_program('bash'),
+  args: [files('files_test.sh'), vibroforce_exe.full_path(), fault_lib.full_path()],
+  depends: [vibroforce_exe, fault_lib], timeout: 900)
