@@ -20,3 +20,22 @@ cli_sources = files(
 vibroforce_exe = executable('vibroforce', cli_sources,
   dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
   install: true)
+
+# libFuzzer targets, one per parser (fuzz/; run by .ci/fuzz.sh): only in a
+# clang build, and only built when asked for by name
+if cc.get_id() == 'clang'
+  fuzz_flags = ['-fsanitize=fuzzer']
+  fuzz_cli = files('cli_common.c', 'ini_file.c', 'out_file.c', 'design_opts.c', 'sweep_file.c')
+  fuzz_targets = {
+    'fuzz_ini': [],
+    'fuzz_grid': [],
+    'fuzz_csv': [],
+    'fuzz_study': files('cmd_sweep.c', '../../fuzz/stub_sweep_run.c'),
+  }
+  foreach name, extra : fuzz_targets
+    executable(name, files('../../fuzz/' + name + '.c') + fuzz_cli + extra,
+      c_args: fuzz_flags, link_args: fuzz_flags,
+      dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
+      build_by_default: false)
+  endforeach
+endif
