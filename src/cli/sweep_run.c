@@ -416,7 +416,7 @@ static long lock_owner(const struct stat *st)
 
 /* Opens and locks the partial file; 0 with *fd and *fresh (just created),
  * or the exit code after the message. */
-static int open_partial(const char *partial, const char *sums, int *fd, int *fresh)
+static int open_partial(const char *partial, int *fd, int *fresh)
 {
     for (int attempt = 0; attempt < 5; ++attempt) {
         *fresh = 0;
@@ -472,7 +472,7 @@ static int open_partial(const char *partial, const char *sums, int *fd, int *fre
         }
         close(f);
     }
-    cli_error_io("sweep: '%s' keeps being replaced (another run on '%s'?)", partial, sums);
+    cli_error_io("sweep: '%s' keeps being replaced (another run on the same output?)", partial);
     return EXIT_RUNTIME;
 }
 
@@ -535,7 +535,7 @@ static int run_file(const vf_study *s, const sweep_run_options *o, const char *t
     run_result r = {RUN_DONE, c1, 0, 0, 0};
     long start = c0;
     int complete = 0, start_fresh = 0;
-    if ((rc = open_partial(partial, sums, &fd, &fresh)) != 0)
+    if ((rc = open_partial(partial, &fd, &fresh)) != 0)
         goto out;
     if ((rc = open_sums(sums, fresh, &sfd)) != 0)
         goto out;
