@@ -80,7 +80,8 @@ static int open_part(part *p)
 static int copy_rows(part *p, FILE *f, unsigned long long *h)
 {
     const sweep_header *H = &p->h;
-    unsigned long long hp = sweep_file_seed(H->study_id);
+    sweep_sum k;
+    sweep_sum_init(&k, H->study_id, H->first_row, H->chain_length);
     const char *line;
     ssize_t l;
     char why[300];
@@ -97,8 +98,8 @@ static int copy_rows(part *p, FILE *f, unsigned long long *h)
             cli_error("merge: '%s': %s", p->path, why);
             return EXIT_BAD_INPUT;
         }
-        hp = sweep_hash(hp, line, (size_t)l);
-        *h = sweep_hash(*h, line, (size_t)l);
+        if (sweep_sum_row(&k, line, (size_t)l))
+            *h = sweep_file_add(*h, k.last);
         if (fwrite(line, 1, (size_t)l, f) != (size_t)l)
             return -1;
     }
@@ -111,7 +112,7 @@ static int copy_rows(part *p, FILE *f, unsigned long long *h)
                   l == 0 ? "no end line" : "something else than its end line", H->last_row);
         return EXIT_BAD_INPUT;
     }
-    if (a != H->first_row || b != H->last_row || he != hp) {
+    if (a != H->first_row || b != H->last_row || he != k.file) {
         cli_error("merge: '%s': its rows do not match its end line (rows %ld..%ld, checksum "
                   "%016llx): the file was changed after it was written",
                   p->path, a, b, he);

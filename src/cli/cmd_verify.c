@@ -167,7 +167,8 @@ int cmd_verify(int argc, char **argv)
     const long N = (sample < 0 || sample > R) ? R : sample;
     /* the chain of each sampled row is recomputed */
     long k = 0, next_chain = N > 0 ? first / L : -1;
-    unsigned long long hf = sweep_file_seed(h.study_id);
+    sweep_sum sum;
+    sweep_sum_init(&sum, h.study_id, first, L);
     long bad_rows = 0, differ = 0, recomputed = 0, chains = 0;
     const char *line;
     ssize_t l;
@@ -183,7 +184,7 @@ int cmd_verify(int argc, char **argv)
             if (bad_rows++ < 20)
                 printf("%s\n", why);
         }
-        hf = sweep_hash(hf, line, (size_t)l);
+        sweep_sum_row(&sum, line, (size_t)l);
         const long ci = idx / L;
         if (ci != next_chain)
             continue;
@@ -211,7 +212,7 @@ int cmd_verify(int argc, char **argv)
     const char *end_problem = NULL;
     if (l == 0 || sweep_end_parse(line, (size_t)l, &ea, &eb, &he) != 0)
         end_problem = "it has no end line after its last row (an unfinished or cut file)";
-    else if (ea != first || eb != last || he != hf)
+    else if (ea != first || eb != last || he != sum.file)
         end_problem = "its rows do not match the checksum of its end line (changed after they "
                       "were written)";
     else if ((l = sweep_getline(&r, &line)) != 0)

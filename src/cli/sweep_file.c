@@ -47,6 +47,32 @@ unsigned long long sweep_chain_seed(unsigned long long study_id, long chain)
     return hash_u64(hash_u64(FNV_OFFSET, study_id), (unsigned long long)chain);
 }
 
+unsigned long long sweep_file_add(unsigned long long h, unsigned long long chain_sum)
+{
+    return hash_u64(h, chain_sum);
+}
+
+void sweep_sum_init(sweep_sum *k, unsigned long long study_id, long first_row, long chain_length)
+{
+    k->id = study_id;
+    k->file = sweep_file_seed(study_id);
+    k->chain_length = chain_length;
+    k->row = first_row;
+    k->chain = sweep_chain_seed(study_id, first_row / chain_length);
+    k->last = 0;
+}
+
+int sweep_sum_row(sweep_sum *k, const char *row, size_t len)
+{
+    k->chain = sweep_hash(k->chain, row, len);
+    if (++k->row % k->chain_length != 0)
+        return 0;
+    k->last = k->chain;
+    k->file = sweep_file_add(k->file, k->chain);
+    k->chain = sweep_chain_seed(k->id, k->row / k->chain_length);
+    return 1;
+}
+
 size_t sweep_end_line(char *buf, size_t n, long first, long last, unsigned long long h)
 {
     const int w = snprintf(buf, n, SWEEP_END_PREFIX "rows %ld..%ld, checksum %016llx\n", first,
@@ -441,11 +467,11 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
     int fields = 1;
     for (size_t i = hl - 1; i > 0 && header[i - 1] != '\n'; --i)
         fields += header[i - 1] == ',';
-    unsigned long long hf = sc->h;
+    sweep_sum k;
+    sweep_sum_init(&k, study_id, c0 * chain_length, chain_length);
     long long off = sc->keep;
     char why[300];
     for (long c = c0; c < c1; ++c) {
-        unsigned long long hc = sweep_chain_seed(study_id, c);
         for (long j = 0; j < chain_length; ++j) {
             if ((l = sweep_getline(rows, &line)) < 0)
                 goto read_error;
@@ -458,8 +484,7 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
                 snprintf(sc->damage, sizeof sc->damage, "%s", why);
                 goto no_records;
             }
-            hc = sweep_hash(hc, line, (size_t)l);
-            hf = sweep_hash(hf, line, (size_t)l);
+            sweep_sum_row(&k, line, (size_t)l);
             off += l;
         }
         if (!sums)
@@ -470,7 +495,7 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
             *err = sums->err;
             return -1;
         }
-        snprintf(want, sizeof want, "%016llx\n", hc);
+        snprintf(want, sizeof want, "%016llx\n", k.last);
         if (g < SWEEP_SUM_RECORD) {
             /* killed between a chain's rows and its record: only the last
              * chain can be without one */
@@ -489,7 +514,7 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
         }
         sc->chains++;
         sc->keep = off;
-        sc->h = hf;
+        sc->h = k.file;
     }
     /* every chain is there: the end line, if written, is the last line */
     if ((l = sweep_getline(rows, &line)) < 0)
@@ -497,7 +522,7 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
     long a, b;
     unsigned long long he;
     if (l > 0 && sweep_end_parse(line, (size_t)l, &a, &b, &he) == 0 && a == c0 * chain_length &&
-        b == c1 * chain_length - 1 && he == hf) {
+        b == c1 * chain_length - 1 && he == k.file) {
         const char *rest;
         const ssize_t l2 = sweep_getline(rows, &rest);
         if (l2 < 0)
@@ -506,7 +531,7 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
             sc->complete = 1;
             sc->chains = c1 - c0;
             sc->keep = off;
-            sc->h = hf;
+            sc->h = k.file;
             return 0;
         }
     }

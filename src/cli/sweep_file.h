@@ -6,12 +6,15 @@
  * has a "# shard: " line before its column line), one row per point in
  * index order, and an end line
  *     # end: rows FIRST..LAST, checksum H
- * where H is the 64-bit FNV-1a of every row's bytes, seeded by the study
- * id: a changed, added or lost byte anywhere in the rows is seen. While a
- * sweep runs, "OUT.partial" holds the header and the finished chains, and
- * "OUT.partial.sums" one record "%016llx\n" per chain: the FNV-1a of that
- * chain's rows, seeded by the study id and the chain's number. --resume
- * keeps the chains whose records match and recomputes the rest. */
+ * A chain's checksum is the 64-bit FNV-1a of its rows' bytes seeded by the
+ * study id and the chain's number, and H is the FNV-1a of the checksums of
+ * the file's chains in order (8 bytes each, least significant first),
+ * seeded by the study id: a changed, added or lost byte anywhere in the
+ * rows is seen, and each byte is hashed once (by the worker that computed
+ * it). While a sweep runs, "OUT.partial" holds the header and the finished
+ * chains, and "OUT.partial.sums" one record "%016llx\n" per chain, its
+ * checksum. --resume keeps the chains whose records match and recomputes
+ * the rest. */
 #ifndef VIBROFORCE_SWEEP_FILE_H
 #define VIBROFORCE_SWEEP_FILE_H
 
@@ -28,6 +31,18 @@
 unsigned long long sweep_file_seed(unsigned long long study_id);
 unsigned long long sweep_chain_seed(unsigned long long study_id, long chain);
 unsigned long long sweep_hash(unsigned long long h, const void *p, size_t n);
+/* The file checksum h with one more chain's checksum. */
+unsigned long long sweep_file_add(unsigned long long h, unsigned long long chain_sum);
+
+/* The checksums of rows read in order, from a chain's first row on. */
+typedef struct sweep_sum {
+    unsigned long long id, file, chain, last; /* last: of the last chain done */
+    long chain_length, row;                   /* row: the next row's index */
+} sweep_sum;
+void sweep_sum_init(sweep_sum *k, unsigned long long study_id, long first_row, long chain_length);
+/* Adds the next row; 1 when it ends a chain (its checksum is then in
+ * k->last and in k->file), else 0. */
+int sweep_sum_row(sweep_sum *k, const char *row, size_t len);
 
 /* The end line into buf (n >= 96); returns its length. */
 size_t sweep_end_line(char *buf, size_t n, long first, long last, unsigned long long h);

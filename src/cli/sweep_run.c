@@ -71,10 +71,12 @@ typedef struct {
     vf_text text;
     long chain;
     int state;
+    unsigned long long sum; /* the chain's checksum (sweep_file.h) */
 } slot;
 
 typedef struct {
     const vf_study *s;
+    unsigned long long id;
     long c1, next_take, next_write;
     int stop, failed, running;
     long window;
@@ -102,6 +104,9 @@ static void *worker(void *arg)
         pthread_mutex_unlock(&P->m);
         sl->text.len = 0;
         const vf_status rc = vf_study_run_chain(P->s, c, ws, &sl->text);
+        /* hashed here, in parallel, so that the writer only writes */
+        if (rc == VF_OK)
+            sl->sum = sweep_hash(sweep_chain_seed(P->id, c), sl->text.data, sl->text.len);
         pthread_mutex_lock(&P->m);
         sl->state = rc == VF_OK ? SLOT_DONE : SLOT_FAILED;
         if (rc != VF_OK)
@@ -125,18 +130,17 @@ typedef struct {
     const char *failed;           /* the file that could not be written */
 } sink;
 
-static int sink_chain(sink *k, long c, const vf_text *t)
+static int sink_chain(sink *k, const slot *sl)
 {
-    if (cli_write_all(k->fd, t->data, t->len) != 0) {
+    if (cli_write_all(k->fd, sl->text.data, sl->text.len) != 0) {
         k->err = errno;
         k->failed = k->name;
         return -1;
     }
-    k->h = sweep_hash(k->h, t->data, t->len);
+    k->h = sweep_file_add(k->h, sl->sum);
     if (k->sums_fd >= 0) {
         char rec[SWEEP_SUM_RECORD + 1];
-        snprintf(rec, sizeof rec, "%016llx\n",
-                 sweep_hash(sweep_chain_seed(k->id, c), t->data, t->len));
+        snprintf(rec, sizeof rec, "%016llx\n", sl->sum);
         if (cli_write_all(k->sums_fd, rec, SWEEP_SUM_RECORD) != 0) {
             k->err = errno;
             k->failed = k->sums_name;
@@ -189,6 +193,7 @@ static void run_chains(const vf_study *s, long start, long c1, int threads, int 
         return;
     }
     P->s = s;
+    P->id = k->id;
     P->c1 = c1;
     P->next_take = P->next_write = start;
     pthread_mutex_init(&P->m, NULL);
@@ -233,7 +238,7 @@ static void run_chains(const vf_study *s, long start, long c1, int threads, int 
         if (sl->state == SLOT_DONE && sl->chain == P->next_write) {
             pthread_mutex_unlock(&P->m);
             /* written out now: a SIGKILL after this loses nothing of it */
-            const int w = sink_chain(k, P->next_write, &sl->text);
+            const int w = sink_chain(k, sl);
             pthread_mutex_lock(&P->m);
             sl->state = SLOT_FREE;
             ++P->next_write;
