@@ -44,7 +44,6 @@ lib_sources = files(
   'src/onset.c',
   'src/locomotion.c',
   'src/sim.c',
-  'src/atomic_file.c',
   'src/steady_eqs.c',
   'src/steady.c',
   'src/cycle.c',

@@ -53,7 +53,7 @@ printf '[platform]\nM = 0.12\nM = 0.13\n' >"$T/dup.ini"
 printf '[manipulator]\nk = 150\nb = 0.01\n[platform]\nomega = 1050\n' >"$T/good.ini"
 
 O=(--out "$T/out.csv" --cycles 20)
-expect 2 "cannot open params file '$T/nope.ini': No such file" -- simulate --params "$T/nope.ini" "${O[@]}"
+expect 1 "cannot open params file '$T/nope.ini': No such file" -- simulate --params "$T/nope.ini" "${O[@]}"
 expect 2 "abc.ini:3: .*mu.*'abc' is not a number" -- simulate --params "$T/abc.ini" "${O[@]}"
 expect 2 "huge.ini:3: .*mu.*out of range" -- simulate --params "$T/huge.ini" "${O[@]}"
 expect 2 "key.ini:3: unknown key 'foo' in section \[platform\]" -- simulate --params "$T/key.ini" "${O[@]}"
@@ -79,7 +79,7 @@ expect 2 "option '--k' needs a value" -- simulate "${O[@]}" --k
 expect 2 "--target: 'floor' is not one of wall, object, none" -- simulate --target floor "${O[@]}"
 expect 2 "--gap: must be >= 0 m" -- simulate --gap -1e-3 "${O[@]}"
 expect 2 "--cycles: '0' is outside" -- simulate --cycles 0 --out "$T/out.csv"
-expect 2 "cannot create output file '$T/missing/dir/x.csv'" -- simulate --k 150 --b 0.01 --omega 1050 --cycles 5 --tail-cycles 5 --out "$T/missing/dir/x.csv"
+expect 1 "cannot create '$T/missing/dir/x.csv'" -- simulate --k 150 --b 0.01 --omega 1050 --cycles 5 --tail-cycles 5 --out "$T/missing/dir/x.csv"
 expect 2 "unknown command 'simulat'" -- simulat
 expect 2 "unexpected argument 'extra'" -- onset extra
 
@@ -245,7 +245,7 @@ n=$((n + 1)); "$V" steady --k 300 --b 0.02 --omega 800 --mu-forward 0.3 --mu-bac
 expect_ok --help
 expect_ok --version
 grep -q "Ceres 2" "$T/stdout" || { echo "FAIL: --version"; fail=1; }
-for c in simulate onset locomotion steady kc omega flexure sweep design; do
+for c in simulate onset locomotion steady kc omega flexure sweep merge design verify; do
     expect_ok "$c" --help
     grep -q "^Usage: vibroforce $c" "$T/stdout" || { echo "FAIL: $c --help"; fail=1; }
 done

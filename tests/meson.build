@@ -40,3 +40,12 @@ test('property', executable('test_property', 'test_property.c',
 test('extreme', find_program('bash'),
   args: [files('extreme_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 600)
+
+# faults on demand (LD_PRELOAD) for the catalogue of bad input and faults
+fault_lib = shared_module('vffault', 'fault/fault.c',
+  include_directories: inc,
+  dependencies: [cc.find_library('dl', required: false), thread_dep])
+
+test('files', find_program('bash'),
+  args: [files('files_test.sh'), vibroforce_exe.full_path(), fault_lib.full_path()],
+  depends: [vibroforce_exe, fault_lib], timeout: 900)

@@ -4,10 +4,12 @@
  * a target mean force (eq 31). */
 #include <math.h>
 #include <stdio.h>
+#include <errno.h>
+#include <limits.h>
 #include <string.h>
 
-#include "../atomic_file.h"
 #include "cli.h"
+#include "out_file.h"
 #include "steady_out.h"
 #include "vibroforce/inverse.h"
 #include "vibroforce/kc_curve.h"
@@ -265,17 +267,27 @@ static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char 
         vf_steady_workspace_free(ws);
         return EXIT_BAD_INPUT;
     }
-    vf_atomic_file af;
-    char err[4200];
+    const char *out_arg = out_path; /* as given, for messages */
+    cli_out af;
+    memset(&af, 0, sizeof af);
+    char err[PATH_MAX + 200];
     FILE *f = stdout;
     if (out_path) {
-        if (vf_atomic_open(&af, out_path, err, sizeof err) != 0) {
-            cli_error("kc: --out: %s", err);
+        /* checked and opened before the trace, so that a bad --out costs nothing */
+        const int orc = cli_out_open(&af, out_path, err, sizeof err);
+        if (orc != 0) {
+            if (orc == EXIT_RUNTIME)
+                cli_error_io("kc: --out: %s", err);
+            else
+                cli_error("kc: --out: %s", err);
             vf_steady_workspace_free(ws);
-            return EXIT_BAD_INPUT;
+            return orc;
         }
         f = af.f;
+        if (af.t.kind == CLI_TARGET_STDOUT)
+            out_path = NULL; /* --out -: the summary goes to stderr */
     }
+    const int to_file = af.f != NULL;
     fprintf(f,
             "# vibroforce %s kc: k_c(%s) at %s = %.17g, traced by pseudo-arclength "
             "continuation from %.17g to %.17g%s\n"
@@ -305,24 +317,30 @@ static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char 
                                      lo, hi, curve_row, &co);
     vf_steady_workspace_free(ws);
     if (st == VF_ERR_INVALID_INPUT || st == VF_ERR_LIFTOFF) {
-        if (out_path)
-            vf_atomic_abort(&af);
+        cli_out_abort(&af);
         cli_error("--%s: %s (%s)", r->flag, vf_status_message(st), vf_status_str(st));
         return EXIT_BAD_INPUT;
     }
+    if (st == VF_ERR_INTERRUPTED) {
+        /* only curve_row stops the trace: a write failed */
+        const int e = errno;
+        cli_error_io("kc: writing the curve to '%s' failed: %s", out_arg ? out_arg : "stdout",
+                     e ? strerror(e) : "write error");
+        cli_out_abort(&af);
+        return EXIT_RUNTIME;
+    }
     if (co.n == 0) {
         /* no curve at all: no file */
-        if (out_path)
-            vf_atomic_abort(&af);
+        cli_out_abort(&af);
         cli_error("kc: no k_c curve over %s: %s (%s)", r->text, vf_status_message(st),
                   vf_status_str(st));
         return cli_exit_for(st);
     }
-    if (out_path && vf_atomic_commit(&af, err, sizeof err) != 0) {
-        cli_error("kc: %s", err);
+    if (to_file && cli_out_commit(&af, err, sizeof err) != 0) {
+        cli_error_io("kc: %s", err);
         return EXIT_RUNTIME;
-    } else if (!out_path && (fflush(stdout) != 0 || ferror(stdout))) {
-        cli_error("kc: writing the curve to stdout failed");
+    } else if (!to_file && (fflush(stdout) != 0 || ferror(stdout))) {
+        cli_error_io("kc: writing the curve to stdout failed: %s", strerror(errno));
         return EXIT_RUNTIME;
     }
     FILE *s = out_path ? stdout : stderr;
@@ -414,7 +432,7 @@ int cmd_kc(int argc, char **argv)
                 cli_error("--out: empty path");
                 return EXIT_BAD_INPUT;
             }
-            out_path = strcmp(optarg, "-") == 0 ? NULL : optarg;
+            out_path = optarg;
             continue;
         }
         return EXIT_BAD_INPUT;

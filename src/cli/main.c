@@ -1,8 +1,10 @@
 /* main.c - the vibroforce command: dispatches to one subcommand per design
  * question (simulate, onset, steady, kc, omega, flexure, sweep, merge,
- * design). Library calls never print; the commands decide what to print
- * and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
- * status, 1 an I/O failure). */
+ * design, verify). Library calls never print; the commands decide what to
+ * print and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
+ * status, 1 an I/O failure); cli_finish makes the code of an I/O failure 1
+ * wherever it was found and gives --json its error object. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -25,6 +27,7 @@ static const command commands[] = {
     {"sweep", cmd_sweep, "(k, omega, b) studies to CSV: threads, resume, shards"},
     {"merge", cmd_merge, "join the shards of one study into the single-run file"},
     {"design", cmd_design, "inverse design with NLopt under force/ripple/stress limits"},
+    {"verify", cmd_verify, "check a sweep file's rows and recompute a sample of them"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];
 
@@ -39,8 +42,10 @@ static void usage(FILE *f)
         fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
     fputs("\n  vibroforce COMMAND --help   options of one command\n"
           "  vibroforce --version        versions of vibroforce and its libraries\n\n"
-          "Exit status: 0 ok, 1 I/O failure, 2 bad input, 3 a computed result\n"
-          "whose status is not ok (not converged, not physical, ...).\n",
+          "Exit status: 0 ok, 1 I/O failure (or out of memory), 2 bad input, 3 a\n"
+          "computed result whose status is not ok (not converged, not physical, ...)\n"
+          "or a file that does not verify, 130 / 143 a sweep interrupted by SIGINT /\n"
+          "SIGTERM. With --json a failure also prints {\"status\": ..., \"message\": ...}.\n",
           f);
 }
 
@@ -58,9 +63,16 @@ int main(int argc, char **argv)
         cli_print_version(stdout);
         return 0;
     }
+    /* a file size limit (ulimit -f) is a write error to report, not a
+     * signal that kills the run without a word */
+    signal(SIGXFSZ, SIG_IGN);
+    int json = 0;
+    for (int i = 2; i < argc && strcmp(argv[i], "--") != 0; ++i)
+        if (strcmp(argv[i], "--json") == 0)
+            json = 1;
     for (int i = 0; i < ncommands; ++i)
         if (strcmp(argv[1], commands[i].name) == 0)
-            return commands[i].run(argc - 1, argv + 1);
+            return cli_finish(commands[i].run(argc - 1, argv + 1), json);
     cli_error("unknown command '%s' (see vibroforce --help)", argv[1]);
     return EXIT_BAD_INPUT;
 }
