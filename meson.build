@@ -53,12 +53,15 @@ lib_sources = files(
   'src/grid.c',
   'src/study.c',
   'src/design.c',
+  'src/fit.c',
+  'src/fit_trace.c',
 )
 
 solver_sources = files(
   'solvers/version.cc',
   'solvers/ceres_lsq.cc',
   'solvers/nlopt_opt.c',
+  'solvers/ceres_fit.cc',
 )
 
 libvibroforce = library('vibroforce',

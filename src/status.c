@@ -35,6 +35,9 @@ static const status_row rows[] = {
     {VF_ERR_NO_PERMISSIBLE_K, "no_permissible_k", "no stiffness keeps the manipulator attached at this speed"},
     {VF_ERR_INFEASIBLE, "infeasible", "no design meets every constraint"},
     {VF_ERR_NO_LOCOMOTION, "no_locomotion", "net locomotion would need a speed at or above lift-off"},
+    {VF_ERR_UNIDENTIFIABLE, "unidentifiable", "the data cannot determine a combination of the fitted parameters (rank-deficient Jacobian)"},
+    {VF_ERR_FIT_START, "start_not_certified", "a run has no certified steady push at the starting parameters: the fit cannot start from them"},
+    {VF_ERR_FIT_NOT_CERTIFIED, "not_certified", "at the fitted parameters a run's cycle is not certified"},
     {VF_ERR_EVENT_LIMIT, "event_limit", "too many mode switches in one cycle (chattering)"},
     {VF_ERR_INTERRUPTED, "interrupted", "stopped by the caller"},
 };

@@ -9,7 +9,7 @@ ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
 test_deps = [vibroforce_dep, cmocka_dep, m_dep]
 test_env = ['CMOCKA_MESSAGE_OUTPUT=stdout']
 
-foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'grid', 'design']
+foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'grid', 'design', 'fit']
   exe = executable('test_' + t, 'test_' + t + '.c',
     include_directories: [inc, include_directories('.')],
     link_with: ref_lib,

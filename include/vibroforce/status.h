@@ -46,6 +46,12 @@ typedef enum vf_status {
     VF_ERR_NO_PERMISSIBLE_K = -22,  /* no stiffness keeps the manipulator attached */
     VF_ERR_INFEASIBLE = -23,        /* a design problem has no point meeting every constraint */
     VF_ERR_NO_LOCOMOTION = -24,     /* net locomotion would need a speed at or above lift-off */
+    VF_ERR_UNIDENTIFIABLE = -25,    /* a fit: the data cannot determine a combination of the
+                                       fitted parameters (rank-deficient Jacobian) */
+    VF_ERR_FIT_START = -26,         /* a fit: a run has no certified steady push (or k_c) at
+                                       the starting parameters, so it cannot be started */
+    VF_ERR_FIT_NOT_CERTIFIED = -27, /* a fit: at the fitted parameters a run's cycle (or k_c)
+                                       is not certified */
 
     /* simulation */
     VF_ERR_EVENT_LIMIT = -30,     /* too many mode switches in one cycle (chattering) */

@@ -1,0 +1,241 @@
+/* fit_trace.c - a raw force log at a known motor speed reduced to the
+ * per-run numbers of the fit (fit.h, vf_trace_analyze; docs/model.md
+ * section 11): the steady part, cut into actuation cycles of 2 pi / omega,
+ * per-cycle mean (the period mean of eq 29, by the trapezoid rule), min
+ * and max with their spread, and the cycle-averaged waveform whose min and
+ * max are not biased by the sensor noise.
+ */
+#include "vibroforce/fit.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+void vf_trace_options_default(vf_trace_options *o)
+{
+    o->min_cycles = 20;
+    o->max_truncation = 0.5;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* median of x[0..n-1] (sorts a copy in w) */
+static double median(const double *x, long n, double *w)
+{
+    memcpy(w, x, sizeof(double) * (size_t)n);
+    qsort(w, (size_t)n, sizeof *w, cmp_double);
+    return n % 2 ? w[n / 2] : 0.5 * (w[n / 2 - 1] + w[n / 2]);
+}
+
+static void mean_sd(const double *x, long n, double *mean, double *sd)
+{
+    double s = 0.0;
+    for (long i = 0; i < n; ++i)
+        s += x[i];
+    const double m = s / (double)n;
+    double q = 0.0;
+    for (long i = 0; i < n; ++i)
+        q += (x[i] - m) * (x[i] - m);
+    *mean = m;
+    *sd = n > 1 ? sqrt(q / (double)(n - 1)) : NAN;
+}
+
+/* the force at time t by linear interpolation between samples i and i + 1 */
+static double interp(const double *t, const double *f, long i, double tt)
+{
+    const double a = (tt - t[i]) / (t[i + 1] - t[i]);
+    return f[i] + a * (f[i + 1] - f[i]);
+}
+
+vf_status vf_trace_analyze(const double *t, const double *f, long n, double omega,
+                           const vf_trace_options *o, vf_trace_stats *out, char *msg, size_t mn)
+{
+    memset(out, 0, sizeof *out);
+    out->samples = n;
+    if (!(omega > 0.0) || !isfinite(omega)) {
+        vf_msg(msg, mn, "the motor speed must be > 0 rad/s, got %g", omega);
+        return VF_ERR_INVALID_INPUT;
+    }
+    if (n < 2) {
+        vf_msg(msg, mn, "%ld sample%s: a trace needs many cycles of samples", n, n == 1 ? "" : "s");
+        return VF_ERR_INVALID_INPUT;
+    }
+    for (long i = 0; i < n; ++i) {
+        if (!isfinite(t[i]) || !isfinite(f[i])) {
+            vf_msg(msg, mn, "sample %ld: time and force must be finite numbers", i + 1);
+            return VF_ERR_INVALID_INPUT;
+        }
+        if (i && !(t[i] > t[i - 1])) {
+            vf_msg(msg, mn,
+                   "sample %ld: time %.17g s is not after the previous sample's %.17g s (time "
+                   "must increase)",
+                   i + 1, t[i], t[i - 1]);
+            return VF_ERR_INVALID_INPUT;
+        }
+    }
+    const double T = VF_TWO_PI / omega, t0 = t[0];
+    const long ncyc = (long)floor((t[n - 1] - t0) / T);
+    double *w = malloc(sizeof(double) * (size_t)(n > 3 * ncyc ? n : 3 * ncyc + 1));
+    double *cm = malloc(sizeof(double) * (size_t)(3 * (ncyc + 1)));
+    if (!w || !cm) {
+        free(w);
+        free(cm);
+        return VF_ERR_NO_MEMORY;
+    }
+    /* the sample rate: the median step */
+    {
+        double *d = malloc(sizeof(double) * (size_t)(n - 1));
+        if (!d) {
+            free(w);
+            free(cm);
+            return VF_ERR_NO_MEMORY;
+        }
+        for (long i = 1; i < n; ++i)
+            d[i - 1] = t[i] - t[i - 1];
+        out->sample_rate_hz = 1.0 / median(d, n - 1, w);
+        free(d);
+    }
+    const double spc = T * out->sample_rate_hz;
+    out->cycles_total = ncyc;
+    if (spc < 8.0) {
+        vf_msg(msg, mn,
+               "%.3g samples per actuation cycle (%.6g Hz at %g rad/s): at least 8 are needed "
+               "to see the cycle",
+               spc, out->sample_rate_hz, omega);
+        free(w);
+        free(cm);
+        return VF_ERR_INVALID_INPUT;
+    }
+    double *cmean = cm, *cmin = cm + ncyc + 1, *cmax = cm + 2 * (ncyc + 1);
+    /* each cycle [t0 + j T, t0 + (j + 1) T]: trapezoid mean, min, max */
+    long i = 0;
+    for (long j = 0; j < ncyc; ++j) {
+        const double a = t0 + (double)j * T, b = a + T;
+        while (i + 1 < n && t[i + 1] <= a)
+            ++i;
+        double ta = a, fa = interp(t, f, i, a), integral = 0.0, lo = fa, hi = fa;
+        long k = i + 1;
+        for (; k < n && t[k] < b; ++k) {
+            integral += 0.5 * (fa + f[k]) * (t[k] - ta);
+            ta = t[k];
+            fa = f[k];
+            lo = fmin(lo, fa);
+            hi = fmax(hi, fa);
+        }
+        const double fb = k < n ? interp(t, f, k - 1, b) : f[n - 1];
+        integral += 0.5 * (fa + fb) * (b - ta);
+        lo = fmin(lo, fb);
+        hi = fmax(hi, fb);
+        cmean[j] = integral / T;
+        cmin[j] = lo;
+        cmax[j] = hi;
+    }
+    /* the steady part: the truncation d <= max_truncation ncyc that
+     * minimises the standard error of the mean of the cycles after it,
+     * MSER(d) = sum_{j >= d} (m_j - mean_d)^2 / (ncyc - d)^2 (White's
+     * marginal standard error rule): a transient left in would add its
+     * spread, one cut too late only loses cycles */
+    if (ncyc < 2) {
+        vf_msg(msg, mn, "%ld whole actuation cycle%s in the trace: at least %ld are needed", ncyc,
+               ncyc == 1 ? "" : "s", o->min_cycles);
+        free(w);
+        free(cm);
+        return VF_ERR_INVALID_INPUT;
+    }
+    long start = 0;
+    {
+        const long dmax = (long)(o->max_truncation * (double)ncyc);
+        double s1 = 0.0, s2 = 0.0, best = INFINITY;
+        /* suffix sums, from the end */
+        for (long j = ncyc - 1; j >= 0; --j) {
+            s1 += cmean[j];
+            s2 += cmean[j] * cmean[j];
+            const double m = (double)(ncyc - j);
+            if (j > dmax || m < 2.0)
+                continue;
+            const double ss = fmax(0.0, s2 - s1 * s1 / m);
+            const double mser = ss / (m * m);
+            if (mser <= best) {
+                best = mser;
+                start = j;
+            }
+        }
+    }
+    const long used = ncyc - start;
+    out->cycles_used = used;
+    out->t_steady_s = t0 + (double)start * T;
+    if (used < o->min_cycles) {
+        vf_msg(msg, mn,
+               "%ld steady actuation cycle%s of %ld (from t = %.6g s): at least %ld are needed",
+               used, used == 1 ? "" : "s", ncyc, out->t_steady_s, o->min_cycles);
+        free(w);
+        free(cm);
+        return VF_ERR_INVALID_INPUT;
+    }
+    mean_sd(cmean + start, used, &out->cycle_mean_n, &out->cycle_mean_sd_n);
+    mean_sd(cmin + start, used, &out->cycle_min_n, &out->cycle_min_sd_n);
+    mean_sd(cmax + start, used, &out->cycle_max_n, &out->cycle_max_sd_n);
+    out->mean_n = out->cycle_mean_n;
+    out->mean_se_n = out->cycle_mean_sd_n / sqrt((double)used);
+    /* the waveform: the steady samples folded on the motor angle */
+    int B = (int)floor(spc);
+    B = B < 8 ? 8 : (B > 512 ? 512 : B);
+    out->bins = B;
+    double sum[512], sq[512];
+    long cnt[512];
+    memset(sum, 0, sizeof sum);
+    memset(sq, 0, sizeof sq);
+    memset(cnt, 0, sizeof cnt);
+    const double t_end = t0 + (double)ncyc * T;
+    for (long k = 0; k < n; ++k) {
+        if (t[k] < out->t_steady_s || t[k] >= t_end)
+            continue;
+        double ph = (t[k] - out->t_steady_s) / T;
+        ph -= floor(ph);
+        int bi = (int)(ph * B);
+        bi = bi < 0 ? 0 : (bi >= B ? B - 1 : bi);
+        sum[bi] += f[k];
+        sq[bi] += f[k] * f[k];
+        ++cnt[bi];
+    }
+    double pooled = 0.0;
+    long dof = 0;
+    int imin = -1, imax = -1;
+    double wmin = INFINITY, wmax = -INFINITY;
+    for (int b = 0; b < B; ++b) {
+        if (cnt[b] < 2)
+            continue;
+        const double m = sum[b] / (double)cnt[b];
+        pooled += fmax(0.0, sq[b] - (double)cnt[b] * m * m);
+        dof += cnt[b] - 1;
+        if (m < wmin) {
+            wmin = m;
+            imin = b;
+        }
+        if (m > wmax) {
+            wmax = m;
+            imax = b;
+        }
+    }
+    if (imin < 0 || dof < 1) {
+        vf_msg(msg, mn, "too few samples in the steady part to fold them on the cycle");
+        free(w);
+        free(cm);
+        return VF_ERR_INVALID_INPUT;
+    }
+    out->noise_sd_n = sqrt(pooled / (double)dof);
+    /* the standard error of a bin's mean from the pooled scatter */
+    out->wave_min_n = wmin;
+    out->wave_min_se_n = out->noise_sd_n / sqrt((double)cnt[imin]);
+    out->wave_max_n = wmax;
+    out->wave_max_se_n = out->noise_sd_n / sqrt((double)cnt[imax]);
+    free(w);
+    free(cm);
+    return VF_OK;
+}
