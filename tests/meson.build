@@ -40,3 +40,8 @@ test('property', executable('test_property', 'test_property.c',
 test('extreme', find_program('bash'),
   args: [files('extreme_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 600)
+
+# vibroforce fit from the command line: bad input, outputs, traces
+test('fit_cli', find_program('bash'),
+  args: [files('fit_cli_test.sh'), vibroforce_exe.full_path()],
+  depends: vibroforce_exe, timeout: 300)

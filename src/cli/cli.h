@@ -190,5 +190,6 @@ int cmd_flexure(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
 int cmd_design(int argc, char **argv);
+int cmd_fit(int argc, char **argv);
 
 #endif

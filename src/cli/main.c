@@ -1,6 +1,6 @@
 /* main.c - the vibroforce command: dispatches to one subcommand per design
  * question (simulate, onset, steady, kc, omega, flexure, sweep, merge,
- * design). Library calls never print; the commands decide what to print
+ * design, fit). Library calls never print; the commands decide what to print
  * and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
  * status, 1 an I/O failure). */
 #include <stdio.h>
@@ -25,6 +25,7 @@ static const command commands[] = {
     {"sweep", cmd_sweep, "(k, omega, b) studies to CSV: threads, resume, shards"},
     {"merge", cmd_merge, "join the shards of one study into the single-run file"},
     {"design", cmd_design, "inverse design with NLopt under force/ripple/stress limits"},
+    {"fit", cmd_fit, "calibrate friction, m r, k, b to measured forces, with uncertainty"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];
 

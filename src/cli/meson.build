@@ -13,6 +13,7 @@ cli_sources = files(
   'cmd_merge.c',
   'cmd_design.c',
   'design_opts.c',
+  'cmd_fit.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,

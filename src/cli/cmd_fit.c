@@ -1,0 +1,1101 @@
+/* cmd_fit.c - `vibroforce fit`: calibration of the model from measured runs
+ * (fit.h; docs/model.md section 11). Reads a run table (--data) and raw
+ * force logs (--trace), fits the chosen parameters with their uncertainty
+ * and certifies every run at the fitted parameters; prints text or JSON,
+ * writes the fitted model as a params file (--out) and the
+ * measured-versus-predicted figure (--plot). Every output file is written
+ * under a temporary name in its folder and renamed into place. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "../../solvers/solvers.h"
+#include "cli.h"
+#include "vibroforce/fit.h"
+
+static const char help[] =
+    "Usage: vibroforce fit --fit NAME[:LO:HI],... --data FILE [OPTION]...\n"
+    "       vibroforce fit --fit NAME,... --trace LOG --omega W [--k K --b B]... [OPTION]...\n"
+    "Calibrate the model to measured forces: the fitted parameters and every run's\n"
+    "cycle (eqs 22-27, or the conditions of its cycle shape) as one sparse\n"
+    "least-squares problem (Ceres, SPARSE_SCHUR on SuiteSparse), standard errors\n"
+    "and correlations from ceres::Covariance, and every run certified again at the\n"
+    "fitted parameters. Start values and the parameters not fitted come from\n"
+    "--params and the model flags.\n\n"
+    "      --fit LIST         parameters to fit, comma-separated, each NAME or\n"
+    "                         NAME:LO:HI: M, m, r, g, k, b, mu-static-forward,\n"
+    "                         mu-kinetic-forward, mu-static-backward,\n"
+    "                         mu-kinetic-backward, or a shorthand fitting one value\n"
+    "                         shared by the coefficients it names: mu (all),\n"
+    "                         mu-forward, mu-backward, mu-static, mu-kinetic.\n"
+    "                         k and b fitted are one manipulator for all runs\n"
+    "      --data FILE        CSV, one row per run (SI units): omega_rad_s, and\n"
+    "                         force_mean_n or k_c_n_per_m; optional k_n_per_m,\n"
+    "                         b_n_s_per_m, object_mass_kg, force_min_n,\n"
+    "                         force_max_n, force_mean_sd_n, force_min_sd_n,\n"
+    "                         force_max_sd_n, k_c_sd_n_per_m. An empty cell of an\n"
+    "                         optional column: not measured. Lines starting with #\n"
+    "                         are comments. Give an sd for every value or for none\n"
+    "                         (then the covariance is scaled by chi2 / dof)\n"
+    "      --trace FILE       a force log, CSV t_s,force_n: its steady part is cut\n"
+    "                         into cycles and reduced to one run; the --omega (required),\n"
+    "                         --k and --b after it are that run's (before any --trace,\n"
+    "                         --k and --b are the shared manipulator)\n"
+    "      --out FILE         write the fitted model as a params file (status ok only)\n"
+    "      --plot DIR         measured against predicted: DIR/fit_runs.csv and\n"
+    "                         DIR/fit_measured_vs_predicted.png, .svg (gnuplot)\n"
+    "      --threads N        Ceres threads (default 1)\n"
+    "      --max-iterations N Levenberg-Marquardt iterations (default 100)\n"
+    "      --max-condition X  identifiability limit on the condition index (1000)\n"
+    "      --linear-solver S  sparse_schur (default), sparse_normal_cholesky, dense_qr\n\n";
+
+enum {
+    OPT_FIT = OPT_COMMAND_FIRST,
+    OPT_DATA,
+    OPT_TRACE,
+    OPT_OUT,
+    OPT_PLOT,
+    OPT_THREADS,
+    OPT_MAXIT,
+    OPT_MAXCOND,
+    OPT_SOLVER
+};
+
+/* ---- runs and where they came from ----------------------------------------- */
+
+typedef struct {
+    vf_fit_run *run;
+    char (*origin)[320];   /* "runs.csv:4", "trace log.csv" */
+    vf_trace_stats *trace; /* per run; samples == 0 if not a trace */
+    long n, cap;
+} run_list;
+
+static vf_fit_run *add_run(run_list *l, const char *origin)
+{
+    if (l->n == l->cap) {
+        const long cap = l->cap ? 2 * l->cap : 64;
+        vf_fit_run *r = realloc(l->run, sizeof *r * (size_t)cap);
+        if (r)
+            l->run = r;
+        char(*o)[320] = realloc(l->origin, sizeof *o * (size_t)cap);
+        if (o)
+            l->origin = o;
+        vf_trace_stats *t = realloc(l->trace, sizeof *t * (size_t)cap);
+        if (t)
+            l->trace = t;
+        if (!r || !o || !t)
+            return NULL;
+        l->cap = cap;
+    }
+    vf_fit_run *r = &l->run[l->n];
+    vf_fit_run_clear(r);
+    snprintf(l->origin[l->n], sizeof l->origin[0], "%s", origin);
+    memset(&l->trace[l->n], 0, sizeof l->trace[0]);
+    ++l->n;
+    return r;
+}
+
+/* ---- CSV --------------------------------------------------------------------- */
+
+#define MAX_COLS 32
+
+/* splits line into trimmed cells in place; returns the count, -1 if too many */
+static int split(char *line, char **cell)
+{
+    int n = 0;
+    char *s = line;
+    for (;;) {
+        if (n == MAX_COLS)
+            return -1;
+        char *e = strchr(s, ',');
+        if (e)
+            *e = '\0';
+        while (*s == ' ' || *s == '\t')
+            ++s;
+        char *z = s + strlen(s);
+        while (z > s && (z[-1] == ' ' || z[-1] == '\t' || z[-1] == '\r' || z[-1] == '\n'))
+            *--z = '\0';
+        cell[n++] = s;
+        if (!e)
+            return n;
+        s = e + 1;
+    }
+}
+
+/* the next line that is not blank or a comment; 0 at the end */
+static int next_line(FILE *f, char *buf, size_t n, long *lineno)
+{
+    while (fgets(buf, (int)n, f)) {
+        ++*lineno;
+        const char *s = buf;
+        while (*s == ' ' || *s == '\t' || *s == '\r' || *s == '\n')
+            ++s;
+        if (*s && *s != '#')
+            return 1;
+    }
+    return 0;
+}
+
+enum { C_OMEGA, C_K, C_B, C_MO, C_VAL, C_SD = C_VAL + VF_FIT_NQ, C_NROLES = C_SD + VF_FIT_NQ };
+
+static const char *const data_cols[C_NROLES] = {
+    "omega_rad_s",    "k_n_per_m",      "b_n_s_per_m",     "object_mass_kg",
+    "force_mean_n",   "force_min_n",    "force_max_n",     "k_c_n_per_m",
+    "force_mean_sd_n", "force_min_sd_n", "force_max_sd_n", "k_c_sd_n_per_m"};
+
+static const char known_data_cols[] =
+    "omega_rad_s, k_n_per_m, b_n_s_per_m, object_mass_kg, force_mean_n, force_min_n, "
+    "force_max_n, force_mean_sd_n, force_min_sd_n, force_max_sd_n, k_c_n_per_m, "
+    "k_c_sd_n_per_m; SI units";
+
+/* reads a run table; 0, -1 bad input, -2 I/O (after printing the error) */
+static int read_data(const char *path, run_list *l)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        cli_error("--data: cannot open '%s': %s", path, strerror(errno));
+        return -1;
+    }
+    char line[4096];
+    long ln = 0;
+    int role[MAX_COLS], ncol, rc = -1;
+    char *cell[MAX_COLS];
+    if (!next_line(f, line, sizeof line, &ln)) {
+        cli_error("%s: empty: a header line and one row per run are needed", path);
+        goto done;
+    }
+    ncol = split(line, cell);
+    if (ncol < 0) {
+        cli_error("%s:%ld: more than %d columns", path, ln, MAX_COLS);
+        goto done;
+    }
+    int col_of[C_NROLES];
+    for (int r = 0; r < C_NROLES; ++r)
+        col_of[r] = -1;
+    for (int c = 0; c < ncol; ++c) {
+        role[c] = -1;
+        for (int r = 0; r < C_NROLES; ++r)
+            if (strcmp(cell[c], data_cols[r]) == 0)
+                role[c] = r;
+        if (role[c] < 0) {
+            cli_error("%s:%ld: column %d: unknown column '%s' (known: %s)", path, ln, c + 1,
+                      cell[c], known_data_cols);
+            goto done;
+        }
+        if (col_of[role[c]] >= 0) {
+            cli_error("%s:%ld: column %d: '%s' given twice", path, ln, c + 1, cell[c]);
+            goto done;
+        }
+        col_of[role[c]] = c;
+    }
+    if (col_of[C_OMEGA] < 0) {
+        cli_error("%s:%ld: missing column omega_rad_s", path, ln);
+        goto done;
+    }
+    if (col_of[C_VAL + VF_FIT_MEAN] < 0 && col_of[C_VAL + VF_FIT_KC] < 0) {
+        cli_error("%s:%ld: missing column force_mean_n (or k_c_n_per_m for critical stiffness "
+                  "observations)",
+                  path, ln);
+        goto done;
+    }
+    for (int q = 0; q < VF_FIT_NQ; ++q)
+        if (col_of[C_SD + q] >= 0 && col_of[C_VAL + q] < 0) {
+            cli_error("%s:%ld: column %s without column %s", path, ln, data_cols[C_SD + q],
+                      data_cols[C_VAL + q]);
+            goto done;
+        }
+    long rows = 0;
+    while (next_line(f, line, sizeof line, &ln)) {
+        const int n = split(line, cell);
+        if (n != ncol) {
+            cli_error("%s:%ld: %d cells, the header has %d", path, ln, n < 0 ? MAX_COLS : n, ncol);
+            goto done;
+        }
+        char origin[320];
+        snprintf(origin, sizeof origin, "%.300s:%ld", path, ln);
+        vf_fit_run *r = add_run(l, origin);
+        if (!r) {
+            cli_error("out of memory reading %s", path);
+            goto done;
+        }
+        double v[C_NROLES];
+        for (int k = 0; k < C_NROLES; ++k)
+            v[k] = NAN;
+        for (int c = 0; c < ncol; ++c) {
+            if (!cell[c][0]) {
+                if (role[c] == C_OMEGA) {
+                    cli_error("%s:%ld: column %d (omega_rad_s): empty", path, ln, c + 1);
+                    goto done;
+                }
+                continue; /* not measured / not given */
+            }
+            char why[300];
+            if (cli_parse_double(cell[c], &v[role[c]], why, sizeof why) != 0) {
+                cli_error("%s:%ld: column %d (%s): %s", path, ln, c + 1, data_cols[role[c]], why);
+                goto done;
+            }
+            const double x = v[role[c]];
+            const int positive = role[c] == C_OMEGA || role[c] == C_K || role[c] >= C_SD ||
+                                 role[c] == C_VAL + VF_FIT_KC || role[c] == C_VAL + VF_FIT_MEAN;
+            if (positive && !(x > 0.0)) {
+                cli_error("%s:%ld: column %d (%s): %s must be > 0, got %s", path, ln, c + 1,
+                          data_cols[role[c]], role[c] >= C_SD ? "an sd" : "the value", cell[c]);
+                goto done;
+            }
+            if (!positive && !(x >= 0.0)) {
+                cli_error("%s:%ld: column %d (%s): must be >= 0, got %s", path, ln, c + 1,
+                          data_cols[role[c]], cell[c]);
+                goto done;
+            }
+        }
+        r->omega_rad_s = v[C_OMEGA];
+        r->k_n_per_m = v[C_K];
+        r->b_n_s_per_m = v[C_B];
+        r->object_mass_kg = v[C_MO];
+        for (int q = 0; q < VF_FIT_NQ; ++q) {
+            r->value[q] = v[C_VAL + q];
+            r->sd[q] = v[C_SD + q];
+            if (isnan(r->value[q]) && !isnan(r->sd[q])) {
+                cli_error("%s:%ld: %s without %s", path, ln, data_cols[C_SD + q],
+                          data_cols[C_VAL + q]);
+                goto done;
+            }
+        }
+        const int has_f = !isnan(r->value[VF_FIT_MEAN]), has_kc = !isnan(r->value[VF_FIT_KC]);
+        if (has_f == has_kc) {
+            cli_error("%s:%ld: a run gives force_mean_n (a push) or k_c_n_per_m (a critical "
+                      "stiffness), %s",
+                      path, ln, has_f ? "not both" : "and this one gives neither");
+            goto done;
+        }
+        if (has_kc) {
+            r->kind = VF_FIT_RUN_KC;
+            if (!isnan(r->value[VF_FIT_MIN]) || !isnan(r->value[VF_FIT_MAX])) {
+                cli_error("%s:%ld: a k_c observation has no force_min_n / force_max_n", path, ln);
+                goto done;
+            }
+        }
+        if (vf_fit_run_detached(r)) {
+            cli_error("%s:%ld: the measured minimum force %g N is indistinguishable from 0 (%s): "
+                      "the manipulator lets go or pushes in impacts, which no steady push "
+                      "describes; the run is refused (remove it)",
+                      path, ln, r->value[VF_FIT_MIN],
+                      isnan(r->sd[VF_FIT_MIN]) ? "below 1 % of the mean" : "within 3 sd of 0");
+            goto done;
+        }
+        ++rows;
+    }
+    if (ferror(f)) {
+        cli_error("%s: read error", path);
+        rc = -2;
+        goto done;
+    }
+    if (!rows) {
+        cli_error("%s: no runs after the header", path);
+        goto done;
+    }
+    rc = 0;
+done:
+    fclose(f);
+    return rc;
+}
+
+typedef struct {
+    const char *path;
+    double omega, k, b;
+} trace_spec;
+
+/* reads a force log and reduces it to one run; 0, -1 bad input, -2 I/O */
+static int read_trace(const trace_spec *ts, run_list *l, int *json)
+{
+    (void)json;
+    FILE *f = fopen(ts->path, "r");
+    if (!f) {
+        cli_error("--trace: cannot open '%s': %s", ts->path, strerror(errno));
+        return -1;
+    }
+    char line[1024];
+    long ln = 0, n = 0, cap = 0;
+    double *t = NULL, *F = NULL;
+    char *cell[MAX_COLS];
+    int rc = -1, ct = -1, cf = -1, ncol = 0;
+    long *lines = NULL;
+    if (!next_line(f, line, sizeof line, &ln)) {
+        cli_error("%s: empty: a header t_s,force_n and samples are needed", ts->path);
+        goto done;
+    }
+    ncol = split(line, cell);
+    for (int c = 0; c < ncol; ++c) {
+        if (strcmp(cell[c], "t_s") == 0 && ct < 0)
+            ct = c;
+        else if (strcmp(cell[c], "force_n") == 0 && cf < 0)
+            cf = c;
+        else {
+            cli_error("%s:%ld: column %d: unknown column '%s' (a trace has t_s and force_n, SI "
+                      "units)",
+                      ts->path, ln, c + 1, cell[c]);
+            goto done;
+        }
+    }
+    if (ct < 0 || cf < 0) {
+        cli_error("%s:%ld: missing column %s", ts->path, ln, ct < 0 ? "t_s" : "force_n");
+        goto done;
+    }
+    while (next_line(f, line, sizeof line, &ln)) {
+        const int nc = split(line, cell);
+        if (nc != ncol) {
+            cli_error("%s:%ld: %d cells, the header has %d", ts->path, ln, nc < 0 ? MAX_COLS : nc,
+                      ncol);
+            goto done;
+        }
+        if (n == cap) {
+            cap = cap ? 2 * cap : 4096;
+            double *a = realloc(t, sizeof *a * (size_t)cap), *b = realloc(F, sizeof *b * (size_t)cap);
+            long *c = realloc(lines, sizeof *c * (size_t)cap);
+            if (a)
+                t = a;
+            if (b)
+                F = b;
+            if (c)
+                lines = c;
+            if (!a || !b || !c) {
+                cli_error("out of memory reading %s", ts->path);
+                rc = -2;
+                goto done;
+            }
+        }
+        char why[300];
+        for (int k = 0; k < 2; ++k) {
+            const int c = k ? cf : ct;
+            double *dst = k ? &F[n] : &t[n];
+            if (cli_parse_double(cell[c], dst, why, sizeof why) != 0) {
+                cli_error("%s:%ld: column %d (%s): %s", ts->path, ln, c + 1, k ? "force_n" : "t_s",
+                          why);
+                goto done;
+            }
+        }
+        if (n && !(t[n] > t[n - 1])) {
+            cli_error("%s:%ld: column %d (t_s): %.17g is not after %.17g on line %ld: time must "
+                      "increase",
+                      ts->path, ln, ct + 1, t[n], t[n - 1], lines[n - 1]);
+            goto done;
+        }
+        lines[n++] = ln;
+    }
+    if (ferror(f)) {
+        cli_error("%s: read error", ts->path);
+        rc = -2;
+        goto done;
+    }
+    vf_trace_options o;
+    vf_trace_options_default(&o);
+    vf_trace_stats st;
+    char msg[512];
+    if (vf_trace_analyze(t, F, n, ts->omega, &o, &st, msg, sizeof msg) != VF_OK) {
+        cli_error("%s: %s", ts->path, msg);
+        goto done;
+    }
+    char origin[320];
+    snprintf(origin, sizeof origin, "trace %.300s", ts->path);
+    vf_fit_run *r = add_run(l, origin);
+    if (!r) {
+        cli_error("out of memory");
+        rc = -2;
+        goto done;
+    }
+    l->trace[l->n - 1] = st;
+    r->omega_rad_s = ts->omega;
+    r->k_n_per_m = ts->k;
+    r->b_n_s_per_m = ts->b;
+    r->value[VF_FIT_MEAN] = st.mean_n;
+    r->sd[VF_FIT_MEAN] = st.mean_se_n;
+    r->value[VF_FIT_MIN] = st.wave_min_n;
+    r->sd[VF_FIT_MIN] = st.wave_min_se_n;
+    r->value[VF_FIT_MAX] = st.wave_max_n;
+    r->sd[VF_FIT_MAX] = st.wave_max_se_n;
+    if (vf_fit_run_detached(r)) {
+        cli_error("%s: the cycle-averaged force falls to %g N, within 3 standard errors of 0: "
+                  "the manipulator lets go or pushes in impacts, which no steady push describes; "
+                  "the trace is refused",
+                  ts->path, st.wave_min_n);
+        goto done;
+    }
+    rc = 0;
+done:
+    fclose(f);
+    free(t);
+    free(F);
+    free(lines);
+    return rc;
+}
+
+/* ---- --fit ------------------------------------------------------------------ */
+
+static int parse_fit(const char *arg, vf_fit_param *q, int *np)
+{
+    char buf[1024];
+    if (snprintf(buf, sizeof buf, "%s", arg) >= (int)sizeof buf) {
+        cli_error("--fit: list too long");
+        return -1;
+    }
+    for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok;
+         tok = strtok_r(NULL, ",", &save)) {
+        if (*np >= VF_FIT_MAX_PARAMS) {
+            cli_error("--fit: at most %d parameters", VF_FIT_MAX_PARAMS);
+            return -1;
+        }
+        char *lo = strchr(tok, ':'), *hi = NULL;
+        if (lo) {
+            *lo++ = '\0';
+            hi = strchr(lo, ':');
+            if (!hi) {
+                cli_error("--fit: '%s:%s': bounds are NAME:LO:HI", tok, lo);
+                return -1;
+            }
+            *hi++ = '\0';
+        }
+        char msg[512];
+        vf_fit_param *p = &q[*np];
+        if (vf_fit_param_from_name(tok, p, msg, sizeof msg) != VF_OK) {
+            cli_error("--fit: %s", msg);
+            return -1;
+        }
+        if (lo) {
+            char why[300];
+            if (cli_parse_double(lo, &p->lo, why, sizeof why) != 0 ||
+                cli_parse_double(hi, &p->hi, why, sizeof why) != 0) {
+                cli_error("--fit: %s bounds: %s", tok, why);
+                return -1;
+            }
+            if (!(p->lo <= p->hi)) {
+                cli_error("--fit: %s: lower bound %s is above upper bound %s", tok, lo, hi);
+                return -1;
+            }
+        }
+        ++*np;
+    }
+    if (!*np) {
+        cli_error("--fit: no parameter named");
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- output files ------------------------------------------------------------ */
+
+/* a file that appears only when complete: tmp in the same folder, renamed */
+typedef struct {
+    FILE *f;
+    char path[4096], tmp[4200];
+} out_file;
+
+static int out_open(out_file *o, const char *path)
+{
+    snprintf(o->path, sizeof o->path, "%s", path);
+    snprintf(o->tmp, sizeof o->tmp, "%s.tmp-XXXXXX", path);
+    const int fd = mkstemp(o->tmp);
+    if (fd < 0) {
+        cli_error("cannot create '%s': %s", path, strerror(errno));
+        return -1;
+    }
+    fchmod(fd, 0644);
+    o->f = fdopen(fd, "w");
+    if (!o->f) {
+        cli_error("cannot write '%s': %s", path, strerror(errno));
+        close(fd);
+        unlink(o->tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static int out_commit(out_file *o)
+{
+    FILE *f = o->f;
+    o->f = NULL;
+    const int bad = fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0;
+    if (fclose(f) != 0 || bad || rename(o->tmp, o->path) != 0) {
+        cli_error("cannot write '%s': %s", o->path, strerror(errno));
+        unlink(o->tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static const char *kind_name(const vf_fit_run *r)
+{
+    return r->kind == VF_FIT_RUN_KC ? "k_c" : "force";
+}
+
+static const char *const qcol[VF_FIT_NQ] = {"force_mean_n", "force_min_n", "force_max_n",
+                                            "k_c_n_per_m"};
+
+/* the sd a value was weighed with (scaled by chi2 / dof without sd) */
+static double used_sd(const vf_fit_result *res, const vf_fit_run *r, int q)
+{
+    if (res->sd_given)
+        return r->sd[q];
+    const double s = isfinite(res->reduced_chi2) ? sqrt(res->reduced_chi2) : 1.0;
+    return (q == VF_FIT_KC ? 0.01 * r->value[q] : res->sd_assumed_n) * s;
+}
+
+/* the fitted model as a params file for every other command, with the
+ * covariance in comment lines that start ";@fit " */
+static int write_params(const char *path, const vf_fit_result *res, const cli_params *cp,
+                        const vf_fit_param *q, int np, long nruns)
+{
+    out_file o;
+    if (out_open(&o, path) != 0)
+        return -1;
+    FILE *f = o.f;
+    const vf_params *p = &res->fitted;
+    fprintf(f, "; vibroforce fit: the model calibrated to %ld runs (chi2 %.6g for %ld dof).\n",
+            nruns, res->chi2, res->dof);
+    fprintf(f, "; Use it with --params in every command. omega is per run and not written.\n");
+    fprintf(f, "; The ';@fit' lines give each fitted parameter (flag name) with its value and\n"
+               "; standard error, and the covariance of every pair (SI units), for\n"
+               "; uncertainty studies: ';@fit value NAME = X', ';@fit standard_error NAME = X',\n"
+               "; ';@fit covariance NAME1 NAME2 = X'.\n");
+    fprintf(f, ";@fit parameters =");
+    for (int j = 0; j < np; ++j)
+        fprintf(f, " %s", q[j].name);
+    fprintf(f, "\n");
+    for (int j = 0; j < np; ++j)
+        fprintf(f, ";@fit value %s = %.17g\n", q[j].name, res->value[j]);
+    for (int j = 0; j < np; ++j)
+        fprintf(f, ";@fit standard_error %s = %.17g\n", q[j].name, res->standard_error[j]);
+    for (int i = 0; i < np; ++i)
+        for (int j = i; j < np; ++j)
+            fprintf(f, ";@fit covariance %s %s = %.17g\n", q[i].name, q[j].name,
+                    res->covariance[i * VF_FIT_MAX_PARAMS + j]);
+    fprintf(f, ";@fit chi2 = %.17g\n;@fit dof = %ld\n\n", res->chi2, res->dof);
+    fprintf(f, "[platform]\n");
+    const vf_param_field plat[] = {VF_PARAM_M,     VF_PARAM_m,     VF_PARAM_r,     VF_PARAM_g,
+                                   VF_PARAM_MU_SF, VF_PARAM_MU_KF, VF_PARAM_MU_SB, VF_PARAM_MU_KB};
+    for (size_t i = 0; i < sizeof plat / sizeof plat[0]; ++i)
+        fprintf(f, "%s = %.17g\n", vf_param_key(plat[i]), vf_param_get(p, plat[i]));
+    unsigned fitted = 0;
+    for (int j = 0; j < np; ++j)
+        fitted |= q[j].fields;
+    const int wk = (fitted & VF_PARAM_BIT(VF_PARAM_k)) || cp->set[VF_PARAM_k];
+    const int wb = (fitted & VF_PARAM_BIT(VF_PARAM_b)) || cp->set[VF_PARAM_b];
+    if (wk || wb) {
+        fprintf(f, "\n[manipulator]\n");
+        if (wk)
+            fprintf(f, "k = %.17g\n", p->k_n_per_m);
+        if (wb)
+            fprintf(f, "b = %.17g\n", p->b_n_s_per_m);
+    }
+    fprintf(f, "\n[object]\nmass = %.17g\nmu_static = %.17g\nmu_kinetic = %.17g\n",
+            p->object_mass_kg, p->object_mu_static, p->object_mu_kinetic);
+    return out_commit(&o);
+}
+
+static const char plot_script[] =
+    "set datafile separator comma\n"
+    "set datafile columnheaders\n"
+    "set datafile missing 'nan'\n"
+    "set grid lw 0.6 lc rgb '#d0d0d0'\n"
+    "set key opaque box lc rgb '#bbbbbb' left top\n"
+    "q(s, n) = (strcol('quantity') eq s) ? n : NaN\n"
+    "do for [fmt in 'png svg'] {\n"
+    "  if (fmt eq 'png') { set terminal pngcairo size 1200,900 font 'Sans,13' enhanced }\n"
+    "  else { set terminal svg size 1200,900 font 'Sans,13' enhanced dynamic background "
+    "'#ffffff' }\n"
+    "  set output (fmt eq 'png' ? png : svg)\n"
+    "  set multiplot layout 2,1 title title_text\n"
+    "  if (nforce > 0) {\n"
+    "    set xlabel 'predicted force (mN)'\n"
+    "    set ylabel 'measured force (mN)'\n"
+    "    plot x with lines lc rgb '#555555' dt 2 title 'measured = predicted', \\\n"
+    "      data using (q('force_mean_n', 1e3*column('predicted'))):(1e3*column('measured')):"
+    "(1e3*column('sd')) with yerrorbars pt 7 ps 0.8 lc rgb '#1f77b4' title 'mean', \\\n"
+    "      data using (q('force_min_n', 1e3*column('predicted'))):(1e3*column('measured')):"
+    "(1e3*column('sd')) with yerrorbars pt 9 ps 0.8 lc rgb '#2ca02c' title 'min', \\\n"
+    "      data using (q('force_max_n', 1e3*column('predicted'))):(1e3*column('measured')):"
+    "(1e3*column('sd')) with yerrorbars pt 11 ps 0.8 lc rgb '#d62728' title 'max'\n"
+    "  }\n"
+    "  set xlabel 'run'\n"
+    "  set offsets 0.5, 0.5, 0, 0\n"
+    "  set ylabel '(predicted - measured) / sd'\n"
+    "  plot 2 with lines lc rgb '#999999' dt 2 notitle, -2 with lines lc rgb '#999999' dt 2 "
+    "title '{/Symbol \\261}2 sd', \\\n"
+    "    data using (column('run')):(q('force_mean_n', column('residual'))) pt 7 lc rgb "
+    "'#1f77b4' title 'mean', \\\n"
+    "    data using (column('run')):(q('force_min_n', column('residual'))) pt 9 lc rgb "
+    "'#2ca02c' title 'min', \\\n"
+    "    data using (column('run')):(q('force_max_n', column('residual'))) pt 11 lc rgb "
+    "'#d62728' title 'max', \\\n"
+    "    data using (column('run')):(q('k_c_n_per_m', column('residual'))) pt 5 lc rgb "
+    "'#9467bd' title 'k_c'\n"
+    "  unset multiplot\n"
+    "  unset output\n"
+    "}\n";
+
+/* DIR/fit_runs.csv and the figure */
+static int write_plot(const char *dir, const vf_fit_result *res, const run_list *l,
+                      const vf_fit_run_result *rr)
+{
+    if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
+        cli_error("--plot: cannot create '%s': %s", dir, strerror(errno));
+        return -1;
+    }
+    char path[4096];
+    snprintf(path, sizeof path, "%s/fit_runs.csv", dir);
+    out_file o;
+    if (out_open(&o, path) != 0)
+        return -1;
+    fprintf(o.f, "run,source,kind,omega_rad_s,k_n_per_m,b_n_s_per_m,quantity,measured,sd,"
+                 "predicted,residual,status\n");
+    int nforce = 0;
+    for (long i = 0; i < l->n; ++i) {
+        const vf_fit_run *r = &l->run[i];
+        for (int q = 0; q < VF_FIT_NQ; ++q) {
+            if (isnan(r->value[q]))
+                continue;
+            nforce += q != VF_FIT_KC;
+            fprintf(o.f, "%ld,\"%s\",%s,%.17g,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%s\n", i + 1,
+                    l->origin[i], kind_name(r), r->omega_rad_s, r->k_n_per_m, r->b_n_s_per_m,
+                    qcol[q], r->value[q], used_sd(res, r, q), rr[i].predicted[q],
+                    rr[i].residual[q], vf_status_str(rr[i].status));
+        }
+    }
+    if (out_commit(&o) != 0)
+        return -1;
+    char png[4096], svg[4096], tpng[4200], tsvg[4200];
+    snprintf(png, sizeof png, "%s/fit_measured_vs_predicted.png", dir);
+    snprintf(svg, sizeof svg, "%s/fit_measured_vs_predicted.svg", dir);
+    snprintf(tpng, sizeof tpng, "%s.tmp-%ld", png, (long)getpid());
+    snprintf(tsvg, sizeof tsvg, "%s.tmp-%ld", svg, (long)getpid());
+    FILE *g = popen("gnuplot", "w");
+    if (!g) {
+        cli_error("--plot: cannot run gnuplot: %s", strerror(errno));
+        return -1;
+    }
+    fprintf(g, "data = '%s'\npng = '%s'\nsvg = '%s'\nnforce = %d\n", path, tpng, tsvg, nforce);
+    fprintf(g, "title_text = 'vibroforce fit: %ld runs, chi2 %.4g for %ld dof (%s)'\n", l->n,
+            res->chi2, res->dof, vf_status_str(res->status));
+    fputs(plot_script, g);
+    const int st = pclose(g);
+    if (st == -1 || !WIFEXITED(st) || WEXITSTATUS(st) != 0 || rename(tpng, png) != 0 ||
+        rename(tsvg, svg) != 0) {
+        cli_error("--plot: gnuplot could not draw '%s'", png);
+        unlink(tpng);
+        unlink(tsvg);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- printing ---------------------------------------------------------------- */
+
+static void print_json(const vf_fit_result *res, const run_list *l, const vf_fit_run_result *rr,
+                       const vf_fit_options *o)
+{
+    static const char *const solver[] = {"sparse_schur", "sparse_normal_cholesky", "dense_qr"};
+    cli_json j;
+    cli_json_begin(&j, stdout);
+    cli_json_str(&j, "status", vf_status_str(res->status));
+    cli_json_str(&j, "message", res->message);
+    const int P = res->nparams;
+    cli_json_key(&j, "parameter_order");
+    fputc('[', stdout);
+    for (int i = 0; i < P; ++i)
+        printf("%s\"%s\"", i ? ", " : "", res->name[i]);
+    fputc(']', stdout);
+    const char *blocks[3] = {"parameters", "start", "standard_errors"};
+    const double *vals[3] = {res->value, res->start, res->standard_error};
+    for (int b = 0; b < 3; ++b) {
+        cli_json_key(&j, blocks[b]);
+        cli_json m;
+        cli_json_begin(&m, stdout);
+        for (int i = 0; i < P; ++i)
+            cli_json_num(&m, res->name[i], vals[b][i]);
+        fputc('}', stdout);
+    }
+    const char *mats[2] = {"correlation", "covariance"};
+    const double *mv[2] = {res->correlation, res->covariance};
+    for (int b = 0; b < 2; ++b) {
+        cli_json_key(&j, mats[b]);
+        fputc('[', stdout);
+        for (int r = 0; r < P; ++r) {
+            fputs(r ? ", [" : "[", stdout);
+            for (int c = 0; c < P; ++c) {
+                const double x = mv[b][r * VF_FIT_MAX_PARAMS + c];
+                if (isfinite(x))
+                    printf("%s%.17g", c ? ", " : "", x);
+                else
+                    printf("%snull", c ? ", " : "");
+            }
+            fputc(']', stdout);
+        }
+        fputc(']', stdout);
+    }
+    cli_json_key(&j, "unidentifiable");
+    fputc('[', stdout);
+    for (int i = 0, k = 0; i < P; ++i)
+        if (res->unidentifiable & (1u << i))
+            printf("%s\"%s\"", k++ ? ", " : "", res->name[i]);
+    fputc(']', stdout);
+    cli_json_num(&j, "chi2", res->chi2);
+    cli_json_int(&j, "dof", res->dof);
+    cli_json_int(&j, "measurements", res->measurements);
+    cli_json_num(&j, "reduced_chi2", res->reduced_chi2);
+    cli_json_bool(&j, "sd_given", res->sd_given);
+    cli_json_num(&j, "sd_assumed_n", res->sd_assumed_n);
+    cli_json_num(&j, "sd_estimated_n", res->sd_estimated_n);
+    cli_json_num(&j, "condition_index", res->condition_index);
+    cli_json_int(&j, "iterations", res->iterations);
+    cli_json_int(&j, "shape_restarts", res->shape_restarts);
+    cli_json_num(&j, "initial_cost", res->initial_cost);
+    cli_json_num(&j, "final_cost", res->final_cost);
+    cli_json_num(&j, "max_cycle_residual", res->max_cycle_residual);
+    cli_json_int(&j, "runs_not_certified", res->runs_not_certified);
+    cli_json_str(&j, "linear_solver", solver[o->linear_solver]);
+    cli_json_key(&j, "runs");
+    fputc('[', stdout);
+    for (long i = 0; i < l->n; ++i) {
+        const vf_fit_run *r = &l->run[i];
+        cli_json e;
+        if (i)
+            fputs(", ", stdout);
+        cli_json_begin(&e, stdout);
+        cli_json_str(&e, "source", l->origin[i]);
+        cli_json_str(&e, "kind", kind_name(r));
+        cli_json_num(&e, "omega_rad_s", r->omega_rad_s);
+        cli_json_num(&e, "k_n_per_m", r->kind == VF_FIT_RUN_KC || isnan(r->k_n_per_m)
+                                          ? res->fitted.k_n_per_m
+                                          : r->k_n_per_m);
+        cli_json_num(&e, "b_n_s_per_m", isnan(r->b_n_s_per_m) ? res->fitted.b_n_s_per_m
+                                                               : r->b_n_s_per_m);
+        const char *sub[4] = {"measured", "sd", "predicted", "residual"};
+        for (int s = 0; s < 4; ++s) {
+            cli_json_key(&e, sub[s]);
+            cli_json m;
+            cli_json_begin(&m, stdout);
+            for (int q = 0; q < VF_FIT_NQ; ++q) {
+                if (isnan(r->value[q]))
+                    continue;
+                const double x = s == 0 ? r->value[q]
+                                 : s == 1 ? used_sd(res, r, q)
+                                 : s == 2 ? rr[i].predicted[q]
+                                          : rr[i].residual[q];
+                cli_json_num(&m, qcol[q], x);
+            }
+            fputc('}', stdout);
+        }
+        cli_json_str(&e, "status", vf_status_str(rr[i].status));
+        cli_json_str(&e, "start_status", vf_status_str(rr[i].start_status));
+        cli_json_str(&e, "cycle_shape", rr[i].cycle_shape);
+        if (l->trace[i].samples) {
+            const vf_trace_stats *t = &l->trace[i];
+            cli_json_int(&e, "samples", t->samples);
+            cli_json_num(&e, "sample_rate_hz", t->sample_rate_hz);
+            cli_json_int(&e, "cycles_total", t->cycles_total);
+            cli_json_int(&e, "cycles_used", t->cycles_used);
+            cli_json_num(&e, "t_steady_s", t->t_steady_s);
+            cli_json_num(&e, "cycle_mean_sd_n", t->cycle_mean_sd_n);
+            cli_json_num(&e, "cycle_min_n", t->cycle_min_n);
+            cli_json_num(&e, "cycle_min_sd_n", t->cycle_min_sd_n);
+            cli_json_num(&e, "cycle_max_n", t->cycle_max_n);
+            cli_json_num(&e, "cycle_max_sd_n", t->cycle_max_sd_n);
+            cli_json_num(&e, "noise_sd_n", t->noise_sd_n);
+        }
+        fputc('}', stdout);
+    }
+    fputc(']', stdout);
+    cli_json_model(&j, &res->fitted);
+    cli_json_end(&j);
+}
+
+static void print_text(const vf_fit_result *res, const run_list *l, const vf_fit_run_result *rr)
+{
+    const int P = res->nparams;
+    printf("fit of %d parameter%s to %ld run%s (%ld measured values): %s\n", P, P == 1 ? "" : "s",
+           l->n, l->n == 1 ? "" : "s", res->measurements, vf_status_str(res->status));
+    if (res->message[0])
+        printf("  %s\n", res->message);
+    for (long i = 0; i < l->n; ++i) {
+        const vf_trace_stats *t = &l->trace[i];
+        if (!t->samples)
+            continue;
+        printf("  %s: %ld samples at %.6g Hz, %ld of %ld cycles used (steady from t = %.6g s);\n"
+               "    per cycle mean %.6g mN (sd %.3g), min %.6g (sd %.3g), max %.6g (sd %.3g);\n"
+               "    cycle-averaged min %.6g, max %.6g mN; sensor noise %.3g mN\n",
+               l->origin[i], t->samples, t->sample_rate_hz, t->cycles_used, t->cycles_total,
+               t->t_steady_s, 1e3 * t->cycle_mean_n, 1e3 * t->cycle_mean_sd_n, 1e3 * t->cycle_min_n,
+               1e3 * t->cycle_min_sd_n, 1e3 * t->cycle_max_n, 1e3 * t->cycle_max_sd_n,
+               1e3 * t->wave_min_n, 1e3 * t->wave_max_n, 1e3 * t->noise_sd_n);
+    }
+    printf("  %-20s %-16s %-16s %s\n", "parameter", "start", "fitted", "standard error");
+    for (int j = 0; j < P; ++j) {
+        printf("  %-20s %-16.8g %-16.10g", res->name[j], res->start[j], res->value[j]);
+        if (isfinite(res->standard_error[j]))
+            printf(" %.3g (%.3g %%)\n", res->standard_error[j],
+                   100.0 * res->standard_error[j] / fabs(res->value[j]));
+        else
+            printf(" -\n");
+    }
+    if (P > 1 && isfinite(res->correlation[0])) {
+        printf("  correlation\n");
+        for (int r = 0; r < P; ++r) {
+            printf("    %-18s", res->name[r]);
+            for (int c = 0; c <= r; ++c)
+                printf(" %+7.4f", res->correlation[r * VF_FIT_MAX_PARAMS + c]);
+            printf("\n");
+        }
+    }
+    printf("  chi2 %.6g for %ld degrees of freedom (reduced %.4g); ", res->chi2, res->dof,
+           res->reduced_chi2);
+    if (res->sd_given)
+        printf("weights from the data's sd\n");
+    else
+        printf("no sd given: unit weight %.3g N, covariance scaled by chi2/dof, noise %.3g N\n",
+               res->sd_assumed_n, res->sd_estimated_n);
+    printf("  Ceres: %d iterations, cost %.6g -> %.6g, %d shape restart%s; condition index %.4g; "
+           "largest cycle residual %.3g\n",
+           res->iterations, res->initial_cost, res->final_cost, res->shape_restarts,
+           res->shape_restarts == 1 ? "" : "s", res->condition_index, res->max_cycle_residual);
+    printf("  %-4s %-22s %9s %11s %-12s %13s %13s %8s  %-15s %s\n", "run", "source", "omega",
+           "k", "quantity", "measured", "predicted", "resid/sd", "status", "cycle");
+    const long show = l->n <= 60 ? l->n : 50;
+    for (long i = 0; i < show; ++i) {
+        const vf_fit_run *r = &l->run[i];
+        int first = 1;
+        for (int q = 0; q < VF_FIT_NQ; ++q) {
+            if (isnan(r->value[q]))
+                continue;
+            if (first)
+                printf("  %-4ld %-22.22s %9.6g %11.6g ", i + 1, l->origin[i], r->omega_rad_s,
+                       r->kind == VF_FIT_RUN_KC || isnan(r->k_n_per_m) ? res->fitted.k_n_per_m
+                                                                       : r->k_n_per_m);
+            else
+                printf("  %-4s %-22s %9s %11s ", "", "", "", "");
+            printf("%-12s %13.7g %13.7g %8.3f", qcol[q], r->value[q], rr[i].predicted[q],
+                   rr[i].residual[q]);
+            if (first)
+                printf("  %-15s %s", vf_status_str(rr[i].status), rr[i].cycle_shape);
+            printf("\n");
+            first = 0;
+        }
+    }
+    if (show < l->n)
+        printf("  ... %ld more runs (see --json or --plot DIR/fit_runs.csv)\n", l->n - show);
+}
+
+/* ---- the command --------------------------------------------------------------- */
+
+int cmd_fit(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        CLI_PARAM_OPTIONS,
+        {"fit", required_argument, 0, OPT_FIT},
+        {"data", required_argument, 0, OPT_DATA},
+        {"trace", required_argument, 0, OPT_TRACE},
+        {"out", required_argument, 0, OPT_OUT},
+        {"plot", required_argument, 0, OPT_PLOT},
+        {"threads", required_argument, 0, OPT_THREADS},
+        {"max-iterations", required_argument, 0, OPT_MAXIT},
+        {"max-condition", required_argument, 0, OPT_MAXCOND},
+        {"linear-solver", required_argument, 0, OPT_SOLVER},
+        {0, 0, 0, 0}};
+    cli_params cp;
+    cli_params_init(&cp);
+    vf_fit_options fo;
+    vf_fit_options_default(&fo);
+    vf_fit_param q[VF_FIT_MAX_PARAMS];
+    int np = 0, json = 0, c, rc = EXIT_BAD_INPUT;
+    const char *out_path = NULL, *plot_dir = NULL;
+    const char *data[16];
+    int ndata = 0;
+    trace_spec traces[64];
+    int ntr = 0;
+    run_list l = {0};
+    vf_fit_run_result *rr = NULL;
+    while ((c = cli_getopt(argc, argv, opts, "fit")) != -1) {
+        const int tr_flag = c == OPT_PARAM_FIRST + VF_PARAM_OMEGA ||
+                            c == OPT_PARAM_FIRST + VF_PARAM_k || c == OPT_PARAM_FIRST + VF_PARAM_b;
+        if (tr_flag && ntr > 0) {
+            /* a trace group's own speed and manipulator */
+            trace_spec *t = &traces[ntr - 1];
+            double *dst = c == OPT_PARAM_FIRST + VF_PARAM_OMEGA ? &t->omega
+                          : c == OPT_PARAM_FIRST + VF_PARAM_k   ? &t->k
+                                                                : &t->b;
+            const char *flag = c == OPT_PARAM_FIRST + VF_PARAM_OMEGA ? "omega"
+                               : c == OPT_PARAM_FIRST + VF_PARAM_k   ? "k"
+                                                                     : "b";
+            if (!isnan(*dst)) {
+                cli_error("--%s given twice for --trace %s", flag, t->path);
+                goto done;
+            }
+            if (cli_flag_double(flag, optarg, dst) != 0)
+                goto done;
+            if (!(*dst > 0.0) && !(c == OPT_PARAM_FIRST + VF_PARAM_b && *dst == 0.0)) {
+                cli_error("--%s: must be > 0 (for --trace %s), got %s", flag, t->path, optarg);
+                goto done;
+            }
+            continue;
+        }
+        if (c == OPT_PARAM_FIRST + VF_PARAM_OMEGA) {
+            cli_error("fit: --omega gives a trace's motor speed and goes after its --trace; a "
+                      "run table gives omega_rad_s per run");
+            goto done;
+        }
+        const int h = cli_common_option(&cp, c, optarg, &json, help);
+        if (h == CLI_EXIT_HELP) {
+            rc = 0;
+            goto done;
+        }
+        if (h == CLI_EXIT_BAD)
+            goto done;
+        if (h == CLI_HANDLED)
+            continue;
+        long v;
+        switch (c) {
+        case OPT_FIT:
+            if (parse_fit(optarg, q, &np) != 0)
+                goto done;
+            break;
+        case OPT_DATA:
+            if (ndata == 16) {
+                cli_error("--data: at most 16 files");
+                goto done;
+            }
+            data[ndata++] = optarg;
+            break;
+        case OPT_TRACE:
+            if (ntr == 64) {
+                cli_error("--trace: at most 64 logs");
+                goto done;
+            }
+            traces[ntr++] = (trace_spec){optarg, NAN, NAN, NAN};
+            break;
+        case OPT_OUT:
+            out_path = optarg;
+            break;
+        case OPT_PLOT:
+            plot_dir = optarg;
+            break;
+        case OPT_THREADS:
+            if (cli_flag_long("threads", optarg, 1, 256, &v) != 0)
+                goto done;
+            fo.threads = (int)v;
+            break;
+        case OPT_MAXIT:
+            if (cli_flag_long("max-iterations", optarg, 1, 100000, &v) != 0)
+                goto done;
+            fo.max_iterations = (int)v;
+            break;
+        case OPT_MAXCOND:
+            if (cli_flag_double("max-condition", optarg, &fo.max_condition) != 0)
+                goto done;
+            if (!(fo.max_condition > 1.0)) {
+                cli_error("--max-condition: must be > 1, got %s", optarg);
+                goto done;
+            }
+            break;
+        case OPT_SOLVER:
+            if (strcmp(optarg, "sparse_schur") == 0)
+                fo.linear_solver = VF_FIT_SPARSE_SCHUR;
+            else if (strcmp(optarg, "sparse_normal_cholesky") == 0)
+                fo.linear_solver = VF_FIT_SPARSE_NORMAL_CHOLESKY;
+            else if (strcmp(optarg, "dense_qr") == 0)
+                fo.linear_solver = VF_FIT_DENSE_QR;
+            else {
+                cli_error("--linear-solver: '%s' is not sparse_schur, sparse_normal_cholesky or "
+                          "dense_qr",
+                          optarg);
+                goto done;
+            }
+            break;
+        default:
+            goto done;
+        }
+    }
+    if (cli_no_positionals(argc, argv, "fit") != 0)
+        goto done;
+    if (!np) {
+        cli_error("fit: --fit NAME,... is required (which parameters to fit)");
+        goto done;
+    }
+    if (!ndata && !ntr) {
+        cli_error("fit: no runs: give --data FILE or --trace LOG --omega W");
+        goto done;
+    }
+    for (int i = 0; i < ntr; ++i)
+        if (isnan(traces[i].omega)) {
+            cli_error("--trace %s: missing --omega (the motor speed of that log, rad/s)",
+                      traces[i].path);
+            goto done;
+        }
+    if (!vf_ceres_has_suitesparse()) {
+        cli_error("fit: this Ceres has no SuiteSparse: the sparse solvers are missing");
+        rc = EXIT_RUNTIME;
+        goto done;
+    }
+    if (cli_params_finish(&cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
+        cli_require_friction(&cp) != 0)
+        goto done;
+    for (int i = 0; i < ndata; ++i) {
+        const int e = read_data(data[i], &l);
+        if (e) {
+            rc = e == -2 ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+            goto done;
+        }
+    }
+    for (int i = 0; i < ntr; ++i) {
+        const int e = read_trace(&traces[i], &l, &json);
+        if (e) {
+            rc = e == -2 ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+            goto done;
+        }
+    }
+    rr = calloc((size_t)l.n, sizeof *rr);
+    if (!rr) {
+        cli_error("out of memory");
+        rc = EXIT_RUNTIME;
+        goto done;
+    }
+    vf_fit_result res;
+    const vf_status st = vf_fit_solve(&cp.p, l.run, l.n, q, np, &fo, &res, rr);
+    if (st == VF_ERR_INVALID_INPUT) {
+        /* name the row of a run the library names */
+        long run = 0;
+        if (sscanf(res.message, "run %ld:", &run) == 1 && run >= 1 && run <= l.n)
+            cli_error("fit: %s (run %ld is %s)", res.message, run, l.origin[run - 1]);
+        else
+            cli_error("fit: %s", res.message);
+        goto done;
+    }
+    if (st == VF_ERR_NO_MEMORY) {
+        cli_error("fit: %s", res.message[0] ? res.message : "out of memory");
+        rc = EXIT_RUNTIME;
+        goto done;
+    }
+    if (json)
+        print_json(&res, &l, rr, &fo);
+    else
+        print_text(&res, &l, rr);
+    rc = cli_exit_for(st);
+    if (plot_dir && st != VF_ERR_FIT_START && write_plot(plot_dir, &res, &l, rr) != 0)
+        rc = EXIT_RUNTIME;
+    if (out_path) {
+        if (st == VF_OK) {
+            if (write_params(out_path, &res, &cp, q, np, l.n) != 0)
+                rc = EXIT_RUNTIME;
+        } else {
+            cli_error("fit: %s not written: the fit is %s", out_path, vf_status_str(st));
+        }
+    }
+done:
+    free(l.run);
+    free(l.origin);
+    free(l.trace);
+    free(rr);
+    return rc;
+}
