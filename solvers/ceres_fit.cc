@@ -11,6 +11,7 @@
 // DENSE_QR is there only to measure what sparsity buys. The residuals and
 // Jacobians are written in C (src/fit.c); this file hands them to Ceres.
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <cmath>
 #include <cstdio>
@@ -43,6 +44,18 @@ class BlockCost : public ceres::CostFunction {
   private:
     const vf_arrow_problem *pb_;
     long block_;
+};
+
+// Ceres reports some terminations through glog's LOG(ERROR), on stderr even
+// with logging_type SILENT. Library code never prints: glog's threshold is
+// raised to FATAL while Ceres runs here and put back after.
+class QuietGlog {
+  public:
+    QuietGlog() : old_(FLAGS_minloglevel) { FLAGS_minloglevel = google::GLOG_FATAL; }
+    ~QuietGlog() { FLAGS_minloglevel = old_; }
+
+  private:
+    int old_;
 };
 
 void copy_message(const std::string &s, char *buf, int n)
@@ -137,7 +150,20 @@ extern "C" void vf_arrow_solve(vf_arrow *a, const vf_arrow_options *o, vf_arrow_
             copy_message(why, out->message, sizeof out->message);
             return;
         }
+        // every block must evaluate at the start: Ceres would only say
+        // "evaluation failed"; here the block is named
+        for (long b = 0; b < a->pb.nblocks; ++b) {
+            double r[64];
+            if (a->pb.block_residuals[b] > 64 ||
+                !a->pb.fn(a->pb.user, b, a->blocks[static_cast<size_t>(b)], a->pb.theta, r,
+                          nullptr, nullptr)) {
+                std::snprintf(out->message, sizeof out->message,
+                              "block %ld cannot be evaluated at the start", b + 1);
+                return;
+            }
+        }
         ceres::Solver::Summary sum;
+        QuietGlog quiet;
         ceres::Solve(so, a->problem.get(), &sum);
         out->iterations = static_cast<int>(sum.iterations.size()) - 1;
         if (out->iterations < 0)
@@ -165,6 +191,7 @@ extern "C" int vf_arrow_covariance(vf_arrow *a, int threads, double *cov, char *
         co.algorithm_type = ceres::SPARSE_QR;
         co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
         co.num_threads = threads > 0 ? threads : 1;
+        QuietGlog quiet;
         ceres::Covariance c(co);
         std::vector<std::pair<const double *, const double *>> want;
         want.emplace_back(a->pb.theta, a->pb.theta);

@@ -528,43 +528,45 @@ static int project(const fit_ctx *F, const fit_run *R, const vf_params *p, const
                    int *piv, fwhere *wc)
 {
     const int nv = R->nv;
-    double c[NV_MAX], cv[NV_MAX * NV_MAX];
+    double c[NV_MAX], cv[NV_MAX * NV_MAX], cmax = 0.0;
     memcpy(u, v, sizeof(double) * (size_t)nv);
     memcpy(c, c0, sizeof(double) * (size_t)nv);
     memcpy(cv, cv0, sizeof(double) * (size_t)(nv * nv));
-    for (int it = 0; it < 12; ++it) {
+    for (int i = 0; i < nv; ++i)
+        cmax = fmax(cmax, fabs(c[i]));
+    /* Newton until the residual is at its rounding level (the step stops
+     * shrinking) or 1e-14 */
+    double last = INFINITY;
+    for (int it = 0; it < 8 && cmax > 1e-14; ++it) {
         memcpy(lu, cv, sizeof(double) * (size_t)(nv * nv));
         if (!lu_factor(lu, nv, piv))
             return 0;
-        double cmax = 0.0;
-        for (int i = 0; i < nv; ++i)
-            cmax = fmax(cmax, fabs(c[i]));
-        if (cmax <= 1e-13) {
-            memcpy(cu, c, sizeof(double) * (size_t)nv);
-            return 1;
-        }
         double d[NV_MAX], dmax = 0.0, umax = 1.0;
         memcpy(d, c, sizeof(double) * (size_t)nv);
         lu_solve(lu, nv, piv, d);
         for (int i = 0; i < nv; ++i) {
-            u[i] -= d[i];
             dmax = fmax(dmax, fabs(d[i]));
             umax = fmax(umax, fabs(u[i]));
         }
+        if (dmax > 0.5 * last && dmax <= 1e-10 * umax)
+            break; /* rounding: no further progress */
+        for (int i = 0; i < nv; ++i)
+            u[i] -= d[i];
+        last = dmax;
         if (!constraints(F, R, p, u, c, cv, wc, 1))
             return 0;
-        if (dmax <= 1e-12 * umax) {
-            memcpy(lu, cv, sizeof(double) * (size_t)(nv * nv));
-            if (!lu_factor(lu, nv, piv))
-                return 0;
-            memcpy(cu, c, sizeof(double) * (size_t)nv);
-            double cm = 0.0;
-            for (int i = 0; i < nv; ++i)
-                cm = fmax(cm, fabs(c[i]));
-            return cm <= 1e-9;
-        }
+        cmax = 0.0;
+        for (int i = 0; i < nv; ++i)
+            cmax = fmax(cmax, fabs(c[i]));
+        if (dmax <= 1e-14 * umax)
+            break;
     }
-    return 0;
+    memcpy(lu, cv, sizeof(double) * (size_t)(nv * nv));
+    if (!lu_factor(lu, nv, piv))
+        return 0;
+    memcpy(cu, c, sizeof(double) * (size_t)nv);
+    /* the certification's tolerance on the conditions */
+    return cmax <= 1e-10;
 }
 
 /* The block function of fit_lsq.h: residuals [c(v); d(u)] with u the cycle
@@ -1164,6 +1166,7 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
         }
         vf_arrow_solve(A, &ao, &sum);
         out->iterations += sum.iterations;
+        out->solver_s += sum.total_s;
         if (isnan(initial_cost))
             initial_cost = sum.initial_cost;
         /* certify every run at the fitted parameters */

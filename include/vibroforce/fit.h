@@ -135,6 +135,7 @@ typedef struct vf_fit_result {
     double condition_index;  /* of the reduced Fisher matrix scaled to unit diagonal */
     unsigned unidentifiable; /* bit j: parameter j is in an unidentifiable combination */
     int iterations;          /* Levenberg-Marquardt iterations, all restarts */
+    double solver_s;         /* time in ceres::Solve, all restarts */
     int shape_restarts;
     double initial_cost, final_cost;
     double max_cycle_residual; /* largest cycle condition residual after certification */
