@@ -24,6 +24,22 @@
  *   design_wall_s, design_evals_per_s   the default design problem (30 mN,
  *                          ripple <= 5 %, margin 0.2, ...; vibroforce design
  *                          --force 0.03) on all cores
+ *   fit_1k_runs_wall_s, fit_10k_runs_wall_s   vf_fit_solve of 1,000 / 10,000
+ *                          runs (mean, min, max force each, 1 % noise) for
+ *                          mu-forward, mu-backward, r from mu 0.5 and the
+ *                          nominal r, truth 0.42 / 0.47 / 1.08 r; k 20..600 N/m
+ *                          x omega 1000..1180 rad/s, b 0.01; start states,
+ *                          Ceres (SPARSE_SCHUR, all cores), certification and
+ *                          covariance included. The data come from the steady
+ *                          solver at the truth (speed, not evidence: the tests
+ *                          use the simulator)
+ *   fit_1k_peak_rss_mb, fit_10k_peak_rss_mb   peak RSS of the process after
+ *                          each (the 10k value must be ~10 x the 1k one above
+ *                          the baseline fit_rss_baseline_mb)
+ *   fit_sparse_vs_dense_speedup   the 1,000-run problem with DENSE_QR against
+ *                          SPARSE_SCHUR: seconds per Levenberg-Marquardt
+ *                          iteration in ceres::Solve (DENSE_QR limited to one
+ *                          iteration: it takes about a minute)
  */
 #include <stdio.h>
 #include <string.h>
@@ -36,6 +52,7 @@
 #include "vibroforce/sim.h"
 #include "vibroforce/steady.h"
 #include "vibroforce/design.h"
+#include "vibroforce/fit.h"
 #include <math.h>
 #include <stdint.h>
 
@@ -215,6 +232,103 @@ static void bench_design(int quick)
     report("design_evals_per_s", r.evaluations / t);
 }
 
+static double peak_rss_mb(void)
+{
+    struct rusage ru;
+    return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss / 1024.0 : -1.0;
+}
+
+/* n runs on a k x omega grid at the truth of bench_fit, with 1 % noise */
+static long fit_runs(long n, vf_fit_run *runs)
+{
+    vf_params t;
+    vf_params_default(&t);
+    t.mu_static_forward = t.mu_kinetic_forward = 0.42;
+    t.mu_static_backward = t.mu_kinetic_backward = 0.47;
+    t.r_m = 0.00177 * 1.08;
+    t.b_n_s_per_m = 0.01;
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    vf_steady_options o;
+    vf_steady_options_default(&o);
+    const long nk = n >= 10000 ? 100 : 25, nw = n / nk;
+    uint64_t seed = 0x2545f4914f6cdd1dull;
+    long m = 0;
+    for (long a = 0; a < nk; ++a)
+        for (long b = 0; b < nw; ++b) {
+            t.k_n_per_m = 20.0 * pow(30.0, (double)a / (double)(nk - 1));
+            t.omega_rad_s = 1000.0 + 180.0 * (double)b / (double)(nw - 1);
+            vf_steady st;
+            if (vf_steady_solve(ws, &t, &o, &st) != VF_OK)
+                continue;
+            vf_fit_run *r = &runs[m++];
+            vf_fit_run_clear(r);
+            r->omega_rad_s = t.omega_rad_s;
+            r->k_n_per_m = t.k_n_per_m;
+            r->b_n_s_per_m = t.b_n_s_per_m;
+            const double v[3] = {st.force_mean_n, st.force_min_n, st.force_max_n};
+            for (int q = 0; q < 3; ++q) {
+                /* Box-Muller */
+                const double u1 = uniform(&seed) + 1e-300, u2 = uniform(&seed);
+                r->sd[q] = 0.01 * v[q];
+                r->value[q] = v[q] + r->sd[q] * sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+            }
+        }
+    vf_steady_workspace_free(ws);
+    return m;
+}
+
+static void bench_fit(int quick)
+{
+    const long n1 = quick ? 200 : 1000, n10 = quick ? 2000 : 10000;
+    vf_fit_run *runs = malloc(sizeof *runs * (size_t)n10);
+    if (!runs)
+        return;
+    vf_params start;
+    vf_params_default(&start);
+    vf_fit_param q[3];
+    const char *names[3] = {"mu-forward", "mu-backward", "r"};
+    char msg[256];
+    for (int j = 0; j < 3; ++j)
+        vf_fit_param_from_name(names[j], &q[j], msg, sizeof msg);
+    vf_fit_options o;
+    vf_fit_options_default(&o);
+    const long nc = sysconf(_SC_NPROCESSORS_ONLN);
+    o.threads = nc > 0 ? (int)nc : 1;
+    vf_fit_result res;
+    report("fit_rss_baseline_mb", peak_rss_mb());
+    long m = fit_runs(n1, runs);
+    double t0 = now_s();
+    vf_status st = vf_fit_solve(&start, runs, m, q, 3, &o, &res, NULL);
+    report(quick ? "fit_200_runs_wall_s" : "fit_1k_runs_wall_s", now_s() - t0);
+    report(quick ? "fit_200_peak_rss_mb" : "fit_1k_peak_rss_mb", peak_rss_mb());
+    if (st != VF_OK)
+        fprintf(stderr, "vibroforce-bench: the %ld-run fit is %s: %s\n", m, vf_status_str(st),
+                res.message);
+    const double sparse_per_it = res.solver_s / (res.iterations > 0 ? res.iterations : 1);
+    report("fit_1k_iterations", res.iterations);
+    report("fit_1k_s_per_iteration", sparse_per_it);
+    const long m10 = fit_runs(n10, runs);
+    t0 = now_s();
+    st = vf_fit_solve(&start, runs, m10, q, 3, &o, &res, NULL);
+    report(quick ? "fit_2k_runs_wall_s" : "fit_10k_runs_wall_s", now_s() - t0);
+    report(quick ? "fit_2k_peak_rss_mb" : "fit_10k_peak_rss_mb", peak_rss_mb());
+    if (st != VF_OK)
+        fprintf(stderr, "vibroforce-bench: the %ld-run fit is %s: %s\n", m10, vf_status_str(st),
+                res.message);
+    report("fit_10k_iterations", res.iterations);
+    report("fit_10k_ceres_s", res.solver_s);
+    /* the same 1k problem, dense: per iteration */
+    m = fit_runs(n1, runs);
+    o.linear_solver = VF_FIT_DENSE_QR;
+    o.max_iterations = 1;
+    o.covariance = 0;
+    vf_fit_solve(&start, runs, m, q, 3, &o, &res, NULL);
+    const double dense_per_it = res.solver_s / (res.iterations > 0 ? res.iterations : 1);
+    report("fit_1k_dense_s_per_iteration", dense_per_it);
+    report("fit_sparse_vs_dense_speedup", dense_per_it / sparse_per_it);
+    free(runs);
+}
+
 typedef struct {
     const char *name;
     void (*run)(int quick);
@@ -225,6 +339,7 @@ static const bench benches[] = {
     {"steady", bench_steady},
     {"sweep", bench_sweep},
     {"design", bench_design},
+    {"fit", bench_fit},
 };
 
 int main(int argc, char **argv)
@@ -241,7 +356,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--help") == 0) {
             puts("Usage: vibroforce-bench [--json] [--quick] [--only NAME]\n"
                  "Throughput of vibroforce's hot paths on this machine.\n"
-                 "Benchmarks: sim steady sweep design");
+                 "Benchmarks: sim steady sweep design fit");
             return 0;
         } else {
             fprintf(stderr, "vibroforce-bench: unknown argument '%s'\n", argv[i]);
