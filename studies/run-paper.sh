@@ -55,6 +55,43 @@ echo "== simulations (vibroforce simulate)"
     --samples-per-cycle 200 --out "$OUT/bounce_wall.csv" --json >"$OUT/bounce_wall.json"
 echo "  trace_needle, trace_pin, bounce_object, bounce_wall"
 
+echo "== the paper, calibrated (vibroforce fit: studies/paper_calibration.ini, .csv)"
+# one friction coefficient, then with the eccentricity; each fitted model
+# swept for k_c and the needle's force (plots/fit_paper_calibration.gp)
+PC=(--params studies/paper_calibration.ini --data studies/paper_calibration.csv)
+pc_json() { grep -o "\"$1\": {[^}]*}" | jnum "$2"; }
+"$V" fit "${PC[@]}" --fit mu --json --out "$OUT/paper_calibration_mu.ini" >"$OUT/paper_calibration_mu.json"
+"$V" fit "${PC[@]}" --fit mu,r --json --out "$OUT/paper_calibration_mu_r.ini" >"$OUT/paper_calibration_mu_r.json"
+pc_mu=$(pc_json parameters mu <"$OUT/paper_calibration_mu.json")
+pc_se=$(pc_json standard_errors mu <"$OUT/paper_calibration_mu.json")
+pc_chi2=$(jnum chi2 <"$OUT/paper_calibration_mu.json")
+# the stated sd of the printed numbers do not cover their scatter: the
+# uncertainty scaled by sqrt(chi2 / dof) as well
+pc_se_s=$(awk -v s="$pc_se" -v c="$pc_chi2" 'BEGIN { printf "%.6g", s * sqrt(c / 1) }')
+pc_lo=$(awk -v m="$pc_mu" -v s="$pc_se_s" 'BEGIN { printf "%.8g", m - 2 * s }')
+pc_hi=$(awk -v m="$pc_mu" -v s="$pc_se_s" 'BEGIN { printf "%.8g", m + 2 * s }')
+pr_mu=$(pc_json parameters mu <"$OUT/paper_calibration_mu_r.json")
+pr_mu_se=$(pc_json standard_errors mu <"$OUT/paper_calibration_mu_r.json")
+pr_r=$(pc_json parameters r <"$OUT/paper_calibration_mu_r.json")
+pr_r_se=$(pc_json standard_errors r <"$OUT/paper_calibration_mu_r.json")
+printf 'mu_fit = %s\nmu_se = %s\nmu_se_scaled = %s\nmu_chi2 = %s\nmur_mu = %s\nmur_mu_se = %s\nmur_r = %s\nmur_r_se = %s\n' \
+    "$pc_mu" "$pc_se" "$pc_se_s" "$pc_chi2" "$pr_mu" "$pr_mu_se" "$pr_r" "$pr_r_se" >"$OUT/fit_paper_calibration_vars.gp"
+for tag in mu mu_lo mu_hi mu_r; do
+    case $tag in
+        mu) M=(--params "$OUT/paper_calibration_mu.ini") ;;
+        mu_lo) M=(--params studies/paper_calibration.ini --mu "$pc_lo") ;;
+        mu_hi) M=(--params studies/paper_calibration.ini --mu "$pc_hi") ;;
+        mu_r) M=(--params "$OUT/paper_calibration_mu_r.ini") ;;
+    esac
+    rm -f "$OUT/paper_calibration_kc_$tag.csv.partial" "$OUT/paper_calibration_force_$tag.csv.partial"
+    "$V" sweep --quantity kc --omega lin:790:1010:45 --b 0.01 "${M[@]}" \
+        --name "paper_calibration_kc_$tag" --out "$OUT/paper_calibration_kc_$tag.csv" --quiet
+    "$V" sweep --quantity steady --k 150 --b 0.01 --omega lin:790:1010:45 "${M[@]}" \
+        --name "paper_calibration_force_$tag" --out "$OUT/paper_calibration_force_$tag.csv" --quiet
+done
+printf "  mu = %s +- %s (%s scaled by chi2/dof = %s); with r: mu = %s +- %s, r = %s +- %s m\n" \
+    "$pc_mu" "$pc_se" "$pc_se_s" "$pc_chi2" "$pr_mu" "$pr_mu_se" "$pr_r" "$pr_r_se"
+
 echo "== figures (gnuplot)"
 onset=$("$V" onset --json | jnum omega_onset_rad_s)
 # the paper's needle design (k = 150, b = 0.01) at the speed that gives it 30 mN here
@@ -110,5 +147,32 @@ row "static 0.5 / kinetic 0.4, one coefficient each" "(not in the paper)" "$(pri
 row "k_c = 980 N/m at 900 rad/s (Fig. 11)" "980 N/m" "one coefficient $mu1, or mu_f 0.4 with mu_b higher by $dmu"
 dz=$("$V" design --force 0.03 --json)
 row "a 30 mN design, minimum ripple (vibroforce design)" "k 130-150 N/m, b 0.01" "$(printf 'k %.3g N/m, b %.2g N s/m, omega %.2f rad/s, ripple %.3f %%' "$(echo "$dz" | jnum k_n_per_m)" "$(echo "$dz" | jnum b_n_s_per_m)" "$(echo "$dz" | jnum omega_rad_s)" "$(awk -v r="$(echo "$dz" | jnum ripple)" 'BEGIN{print 100*r}')")"
+echo "== the calibrated model (one coefficient fitted to k_c = 980 N/m at 900 rad/s and 30 mN at 947 rad/s)"
+CM=(--params "$OUT/paper_calibration_mu.ini")
+# a quantity at mu -+ one scaled standard error: its spread from the fit
+spread() { local key="$1"; shift; local a b
+    a=$("$V" "$@" --params studies/paper_calibration.ini --mu "$(awk -v m="$pc_mu" -v s="$pc_se_s" 'BEGIN { printf "%.8g", m + s }')" --json | jnum "$key")
+    b=$("$V" "$@" --params studies/paper_calibration.ini --mu "$(awk -v m="$pc_mu" -v s="$pc_se_s" 'BEGIN { printf "%.8g", m - s }')" --json | jnum "$key")
+    echo "$a $b"; }
+con=$("$V" onset "${CM[@]}" --json)
+ckc9=$("$V" kc --omega 900 --b 0.01 "${CM[@]}" --json)
+ckc9s=$(spread k_c_n_per_m kc --omega 900 --b 0.01)
+cst=$("$V" steady --k 150 --b 0.01 --omega 947 "${CM[@]}" --json)
+cst_s=$(spread force_mean_n steady --k 150 --b 0.01 --omega 947)
+c800=$("$V" steady --k 150 --b 0.01 --omega 800 "${CM[@]}" --json || true)
+cw30=$("$V" omega --force 0.03 --k 150 --b 0.01 "${CM[@]}" --json)
+ckcs=""
+for w in 1000 1050 1100 1200; do ckcs="$ckcs$(printf '%.0f' "$("$V" kc --omega $w --b 0.01 "${CM[@]}" --json | jnum k_c_n_per_m)") / "; done
+cdz=$("$V" design --force 0.03 "${CM[@]}" --json)
+row "fitted mu (one coefficient, Table I otherwise)" "0.5 (Table I)" "$(printf '%.4f +- %.4f (+- %.4f scaled by chi2 = %.1f for 1 dof)' "$pc_mu" "$pc_se" "$pc_se_s" "$pc_chi2")"
+row "omega_c_min / onset / omega_liftoff" "eq 7 / - / -" "$(printf '%.3f / %.3f / %.3f rad/s' "$(echo "$con" | jnum omega_c_min_rad_s)" "$(echo "$con" | jnum omega_onset_rad_s)" "$(echo "$con" | jnum omega_liftoff_rad_s)")"
+row "k_c at 900 rad/s (Fig. 11)" "980 N/m" "$(printf '%.0f N/m (%.0f to %.0f at mu -+ 1 scaled sd)' "$(echo "$ckc9" | jnum k_c_n_per_m)" $ckc9s)"
+row "k_c at 1000 / 1050 / 1100 / 1200 rad/s" "-" "${ckcs% / } N/m"
+row "F_mean at 947 rad/s, k = 150, b = 0.01" "about 30 mN" "$(printf '%.2f mN (%.2f to %.2f)' "$(awk -v f="$(echo "$cst" | jnum force_mean_n)" 'BEGIN{print 1000*f}')" $(echo "$cst_s" | awk '{printf "%.6g %.6g", 1000*$1, 1000*$2}'))"
+row "pushing at 800 rad/s (Experiments 1, 2)" "yes" "$(echo "$c800" | jstr status)"
+row "speed for 30 mN, k = 150, b = 0.01 (eq 31)" "947 rad/s" "$(printf '%.2f rad/s, ripple %.2f %%' "$(echo "$cw30" | jnum omega_rad_s)" "$(awk -v r="$(echo "$cw30" | jnum ripple)" 'BEGIN{print 100*r}')")"
+row "largest mean force below lift-off (k = 150)" "300 mN (experiments)" "$(awk -v f="$(echo "$cw30" | jnum force_max_certified_n)" 'BEGIN{printf "%.1f mN", 1000*f}')"
+row "a 30 mN design, minimum ripple" "k 130-150 N/m, b 0.01" "$(printf 'k %.3g N/m, b %.2g N s/m, omega %.2f rad/s, ripple %.3f %%' "$(echo "$cdz" | jnum k_n_per_m)" "$(echo "$cdz" | jnum b_n_s_per_m)" "$(echo "$cdz" | jnum omega_rad_s)" "$(awk -v r="$(echo "$cdz" | jnum ripple)" 'BEGIN{print 100*r}')")"
+row "fitted mu and r together (0 dof)" "-" "$(printf 'mu %.3f +- %.3f, r %.3f +- %.3f mm, correlation %.4f' "$pr_mu" "$pr_mu_se" "$(awk -v r="$pr_r" 'BEGIN{print 1000*r}')" "$(awk -v r="$pr_r_se" 'BEGIN{print 1000*r}')" "$(grep -o '"correlation": \[\[[^]]*\]' "$OUT/paper_calibration_mu_r.json" | sed 's/.*, //; s/]//')")"
 echo "(see README.md, 'The paper's numbers and the tool's', for why they differ)"
 echo "done in $(( $(date +%s) - T0 )) s; CSVs and figures in $OUT"
