@@ -556,7 +556,8 @@ static int write_params(const char *path, const vf_fit_result *res, const cli_pa
     const vf_params *p = &res->fitted;
     fprintf(f, "; vibroforce fit: the model calibrated to %ld runs (chi2 %.6g for %ld dof).\n",
             nruns, res->chi2, res->dof);
-    fprintf(f, "; Use it with --params in every command. omega is per run and not written.\n");
+    fprintf(f, "; Use it with --params in every command. It holds the fitted parameters and\n"
+               "; those given to the fit; the others are the defaults. omega is per run.\n");
     fprintf(f, "; The ';@fit' lines give each fitted parameter (flag name) with its value and\n"
                "; standard error, and the covariance of every pair (SI units), for\n"
                "; uncertainty studies: ';@fit value NAME = X', ';@fit standard_error NAME = X',\n"
@@ -574,25 +575,25 @@ static int write_params(const char *path, const vf_fit_result *res, const cli_pa
             fprintf(f, ";@fit covariance %s %s = %.17g\n", q[i].name, q[j].name,
                     res->covariance[i * VF_FIT_MAX_PARAMS + j]);
     fprintf(f, ";@fit chi2 = %.17g\n;@fit dof = %ld\n\n", res->chi2, res->dof);
-    fprintf(f, "[platform]\n");
-    const vf_param_field plat[] = {VF_PARAM_M,     VF_PARAM_m,     VF_PARAM_r,     VF_PARAM_g,
-                                   VF_PARAM_MU_SF, VF_PARAM_MU_KF, VF_PARAM_MU_SB, VF_PARAM_MU_KB};
-    for (size_t i = 0; i < sizeof plat / sizeof plat[0]; ++i)
-        fprintf(f, "%s = %.17g\n", vf_param_key(plat[i]), vf_param_get(p, plat[i]));
+    /* the fitted fields and those the user set; the rest stay the defaults,
+     * as in the command that fitted them (the object's mass, for one, is 0 in
+     * onset unless given) */
     unsigned fitted = 0;
     for (int j = 0; j < np; ++j)
         fitted |= q[j].fields;
-    const int wk = (fitted & VF_PARAM_BIT(VF_PARAM_k)) || cp->set[VF_PARAM_k];
-    const int wb = (fitted & VF_PARAM_BIT(VF_PARAM_b)) || cp->set[VF_PARAM_b];
-    if (wk || wb) {
-        fprintf(f, "\n[manipulator]\n");
-        if (wk)
-            fprintf(f, "k = %.17g\n", p->k_n_per_m);
-        if (wb)
-            fprintf(f, "b = %.17g\n", p->b_n_s_per_m);
+    static const char *const sections[3] = {"platform", "manipulator", "object"};
+    for (int sct = 0; sct < 3; ++sct) {
+        int any = 0;
+        for (int fi = 0; fi < VF_PARAM_COUNT; ++fi) {
+            const vf_param_field fl = (vf_param_field)fi;
+            if (fl == VF_PARAM_OMEGA || strcmp(vf_param_section(fl), sections[sct]) != 0 ||
+                !((fitted & VF_PARAM_BIT(fl)) || cp->set[fl]))
+                continue;
+            if (!any++)
+                fprintf(f, "%s[%s]\n", sct ? "\n" : "", sections[sct]);
+            fprintf(f, "%s = %.17g\n", vf_param_key(fl), vf_param_get(p, fl));
+        }
     }
-    fprintf(f, "\n[object]\nmass = %.17g\nmu_static = %.17g\nmu_kinetic = %.17g\n",
-            p->object_mass_kg, p->object_mu_static, p->object_mu_kinetic);
     return out_commit(&o);
 }
 
@@ -768,9 +769,10 @@ static void print_json(const vf_fit_result *res, const run_list *l, const vf_fit
         cli_json_str(&e, "source", l->origin[i]);
         cli_json_str(&e, "kind", kind_name(r));
         cli_json_num(&e, "omega_rad_s", r->omega_rad_s);
-        cli_json_num(&e, "k_n_per_m", r->kind == VF_FIT_RUN_KC || isnan(r->k_n_per_m)
-                                          ? res->fitted.k_n_per_m
-                                          : r->k_n_per_m);
+        /* a k_c run's stiffness is what it measured */
+        cli_json_num(&e, "k_n_per_m", r->kind == VF_FIT_RUN_KC ? NAN
+                                      : isnan(r->k_n_per_m)    ? res->fitted.k_n_per_m
+                                                               : r->k_n_per_m);
         cli_json_num(&e, "b_n_s_per_m", isnan(r->b_n_s_per_m) ? res->fitted.b_n_s_per_m
                                                                : r->b_n_s_per_m);
         const char *sub[4] = {"measured", "sd", "predicted", "residual"};
@@ -811,6 +813,13 @@ static void print_json(const vf_fit_result *res, const run_list *l, const vf_fit
     fputc(']', stdout);
     cli_json_model(&j, &res->fitted);
     cli_json_end(&j);
+}
+
+/* the end of a long source name, where its line number is */
+static const char *tail(const char *s, int n)
+{
+    const size_t len = strlen(s);
+    return len > (size_t)n ? s + len - (size_t)n : s;
 }
 
 static void print_text(const vf_fit_result *res, const run_list *l, const vf_fit_run_result *rr)
@@ -870,10 +879,12 @@ static void print_text(const vf_fit_result *res, const run_list *l, const vf_fit
         for (int q = 0; q < VF_FIT_NQ; ++q) {
             if (isnan(r->value[q]))
                 continue;
-            if (first)
-                printf("  %-4ld %-22.22s %9.6g %11.6g ", i + 1, l->origin[i], r->omega_rad_s,
-                       r->kind == VF_FIT_RUN_KC || isnan(r->k_n_per_m) ? res->fitted.k_n_per_m
-                                                                       : r->k_n_per_m);
+            if (first && r->kind == VF_FIT_RUN_KC)
+                printf("  %-4ld %-22s %9.6g %11s ", i + 1, tail(l->origin[i], 22), r->omega_rad_s,
+                       "-");
+            else if (first)
+                printf("  %-4ld %-22s %9.6g %11.6g ", i + 1, tail(l->origin[i], 22), r->omega_rad_s,
+                       isnan(r->k_n_per_m) ? res->fitted.k_n_per_m : r->k_n_per_m);
             else
                 printf("  %-4s %-22s %9s %11s ", "", "", "", "");
             printf("%-12s %13.7g %13.7g %8.3f", qcol[q], r->value[q], rr[i].predicted[q],
