@@ -1169,6 +1169,11 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
         out->solver_s += sum.total_s;
         if (isnan(initial_cost))
             initial_cost = sum.initial_cost;
+        if (!sum.usable) {
+            vf_msg(out->message, sizeof out->message, "Ceres: %s", sum.message);
+            status = VF_ERR_NOT_CONVERGED;
+            goto done;
+        }
         /* certify every run at the fitted parameters */
         long reshaped = 0;
         double maxr = 0.0;
@@ -1180,7 +1185,7 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
             out->runs_not_certified += rr[F.fr[b].index].status != VF_OK;
         }
         out->max_cycle_residual = maxr;
-        if (!reshaped || attempt >= o->max_shape_restarts || !sum.usable)
+        if (!reshaped || attempt >= o->max_shape_restarts)
             break;
         /* a run is certified in another shape: lay the blocks out again
          * with its new unknowns and refit from here */
@@ -1260,11 +1265,13 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
                     len += (size_t)w;
                 first = 0;
             }
+        const int several = (out->unidentifiable & (out->unidentifiable - 1u)) != 0;
         snprintf(out->message + len, sizeof out->message - len,
-                 " apart (condition index %.3g > %g%s): fix one of them or add data that "
-                 "separates them",
+                 "%s (condition index %.3g > %g%s): %s", several ? " apart" : "",
                  out->condition_index, o->max_condition,
-                 have_cov || !o->covariance ? "" : "; SuiteSparseQR finds J rank deficient");
+                 have_cov || !o->covariance ? "" : "; SuiteSparseQR finds J rank deficient",
+                 several ? "fix one of them or add data that separates them"
+                         : "the data hardly depend on it");
         status = VF_ERR_UNIDENTIFIABLE;
         goto done;
     }
@@ -1282,7 +1289,7 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
                     out->covariance[i * VF_FIT_MAX_PARAMS + j] /
                     (out->standard_error[i] * out->standard_error[j]);
     }
-    if (!sum.usable || !sum.converged) {
+    if (!sum.converged) {
         vf_msg(out->message, sizeof out->message, "Ceres did not converge: %s", sum.message);
         status = VF_ERR_NOT_CONVERGED;
         goto done;

@@ -275,6 +275,12 @@ static int read_data(const char *path, run_list *l)
         }
         if (has_kc) {
             r->kind = VF_FIT_RUN_KC;
+            if (!isnan(r->k_n_per_m)) {
+                cli_error("%s:%ld: column %d (k_n_per_m): a k_c observation measures the "
+                          "stiffness: leave k_n_per_m empty",
+                          path, ln, col_of[C_K] + 1);
+                goto done;
+            }
             if (!isnan(r->value[VF_FIT_MIN]) || !isnan(r->value[VF_FIT_MAX])) {
                 cli_error("%s:%ld: a k_c observation has no force_min_n / force_max_n", path, ln);
                 goto done;
