@@ -679,7 +679,9 @@ static int write_plot(const char *dir, const vf_fit_result *res, const run_list 
     snprintf(svg, sizeof svg, "%s/fit_measured_vs_predicted.svg", dir);
     snprintf(tpng, sizeof tpng, "%s.tmp-%ld", png, (long)getpid());
     snprintf(tsvg, sizeof tsvg, "%s.tmp-%ld", svg, (long)getpid());
-    FILE *g = popen("gnuplot", "w");
+    /* gnuplot's own warnings (an x range of one point) are not ours to print;
+     * its exit status says whether the figure was drawn */
+    FILE *g = popen("gnuplot 2>/dev/null", "w");
     if (!g) {
         cli_error("--plot: cannot run gnuplot: %s", strerror(errno));
         return -1;
