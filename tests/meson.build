@@ -9,7 +9,7 @@ ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
 test_deps = [vibroforce_dep, cmocka_dep, m_dep]
 test_env = ['CMOCKA_MESSAGE_OUTPUT=stdout']
 
-foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design']
+foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit']
   exe = executable('test_' + t, 'test_' + t + '.c',
     include_directories: [inc, include_directories('.')],
     link_with: ref_lib,
@@ -49,3 +49,8 @@ fault_lib = shared_module('vffault', 'fault/fault.c',
 test('files', find_program('bash'),
   args: [files('files_test.sh'), vibroforce_exe.full_path(), fault_lib.full_path()],
   depends: [vibroforce_exe, fault_lib], timeout: 900)
+
+# vibroforce fit from the command line: bad input, outputs, traces
+test('fit_cli', find_program('bash'),
+  args: [files('fit_cli_test.sh'), vibroforce_exe.full_path()],
+  depends: vibroforce_exe, timeout: 300)

@@ -260,35 +260,17 @@ int cli_ini_parse(const char *path, const char *data, size_t len,
 int cli_ini_load(const char *what, const char *path, const cli_ini_section *sections,
                  int nsections, cli_ini_fn fn, void *user, char *err, size_t n)
 {
-    /* O_NONBLOCK: opening a FIFO must not wait for a writer */
-    const int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-    if (fd < 0) {
-        snprintf(err, n, "cannot open %s '%s': %s", what, path, strerror(errno));
-        return CLI_INI_IO;
-    }
     struct stat sb;
-    if (fstat(fd, &sb) != 0) {
-        snprintf(err, n, "cannot read %s '%s': %s", what, path, strerror(errno));
-        close(fd);
-        return CLI_INI_IO;
-    }
-    if (!S_ISREG(sb.st_mode)) {
-        snprintf(err, n, "%s '%s' is %s, not a regular file", what, path,
-                 S_ISDIR(sb.st_mode)    ? "a folder"
-                 : S_ISFIFO(sb.st_mode) ? "a pipe"
-                 : S_ISCHR(sb.st_mode)  ? "a character device"
-                 : S_ISBLK(sb.st_mode)  ? "a block device"
-                                        : "a socket");
-        close(fd);
-        return CLI_INI_BAD;
-    }
+    int kind;
+    const int fd = cli_input_open(what, path, &sb, &kind, err, n);
+    if (fd < 0)
+        return kind == 1 ? CLI_INI_IO : CLI_INI_BAD;
     if (sb.st_size > CLI_INI_MAX_BYTES) {
         snprintf(err, n, "%s '%s' is %lld bytes, more than the %ld an INI file may have", what,
                  path, (long long)sb.st_size, CLI_INI_MAX_BYTES);
         close(fd);
         return CLI_INI_BAD;
     }
-    cli_input_note(&sb, path);
     /* read until the end, at most one byte more than allowed: a file that
      * grows while it is read is caught */
     size_t cap = (size_t)sb.st_size + 1, got = 0;

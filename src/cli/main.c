@@ -1,6 +1,6 @@
 /* main.c - the vibroforce command: dispatches to one subcommand per design
  * question (simulate, onset, steady, kc, omega, flexure, sweep, merge,
- * design, verify). Library calls never print; the commands decide what to
+ * design, verify, fit). Library calls never print; the commands decide what to
  * print and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
  * status, 1 an I/O failure); cli_finish makes the code of an I/O failure 1
  * wherever it was found and gives --json its error object. */
@@ -28,6 +28,7 @@ static const command commands[] = {
     {"merge", cmd_merge, "join the shards of one study into the single-run file"},
     {"design", cmd_design, "inverse design with NLopt under force/ripple/stress limits"},
     {"verify", cmd_verify, "check a sweep file's rows and recompute a sample of them"},
+    {"fit", cmd_fit, "calibrate friction, m r, k, b to measured forces, with uncertainty"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];
 

@@ -16,6 +16,7 @@ cli_sources = files(
   'out_file.c',
   'sweep_file.c',
   'cmd_verify.c',
+  'cmd_fit.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,

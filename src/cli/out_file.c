@@ -23,6 +23,41 @@ typedef struct {
 static input *inputs;
 static size_t ninputs, cap_inputs;
 
+int cli_input_open(const char *what, const char *path, struct stat *st, int *kind, char *err,
+                   size_t n)
+{
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer */
+    const int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) {
+        snprintf(err, n, "cannot open %s '%s': %s", what, path, strerror(errno));
+        *kind = 1;
+        return -1;
+    }
+    if (fstat(fd, st) != 0) {
+        snprintf(err, n, "cannot read %s '%s': %s", what, path, strerror(errno));
+        close(fd);
+        *kind = 1;
+        return -1;
+    }
+    if (!S_ISREG(st->st_mode)) {
+        snprintf(err, n, "%s '%s' is %s, not a regular file", what, path,
+                 S_ISDIR(st->st_mode)    ? "a folder"
+                 : S_ISFIFO(st->st_mode) ? "a pipe"
+                 : S_ISCHR(st->st_mode)  ? "a character device"
+                 : S_ISBLK(st->st_mode)  ? "a block device"
+                                         : "a socket");
+        close(fd);
+        *kind = 2;
+        return -1;
+    }
+    /* a regular file: reads do not wait, blocking or not */
+    const int fl = fcntl(fd, F_GETFL);
+    if (fl != -1)
+        fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+    cli_input_note(st, path);
+    return fd;
+}
+
 void cli_input_note(const struct stat *st, const char *path)
 {
     if (cli_input_clash(st))

@@ -18,6 +18,15 @@
 #include <stdio.h>
 #include <sys/stat.h>
 
+/* Opens an input file for reading: a regular file only (a folder, a
+ * device, a pipe or a socket is refused without waiting on it), recorded
+ * as an input. `what` names it in messages ("params file"). Returns the
+ * descriptor (*st filled), or -1 with the message in err and *kind 1 for
+ * a file that cannot be opened or read (an I/O failure) or 2 for one that
+ * is not a regular file (bad input). */
+int cli_input_open(const char *what, const char *path, struct stat *st, int *kind, char *err,
+                   size_t n);
+
 /* Remembers an input file (by device and inode) and its name. */
 void cli_input_note(const struct stat *st, const char *path);
 /* The name of the input that is the same file as st, NULL if none. */
