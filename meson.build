@@ -30,6 +30,8 @@ endforeach
 ceres_dep = dependency('Ceres', method: 'cmake', modules: ['Ceres::ceres'])
 eigen_dep = dependency('eigen3')
 nlopt_dep = dependency('nlopt')
+# only the Joe-Kuo table of Boost.Random (solvers/sobol_table.cc); header-only
+boost_dep = dependency('boost')
 inih_dep = dependency('inih')
 
 inc = include_directories('include')
@@ -55,6 +57,7 @@ lib_sources = files(
   'src/design.c',
   'src/fit.c',
   'src/fit_trace.c',
+  'src/uq.c',
 )
 
 solver_sources = files(
@@ -62,12 +65,13 @@ solver_sources = files(
   'solvers/ceres_lsq.cc',
   'solvers/nlopt_opt.c',
   'solvers/ceres_fit.cc',
+  'solvers/sobol_table.cc',
 )
 
 libvibroforce = library('vibroforce',
   lib_sources, solver_sources,
   include_directories: inc,
-  dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep, nlopt_dep] + suitesparse_deps,
+  dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep, nlopt_dep, boost_dep] + suitesparse_deps,
   version: meson.project_version(),
   install: true)
 

@@ -3,7 +3,7 @@
 # is missing (Debian 12 package names; see BUILD-NOTES). Quiet if nothing is.
 set -euo pipefail
 pkgs=(meson ninja-build pkg-config gcc g++ libceres-dev libeigen3-dev libnlopt-dev
-      libsuitesparse-dev libinih-dev libcmocka-dev libsundials-dev gnuplot-nox parallel
+      libsuitesparse-dev libboost-dev libinih-dev libcmocka-dev libsundials-dev gnuplot-nox parallel
       clang libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do

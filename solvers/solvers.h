@@ -13,6 +13,13 @@ const char *vf_ceres_version(void);
 /* 1 if this Ceres was built with SuiteSparse (and it is linked) */
 int vf_ceres_has_suitesparse(void);
 
+/* The 32 direction numbers of Sobol' dimension dim (0 <= dim <
+ * VF_SOBOL_TABLE_DIM; NULL otherwise), v[k] for bit k of the Gray code
+ * from the least significant, as 32-bit fractions (sobol_table.cc). */
+#define VF_SOBOL_TABLE_DIM 64
+#include <stdint.h>
+const uint32_t *vf_sobol_directions(int dim);
+
 #ifdef __cplusplus
 }
 #endif

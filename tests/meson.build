@@ -9,13 +9,17 @@ ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
 test_deps = [vibroforce_dep, cmocka_dep, m_dep]
 test_env = ['CMOCKA_MESSAGE_OUTPUT=stdout']
 
-foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit']
+foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit', 'uq']
   exe = executable('test_' + t, 'test_' + t + '.c',
     include_directories: [inc, include_directories('.')],
     link_with: ref_lib,
     dependencies: test_deps + [cvode_dep, nvec_dep])
   test(t, exe, env: test_env, timeout: 300)
 endforeach
+
+# our Sobol' points against Boost.Random's generator
+test('sobol_boost', executable('test_sobol_boost', 'test_sobol_boost.cc',
+    dependencies: [vibroforce_dep, boost_dep]))
 
 executable('vibroforce-bench', 'bench/bench.c',
   c_args: ['-DVF_CLI_PATH="' + vibroforce_exe.full_path() + '"'],
