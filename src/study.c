@@ -17,8 +17,8 @@
 #include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
 
-static const char *const quantity_names[VF_Q_COUNT] = {"steady", "kc",     "omega",
-                                                       "onset",  "design", "locomotion"};
+static const char *const quantity_names[VF_Q_COUNT] = {"steady", "kc",         "omega", "onset",
+                                                       "design", "locomotion", "uq"};
 
 const char *vf_quantity_str(vf_quantity q)
 {
@@ -86,6 +86,7 @@ static int quantity_axes(vf_quantity q, int *order, unsigned *usable)
 {
     switch (q) {
     case VF_Q_STEADY:
+    case VF_Q_UQ:
         order[0] = VF_AX_K, order[1] = VF_AX_OMEGA, order[2] = VF_AX_B;
         *usable = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
                   VF_PARAM_BIT(VF_PARAM_OMEGA);
@@ -174,16 +175,59 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
-    /* two axes of the same specificity naming one field */
+    /* points: their columns are axes the quantity uses, the grid's axes
+     * single values, a column at most once */
+    int in_points[VF_AX_COUNT] = {0};
+    if (s->npts > 0) {
+        if (!s->pts || s->npcols < 1 || s->npcols > VF_AX_COUNT) {
+            vf_msg(err, n, "a list of points without columns");
+            return VF_ERR_INVALID_INPUT;
+        }
+        for (int c = 0; c < s->npcols; ++c) {
+            const int a = s->pcol[c];
+            int lv;
+            if (a < 0 || a >= VF_AX_FORCE || !(axis_fields(a, &lv) & usable) || in_points[a]) {
+                *bad = a >= 0 && a < VF_AX_COUNT ? a : -1;
+                vf_msg(err, n, "%s is %s", a >= 0 && a < VF_AX_COUNT ? vf_study_axis_name(a) : "?",
+                       a >= 0 && a < VF_AX_COUNT && in_points[a]
+                           ? "a column of the points twice"
+                           : "not a model parameter this quantity uses, so it cannot be a column "
+                             "of the points");
+                return VF_ERR_INVALID_INPUT;
+            }
+            in_points[a] = 1;
+        }
+        for (int a = 0; a < VF_AX_COUNT; ++a) {
+            int la, lb;
+            const unsigned fa = axis_fields(a, &la);
+            for (int c = 0; c < s->npcols && s->axis_set[a] && fa; ++c)
+                if (axis_fields(s->pcol[c], &lb) & fa) {
+                    *bad = a;
+                    vf_msg(err, n, "names a field that the points' column %s gives too",
+                           vf_study_axis_name(s->pcol[c]));
+                    return VF_ERR_INVALID_INPUT;
+                }
+        }
+        for (int a = 0; a < VF_AX_COUNT; ++a)
+            if (s->axis_set[a] && s->axis[a].n != 1) {
+                *bad = a;
+                vf_msg(err, n, "has %ld values, and a study of points takes one value on each "
+                               "other axis",
+                       s->axis[a].n);
+                return VF_ERR_INVALID_INPUT;
+            }
+    }
+    /* two axes of the same specificity naming one field (point columns
+     * included) */
     for (int a = 0; a < VF_AX_COUNT; ++a) {
         int la;
         const unsigned fa = axis_fields(a, &la);
-        if (!s->axis_set[a] || !fa)
+        if (!(s->axis_set[a] || in_points[a]) || !fa)
             continue;
         for (int b = a + 1; b < VF_AX_COUNT; ++b) {
             int lb;
             const unsigned fb = axis_fields(b, &lb);
-            if (!s->axis_set[b] || lb != la || !(fa & fb))
+            if (!(s->axis_set[b] || in_points[b]) || lb != la || !(fa & fb))
                 continue;
             int f = 0;
             while (!((fa & fb) & VF_PARAM_BIT(f)))
@@ -232,6 +276,8 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
     double total = 1.0;
     for (int i = 0; i < s->naxes; ++i)
         total *= (double)s->axis[s->order[i]].n;
+    if (s->npts > 0)
+        total = (double)s->npts;
     if (total > (double)VF_GRID_MAX_POINTS) {
         vf_msg(err, n, "the grid has %.0f points, more than the limit of %ld", total,
                VF_GRID_MAX_POINTS);
@@ -265,6 +311,14 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
                     ~VF_PARAM_BIT(VF_PARAM_OMEGA);
     if (s->quantity == VF_Q_ONSET)
         mask &= ~(VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b));
+    /* points: a point outside the domain gets a row with its status; the
+     * single values of the grid are still checked here (with a point
+     * column's field left out) */
+    if (s->npts > 0)
+        for (int c = 0; c < s->npcols; ++c) {
+            int lv;
+            mask &= ~axis_fields(s->pcol[c], &lv);
+        }
     const long corners = nm < 20 ? 1L << nm : 1L << 20;
     for (long c = 0; c < corners; ++c) {
         double v[VF_AX_COUNT];
@@ -316,10 +370,23 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
-    s->chain_length =
-        (s->quantity == VF_Q_STEADY || s->quantity == VF_Q_OMEGA || s->quantity == VF_Q_KC)
-            ? s->axis[s->order[0]].n
-            : 1;
+    s->chain_length = (s->npts == 0 && (s->quantity == VF_Q_STEADY || s->quantity == VF_Q_UQ ||
+                                         s->quantity == VF_Q_OMEGA || s->quantity == VF_Q_KC))
+                          ? s->axis[s->order[0]].n
+                          : 1;
+    memset(&s->nominal_kc, 0, sizeof s->nominal_kc);
+    s->nominal_kc.status = VF_ERR_NOT_CONVERGED;
+    if (s->quantity == VF_Q_UQ) {
+        vf_steady_workspace *ws = vf_steady_workspace_new();
+        if (!ws)
+            return VF_ERR_NO_MEMORY;
+        vf_params q = s->params;
+        q.k_n_per_m = vf_axis_value(&s->axis[VF_AX_K], 0);
+        q.omega_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA], 0);
+        q.b_n_s_per_m = vf_axis_value(&s->axis[VF_AX_B], 0);
+        vf_kc_compute(ws, &q, &s->opts, &s->nominal_kc);
+        vf_steady_workspace_free(ws);
+    }
     s->points = (long)total;
     s->chains = s->points / s->chain_length;
     return VF_OK;
@@ -334,6 +401,7 @@ static const char *const own_inputs[VF_Q_COUNT] = {
     "index,object_mass_kg",
     "index,margin,force_target_n",
     "index,omega_rad_s",
+    "index,k_n_per_m,b_n_s_per_m,omega_rad_s",
 };
 static const char *const outputs[VF_Q_COUNT] = {
     "status,x1_m,x2_m,x3_m,theta1_rad,theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n,"
@@ -347,6 +415,9 @@ static const char *const outputs[VF_Q_COUNT] = {
     "x1_m,k_c_n_per_m,stress_pa,safety_factor,deflection_m,violated_constraint,evaluations,"
     "cycle_shape",
     "status,drift_per_cycle_m,speed_m_s,direction,cycle_shape,cycles_to_settle",
+    "status,x1_m,x2_m,x3_m,theta1_rad,theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n,"
+    "force_min_n,force_max_n,ripple,residual_norm,iterations,cycle_shape,stability,"
+    "return_map_slope,x1_rel_error_est,k_c_status,k_c_n_per_m,k_over_k_c",
 };
 
 static size_t columns(const vf_study *s, char *buf, size_t n)
@@ -354,6 +425,8 @@ static size_t columns(const vf_study *s, char *buf, size_t n)
     size_t len = (size_t)snprintf(buf, n, "%s", own_inputs[s->quantity]);
     for (int i = s->nown; i < s->naxes && len < n; ++i)
         len += (size_t)snprintf(buf + len, n - len, ",%s", vf_study_axis_column(s->order[i]));
+    for (int c = 0; c < s->npcols && s->npts > 0 && len < n; ++c)
+        len += (size_t)snprintf(buf + len, n - len, ",%s", vf_study_axis_column(s->pcol[c]));
     if (len < n)
         len += (size_t)snprintf(buf + len, n - len, ",%s", outputs[s->quantity]);
     return len;
@@ -427,8 +500,21 @@ static void describe(const vf_study *s, sink *k)
         emit_axis(k, &s->axis[a]);
         emitf(k, " (%ld)", s->axis[a].n);
     }
-    emitf(k, "; %ld points in %ld chains of %ld (each chain continued along %s)\n# model:",
+    emitf(k, "; %ld points in %ld chains of %ld (each chain continued along %s)\n",
           s->points, s->chains, s->chain_length, vf_study_axis_name(s->order[0]));
+    if (s->npts > 0) {
+        emits(k, "# points: ");
+        for (int c = 0; c < s->npcols; ++c)
+            emitf(k, "%s%s", c ? ", " : "", vf_study_axis_name(s->pcol[c]));
+        emitf(k, " (%ld) from ", s->npts);
+        emits(k, s->psource);
+        emits(k, "\n# values: ");
+        for (long i = 0; i < s->npts; ++i)
+            for (int c = 0; c < s->npcols; ++c)
+                emitf(k, "%s%.17g", c ? "," : (i ? ";" : ""), s->pts[i * s->npcols + c]);
+        emits(k, "\n");
+    }
+    emits(k, "# model:");
     for (int f = 0; f < VF_PARAM_COUNT; ++f)
         emitf(k, " %s=%.17g", vf_param_column((vf_param_field)f),
               vf_param_get(&s->params, (vf_param_field)f));
@@ -529,9 +615,9 @@ static void point_params(const vf_study *s, long index, vf_params *p, double *fo
     *p = s->params;
     *force = NAN;
     *margin = NAN;
-    long r = index;
-    int axes[VF_AX_COUNT], nm = 0;
-    double v[VF_AX_COUNT];
+    long r = s->npts > 0 ? 0 : index;
+    int axes[2 * VF_AX_COUNT], nm = 0;
+    double v[2 * VF_AX_COUNT];
     for (int i = 0; i < s->naxes; ++i) {
         const int a = s->order[i];
         const long j = r % s->axis[a].n;
@@ -546,6 +632,11 @@ static void point_params(const vf_study *s, long index, vf_params *p, double *fo
             v[nm++] = value[i];
         }
     }
+    if (s->npts > 0) /* the point's values; value[] gets them after the grid's */
+        for (int c = 0; c < s->npcols; ++c) {
+            axes[nm] = s->pcol[c];
+            v[nm++] = value[s->naxes + c] = s->pts[index * s->npcols + c];
+        }
     apply_axes(p, axes, v, nm);
 }
 
@@ -614,8 +705,42 @@ static void steady_point(vf_steady_workspace *ws, const vf_steady_options *o, co
     }
 }
 
+/* the steady columns, from status to x1_rel_error_est */
+static void put_steady(vf_text *out, const vf_steady *st)
+{
+    put_str(out, vf_status_str(st->status));
+    /* a rejected root is not a result: NaN in every result column */
+    const int ok = st->status == VF_OK;
+    const double v[] = {st->x1_m, st->x2_m, st->x3_m, st->theta1_rad, st->theta2_rad,
+                        st->theta3_rad, st->force_mean_n, st->force_mean_eq30_n,
+                        st->force_min_n, st->force_max_n, st->ripple, st->residual_norm};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
+        put_num(out, ok ? v[i] : NAN, 0);
+    put_long(out, st->iterations, 0);
+    put_shape(out, st, ok);
+    put_str(out, ok ? vf_stability_str(st->stability) : "");
+    put_num(out, ok ? st->return_map_slope : NAN, 0);
+    put_num(out, ok ? st->x1_rel_error_est : NAN, 0);
+}
+
+static int count_fields(const char *cols)
+{
+    int n = 1;
+    for (const char *c = cols; *c; ++c)
+        n += *c == ',';
+    return n;
+}
+
+void vf_study_free_points(vf_study *s)
+{
+    free(s->pts);
+    s->pts = NULL;
+    s->npts = 0;
+}
+
 vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws, vf_text *out)
 {
+    vf_kc chain_kc;
     const long first = c * s->chain_length;
     vf_kc prev_kc;
     int have_kc = 0;
@@ -623,7 +748,7 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
     memset(&chain, 0, sizeof chain);
     chain.k_prev = chain.k_detach = NAN;
     vf_omega_scan *scan = NULL;
-    double value[VF_AX_COUNT];
+    double value[2 * VF_AX_COUNT];
     if (s->quantity == VF_Q_OMEGA) {
         scan = malloc(sizeof *scan);
         if (!scan)
@@ -647,6 +772,7 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         /* the quantity's inputs, then the extra axes */
         switch (s->quantity) {
         case VF_Q_STEADY:
+        case VF_Q_UQ:
             put_num(out, p.k_n_per_m, 0);
             put_num(out, p.b_n_s_per_m, 0);
             put_num(out, p.omega_rad_s, 0);
@@ -673,23 +799,39 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         }
         for (int i = s->nown; i < s->naxes; ++i)
             put_num(out, value[i], 0);
+        for (int c = 0; c < s->npcols && s->npts > 0; ++c)
+            put_num(out, value[s->naxes + c], 0);
+        /* a point of a list outside the model's domain: its status and
+         * nothing else (a grid's points were all checked before) */
+        if (s->npts > 0 && vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA),
+                                              NULL, NULL, 0) != VF_OK) {
+            put_str(out, vf_status_str(VF_ERR_INVALID_INPUT));
+            for (int c = 1; c < count_fields(outputs[s->quantity]); ++c)
+                put_str(out, "");
+            end_row(out);
+            continue;
+        }
         switch (s->quantity) {
+        case VF_Q_UQ: {
+            vf_steady st;
+            steady_point(ws, &s->opts, &p, &chain, &st);
+            put_steady(out, &st);
+            /* k_c does not depend on k: once per chain */
+            if (j == 0)
+                vf_kc_compute_from(ws, &p, &s->opts, &s->nominal_kc, &chain_kc);
+            const int kok = chain_kc.status == VF_OK;
+            put_str(out, vf_status_str(chain_kc.status));
+            if (kok && isinf(chain_kc.k_c_n_per_m))
+                put_str(out, "inf");
+            else
+                put_num(out, kok ? chain_kc.k_c_n_per_m : NAN, 0);
+            put_num(out, kok ? p.k_n_per_m / chain_kc.k_c_n_per_m : NAN, 0);
+            break;
+        }
         case VF_Q_STEADY: {
             vf_steady st;
             steady_point(ws, &s->opts, &p, &chain, &st);
-            put_str(out, vf_status_str(st.status));
-            /* a rejected root is not a result: NaN in every result column */
-            const int ok = st.status == VF_OK;
-            const double v[] = {st.x1_m, st.x2_m, st.x3_m, st.theta1_rad, st.theta2_rad,
-                                st.theta3_rad, st.force_mean_n, st.force_mean_eq30_n,
-                                st.force_min_n, st.force_max_n, st.ripple, st.residual_norm};
-            for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
-                put_num(out, ok ? v[i] : NAN, 0);
-            put_long(out, st.iterations, 0);
-            put_shape(out, &st, ok);
-            put_str(out, ok ? vf_stability_str(st.stability) : "");
-            put_num(out, ok ? st.return_map_slope : NAN, 0);
-            put_num(out, ok ? st.x1_rel_error_est : NAN, 0);
+            put_steady(out, &st);
             break;
         }
         case VF_Q_KC: {

@@ -11,6 +11,10 @@
  *   design      margin x force      the best design (design.h) for each
  *                                   attachment margin and target force
  *   locomotion  omega               the free platform's cycle and speed
+ *   uq          k x omega x b       the steady state and k_c (each point's
+ *                                   own, its search started from the k_c
+ *                                   of the study's model): what vibroforce
+ *                                   uq evaluates at every sample
  * Every other model parameter the quantity uses can be an axis too: M, m,
  * r, g, the friction coefficients and their shorthands (params.h,
  * vf_param_alias: where two axes name one field the more specific wins),
@@ -23,6 +27,13 @@
  * its first point on, each point starting from the last certified one
  * before it, so its rows depend on the grid alone: the same bytes
  * whatever the number of threads or shards.
+ *
+ * Instead of a grid a study can have a list of points (vibroforce uq's
+ * samples, sweep --points): each point gives values to the same set of
+ * model axes (the point columns), the quantity's own axes are single
+ * values, and every point is a chain of its own (no continuation). A
+ * point whose values are outside the model's domain is not an error of the
+ * study: its row has status invalid_input.
  */
 #ifndef VIBROFORCE_STUDY_H
 #define VIBROFORCE_STUDY_H
@@ -31,6 +42,7 @@
 
 #include "vibroforce/grid.h"
 #include "vibroforce/design.h"
+#include "vibroforce/inverse.h"
 #include "vibroforce/steady.h"
 
 #ifdef __cplusplus
@@ -44,6 +56,7 @@ typedef enum vf_quantity {
     VF_Q_ONSET,
     VF_Q_DESIGN,
     VF_Q_LOCOMOTION,
+    VF_Q_UQ,
     VF_Q_COUNT
 } vf_quantity;
 
@@ -73,7 +86,21 @@ typedef struct vf_study {
     int order[VF_AX_COUNT], naxes; /* the axes, innermost first */
     int nown;                  /* the first nown of them are the quantity's own */
     long points, chain_length, chains;
+    /* points instead of a grid: npts > 0 points, each with a value for
+     * the axes pcol[0..npcols-1] (model fields or shorthands, no two of
+     * one specificity naming one field), row-major in pts (malloc'ed:
+     * vf_study_free_points), and a line on where they came from */
+    long npts;
+    int npcols, pcol[VF_AX_COUNT];
+    double *pts;
+    char psource[2048];
+    /* quantity uq: k_c at the study's own model, where every point's k_c
+     * search starts (filled by vf_study_check) */
+    vf_kc nominal_kc;
 } vf_study;
+
+/* Frees the points and sets npts to 0; safe on a study without any. */
+void vf_study_free_points(vf_study *s);
 
 const char *vf_quantity_str(vf_quantity q);
 /* 0 on success */
@@ -88,7 +115,8 @@ const char *vf_study_axis_column(int axis);
 /* Completes and validates a study: axes the quantity does not use are an
  * error, missing ones take the parameter's value, every value must be in
  * its domain at every corner of the grid (k > 0, 0 <= kinetic <= static
- * friction, ...), at most 10^9 points. A speed at or above lift-off is
+ * friction, ...), at most 10^9 points. With points: the point columns
+ * must be axes the quantity uses, the other axes single values. A speed at or above lift-off is
  * not an error: its points get rows with status liftoff. Two axes of the
  * same specificity naming one field are an error. On failure
  * VF_ERR_INVALID_INPUT with the axis in *bad_axis (-1 if about the study

@@ -206,5 +206,6 @@ int cmd_merge(int argc, char **argv);
 int cmd_design(int argc, char **argv);
 int cmd_verify(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
+int cmd_uq(int argc, char **argv);
 
 #endif

@@ -321,6 +321,8 @@ int cmd_sweep(int argc, char **argv)
     }
     rc = sweep_run(s, &ro);
 done:
+    if (s)
+        vf_study_free_points(s);
     free(s);
     return rc;
 }

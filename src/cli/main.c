@@ -29,6 +29,7 @@ static const command commands[] = {
     {"design", cmd_design, "inverse design with NLopt under force/ripple/stress limits"},
     {"verify", cmd_verify, "check a sweep file's rows and recompute a sample of them"},
     {"fit", cmd_fit, "calibrate friction, m r, k, b to measured forces, with uncertainty"},
+    {"uq", cmd_uq, "the push under uncertain parameters: probability, quantiles, Sobol' indices"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];
 

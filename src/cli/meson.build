@@ -17,6 +17,8 @@ cli_sources = files(
   'sweep_file.c',
   'cmd_verify.c',
   'cmd_fit.c',
+  'cmd_uq.c',
+  'uq_opts.c',
 )
 
 vibroforce_exe = executable('vibroforce', cli_sources,

@@ -777,6 +777,58 @@ static int parse_line(vf_study *s, const char *a, const char *z, int *have_q, ch
         const char *semi = memchr(p, ';', (size_t)(z - p));
         return semi ? set_grid(s, p, semi, why, n) : -1;
     }
+    if (scan_lit(&p, z, "# points: ") == 0) {
+        /* "AXIS, AXIS (N) from SOURCE" */
+        const char *from = NULL;
+        for (const char *c = p; c + 7 <= z; ++c)
+            if (memcmp(c, ") from ", 7) == 0) {
+                from = c;
+                break;
+            }
+        const char *par = from;
+        while (par && par > p && par[0] != '(')
+            --par;
+        long cnt;
+        if (s->npts || !from || par <= p + 1 || par[-1] != ' ' || tok_long(par + 1, from, &cnt) ||
+            cnt < 1 || cnt > VF_GRID_MAX_POINTS || (size_t)(z - (from + 7)) >= sizeof s->psource)
+            return -1;
+        for (const char *q = p; q < par - 1;) {
+            const char *e = q;
+            while (e < par - 1 && *e != ',')
+                ++e;
+            int a = 0;
+            while (a < VF_AX_COUNT && !key_is(q, e, vf_study_axis_name(a)))
+                ++a;
+            if (a == VF_AX_COUNT || s->npcols >= VF_AX_COUNT)
+                return -1;
+            s->pcol[s->npcols++] = a;
+            q = e < par - 1 ? e + 2 : e;
+        }
+        memcpy(s->psource, from + 7, (size_t)(z - (from + 7)));
+        s->psource[z - (from + 7)] = '\0';
+        s->npts = cnt;
+        return 0;
+    }
+    if (scan_lit(&p, z, "# values: ") == 0) {
+        if (!s->npts || s->pts || s->npcols < 1)
+            return -1;
+        const size_t total = (size_t)s->npts * (size_t)s->npcols;
+        s->pts = malloc(total * sizeof *s->pts);
+        if (!s->pts) {
+            snprintf(why, n, "out of memory for its %ld points", s->npts);
+            return -2;
+        }
+        for (size_t i = 0; i < total; ++i) {
+            const char sep = (i + 1) % (size_t)s->npcols == 0 ? ';' : ',';
+            const char *e = p;
+            while (e < z && *e != ',' && *e != ';')
+                ++e;
+            if (tok_double(p, e, &s->pts[i]) || (i + 1 < total ? (e == z || *e != sep) : e != z))
+                return -1;
+            p = e + 1;
+        }
+        return 0;
+    }
     if (scan_lit(&p, z, "# model:") == 0) {
         static const char tail[] = " (axes override these)";
         const size_t tl = sizeof tail - 1;
@@ -826,6 +878,10 @@ int sweep_header_study(const sweep_header *h, vf_study *s, char *why, size_t n)
     }
     if (!have_q) {
         snprintf(why, n, "its header has no study line");
+        return -1;
+    }
+    if (s->npts && !s->pts) {
+        snprintf(why, n, "its header has a points line without its values");
         return -1;
     }
     int bad;

@@ -122,7 +122,9 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
 /* Rebuilds the study a header describes and checks that it is the one:
  * its header regenerated (shard line included) is the same bytes, study id
  * included. 0; -1 with why if the header cannot be read as one this
- * version writes; -2 with why if it can but is not its study's own. */
+ * version writes; -2 with why if it can but is not its study's own. A
+ * study of points gets its points malloc'ed: vf_study_free_points(s)
+ * after, whatever the result. */
 int sweep_header_study(const sweep_header *h, vf_study *s, char *why, size_t n);
 
 #endif

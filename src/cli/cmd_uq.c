@@ -1,0 +1,961 @@
+/* cmd_uq.c - `vibroforce uq`: what uncertain model parameters do to the
+ * steady push at one design point (docs/model.md section 9). The samples
+ * (uq.h) become the points of a study (study.h, quantity uq: the steady
+ * state and k_c at each), computed chain by chain like any sweep, so that
+ * --out is the sweep's file with its header, resume, shards and merge
+ * (sweep_run.c), and the summary is read from the rows: the probability of
+ * a certified, attached push with its Wilson interval, quantiles of F_mean,
+ * ripple, F_min and k/k_c, and the count of every status. --sobol evaluates
+ * Saltelli's design for Sobol' indices, --morris Morris trajectories. */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "ini_file.h"
+#include "out_file.h"
+#include "sweep_file.h"
+#include "sweep_run.h"
+#include "uq_opts.h"
+
+static const char help[] =
+    "Usage: vibroforce uq --k K --b B --omega W [UNCERTAIN]... [OPTION]...\n"
+    "The steady push at one design point under uncertain model parameters: the\n"
+    "probability that it is certified and stays attached (95 % Wilson interval),\n"
+    "quantiles of F_mean, ripple, F_min and k/k_c, and the count of every status.\n\n"
+    "  UNCERTAIN: a model flag with a distribution instead of a number,\n"
+    "      --mu uniform:0.45:0.55, --m normal:2.1e-4:1.05e-5, --r truncnormal:MEAN:SD:LO:HI,\n"
+    "      --M lognormal:MEDIAN:GSD, --mu-kinetic triangular:LO:MODE:HI (any of --M --m\n"
+    "      --r --g --k --b --omega and the friction flags; the same in a study file's\n"
+    "      [uncertain] section: mu = uniform:0.45:0.55)\n"
+    "      --covariance FILE  the jointly normal parameters of `vibroforce fit --out FILE`\n"
+    "                         (its ';@fit' value and covariance lines)\n\n"
+    "      --design FILE.json the design point from `vibroforce design --json`\n"
+    "      --study FILE.ini   [study] name, [uq] samples sampling seed, [uncertain],\n"
+    "                         and the model sections; flags override it\n"
+    "      --samples N        samples (default 4096; a power of 2 keeps Sobol' points\n"
+    "                         a net); with --sobol the base N of Saltelli's design\n"
+    "                         (N (d + 2) solves), with --morris the trajectories\n"
+    "      --sampling S       sobol (Owen-scrambled Sobol' points, the default) or mc\n"
+    "      --seed S           the scramble or the random numbers (default 1)\n"
+    "      --no-kc            skip k_c (and the k/k_c quantiles): about 3x faster\n"
+    "      --sobol            first-order and total Sobol' indices of F_mean and ripple\n"
+    "      --bootstrap N      resamples for their intervals (default 500)\n"
+    "      --morris           Morris elementary effects (mu, mu*, sigma) instead\n"
+    "      --out FILE.csv     every sample as a row of a sweep file (header, resume,\n"
+    "                         shards and merge as for `sweep`); the summary is read\n"
+    "                         back from it\n"
+    "      --resume, --shard I/N, --quiet   as for `sweep`\n"
+    "      --threads N        worker threads (default: all cores); the result is\n"
+    "                         byte-identical for every N\n"
+    "      --json             one JSON object: status, samples, p_attached,\n"
+    "                         p_attached_ci, quantiles, status_counts, ...\n"
+    "      --params FILE, --M, --m, --r, --g, --mu and the friction flags: the model\n"
+    "      --help             show this help\n";
+
+enum {
+    OPT_STUDY = OPT_COMMAND_FIRST,
+    OPT_DESIGN,
+    OPT_SAMPLES,
+    OPT_SAMPLING,
+    OPT_SEED,
+    OPT_NO_KC,
+    OPT_SOBOL,
+    OPT_BOOTSTRAP,
+    OPT_MORRIS,
+    OPT_OUT,
+    OPT_RESUME,
+    OPT_SHARD,
+    OPT_QUIET,
+    OPT_THREADS,
+    OPT_COVARIANCE
+};
+
+enum { MODE_UQ = 0, MODE_SOBOL, MODE_MORRIS };
+
+/* ---- study file ---------------------------------------------------------- */
+
+typedef struct {
+    cli_params *cp;
+    uq_inputs *u;
+    char name[128];
+    const char *samples, *sampling, *seed;
+    char samples_v[64], sampling_v[64], seed_v[64];
+    char samples_where[300], sampling_where[300], seed_where[300];
+} uq_load;
+
+static const char *const study_keys[] = {"name", "description", NULL};
+static const char *const uq_keys[] = {"samples", "sampling", "seed", NULL};
+
+static int load_key(void *user, const char *section, const char *key, const char *value,
+                    const char *where, char *err, size_t n)
+{
+    uq_load *L = user;
+    if (strcmp(section, "study") == 0) {
+        if (strcmp(key, "name") == 0) {
+            if (cli_text_check(value, sizeof L->name, err, n) != 0)
+                return -1;
+            snprintf(L->name, sizeof L->name, "%s", value);
+        }
+        return 0;
+    }
+    if (strcmp(section, "uncertain") == 0)
+        return uq_inputs_ini_key(L->u, section, key, value, where, err, n);
+    if (strcmp(section, "uq") == 0) {
+        char *v = strcmp(key, "samples") == 0    ? L->samples_v
+                  : strcmp(key, "sampling") == 0 ? L->sampling_v
+                                                 : L->seed_v;
+        char *w = strcmp(key, "samples") == 0    ? L->samples_where
+                  : strcmp(key, "sampling") == 0 ? L->sampling_where
+                                                 : L->seed_where;
+        snprintf(v, 64, "%s", value);
+        snprintf(w, 300, "%.240s: [uq] %s", where, key);
+        return 0;
+    }
+    return cli_params_ini_key(L->cp, section, key, value, where, err, n);
+}
+
+extern const cli_ini_section cli_param_sections[3];
+
+/* k, b and omega of a `design --json` object */
+static int read_design(const char *path, cli_params *cp)
+{
+    struct stat st;
+    int kind;
+    char err[800];
+    const int fd = cli_input_open("design file", path, &st, &kind, err, sizeof err);
+    if (fd < 0) {
+        if (kind == 1)
+            cli_error_io("--design: %s", err);
+        else
+            cli_error("--design: %s", err);
+        return kind == 1 ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+    }
+    char buf[65536];
+    ssize_t got = 0, r;
+    while (got < (ssize_t)sizeof buf - 1 && (r = read(fd, buf + got, sizeof buf - 1 - (size_t)got)) > 0)
+        got += r;
+    close(fd);
+    buf[got] = '\0';
+    static const struct {
+        const char *key;
+        vf_param_field f;
+    } keys[] = {{"\"k_n_per_m\": ", VF_PARAM_k},
+                {"\"b_n_s_per_m\": ", VF_PARAM_b},
+                {"\"omega_rad_s\": ", VF_PARAM_OMEGA}};
+    if (!strstr(buf, "\"thickness_m\"")) {
+        cli_error("--design: %s is not the JSON object of `vibroforce design --json`", path);
+        return EXIT_BAD_INPUT;
+    }
+    for (size_t i = 0; i < 3; ++i) {
+        const char *p = strstr(buf, keys[i].key);
+        char *e;
+        const double v = p ? strtod(p + strlen(keys[i].key), &e) : NAN;
+        if (!p || e == p + strlen(keys[i].key) || !isfinite(v)) {
+            cli_error("--design: %s has no number %s", path, keys[i].key);
+            return EXIT_BAD_INPUT;
+        }
+        char origin[300];
+        snprintf(origin, sizeof origin, "%.200s: %.*s", path, (int)strlen(keys[i].key) - 4,
+                 keys[i].key + 1);
+        cli_params_record(cp, CLI_LAYER_PARAMS, vf_param_name(keys[i].f), v, origin);
+    }
+    return 0;
+}
+
+/* ---- the rows, computed here or read back from the output ------------- */
+
+typedef struct {
+    const vf_study *s;
+    long next, nchains;
+    vf_text *text; /* one per chain */
+    pthread_mutex_t mu;
+    int nomem;
+} pool;
+
+static void *worker(void *arg)
+{
+    pool *P = arg;
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    for (;;) {
+        pthread_mutex_lock(&P->mu);
+        const long c = P->next++;
+        pthread_mutex_unlock(&P->mu);
+        if (c >= P->nchains)
+            break;
+        if (!ws || vf_study_run_chain(P->s, c, ws, &P->text[c]) != VF_OK) {
+            pthread_mutex_lock(&P->mu);
+            P->nomem = 1;
+            pthread_mutex_unlock(&P->mu);
+        }
+    }
+    vf_steady_workspace_free(ws);
+    return NULL;
+}
+
+/* what the summary needs of every row */
+typedef struct {
+    long n;
+    int status_col, nstatus;
+    char status_name[48][32];
+    long status_count[48], kc_count[48];
+    char kc_name[48][32];
+    int nkc;
+    unsigned char *status; /* index into status_name */
+    double *fmean, *fmin, *ripple, *kover;
+    long rows;
+} rows_t;
+
+static int name_id(char names[][32], int *n, long *count, const char *s, size_t l)
+{
+    for (int i = 0; i < *n; ++i)
+        if (strlen(names[i]) == l && memcmp(names[i], s, l) == 0) {
+            ++count[i];
+            return i;
+        }
+    if (*n >= 48)
+        return 47;
+    snprintf(names[*n], 32, "%.*s", (int)(l < 31 ? l : 31), s);
+    count[*n] = 1;
+    return (*n)++;
+}
+
+static double field_num(const char *a, const char *z)
+{
+    if (a == z)
+        return NAN;
+    char buf[64];
+    const size_t l = (size_t)(z - a) < sizeof buf - 1 ? (size_t)(z - a) : sizeof buf - 1;
+    memcpy(buf, a, l);
+    buf[l] = '\0';
+    return strtod(buf, NULL); /* "nan" reads as NaN, "inf" as inf */
+}
+
+/* one row: index,k,b,omega,<point columns>,status,... */
+static int take_row(rows_t *R, const char *line, size_t len, int kc)
+{
+    const char *f[64];
+    const char *z = line + len;
+    if (len && z[-1] == '\n')
+        --z;
+    int nf = 0;
+    f[nf++] = line;
+    for (const char *c = line; c < z && nf < 63; ++c)
+        if (*c == ',')
+            f[nf++] = c + 1;
+    f[nf] = z + 1;
+    const int s = R->status_col;
+    if (nf < s + 12)
+        return -1;
+    const long i = strtol(line, NULL, 10);
+    if (i < 0 || i >= R->n)
+        return -1;
+#define END(k) (f[(k) + 1] - 1)
+    R->status[i] = (unsigned char)name_id(R->status_name, &R->nstatus, R->status_count, f[s],
+                                          (size_t)(END(s) - f[s]));
+    R->fmean[i] = field_num(f[s + 7], END(s + 7));
+    R->fmin[i] = field_num(f[s + 9], END(s + 9));
+    R->ripple[i] = field_num(f[s + 11], END(s + 11));
+    R->kover[i] = NAN;
+    if (kc && nf >= s + 21) {
+        name_id(R->kc_name, &R->nkc, R->kc_count, f[s + 18], (size_t)(END(s + 18) - f[s + 18]));
+        R->kover[i] = field_num(f[s + 20], END(s + 20));
+    }
+#undef END
+    ++R->rows;
+    return 0;
+}
+
+static int rows_alloc(rows_t *R, long n, int status_col)
+{
+    memset(R, 0, sizeof *R);
+    R->n = n;
+    R->status_col = status_col;
+    R->status = calloc((size_t)n, 1);
+    R->fmean = malloc((size_t)n * sizeof(double));
+    R->fmin = malloc((size_t)n * sizeof(double));
+    R->ripple = malloc((size_t)n * sizeof(double));
+    R->kover = malloc((size_t)n * sizeof(double));
+    if (!R->status || !R->fmean || !R->fmin || !R->ripple || !R->kover)
+        return -1;
+    for (long i = 0; i < n; ++i)
+        R->fmean[i] = R->fmin[i] = R->ripple[i] = R->kover[i] = NAN;
+    return 0;
+}
+
+static void rows_free(rows_t *R)
+{
+    free(R->status);
+    free(R->fmean);
+    free(R->fmin);
+    free(R->ripple);
+    free(R->kover);
+}
+
+static int compute_rows(const vf_study *s, int threads, rows_t *R, int kc)
+{
+    pool P;
+    memset(&P, 0, sizeof P);
+    P.s = s;
+    P.nchains = s->chains;
+    P.text = calloc((size_t)s->chains, sizeof *P.text);
+    if (!P.text) {
+        cli_error_io("uq: out of memory");
+        return EXIT_RUNTIME;
+    }
+    pthread_mutex_init(&P.mu, NULL);
+    pthread_t th[256];
+    int nt = threads < 256 ? threads : 256, started = 0;
+    for (int t = 0; t < nt; ++t)
+        if (pthread_create(&th[started], NULL, worker, &P) == 0)
+            ++started;
+    if (!started)
+        worker(&P); /* no thread could start: this one does it all */
+    for (int t = 0; t < started; ++t)
+        pthread_join(th[t], NULL);
+    pthread_mutex_destroy(&P.mu);
+    int rc = P.nomem ? EXIT_RUNTIME : 0;
+    if (rc)
+        cli_error_io("uq: out of memory");
+    for (long c = 0; c < s->chains; ++c) {
+        const char *a = P.text[c].data;
+        for (size_t off = 0; !rc && a && off < P.text[c].len;) {
+            const char *nl = memchr(a + off, '\n', P.text[c].len - off);
+            const size_t l = (size_t)(nl - (a + off)) + 1;
+            take_row(R, a + off, l, kc);
+            off += l;
+        }
+        vf_text_free(&P.text[c]);
+    }
+    free(P.text);
+    return rc;
+}
+
+static int read_rows(const char *path, rows_t *R, int kc)
+{
+    const int fd = open(path, O_RDONLY);
+    if (fd < 0) {
+        cli_error_io("uq: cannot read back %s: %s", path, strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    sweep_reader r;
+    sweep_reader_fd(&r, fd);
+    const char *line;
+    ssize_t l;
+    int rc = 0;
+    while ((l = sweep_getline(&r, &line)) > 0)
+        if (line[0] != '#' && !(line[0] == 'i' && strncmp(line, "index,", 6) == 0))
+            take_row(R, line, (size_t)l, kc);
+    if (l < 0) {
+        cli_error_io("uq: cannot read back %s: %s", path, strerror(r.err));
+        rc = EXIT_RUNTIME;
+    }
+    sweep_reader_free(&r);
+    close(fd);
+    return rc;
+}
+
+/* ---- summaries ------------------------------------------------------------ */
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static const double levels[5] = {0.01, 0.05, 0.5, 0.95, 0.99};
+static const char *const level_keys[5] = {"p01", "p05", "p50", "p95", "p99"};
+
+/* quantiles of the finite values of x where the status is ok */
+static long quantiles(const rows_t *R, const double *x, int ok_id, double *q)
+{
+    double *v = malloc((size_t)(R->n > 0 ? R->n : 1) * sizeof *v);
+    long m = 0;
+    for (long i = 0; v && i < R->n; ++i)
+        if (R->status[i] == ok_id && isfinite(x[i]))
+            v[m++] = x[i];
+    if (v)
+        qsort(v, (size_t)m, sizeof *v, cmp_double);
+    for (int k = 0; k < 5; ++k)
+        q[k] = v ? vf_quantile_sorted(v, m, levels[k]) : NAN;
+    free(v);
+    return m;
+}
+
+static void json_counts(cli_json *j, const char *key, char names[][32], const long *count, int n,
+                        int skip_ok)
+{
+    cli_json_key(j, key);
+    cli_json o;
+    cli_json_begin(&o, stdout);
+    for (int i = 0; i < n; ++i)
+        if (!skip_ok || strcmp(names[i], "ok") != 0)
+            cli_json_int(&o, names[i], count[i]);
+    fputc('}', stdout);
+}
+
+static void print_counts(const char *title, char names[][32], const long *count, int n)
+{
+    printf("  %-16s", title);
+    for (int i = 0; i < n; ++i)
+        printf("%s%s %ld", i ? ", " : "", names[i], count[i]);
+    printf("%s\n", n ? "" : "none");
+}
+
+int cmd_uq(int argc, char **argv)
+{
+    static const struct option base[] = {
+        CLI_PARAM_OPTIONS,
+        {"study", required_argument, 0, OPT_STUDY},
+        {"design", required_argument, 0, OPT_DESIGN},
+        {"samples", required_argument, 0, OPT_SAMPLES},
+        {"sampling", required_argument, 0, OPT_SAMPLING},
+        {"seed", required_argument, 0, OPT_SEED},
+        {"no-kc", no_argument, 0, OPT_NO_KC},
+        {"sobol", no_argument, 0, OPT_SOBOL},
+        {"bootstrap", required_argument, 0, OPT_BOOTSTRAP},
+        {"morris", no_argument, 0, OPT_MORRIS},
+        {"out", required_argument, 0, OPT_OUT},
+        {"resume", no_argument, 0, OPT_RESUME},
+        {"shard", required_argument, 0, OPT_SHARD},
+        {"quiet", no_argument, 0, OPT_QUIET},
+        {"threads", required_argument, 0, OPT_THREADS},
+        {"covariance", required_argument, 0, OPT_COVARIANCE},
+        {0, 0, 0, 0}};
+    cli_params cp;
+    cli_params_init(&cp);
+    uq_inputs *u = calloc(1, sizeof *u);
+    vf_study *s = calloc(1, sizeof *s);
+    uq_load *L = calloc(1, sizeof *L);
+    rows_t R;
+    memset(&R, 0, sizeof R);
+    int rc = EXIT_BAD_INPUT, json = 0, mode = MODE_UQ, kc = 1;
+    if (!u || !s || !L) {
+        cli_error_io("uq: out of memory");
+        rc = EXIT_RUNTIME;
+        goto done;
+    }
+    uq_inputs_init(u, VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
+                          VF_PARAM_BIT(VF_PARAM_OMEGA),
+                   "the steady push against a wall does not depend on it");
+    L->cp = &cp;
+    L->u = u;
+    snprintf(L->name, sizeof L->name, "uq");
+    const char *study_path = NULL, *design_path = NULL, *samples_t = NULL, *sampling_t = NULL,
+               *seed_t = NULL;
+    long samples = 4096, nboot = 500, threads = 0;
+    unsigned long long seed = 1;
+    vf_sampling how = VF_SAMPLING_SOBOL;
+    sweep_run_options ro = {NULL, 0, 0, 0, 1, 1};
+    int c;
+    while ((c = cli_getopt(argc, argv, base, "uq")) != -1) {
+        if (c == '?')
+            goto done;
+        if (c == OPT_HELP) {
+            fputs(help, stdout);
+            rc = 0;
+            goto done;
+        }
+        if (c == OPT_JSON) {
+            json = 1;
+            continue;
+        }
+        const int ax = uq_axis_of_option(c);
+        if (ax >= 0 && uq_is_distribution(optarg)) {
+            char origin[64];
+            snprintf(origin, sizeof origin, "--%s", vf_study_axis_name(ax));
+            if (uq_inputs_add(u, ax, optarg, origin) != 0)
+                goto done;
+            continue;
+        }
+        const int h = cli_params_option(&cp, c, optarg);
+        if (h < 0)
+            goto done;
+        if (h > 0)
+            continue;
+        long v;
+        switch (c) {
+        case OPT_STUDY: study_path = optarg; break;
+        case OPT_DESIGN: design_path = optarg; break;
+        case OPT_SAMPLES: samples_t = optarg; break;
+        case OPT_SAMPLING: sampling_t = optarg; break;
+        case OPT_SEED: seed_t = optarg; break;
+        case OPT_NO_KC: kc = 0; break;
+        case OPT_SOBOL: mode = MODE_SOBOL; break;
+        case OPT_MORRIS: mode = MODE_MORRIS; break;
+        case OPT_BOOTSTRAP:
+            if (cli_flag_long("bootstrap", optarg, 0, 100000, &nboot) != 0)
+                goto done;
+            break;
+        case OPT_OUT: ro.out = optarg; break;
+        case OPT_RESUME: ro.resume = 1; break;
+        case OPT_QUIET: ro.quiet = 1; break;
+        case OPT_COVARIANCE: u->cov_path = optarg; break;
+        case OPT_THREADS:
+            if (cli_flag_long("threads", optarg, 1, 4096, &threads) != 0)
+                goto done;
+            break;
+        case OPT_SHARD: {
+            char *e1, *e2 = NULL;
+            const long i = strtol(optarg, &e1, 10);
+            const long nsh = (*e1 == '/') ? strtol(e1 + 1, &e2, 10) : 0;
+            if (*e1 != '/' || e2 == e1 + 1 || *e2 != '\0' || nsh < 1 || i < 1 || i > nsh) {
+                cli_error("--shard: '%s' is not I/N with 1 <= I <= N", optarg);
+                goto done;
+            }
+            ro.shard_i = i;
+            ro.shard_n = nsh;
+            break;
+        }
+        default:
+            goto done;
+        }
+        (void)v;
+    }
+    if (cli_no_positionals(argc, argv, "uq") != 0)
+        goto done;
+    if (mode == MODE_SOBOL && argc > 0) {
+        for (int i = 1; i < argc; ++i)
+            if (strcmp(argv[i], "--morris") == 0) {
+                cli_error("uq: --sobol and --morris are two different studies: give one");
+                goto done;
+            }
+    }
+    if (design_path && (rc = read_design(design_path, &cp)) != 0)
+        goto done;
+    rc = EXIT_BAD_INPUT;
+    if (study_path) {
+        const cli_ini_section secs[] = {{"study", study_keys},     {"uq", uq_keys},
+                                        {"uncertain", uq_uncertain_keys}, cli_param_sections[0],
+                                        cli_param_sections[1],      cli_param_sections[2]};
+        char err[1200];
+        cp.ini_layer = CLI_LAYER_STUDY;
+        const int r = cli_ini_load("study file", study_path, secs, 6, load_key, L, err, sizeof err);
+        if (r != 0) {
+            cli_ini_report(r, err);
+            rc = r == CLI_INI_IO ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+            goto done;
+        }
+    }
+    /* [uq] values, then the flags */
+    const char *samples_src = samples_t ? "--samples" : L->samples_where;
+    if (!samples_t && L->samples_v[0])
+        samples_t = L->samples_v;
+    if (samples_t) {
+        char why[200];
+        if (cli_parse_long(samples_t, 1, 100000000L, &samples, why, sizeof why) != 0) {
+            cli_error("%s: %s (at least 1 sample)", samples_src, why);
+            goto done;
+        }
+    }
+    const char *sampling_src = sampling_t ? "--sampling" : L->sampling_where;
+    if (!sampling_t && L->sampling_v[0])
+        sampling_t = L->sampling_v;
+    if (sampling_t) {
+        if (strcmp(sampling_t, "sobol") == 0)
+            how = VF_SAMPLING_SOBOL;
+        else if (strcmp(sampling_t, "mc") == 0)
+            how = VF_SAMPLING_MC;
+        else {
+            cli_error("%s: '%s' is not sobol or mc", sampling_src, sampling_t);
+            goto done;
+        }
+    }
+    const char *seed_src = seed_t ? "--seed" : L->seed_where;
+    if (!seed_t && L->seed_v[0])
+        seed_t = L->seed_v;
+    if (seed_t) {
+        char *e;
+        errno = 0;
+        seed = strtoull(seed_t, &e, 10);
+        if (e == seed_t || *e || errno || seed_t[0] == '-') {
+            cli_error("%s: '%s' is not an integer in [0, 2^64)", seed_src, seed_t);
+            goto done;
+        }
+    }
+    if (how == VF_SAMPLING_SOBOL && samples > (1L << 31) / 32) {
+        cli_error("%s: at most %ld Sobol' samples", samples_src, (1L << 31) / 32);
+        goto done;
+    }
+    if (cli_params_load(&cp) != 0)
+        goto done;
+    if (cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
+                                    VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0) {
+        goto done;
+    }
+    if (cli_params_check(&cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0)
+        goto done;
+    if ((rc = uq_inputs_finish(u)) != 0)
+        goto done;
+    rc = EXIT_BAD_INPUT;
+    if (u->cov_path) {
+        char why[200];
+        if (cli_text_check(u->cov_path, 1024, why, sizeof why) != 0) {
+            cli_error("--covariance: %s", why);
+            goto done;
+        }
+    }
+    const int d = vf_uq_dim(&u->set);
+    if (mode == MODE_SOBOL && 2 * d > VF_SOBOL_MAX_DIM) {
+        cli_error("uq --sobol: %d uncertain parameters, at most %d", d, VF_SOBOL_MAX_DIM / 2);
+        goto done;
+    }
+    /* the points */
+    const long per = mode == MODE_SOBOL ? d + 2 : mode == MODE_MORRIS ? d + 1 : 1;
+    const long npts = samples * per;
+    if ((double)npts * d > 2.5e6 && ro.out) {
+        cli_error("uq --out: %ld points of %d values do not fit a sweep file's header (at most "
+                  "2.5e6 values); use fewer samples, or no --out",
+                  npts, d);
+        goto done;
+    }
+    if (npts > VF_GRID_MAX_POINTS) {
+        cli_error("uq: %ld points, more than %ld", npts, VF_GRID_MAX_POINTS);
+        goto done;
+    }
+    vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    snprintf(s->name, sizeof s->name, "%s", L->name);
+    s->quantity = (mode == MODE_UQ && kc) ? VF_Q_UQ : VF_Q_STEADY;
+    s->params = cp.p;
+    s->npts = npts;
+    s->npcols = d;
+    for (int i = 0; i < d; ++i)
+        s->pcol[i] = u->set.id[i];
+    s->pts = malloc((size_t)npts * (size_t)d * sizeof *s->pts);
+    if (!s->pts) {
+        s->npts = 0;
+        cli_error_io("uq: out of memory for %ld points", npts);
+        rc = EXIT_RUNTIME;
+        goto done;
+    }
+    for (long j = 0; j < samples; ++j) {
+        double *row = s->pts + j * per * d;
+        if (mode == MODE_UQ) {
+            uq_point(u, how, seed, (uint64_t)j, row);
+        } else if (mode == MODE_SOBOL) {
+            double w[2 * VF_UQ_MAX_DIM], ab[VF_UQ_MAX_DIM];
+            vf_sample_point(how, seed, (uint64_t)j, 2 * d, w);
+            vf_uq_transform(&u->set, w, row);         /* A */
+            vf_uq_transform(&u->set, w + d, row + d); /* B */
+            for (int i = 0; i < d; ++i) {
+                memcpy(ab, w, (size_t)d * sizeof *ab);
+                ab[i] = w[d + i];
+                vf_uq_transform(&u->set, ab, row + (2 + i) * d);
+            }
+        } else {
+            double w[(VF_UQ_MAX_DIM + 1) * VF_UQ_MAX_DIM];
+            int moved[VF_UQ_MAX_DIM], sign[VF_UQ_MAX_DIM];
+            vf_morris_trajectory(d, seed, j, w, moved, sign);
+            for (int k = 0; k <= d; ++k)
+                vf_uq_transform(&u->set, w + k * d, row + k * d);
+        }
+    }
+    char desc[1400], shown[1400];
+    uq_inputs_describe(u, desc, sizeof desc, 1);
+    uq_inputs_describe(u, shown, sizeof shown, 0);
+    snprintf(s->psource, sizeof s->psource, "uq%s %s seed=%llu samples=%ld: %s",
+             mode == MODE_SOBOL ? " --sobol (Saltelli: A, B, AB_1..AB_d per sample)"
+             : mode == MODE_MORRIS ? " --morris (trajectories of d + 1 points)"
+                                   : "",
+             how == VF_SAMPLING_SOBOL ? "sobol" : "mc", seed, samples, desc);
+    int bad;
+    char err[1200];
+    const vf_status sc = vf_study_check(s, &bad, err, sizeof err);
+    if (sc != VF_OK) {
+        if (sc == VF_ERR_NO_MEMORY) {
+            cli_error_io("uq: out of memory");
+            rc = EXIT_RUNTIME;
+        } else {
+            cli_error("uq: %s%s%s", bad >= 0 ? vf_study_axis_name(bad) : "", bad >= 0 ? ": " : "",
+                      err);
+        }
+        goto done;
+    }
+    if (threads == 0) {
+        const long nc = sysconf(_SC_NPROCESSORS_ONLN);
+        threads = nc > 0 ? nc : 1;
+    }
+    if (rows_alloc(&R, npts, 4 + d) != 0) {
+        cli_error_io("uq: out of memory");
+        rc = EXIT_RUNTIME;
+        goto done;
+    }
+    const int want_kc = s->quantity == VF_Q_UQ;
+    if (ro.out) {
+        if (ro.shard_n > s->chains) {
+            cli_error("--shard: %ld parts for %ld points", ro.shard_n, s->chains);
+            goto done;
+        }
+        cli_target t;
+        char terr[600];
+        const int tr = cli_target_resolve(ro.out, &t, terr, sizeof terr);
+        if (tr != 0) {
+            cli_error("%s", terr);
+            rc = tr;
+            goto done;
+        }
+        const int stream = t.kind != CLI_TARGET_FILE;
+        char *final_path = t.path ? strdup(t.path) : NULL;
+        cli_target_free(&t);
+        if (stream) {
+            free(final_path);
+            cli_error("uq --out: '%s' is not a regular file: uq reads its summary back from "
+                      "the file (use sweep --points for a stream)",
+                      ro.out);
+            goto done;
+        }
+        ro.threads = (int)threads;
+        rc = sweep_run(s, &ro);
+        if (rc == 0)
+            rc = read_rows(final_path ? final_path : ro.out, &R, want_kc);
+        free(final_path);
+        if (rc != 0)
+            goto done;
+    } else {
+        if (ro.resume || ro.shard_n > 1) {
+            cli_error("uq: --resume and --shard need --out FILE.csv");
+            goto done;
+        }
+        if ((rc = compute_rows(s, (int)threads, &R, want_kc)) != 0)
+            goto done;
+    }
+    rc = 0;
+    int ok_id = -1;
+    for (int i = 0; i < R.nstatus; ++i)
+        if (strcmp(R.status_name[i], "ok") == 0)
+            ok_id = i;
+    const long nok = ok_id >= 0 ? R.status_count[ok_id] : 0;
+    const char *kind = how == VF_SAMPLING_SOBOL ? "scrambled Sobol'" : "Monte Carlo";
+    const vf_params *p = &s->params;
+    if (mode == MODE_UQ) {
+        double plo, phi;
+        vf_wilson_interval(nok, R.rows, 1.959963984540054, &plo, &phi);
+        const double pa = R.rows ? (double)nok / (double)R.rows : NAN;
+        const double *series[4] = {R.fmean, R.ripple, R.fmin, R.kover};
+        static const char *const names[4] = {"force_mean_n", "ripple", "force_min_n", "k_over_k_c"};
+        static const char *const labels[4] = {"F_mean (N)", "ripple", "F_min (N)", "k / k_c"};
+        double q[4][5];
+        long used[4];
+        for (int k = 0; k < 4; ++k)
+            used[k] = quantiles(&R, series[k], ok_id, q[k]);
+        if (json) {
+            cli_json j;
+            cli_json_begin(&j, stdout);
+            cli_json_str(&j, "status", "ok");
+            cli_json_int(&j, "samples", R.rows);
+            cli_json_str(&j, "sampling", how == VF_SAMPLING_SOBOL ? "sobol" : "mc");
+            cli_json_int(&j, "seed", (long)seed);
+            cli_json_str(&j, "uncertain", desc);
+            cli_json_num(&j, "p_attached", pa);
+            cli_json_key(&j, "p_attached_ci");
+            printf("[%.17g, %.17g]", plo, phi);
+            cli_json_str(&j, "p_attached_ci_method", "wilson_95");
+            cli_json_key(&j, "quantiles");
+            cli_json qo;
+            cli_json_begin(&qo, stdout);
+            for (int k = 0; k < 4; ++k) {
+                if (k == 3 && !want_kc)
+                    continue;
+                cli_json_key(&qo, names[k]);
+                cli_json o;
+                cli_json_begin(&o, stdout);
+                for (int l = 0; l < 5; ++l)
+                    cli_json_num(&o, level_keys[l], q[k][l]);
+                cli_json_int(&o, "n", used[k]);
+                fputc('}', stdout);
+            }
+            fputc('}', stdout);
+            json_counts(&j, "status_counts", R.status_name, R.status_count, R.nstatus, 1);
+            if (want_kc)
+                json_counts(&j, "k_c_status_counts", R.kc_name, R.kc_count, R.nkc, 0);
+            cli_json_model(&j, p);
+            cli_json_end(&j);
+        } else {
+            printf("uq at k = %.9g N/m, b = %.9g N s/m, omega = %.10g rad/s: %ld samples (%s, "
+                   "seed %llu)\n",
+                   p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s, R.rows, kind, seed);
+            printf("  uncertain       %s\n", shown);
+            printf("  p_attached      %.6g, 95 %% Wilson interval [%.6g, %.6g]: certified and "
+                   "attached in %ld of %ld\n",
+                   pa, plo, phi, nok, R.rows);
+            printf("  quantiles       %-14s%-14s%-14s%-14s%-14s(of the certified samples)\n",
+                   "1 %", "5 %", "50 %", "95 %", "99 %");
+            for (int k = 0; k < 4; ++k) {
+                if (k == 3 && !want_kc)
+                    continue;
+                printf("  %-15s", labels[k]);
+                for (int l = 0; l < 5; ++l)
+                    printf(" %-13.6g", q[k][l]);
+                printf("\n");
+            }
+            print_counts("status", R.status_name, R.status_count, R.nstatus);
+            if (want_kc)
+                print_counts("k_c status", R.kc_name, R.kc_count, R.nkc);
+        }
+    } else if (mode == MODE_SOBOL) {
+        const long N = samples;
+        double *fA = malloc((size_t)N * sizeof *fA), *fB = malloc((size_t)N * sizeof *fB),
+               *fAB = malloc((size_t)N * (size_t)d * sizeof *fAB);
+        vf_sobol_result res[2];
+        const double *src[2] = {R.fmean, R.ripple};
+        static const char *const names[2] = {"force_mean_n", "ripple"};
+        vf_status st[2] = {VF_ERR_NO_MEMORY, VF_ERR_NO_MEMORY};
+        for (int o = 0; o < 2 && fA && fB && fAB; ++o) {
+            for (long j = 0; j < N; ++j) {
+                /* a sample that is not certified drops its row */
+                const long b = j * per;
+                fA[j] = (long)R.status[b] == ok_id ? src[o][b] : NAN;
+                fB[j] = (long)R.status[b + 1] == ok_id ? src[o][b + 1] : NAN;
+                for (int i = 0; i < d; ++i)
+                    fAB[(long)i * N + j] = (long)R.status[b + 2 + i] == ok_id ? src[o][b + 2 + i] : NAN;
+            }
+            st[o] = vf_sobol_indices(d, N, fA, fB, fAB, (int)nboot, seed, 0.95, &res[o]);
+        }
+        free(fA);
+        free(fB);
+        free(fAB);
+        if (st[0] == VF_ERR_NO_MEMORY || st[1] == VF_ERR_NO_MEMORY) {
+            cli_error_io("uq --sobol: out of memory");
+            rc = EXIT_RUNTIME;
+            goto done;
+        }
+        if (json) {
+            cli_json j;
+            cli_json_begin(&j, stdout);
+            cli_json_str(&j, "status", st[0] == VF_OK ? "ok" : "invalid_input");
+            cli_json_int(&j, "samples", N);
+            cli_json_int(&j, "evaluations", R.rows);
+            cli_json_str(&j, "sampling", how == VF_SAMPLING_SOBOL ? "sobol" : "mc");
+            cli_json_int(&j, "seed", (long)seed);
+            cli_json_str(&j, "uncertain", desc);
+            cli_json_str(&j, "estimators", "saltelli2010_first_jansen_total");
+            cli_json_int(&j, "bootstrap", nboot);
+            cli_json_key(&j, "sobol");
+            cli_json so;
+            cli_json_begin(&so, stdout);
+            for (int o = 0; o < 2; ++o) {
+                cli_json_key(&so, names[o]);
+                cli_json oo;
+                cli_json_begin(&oo, stdout);
+                cli_json_int(&oo, "rows_used", res[o].rows_used);
+                cli_json_num(&oo, "mean", res[o].mean);
+                cli_json_num(&oo, "variance", res[o].variance);
+                for (int i = 0; i < d; ++i) {
+                    const vf_sobol_index *x = &res[o].index[i];
+                    cli_json_key(&oo, vf_study_axis_name(u->set.id[i]));
+                    cli_json e;
+                    cli_json_begin(&e, stdout);
+                    cli_json_num(&e, "first", x->first);
+                    cli_json_key(&e, "first_ci");
+                    printf("[%.17g, %.17g]", x->first_lo, x->first_hi);
+                    cli_json_num(&e, "total", x->total);
+                    cli_json_key(&e, "total_ci");
+                    printf("[%.17g, %.17g]", x->total_lo, x->total_hi);
+                    fputc('}', stdout);
+                }
+                fputc('}', stdout);
+            }
+            fputc('}', stdout);
+            json_counts(&j, "status_counts", R.status_name, R.status_count, R.nstatus, 1);
+            cli_json_model(&j, p);
+            cli_json_end(&j);
+        } else {
+            printf("Sobol' indices at k = %.9g N/m, b = %.9g N s/m, omega = %.10g rad/s: N = %ld "
+                   "(%ld solves, %s, seed %llu)\n",
+                   p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s, N, R.rows, kind, seed);
+            printf("  uncertain       %s\n", shown);
+            for (int o = 0; o < 2; ++o) {
+                printf("  %s (%ld of %ld rows certified throughout)%s\n", names[o],
+                       res[o].rows_used, N, st[o] == VF_OK ? "" : ": no variance, no indices");
+                for (int i = 0; i < d && st[o] == VF_OK; ++i) {
+                    const vf_sobol_index *x = &res[o].index[i];
+                    printf("    %-20s first %8.4f [%7.4f, %7.4f]   total %8.4f [%7.4f, %7.4f]\n",
+                           vf_study_axis_name(u->set.id[i]), x->first, x->first_lo, x->first_hi,
+                           x->total, x->total_lo, x->total_hi);
+                }
+            }
+            printf("  (Saltelli 2010 first order, Jansen total; 95 %% percentile bootstrap of "
+                   "%ld)\n",
+                   nboot);
+            print_counts("status", R.status_name, R.status_count, R.nstatus);
+        }
+        if (st[0] != VF_OK)
+            rc = EXIT_NOT_OK;
+    } else {
+        vf_morris_index m[2][VF_UQ_MAX_DIM];
+        const double *src[2] = {R.fmean, R.ripple};
+        static const char *const names[2] = {"force_mean_n", "ripple"};
+        double *f = malloc((size_t)npts * sizeof *f);
+        if (!f) {
+            cli_error_io("uq --morris: out of memory");
+            rc = EXIT_RUNTIME;
+            goto done;
+        }
+        for (int o = 0; o < 2; ++o) {
+            for (long i = 0; i < npts; ++i)
+                f[i] = (long)R.status[i] == ok_id ? src[o][i] : NAN;
+            vf_morris_effects(d, samples, seed, f, m[o]);
+        }
+        free(f);
+        if (json) {
+            cli_json j;
+            cli_json_begin(&j, stdout);
+            cli_json_str(&j, "status", "ok");
+            cli_json_int(&j, "trajectories", samples);
+            cli_json_int(&j, "evaluations", R.rows);
+            cli_json_int(&j, "seed", (long)seed);
+            cli_json_str(&j, "uncertain", desc);
+            cli_json_key(&j, "morris");
+            cli_json so;
+            cli_json_begin(&so, stdout);
+            for (int o = 0; o < 2; ++o) {
+                cli_json_key(&so, names[o]);
+                cli_json oo;
+                cli_json_begin(&oo, stdout);
+                for (int i = 0; i < d; ++i) {
+                    cli_json_key(&oo, vf_study_axis_name(u->set.id[i]));
+                    cli_json e;
+                    cli_json_begin(&e, stdout);
+                    cli_json_num(&e, "mu", m[o][i].mu);
+                    cli_json_num(&e, "mu_star", m[o][i].mu_star);
+                    cli_json_num(&e, "sigma", m[o][i].sigma);
+                    cli_json_int(&e, "effects", m[o][i].effects);
+                    fputc('}', stdout);
+                }
+                fputc('}', stdout);
+            }
+            fputc('}', stdout);
+            json_counts(&j, "status_counts", R.status_name, R.status_count, R.nstatus, 1);
+            cli_json_model(&j, p);
+            cli_json_end(&j);
+        } else {
+            printf("Morris elementary effects at k = %.9g N/m, b = %.9g N s/m, omega = %.10g "
+                   "rad/s: %ld trajectories (%ld solves, seed %llu)\n",
+                   p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s, samples, R.rows, seed);
+            printf("  uncertain       %s\n", shown);
+            printf("  per unit of each input's quantile level (4 levels, step 1/2)\n");
+            for (int o = 0; o < 2; ++o) {
+                printf("  %s\n", names[o]);
+                for (int i = 0; i < d; ++i)
+                    printf("    %-20s mu %12.5g   mu* %12.5g   sigma %12.5g   (%ld effects)\n",
+                           vf_study_axis_name(u->set.id[i]), m[o][i].mu, m[o][i].mu_star,
+                           m[o][i].sigma, m[o][i].effects);
+            }
+            print_counts("status", R.status_name, R.status_count, R.nstatus);
+        }
+    }
+done:
+    rows_free(&R);
+    if (s)
+        vf_study_free_points(s);
+    free(s);
+    free(u);
+    free(L);
+    return rc;
+}
