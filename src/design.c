@@ -34,8 +34,8 @@
 #define PENALTY 10.0 /* constraint value of a point without any steady state */
 #define FEAS_TOL 1e-9
 
-static const char *const cons_names[VF_DESIGN_NCONS] = {"force", "force", "ripple",
-                                                        "margin", "stress", "deflection"};
+static const char *const cons_names[VF_DESIGN_NCONS] = {
+    "force", "force", "ripple", "margin", "stress", "deflection", "p_attached", "force_quantiles"};
 static const char *const var_names[NV] = {"omega", "b", "thickness", "length", "width"};
 
 const char *vf_design_constraint_name(int i)
@@ -164,6 +164,22 @@ vf_status vf_design_check(const vf_design_problem *p, const char **what, char *m
         BAD("threads", "must be >= 1, got %d", p->threads);
     if (p->maxeval < 10)
         BAD("maxeval", "must be >= 10, got %d", p->maxeval);
+    if (p->robust) {
+        const vf_design_robust *q = p->robust;
+        if (q->n < 2 || q->d < 1 || q->d > VF_UQ_MAX_DIM || !q->x)
+            BAD("robust-samples", "needs at least 2 samples of 1 to %d inputs", VF_UQ_MAX_DIM);
+        if (!(q->p_attached > 0.0 && q->p_attached < 1.0))
+            BAD("p-attached", "must be in (0, 1), got %g", q->p_attached);
+        if (!(q->q_lo >= 0.0 && q->q_lo < q->q_hi && q->q_hi <= 1.0))
+            BAD("force-quantiles", "needs LO:HI with 0 <= LO < HI <= 1, got %g:%g", q->q_lo,
+                q->q_hi);
+        for (int i = 0; i < q->d; ++i)
+            if (q->id[i] < 0 || q->id[i] >= VF_PARAM_COUNT + VF_PARAM_NALIASES ||
+                q->id[i] == VF_PARAM_k || q->id[i] == VF_PARAM_b || q->id[i] == VF_PARAM_OMEGA)
+                BAD("robust", "input %d is not a model parameter that design leaves to the "
+                              "model (k, b and omega are designed)",
+                    i + 1);
+    }
 #undef BAD
     return VF_OK;
 }
@@ -180,6 +196,9 @@ typedef struct {
 
 typedef struct {
     const vf_design_problem *p;
+    vf_steady *rs;          /* robust: each sample's last certified state */
+    unsigned char *rs_have;
+    double *rwork;          /* robust: 2 n numbers */
     double lo[NV], hi[NV];  /* in u */
     int free_idx[NV], nfree;
     vf_steady_workspace *ws;
@@ -199,6 +218,73 @@ static vf_status steady_chain(ctx *C, const vf_params *q, vf_steady *prev, int *
         *have = 1;
     }
     return rc;
+}
+
+/* the model of robust sample j: its values set field by field, the least
+ * specific first so that a coefficient's own value wins over a shorthand */
+static void sample_params(const vf_design_robust *R, long j, vf_params *q)
+{
+    for (int level = 0; level <= 2; ++level)
+        for (int i = 0; i < R->d; ++i) {
+            const int id = R->id[i];
+            const double v = R->x[j * R->d + i];
+            if (id < VF_PARAM_COUNT) {
+                if (level == 2)
+                    vf_param_set(q, (vf_param_field)id, v);
+                continue;
+            }
+            const vf_param_alias *a = &vf_param_aliases[id - VF_PARAM_COUNT];
+            if (a->level != level)
+                continue;
+            for (int f = 0; f < VF_PARAM_COUNT; ++f)
+                if (a->fields & VF_PARAM_BIT(f))
+                    vf_param_set(q, (vf_param_field)f, v);
+        }
+}
+
+static int cmp_dbl(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* the two chance constraints at design (k, b, w), each sample's solve
+ * continued from its own last certified state (per start: deterministic) */
+static void robust_constraints(ctx *C, const vf_params *nominal, double *c_att, double *c_band)
+{
+    const vf_design_robust *R = C->p->robust;
+    const double Ft = C->p->force_n, tol = C->p->force_tol_n;
+    double *margin = C->rwork, *force = C->rwork + R->n;
+    long nf = 0;
+    for (long j = 0; j < R->n; ++j) {
+        vf_params q = *nominal;
+        sample_params(R, j, &q);
+        vf_steady st;
+        vf_status rc;
+        if (vf_params_validate(&q, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), NULL, NULL, 0) !=
+            VF_OK)
+            rc = VF_ERR_INVALID_INPUT;
+        else
+            rc = C->rs_have[j] ? vf_steady_solve_from(C->ws, &q, &C->p->steady, &C->rs[j], &st)
+                               : vf_steady_solve(C->ws, &q, &C->p->steady, &st);
+        if (rc == VF_OK) {
+            C->rs[j] = st;
+            C->rs_have[j] = 1;
+            margin[j] = st.force_min_n / st.force_mean_n;
+            force[nf++] = st.force_mean_n;
+        } else {
+            margin[j] = -1.0;
+        }
+    }
+    qsort(margin, (size_t)R->n, sizeof *margin, cmp_dbl);
+    *c_att = -vf_quantile_sorted(margin, R->n, 1.0 - R->p_attached);
+    if (nf < 2) {
+        *c_band = PENALTY;
+        return;
+    }
+    qsort(force, (size_t)nf, sizeof *force, cmp_dbl);
+    const double lo = vf_quantile_sorted(force, nf, R->q_lo), hi = vf_quantile_sorted(force, nf, R->q_hi);
+    *c_band = fmax((hi - Ft - tol) / Ft, (Ft - tol - lo) / Ft);
 }
 
 static void evaluate(ctx *C, const double *u, design_eval *d)
@@ -251,6 +337,11 @@ static void evaluate(ctx *C, const double *u, design_eval *d)
         d->c[3] = attach;
         d->c[4] = sigma * p->safety / p->yield_pa - 1.0;
         d->c[5] = (Fmax / d->k) / (p->max_deflection * d->l) - 1.0;
+        d->c[6] = d->c[7] = -1.0;
+        if (p->robust) { /* the distribution's band replaces the nominal force band */
+            d->c[0] = d->c[1] = -1.0;
+            robust_constraints(C, &q, &d->c[6], &d->c[7]);
+        }
         d->f = p->objective == VF_OBJ_OMEGA    ? d->w / C->hi[0]
                : p->objective == VF_OBJ_STRESS ? sigma / p->yield_pa
                                                : d->st.ripple;
@@ -306,15 +397,34 @@ static double halton(int i, int base)
     return r;
 }
 
-static void ctx_init(ctx *C, const vf_design_problem *p, const double *lo, const double *hi)
+static int ctx_init(ctx *C, const vf_design_problem *p, const double *lo, const double *hi)
 {
     memset(C, 0, sizeof *C);
     C->p = p;
+    if (p->robust) {
+        const size_t n = (size_t)p->robust->n;
+        C->rs = malloc(n * sizeof *C->rs);
+        C->rs_have = calloc(n, 1);
+        C->rwork = malloc(2 * n * sizeof *C->rwork);
+        if (!C->rs || !C->rs_have || !C->rwork)
+            return -1;
+    }
     memcpy(C->lo, lo, sizeof C->lo);
     memcpy(C->hi, hi, sizeof C->hi);
     for (int i = 0; i < NV; ++i)
         if (hi[i] > lo[i])
             C->free_idx[C->nfree++] = i;
+    return 0;
+}
+
+static void ctx_release(ctx *C)
+{
+    free(C->rs);
+    free(C->rs_have);
+    free(C->rwork);
+    C->rs = NULL;
+    C->rs_have = NULL;
+    C->rwork = NULL;
 }
 
 typedef struct {
@@ -363,13 +473,14 @@ static void *worker(void *arg)
     vf_steady_workspace *ws = vf_steady_workspace_new();
     for (int s = J->first; s < J->first + J->count; ++s) {
         ctx *C = &J->results[s];
-        ctx_init(C, J->p, J->lo, J->hi);
+        const int mem = ctx_init(C, J->p, J->lo, J->hi);
         C->ws = ws;
         double x[NV];
         start_point(C, s, x);
-        if (ws)
+        if (ws && mem == 0)
             local_search(C, x, &J->sums[s]);
         C->ws = NULL;
+        ctx_release(C);
     }
     vf_steady_workspace_free(ws);
     return NULL;
@@ -475,9 +586,9 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
     /* the global search (NLopt's generator is global: on this thread, seeded) */
     if (p->global) {
         ctx *C = &res[S - 1];
-        ctx_init(C, p, lo, hi);
+        const int mem = ctx_init(C, p, lo, hi);
         C->ws = vf_steady_workspace_new();
-        if (C->ws && C->nfree > 0) {
+        if (C->ws && C->nfree > 0 && mem == 0) {
             double lb[NV], ub[NV], x[NV];
             for (int j = 0; j < C->nfree; ++j) {
                 lb[j] = lo[C->free_idx[j]];
@@ -495,6 +606,7 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
         }
         vf_steady_workspace_free(C->ws);
         C->ws = NULL;
+        ctx_release(C);
     }
     /* reduce in start order */
     int best = -1, closest = -1;

@@ -12,11 +12,24 @@
  *   deflection  F_max / k <= max_deflection * l  (small deflections: eqs 32-35 hold)
  * Every evaluation is a certified steady state; a point without one
  * cannot be feasible. Objectives: ripple, omega or stress.
+ *
+ * Robust design (problem.robust set): the model parameters are uncertain,
+ * given by n samples that are the same at every evaluation (common random
+ * numbers, so the objective and constraints are deterministic functions of
+ * the design), and two chance constraints replace the force band:
+ *   p_attached       P(certified steady push at the design) >= p_attached,
+ *                    as the (1 - p_attached) quantile of the samples'
+ *                    contact margin F_min / F_mean (-1 for a sample without
+ *                    a certified push) being >= 0
+ *   force_quantiles  the q_lo and q_hi quantiles of F_mean over the
+ *                    certified samples within F +- tol
+ * Ripple, margin, stress and deflection stay those of the nominal model.
  */
 #ifndef VIBROFORCE_DESIGN_H
 #define VIBROFORCE_DESIGN_H
 
 #include "vibroforce/steady.h"
+#include "vibroforce/uq.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -27,7 +40,21 @@ typedef enum vf_objective { VF_OBJ_RIPPLE = 0, VF_OBJ_OMEGA, VF_OBJ_STRESS } vf_
 const char *vf_objective_str(vf_objective o);
 int vf_objective_parse(const char *s, vf_objective *o); /* 0 on success */
 
-#define VF_DESIGN_NCONS 6 /* force above, force below, ripple, margin, stress, deflection */
+#define VF_DESIGN_NCONS 8 /* force above, force below, ripple, margin, stress, deflection,
+                             p_attached, force_quantiles (the last two: robust design only) */
+
+/* The samples of a robust design: n points of d uncertain inputs, each a
+ * model field or a friction shorthand (ids as study.h's axes: a field, or
+ * VF_PARAM_COUNT + the index of a vf_param_alias), values row-major in x
+ * (caller-owned, n x d), and the chance constraints. */
+typedef struct vf_design_robust {
+    long n;
+    int d;
+    int id[VF_UQ_MAX_DIM];
+    const double *x;
+    double p_attached;   /* in (0, 1) */
+    double q_lo, q_hi;   /* 0 <= q_lo < q_hi <= 1 */
+} vf_design_robust;
 const char *vf_design_constraint_name(int i);
 
 typedef struct vf_design_problem {
@@ -46,6 +73,7 @@ typedef struct vf_design_problem {
     int threads;               /* the result does not depend on it */
     int maxeval;               /* per local search */
     vf_steady_options steady;
+    const vf_design_robust *robust; /* NULL: the nominal design */
 } vf_design_problem;
 
 /* 30 mN +- 1 %, ripple <= 5 %, margin 0.2, omega from the onset to

@@ -3,12 +3,14 @@
  * constraints (design.h), optimised by NLopt. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "design_opts.h"
 #include "steady_out.h"
+#include "uq_opts.h"
 
 static const char help[] =
     "Usage: vibroforce design --force F [OPTION]...\n"
@@ -38,10 +40,35 @@ static const char help[] =
     "      --threads N            threads for the starts (all cores; same result)\n"
     "      --params FILE, --M, --m, --r, --g, --mu and the friction flags\n"
     "                         the platform, as elsewhere\n"
+    "  robust design (chance constraints over uncertain model parameters):\n"
+    "      --robust               the push must hold under the distributions given\n"
+    "                             on model flags (--mu uniform:0.45:0.55, as for uq)\n"
+    "                             or by --covariance FILE; the F_mean band replaces the\n"
+    "                             nominal force constraint\n"
+    "      --p-attached P         P(certified, attached push) >= P (0.99)\n"
+    "      --force-quantiles LO:HI  these quantiles of F_mean within F +- tol (0.05:0.95)\n"
+    "      --robust-samples N     common random numbers: the same N samples at every\n"
+    "                             evaluation (128)\n"
+    "      --check-samples N      the achieved values, re-estimated on N fresh samples\n"
+    "                             (4096)\n"
+    "      --seed S, --covariance FILE, --sampling sobol|mc   as for uq\n"
     "      --json                 print the result as one JSON object\n"
     "      --help                 show this help\n";
 
-enum { OPT_FORCE = OPT_COMMAND_FIRST, OPT_SETTING_FIRST, OPT_GLOBAL = OPT_SETTING_FIRST + 40, OPT_THREADS };
+enum {
+    OPT_FORCE = OPT_COMMAND_FIRST,
+    OPT_SETTING_FIRST,
+    OPT_GLOBAL = OPT_SETTING_FIRST + 40,
+    OPT_THREADS,
+    OPT_ROBUST,
+    OPT_P_ATTACHED,
+    OPT_FORCE_QUANTILES,
+    OPT_ROBUST_SAMPLES,
+    OPT_CHECK_SAMPLES,
+    OPT_SEED,
+    OPT_COVARIANCE,
+    OPT_SAMPLING
+};
 
 int cmd_design(int argc, char **argv)
 {
@@ -56,7 +83,15 @@ int cmd_design(int argc, char **argv)
         {"help", no_argument, 0, OPT_HELP},
         {"force", required_argument, 0, OPT_FORCE},
         {"global", no_argument, 0, OPT_GLOBAL},
-        {"threads", required_argument, 0, OPT_THREADS}};
+        {"threads", required_argument, 0, OPT_THREADS},
+        {"robust", no_argument, 0, OPT_ROBUST},
+        {"p-attached", required_argument, 0, OPT_P_ATTACHED},
+        {"force-quantiles", required_argument, 0, OPT_FORCE_QUANTILES},
+        {"robust-samples", required_argument, 0, OPT_ROBUST_SAMPLES},
+        {"check-samples", required_argument, 0, OPT_CHECK_SAMPLES},
+        {"seed", required_argument, 0, OPT_SEED},
+        {"covariance", required_argument, 0, OPT_COVARIANCE},
+        {"sampling", required_argument, 0, OPT_SAMPLING}};
     for (size_t i = 0; i < sizeof shared / sizeof shared[0]; ++i)
         opts[no++] = shared[i];
     for (int i = 0; cli_design_keys[i]; ++i)
@@ -70,10 +105,84 @@ int cmd_design(int argc, char **argv)
     vf_design_problem_default(&p);
     const long nc = sysconf(_SC_NPROCESSORS_ONLN);
     p.threads = nc > 0 ? (int)nc : 1;
-    int json = 0, c, tol_given = 0;
-    double force = NAN;
-    long v;
+    int json = 0, c, tol_given = 0, robust = 0, robust_flags = 0;
+    double force = NAN, p_att = 0.99, q_lo = 0.05, q_hi = 0.95;
+    long v, robust_n = 128, check_n = 4096;
+    unsigned long long seed = 1;
+    vf_sampling how = VF_SAMPLING_SOBOL;
+    static uq_inputs u;
+    uq_inputs_init(&u, VF_PARAM_PLATFORM, "design chooses k, b and omega; only the platform's "
+                                          "parameters (M, m, r, g, friction) can be uncertain");
     while ((c = cli_getopt(argc, argv, opts, "design")) != -1) {
+        const int ax = uq_axis_of_option(c);
+        if (ax >= 0 && uq_is_distribution(optarg)) {
+            char origin[64];
+            snprintf(origin, sizeof origin, "--%s", vf_study_axis_name(ax));
+            if (uq_inputs_add(&u, ax, optarg, origin) != 0)
+                return EXIT_BAD_INPUT;
+            robust_flags = 1;
+            continue;
+        }
+        if (c >= OPT_ROBUST && c <= OPT_SAMPLING) {
+            char *e;
+            switch (c) {
+            case OPT_ROBUST: robust = 1; break;
+            case OPT_P_ATTACHED:
+                if (cli_flag_double("p-attached", optarg, &p_att) != 0)
+                    return EXIT_BAD_INPUT;
+                if (!(p_att > 0.0 && p_att < 1.0)) {
+                    cli_error("--p-attached: must be in (0, 1), got %s", optarg);
+                    return EXIT_BAD_INPUT;
+                }
+                break;
+            case OPT_FORCE_QUANTILES: {
+                const char *colon = strchr(optarg, ':');
+                char a[64];
+                if (!colon || (size_t)(colon - optarg) >= sizeof a) {
+                    cli_error("--force-quantiles: '%s' is not LO:HI", optarg);
+                    return EXIT_BAD_INPUT;
+                }
+                memcpy(a, optarg, (size_t)(colon - optarg));
+                a[colon - optarg] = '\0';
+                if (cli_flag_double("force-quantiles", a, &q_lo) != 0 ||
+                    cli_flag_double("force-quantiles", colon + 1, &q_hi) != 0)
+                    return EXIT_BAD_INPUT;
+                if (!(q_lo >= 0.0 && q_lo < q_hi && q_hi <= 1.0)) {
+                    cli_error("--force-quantiles: needs 0 <= LO < HI <= 1, got %s", optarg);
+                    return EXIT_BAD_INPUT;
+                }
+                break;
+            }
+            case OPT_ROBUST_SAMPLES:
+                if (cli_flag_long("robust-samples", optarg, 2, 100000, &robust_n) != 0)
+                    return EXIT_BAD_INPUT;
+                break;
+            case OPT_CHECK_SAMPLES:
+                if (cli_flag_long("check-samples", optarg, 1, 10000000, &check_n) != 0)
+                    return EXIT_BAD_INPUT;
+                break;
+            case OPT_SEED:
+                seed = strtoull(optarg, &e, 10);
+                if (e == optarg || *e || optarg[0] == '-') {
+                    cli_error("--seed: '%s' is not an integer in [0, 2^64)", optarg);
+                    return EXIT_BAD_INPUT;
+                }
+                break;
+            case OPT_COVARIANCE: u.cov_path = optarg; break;
+            default:
+                if (strcmp(optarg, "sobol") == 0)
+                    how = VF_SAMPLING_SOBOL;
+                else if (strcmp(optarg, "mc") == 0)
+                    how = VF_SAMPLING_MC;
+                else {
+                    cli_error("--sampling: '%s' is not sobol or mc", optarg);
+                    return EXIT_BAD_INPUT;
+                }
+            }
+            if (c != OPT_ROBUST)
+                robust_flags = 1;
+            continue;
+        }
         if (c == OPT_PARAM_FIRST + VF_PARAM_k || c == OPT_PARAM_FIRST + VF_PARAM_b ||
             c == OPT_PARAM_FIRST + VF_PARAM_OMEGA) {
             cli_error("--%s: design chooses it (give --%s-range instead)",
@@ -129,6 +238,34 @@ int cmd_design(int argc, char **argv)
     p.force_n = force;
     if (!tol_given)
         p.force_tol_n = 0.01 * force;
+    if (robust_flags && !robust) {
+        cli_error("design: distributions and robust settings need --robust");
+        return EXIT_BAD_INPUT;
+    }
+    vf_design_robust rb;
+    double *rx = NULL;
+    if (robust) {
+        const int urc = uq_inputs_finish(&u);
+        if (urc != 0)
+            return urc;
+        const int d = vf_uq_dim(&u.set);
+        rx = malloc((size_t)robust_n * (size_t)d * sizeof *rx);
+        if (!rx) {
+            cli_error_io("design: out of memory");
+            return EXIT_RUNTIME;
+        }
+        for (long j = 0; j < robust_n; ++j)
+            uq_point(&u, how, seed, (uint64_t)j, rx + j * d);
+        rb.n = robust_n;
+        rb.d = d;
+        for (int i = 0; i < d; ++i)
+            rb.id[i] = u.set.id[i];
+        rb.x = rx;
+        rb.p_attached = p_att;
+        rb.q_lo = q_lo;
+        rb.q_hi = q_hi;
+        p.robust = &rb;
+    }
     const char *what;
     char msg[300];
     if (vf_design_check(&p, &what, msg, sizeof msg) != VF_OK) {
@@ -137,9 +274,25 @@ int cmd_design(int argc, char **argv)
     }
     vf_design_result r;
     const vf_status st = vf_design_solve(&p, &r);
+    free(rx);
     if (st != VF_OK && st != VF_ERR_INFEASIBLE) {
         cli_error("design: %s (%s)", vf_status_message(st), vf_status_str(st));
         return cli_exit_for(st);
+    }
+    /* the achieved probabilities on fresh samples (another seed, more of them) */
+    uq_check ck;
+    const double lv[5] = {q_lo, 0.05, 0.5, 0.95, q_hi};
+    char shown[1400] = "";
+    if (robust) {
+        vf_params at = p.params;
+        at.k_n_per_m = r.k_n_per_m;
+        at.b_n_s_per_m = r.b_n_s_per_m;
+        at.omega_rad_s = r.omega_rad_s;
+        const int crc = uq_check_design(&u, &at, check_n, how, seed ^ 0x9e3779b97f4a7c15ull,
+                                        p.threads, lv, 5, &ck);
+        if (crc != 0)
+            return crc;
+        uq_inputs_describe(&u, shown, sizeof shown, 0);
     }
     if (json) {
         cli_json j;
@@ -163,6 +316,28 @@ int cmd_design(int argc, char **argv)
         cli_json_str(&j, "nlopt_result", r.nlopt_result_str);
         cli_json_int(&j, "evaluations", r.evaluations);
         cli_json_str(&j, "cycle_shape", r.state.cycle_shape);
+        if (robust) {
+            cli_json_key(&j, "robust");
+            cli_json o;
+            cli_json_begin(&o, stdout);
+            cli_json_str(&o, "uncertain", shown);
+            cli_json_num(&o, "p_attached_required", p_att);
+            cli_json_key(&o, "force_quantiles_required");
+            printf("[%.17g, %.17g]", q_lo, q_hi);
+            cli_json_int(&o, "robust_samples", robust_n);
+            cli_json_num(&o, "p_attached_constraint", r.constraint[6]);
+            cli_json_num(&o, "force_quantiles_constraint", r.constraint[7]);
+            cli_json_int(&o, "check_samples", ck.n);
+            cli_json_num(&o, "p_attached", ck.p_attached);
+            cli_json_key(&o, "p_attached_ci");
+            printf("[%.17g, %.17g]", ck.lo, ck.hi);
+            cli_json_num(&o, "force_mean_q_lo_n", ck.q[0]);
+            cli_json_num(&o, "force_mean_q_hi_n", ck.q[4]);
+            cli_json_num(&o, "force_mean_p05_n", ck.q[1]);
+            cli_json_num(&o, "force_mean_p50_n", ck.q[2]);
+            cli_json_num(&o, "force_mean_p95_n", ck.q[3]);
+            fputc('}', stdout);
+        }
         cli_json_model(&j, &p.params);
         cli_json_end(&j);
     } else {
@@ -190,6 +365,16 @@ int cmd_design(int argc, char **argv)
         printf("  at their limit  %s\n", r.active[0] ? r.active : "(none)");
         printf("  NLopt           %s, %ld evaluations over %d start%s%s\n", r.nlopt_result_str,
                r.evaluations, p.starts, p.starts > 1 ? "s" : "", p.global ? " and ISRES" : "");
+        if (robust) {
+            printf("  robust          under %s: %ld common samples at every evaluation\n", shown,
+                   robust_n);
+            printf("                  required P(attached) >= %.4g, F_mean quantiles %.3g..%.3g in "
+                   "[%.6g, %.6g] N\n",
+                   p_att, q_lo, q_hi, force - p.force_tol_n, force + p.force_tol_n);
+            printf("  achieved        on %ld fresh samples: P(attached) = %.6g, 95 %% Wilson "
+                   "[%.6g, %.6g]; F_mean %.3g..%.3g quantiles %.6g..%.6g N (median %.6g)\n",
+                   ck.n, ck.p_attached, ck.lo, ck.hi, q_lo, q_hi, ck.q[0], ck.q[4], ck.q[2]);
+        }
     }
     return st == VF_OK ? 0 : EXIT_NOT_OK;
 }

@@ -387,6 +387,71 @@ static long quantiles(const rows_t *R, const double *x, int ok_id, double *q)
     return m;
 }
 
+int uq_check_design(const uq_inputs *u, const vf_params *p, long n, vf_sampling how,
+                    uint64_t seed, int threads, const double *lv, int nq, uq_check *out)
+{
+    memset(out, 0, sizeof *out);
+    const int d = vf_uq_dim(&u->set);
+    vf_study *s = calloc(1, sizeof *s);
+    rows_t R;
+    memset(&R, 0, sizeof R);
+    int rc = EXIT_RUNTIME;
+    if (!s || !(s->pts = malloc((size_t)n * (size_t)d * sizeof *s->pts))) {
+        cli_error_io("design: out of memory for the check samples");
+        goto out;
+    }
+    vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    snprintf(s->name, sizeof s->name, "check");
+    s->quantity = VF_Q_STEADY;
+    s->params = *p;
+    s->npts = n;
+    s->npcols = d;
+    for (int i = 0; i < d; ++i)
+        s->pcol[i] = u->set.id[i];
+    for (long j = 0; j < n; ++j)
+        uq_point(u, how, seed, (uint64_t)j, s->pts + j * d);
+    snprintf(s->psource, sizeof s->psource, "design check");
+    int bad;
+    char err[600];
+    if (vf_study_check(s, &bad, err, sizeof err) != VF_OK) {
+        cli_error("design: the check samples: %s", err);
+        rc = EXIT_BAD_INPUT;
+        goto out;
+    }
+    if (rows_alloc(&R, n, 4 + d) != 0) {
+        cli_error_io("design: out of memory for the check samples");
+        goto out;
+    }
+    if ((rc = compute_rows(s, threads, &R, 0)) != 0)
+        goto out;
+    int ok_id = -1;
+    for (int i = 0; i < R.nstatus; ++i)
+        if (strcmp(R.status_name[i], "ok") == 0)
+            ok_id = i;
+    out->n = R.rows;
+    out->ok = ok_id >= 0 ? R.status_count[ok_id] : 0;
+    out->p_attached = R.rows ? (double)out->ok / (double)R.rows : NAN;
+    vf_wilson_interval(out->ok, R.rows, 1.959963984540054, &out->lo, &out->hi);
+    double *v = malloc((size_t)n * sizeof *v);
+    long m = 0;
+    for (long i = 0; v && i < n; ++i)
+        if (R.status[i] == ok_id && isfinite(R.fmean[i]))
+            v[m++] = R.fmean[i];
+    if (v)
+        qsort(v, (size_t)m, sizeof *v, cmp_double);
+    for (int k = 0; k < nq && k < 8; ++k)
+        out->q[k] = v ? vf_quantile_sorted(v, m, lv[k]) : NAN;
+    free(v);
+    rc = 0;
+out:
+    rows_free(&R);
+    if (s)
+        vf_study_free_points(s);
+    free(s);
+    return rc;
+}
+
 static void json_counts(cli_json *j, const char *key, char names[][32], const long *count, int n,
                         int skip_ok)
 {

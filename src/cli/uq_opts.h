@@ -47,4 +47,17 @@ void uq_inputs_describe(const uq_inputs *u, char *buf, size_t n, int exact);
 /* The values of point i (dimension d = vf_uq_dim) into x. */
 void uq_point(const uq_inputs *u, vf_sampling how, uint64_t seed, uint64_t i, double *x);
 
+/* A design checked on fresh samples (design --robust): the probability of
+ * a certified push with its 95 % Wilson interval and the quantiles of
+ * F_mean at q[0..nq-1] over the certified samples, from n samples of u at
+ * the model p (its k, b, omega the design's). cmd_uq.c; 0 or the exit
+ * code (message printed). */
+typedef struct uq_check {
+    long n, ok;
+    double p_attached, lo, hi;
+    double q[8];
+} uq_check;
+int uq_check_design(const uq_inputs *u, const vf_params *p, long n, vf_sampling how,
+                    uint64_t seed, int threads, const double *levels, int nq, uq_check *out);
+
 #endif
