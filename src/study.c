@@ -420,13 +420,24 @@ static const char *const outputs[VF_Q_COUNT] = {
     "return_map_slope,x1_rel_error_est,k_c_status,k_c_n_per_m,k_over_k_c",
 };
 
+/* a point column that is one of the quantity's own axes is in its input
+ * columns already */
+static int own_axis(const vf_study *s, int a)
+{
+    for (int i = 0; i < s->nown; ++i)
+        if (s->order[i] == a)
+            return 1;
+    return 0;
+}
+
 static size_t columns(const vf_study *s, char *buf, size_t n)
 {
     size_t len = (size_t)snprintf(buf, n, "%s", own_inputs[s->quantity]);
     for (int i = s->nown; i < s->naxes && len < n; ++i)
         len += (size_t)snprintf(buf + len, n - len, ",%s", vf_study_axis_column(s->order[i]));
     for (int c = 0; c < s->npcols && s->npts > 0 && len < n; ++c)
-        len += (size_t)snprintf(buf + len, n - len, ",%s", vf_study_axis_column(s->pcol[c]));
+        if (!own_axis(s, s->pcol[c]))
+            len += (size_t)snprintf(buf + len, n - len, ",%s", vf_study_axis_column(s->pcol[c]));
     if (len < n)
         len += (size_t)snprintf(buf + len, n - len, ",%s", outputs[s->quantity]);
     return len;
@@ -800,7 +811,8 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         for (int i = s->nown; i < s->naxes; ++i)
             put_num(out, value[i], 0);
         for (int c = 0; c < s->npcols && s->npts > 0; ++c)
-            put_num(out, value[s->naxes + c], 0);
+            if (!own_axis(s, s->pcol[c]))
+                put_num(out, value[s->naxes + c], 0);
         /* a point of a list outside the model's domain: its status and
          * nothing else (a grid's points were all checked before) */
         if (s->npts > 0 && vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA),

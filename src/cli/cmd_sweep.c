@@ -1,5 +1,6 @@
 /* cmd_sweep.c - `vibroforce sweep`: a study (study.h) from an INI study
  * file and/or flags, run to CSV by sweep_run.c. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,6 +41,11 @@ static const char help[] =
     "                         byte-identical for every N\n"
     "      --shard I/N        compute the I-th of N disjoint parts (join them with\n"
     "                         vibroforce merge)\n"
+    "      --points FILE.csv  evaluate these points instead of a grid (a sample file\n"
+    "                         from SALib, say): a first line of column names named\n"
+    "                         like the model flags (mu,m,omega,...), then one row of\n"
+    "                         numbers per point; '#' lines are comments. The other\n"
+    "                         axes take one value each\n"
     "      --name NAME        the study's name when there is no --study file\n"
     "      --quiet            no progress on stderr\n"
     "      --params FILE      the model, as elsewhere\n"
@@ -59,8 +65,154 @@ enum {
     OPT_THREADS,
     OPT_SHARD,
     OPT_NAME,
-    OPT_QUIET
+    OPT_QUIET,
+    OPT_POINTS
 };
+
+/* --points FILE.csv into s: 0, or the exit code (message printed, naming
+ * the file, line and column) */
+static int read_points(const char *path, vf_study *s)
+{
+    struct stat st;
+    int kind;
+    char err[800];
+    const int fd = cli_input_open("points file", path, &st, &kind, err, sizeof err);
+    if (fd < 0) {
+        if (kind == 1)
+            cli_error_io("--points: %s", err);
+        else
+            cli_error("--points: %s", err);
+        return kind == 1 ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+    }
+    FILE *f = fdopen(fd, "r");
+    if (!f) {
+        close(fd);
+        cli_error_io("--points: %s: %s", path, strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    char line[65536];
+    long lineno = 0, cap = 0;
+    int rc = 0, have_cols = 0;
+    while (!rc && fgets(line, sizeof line, f)) {
+        ++lineno;
+        const size_t l = strcspn(line, "\r\n");
+        if (line[l] == '\0' && !feof(f)) {
+            cli_error("%s:%ld: a line longer than %zu bytes", path, lineno, sizeof line - 2);
+            rc = EXIT_BAD_INPUT;
+            break;
+        }
+        line[l] = '\0';
+        if (line[0] == '#' || line[0] == '\0')
+            continue;
+        int col = 0;
+        char *p = line;
+        if (!have_cols) {
+            for (;;) {
+                char *e = p + strcspn(p, ",");
+                const char save = *e;
+                *e = '\0';
+                while (*p == ' ')
+                    ++p;
+                for (char *t = e; t > p && t[-1] == ' ';)
+                    *--t = '\0';
+                const int a = vf_study_axis_from_name(p);
+                if (a < 0 || a >= VF_AX_FORCE || col >= VF_AX_COUNT) {
+                    cli_error("%s:%ld: column %d: '%.60s' is not a model parameter (columns are "
+                              "named like the flags: k, omega, mu, mu-forward, m, ...)",
+                              path, lineno, col + 1, p);
+                    rc = EXIT_BAD_INPUT;
+                    break;
+                }
+                for (int k = 0; k < col; ++k)
+                    if (s->pcol[k] == a) {
+                        cli_error("%s:%ld: column %d: '%s' is column %d too", path, lineno,
+                                  col + 1, p, k + 1);
+                        rc = EXIT_BAD_INPUT;
+                    }
+                if (rc)
+                    break;
+                s->pcol[col++] = a;
+                if (save != ',')
+                    break;
+                p = e + 1;
+            }
+            s->npcols = col;
+            have_cols = 1;
+            continue;
+        }
+        if (s->npts >= cap) {
+            cap = cap ? 2 * cap : 1024;
+            if ((double)cap * s->npcols > 2.5e6)
+                cap = (long)(2.5e6 / s->npcols) + 1;
+            double *np = realloc(s->pts, (size_t)cap * (size_t)s->npcols * sizeof *np);
+            if (!np || s->npts >= cap) {
+                cli_error(np ? "%s:%ld: more than 2.5e6 values: a sweep file's header holds them all"
+                             : "%s:%ld: out of memory",
+                          path, lineno);
+                if (np)
+                    s->pts = np;
+                rc = np ? EXIT_BAD_INPUT : EXIT_RUNTIME;
+                break;
+            }
+            s->pts = np;
+        }
+        for (col = 0; col < s->npcols; ++col) {
+            const size_t w = strcspn(p, ",");
+            const char save = p[w];
+            p[w] = '\0';
+            char why[200];
+            double v;
+            if (cli_parse_double(p, &v, why, sizeof why) != 0) {
+                cli_error("%s:%ld: column %d (%s): '%.40s' %s", path, lineno, col + 1,
+                          vf_study_axis_name(s->pcol[col]), p,
+                          p[0] ? "is not a finite number" : "is empty");
+                rc = EXIT_BAD_INPUT;
+                break;
+            }
+            s->pts[s->npts * s->npcols + col] = v;
+            if (col + 1 < s->npcols && save != ',') {
+                cli_error("%s:%ld: column %d (%s) is missing: the row has %d of %d columns", path,
+                          lineno, col + 2, vf_study_axis_name(s->pcol[col + 1]), col + 1,
+                          s->npcols);
+                rc = EXIT_BAD_INPUT;
+                break;
+            }
+            if (col + 1 == s->npcols && save == ',') {
+                cli_error("%s:%ld: column %d: more cells than the %d columns", path, lineno,
+                          col + 2, s->npcols);
+                rc = EXIT_BAD_INPUT;
+                break;
+            }
+            p += w + 1;
+        }
+        if (!rc)
+            ++s->npts;
+    }
+    if (!rc && ferror(f)) {
+        cli_error_io("--points: %s: %s", path, strerror(errno));
+        rc = EXIT_RUNTIME;
+    }
+    fclose(f);
+    if (!rc && !s->npts) {
+        cli_error("%s: no points (a line of column names, then one row per point)", path);
+        rc = EXIT_BAD_INPUT;
+    }
+    if (!rc) {
+        char why[200];
+        if (cli_text_check(path, 1024, why, sizeof why) != 0) {
+            cli_error("--points: %s", why);
+            rc = EXIT_BAD_INPUT;
+        } else {
+            snprintf(s->psource, sizeof s->psource, "points file %s", path);
+        }
+    }
+    if (rc) {
+        free(s->pts);
+        s->pts = NULL;
+        s->npts = 0;
+    }
+    return rc;
+}
 
 typedef struct {
     vf_study *s;
@@ -150,6 +302,7 @@ int cmd_sweep(int argc, char **argv)
         {"shard", required_argument, 0, OPT_SHARD},
         {"name", required_argument, 0, OPT_NAME},
         {"quiet", no_argument, 0, OPT_QUIET},
+        {"points", required_argument, 0, OPT_POINTS},
         {"help", no_argument, 0, OPT_HELP}};
     const int nfixed = sizeof fixed / sizeof fixed[0];
     struct option opts[sizeof fixed / sizeof fixed[0] + VF_AX_COUNT + 1];
@@ -174,7 +327,7 @@ int cmd_sweep(int argc, char **argv)
     s->design.force_tol_n = -1.0; /* 1 % of each force unless set */
     snprintf(s->name, sizeof s->name, "cli");
     const char *study_path = NULL, *axis_text[VF_AX_COUNT] = {0}, *quantity_text = NULL,
-               *name = NULL;
+               *name = NULL, *points_path = NULL;
     sweep_run_options ro = {NULL, 0, 0, 0, 1, 1};
     long v;
     int c, rc = EXIT_BAD_INPUT;
@@ -202,6 +355,7 @@ int cmd_sweep(int argc, char **argv)
         case OPT_RESUME: ro.resume = 1; break;
         case OPT_QUIET: ro.quiet = 1; break;
         case OPT_NAME: name = optarg; break;
+        case OPT_POINTS: points_path = optarg; break;
         case OPT_THREADS:
             if (cli_flag_long("threads", optarg, 1, 4096, &v) != 0)
                 goto done;
@@ -300,6 +454,9 @@ int cmd_sweep(int argc, char **argv)
         s->axis_set[a] = 1;
         snprintf(L.axis_origin[a], sizeof L.axis_origin[a], "--%s", vf_study_axis_name(a));
     }
+    if (points_path && (rc = read_points(points_path, s)) != 0)
+        goto done;
+    rc = EXIT_BAD_INPUT;
     int bad;
     char err[1200];
     if (vf_study_check(s, &bad, err, sizeof err) != VF_OK) {

@@ -419,7 +419,7 @@ int uq_check_design(const uq_inputs *u, const vf_params *p, long n, vf_sampling 
         rc = EXIT_BAD_INPUT;
         goto out;
     }
-    if (rows_alloc(&R, n, 4 + d) != 0) {
+    if (rows_alloc(&R, n, 4 + d) != 0) { /* design: platform parameters only */
         cli_error_io("design: out of memory for the check samples");
         goto out;
     }
@@ -746,7 +746,10 @@ int cmd_uq(int argc, char **argv)
         const long nc = sysconf(_SC_NPROCESSORS_ONLN);
         threads = nc > 0 ? nc : 1;
     }
-    if (rows_alloc(&R, npts, 4 + d) != 0) {
+    int ncols = 4;
+    for (int i = 0; i < d; ++i)
+        ncols += !(u->set.id[i] == VF_AX_K || u->set.id[i] == VF_AX_B || u->set.id[i] == VF_AX_OMEGA);
+    if (rows_alloc(&R, npts, ncols) != 0) {
         cli_error_io("uq: out of memory");
         rc = EXIT_RUNTIME;
         goto done;
