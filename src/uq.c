@@ -73,17 +73,17 @@ vf_status vf_dist_parse(const char *spec, vf_dist *d, char *msg, size_t n)
     switch (d->kind) {
     case VF_DIST_NORMAL:
         if (!(d->b > 0.0)) {
-            vf_msg(msg, n, "%s: SD must be > 0, got %.17g", dist_syntax[k], d->b);
+            vf_msg(msg, n, "%s: SD must be > 0, got %.15g", dist_syntax[k], d->b);
             return VF_ERR_INVALID_INPUT;
         }
         break;
     case VF_DIST_TRUNCNORMAL:
         if (!(d->b > 0.0)) {
-            vf_msg(msg, n, "%s: SD must be > 0, got %.17g", dist_syntax[k], d->b);
+            vf_msg(msg, n, "%s: SD must be > 0, got %.15g", dist_syntax[k], d->b);
             return VF_ERR_INVALID_INPUT;
         }
         if (!(d->c < d->d)) {
-            vf_msg(msg, n, "%s: LO must be below HI, got %.17g:%.17g", dist_syntax[k], d->c, d->d);
+            vf_msg(msg, n, "%s: LO must be below HI, got %.15g:%.15g", dist_syntax[k], d->c, d->d);
             return VF_ERR_INVALID_INPUT;
         }
         /* a window so far in a tail that it holds no probability in doubles */
@@ -97,13 +97,13 @@ vf_status vf_dist_parse(const char *spec, vf_dist *d, char *msg, size_t n)
         break;
     case VF_DIST_UNIFORM:
         if (!(d->a < d->b)) {
-            vf_msg(msg, n, "%s: LO must be below HI, got %.17g:%.17g", dist_syntax[k], d->a, d->b);
+            vf_msg(msg, n, "%s: LO must be below HI, got %.15g:%.15g", dist_syntax[k], d->a, d->b);
             return VF_ERR_INVALID_INPUT;
         }
         break;
     case VF_DIST_LOGNORMAL:
         if (!(d->a > 0.0)) {
-            vf_msg(msg, n, "%s: MEDIAN must be > 0, got %.17g", dist_syntax[k], d->a);
+            vf_msg(msg, n, "%s: MEDIAN must be > 0, got %.15g", dist_syntax[k], d->a);
             return VF_ERR_INVALID_INPUT;
         }
         if (!(d->b > 1.0)) {
@@ -114,11 +114,11 @@ vf_status vf_dist_parse(const char *spec, vf_dist *d, char *msg, size_t n)
         break;
     default:
         if (!(d->a < d->c)) {
-            vf_msg(msg, n, "%s: LO must be below HI, got %.17g:%.17g", dist_syntax[k], d->a, d->c);
+            vf_msg(msg, n, "%s: LO must be below HI, got %.15g:%.15g", dist_syntax[k], d->a, d->c);
             return VF_ERR_INVALID_INPUT;
         }
         if (!(d->b >= d->a && d->b <= d->c)) {
-            vf_msg(msg, n, "%s: MODE %.17g is outside [LO, HI] = [%.17g, %.17g]", dist_syntax[k],
+            vf_msg(msg, n, "%s: MODE %.15g is outside [LO, HI] = [%.15g, %.15g]", dist_syntax[k],
                    d->b, d->a, d->c);
             return VF_ERR_INVALID_INPUT;
         }

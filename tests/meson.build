@@ -58,3 +58,8 @@ test('files', find_program('bash'),
 test('fit_cli', find_program('bash'),
   args: [files('fit_cli_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 300)
+
+# vibroforce uq, sweep --points, design --robust from the command line
+test('uq_cli', find_program('bash'),
+  args: [files('uq_test.sh'), vibroforce_exe.full_path()],
+  depends: vibroforce_exe, timeout: 300)
