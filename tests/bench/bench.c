@@ -17,6 +17,14 @@
  *                          parameter changes at every call: the four friction
  *                          coefficients (static 0.45..0.55, kinetic 85..100 %
  *                          of it), M, m, r within 5 %, and k, b, omega as above
+ *   uq_1e5_samples_wall_s, uq_1e5_samples_no_kc_wall_s   `vibroforce uq` of 10^5
+ *                          samples (10^4 with --quick, scaled by 10) of the needle
+ *                          (k = 150, b = 0.01, omega = 1071.85 for 30 mN) under
+ *                          mu ~ U(0.45, 0.55), m and r +- 5 % (uniform) on 2
+ *                          threads: with each sample's k_c (the default) and
+ *                          with --no-kc (steady state only)
+ *   sobol_wall_s           `vibroforce uq --sobol`, 5 parameters (mu, M, m, r,
+ *                          omega) at N = 4096: 28672 solves on 2 threads
  *   steady_warm_points_per_s   certified points per second of a 1000-point k
  *                          sweep (10..5000 N/m at omega 1100, b 0.01), each
  *                          started from its neighbour
@@ -374,6 +382,39 @@ static void run_sweep(int quick, const char *kax, const char *wax, const char *b
     rmdir(dir);
 }
 
+/* a child `vibroforce uq ...`, timed; -1 if it fails */
+static double run_uq(const char *samples, const char *extra1, const char *extra2,
+                     const char *extra3)
+{
+    const double t0 = now_s();
+    const pid_t pid = fork();
+    if (pid == 0) {
+        if (!freopen("/dev/null", "w", stdout))
+            _exit(127);
+        execl(VF_CLI_PATH, "vibroforce", "uq", "--k", "150", "--b", "0.01", "--omega",
+              "1071.8501949072981", "--mu", "uniform:0.45:0.55", "--m", "uniform:1.995e-4:2.205e-4",
+              "--r", "uniform:1.6815e-3:1.8585e-3", "--samples", samples, "--threads", "2", "--json",
+              extra1, extra2, extra3, (char *)NULL);
+        _exit(127);
+    }
+    int status = 0;
+    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        fprintf(stderr, "vibroforce-bench: vibroforce uq failed\n");
+        return -1.0;
+    }
+    return now_s() - t0;
+}
+
+static void bench_uq(int quick)
+{
+    const char *n = quick ? "10000" : "100000";
+    const double scale = quick ? 10.0 : 1.0;
+    report("uq_1e5_samples_no_kc_wall_s", scale * run_uq(n, "--no-kc", (char *)NULL, NULL));
+    report("uq_1e5_samples_wall_s", scale * run_uq(n, (char *)NULL, NULL, NULL));
+    report("sobol_wall_s",
+           run_uq("4096", "--sobol", "--M=uniform:0.114:0.126", "--omega=uniform:1061:1082"));
+}
+
 static void bench_design(int quick)
 {
     (void)quick;
@@ -499,6 +540,7 @@ static const bench benches[] = {
     {"kc", bench_kc},
     {"sweep", bench_sweep},
     {"design", bench_design},
+    {"uq", bench_uq},
     {"fit", bench_fit},
 };
 
@@ -516,7 +558,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--help") == 0) {
             puts("Usage: vibroforce-bench [--json] [--quick] [--only NAME]\n"
                  "Throughput of vibroforce's hot paths on this machine.\n"
-                 "Benchmarks: sim steady edge kc sweep design fit");
+                 "Benchmarks: sim steady edge kc sweep design fit uq");
             return 0;
         } else {
             fprintf(stderr, "vibroforce-bench: unknown argument '%s'\n", argv[i]);
