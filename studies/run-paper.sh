@@ -106,6 +106,29 @@ paper_omega=$(echo "$pw" | jnum omega_rad_s)
 paper_ripple=$(echo "$pw" | jnum ripple)
 paper_kc=$("$V" kc --omega "$paper_omega" --b 0.01 --json | jnum k_c_n_per_m)
 paper_margin=$(awk -v k="$paper_kc" 'BEGIN{printf "%.9f", 1 - 150 / k}')
+echo "== the needle under uncertain friction and motors (vibroforce uq)"
+# mu ~ U(0.45, 0.55), m and r +- 5 % (uniform), at the speed of 30 mN
+UQ=(--k 150 --b 0.01 --omega "$paper_omega" --mu uniform:0.45:0.55
+    --m uniform:1.995e-4:2.205e-4 --r uniform:1.6815e-3:1.8585e-3)
+rm -f "$OUT/uq_needle.csv.partial"
+uqj=$("$V" uq "${UQ[@]}" --samples 4096 --no-kc --out "$OUT/uq_needle.csv" --quiet --json)
+echo "$uqj" | grep -o '"force_mean_n": {[^}]*}' | head -1 | grep -o '"p[0-9]*": [^,}]*' |
+    sed 's/.*: //' | paste -sd, >"$OUT/uq_needle_q.dat"
+printf "  uq_needle                 p_attached %s, F_mean 5-95 %%: %s N\n" \
+    "$(echo "$uqj" | jnum p_attached)" "$(cut -d, -f2,4 "$OUT/uq_needle_q.dat" | tr , ' ')"
+sj=$("$V" uq "${UQ[@]}" --M uniform:0.114:0.126 --omega "uniform:$(awk -v w="$paper_omega" 'BEGIN{printf "%.10g:%.10g", w - 10, w + 10}')" \
+    --samples 1024 --sobol --bootstrap 200 --json)
+: >"$OUT/uq_needle_sobol.dat"
+for o in force_mean_n ripple; do
+    blk=$(echo "$sj" | grep -o "\"$o\": {\"rows_used\"[^}]*}[^}]*}[^}]*}[^}]*}[^}]*}[^}]*}")
+    for prm in mu M m r omega; do
+        e=$(echo "$blk" | grep -o "\"$prm\": {[^}]*}")
+        vals=$(echo "$e" | sed 's/"[a-z_]*": //g; s/[][{}" ]//g; s/^[^,]*://' | cut -d, -f1-6)
+        echo "$o,$prm,$vals" >>"$OUT/uq_needle_sobol.dat"
+    done
+done
+echo "  uq_needle_sobol           Sobol' indices of F_mean and ripple, N = 1024 (7168 solves)"
+
 for p in plots/*.gp; do
     case $(basename "$p") in style.gp|ripple_map.gp) continue ;; esac
     gnuplot -e "dir='$OUT'; onset=$onset; paper_omega=$paper_omega; paper_ripple=$paper_ripple; paper_margin=$paper_margin" "$p"
