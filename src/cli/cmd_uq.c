@@ -43,7 +43,7 @@ static const char help[] =
     "                         (N (d + 2) solves), with --morris the trajectories\n"
     "      --sampling S       sobol (Owen-scrambled Sobol' points, the default) or mc\n"
     "      --seed S           the scramble or the random numbers (default 1)\n"
-    "      --no-kc            skip k_c (and the k/k_c quantiles): about 3x faster\n"
+    "      --no-kc            skip k_c (and the k/k_c quantiles): 10-35x faster\n"
     "      --sobol            first-order and total Sobol' indices of F_mean and ripple\n"
     "      --bootstrap N      resamples for their intervals (default 500)\n"
     "      --morris           Morris elementary effects (mu, mu*, sigma) instead\n"
