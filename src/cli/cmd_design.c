@@ -270,6 +270,7 @@ int cmd_design(int argc, char **argv)
     char msg[300];
     if (vf_design_check(&p, &what, msg, sizeof msg) != VF_OK) {
         cli_error("--%s: %s", what, msg);
+        free(rx);
         return EXIT_BAD_INPUT;
     }
     vf_design_result r;
