@@ -33,9 +33,11 @@ nlopt_dep = dependency('nlopt')
 inih_dep = dependency('inih')
 
 inc = include_directories('include')
+subdir('include/vibroforce')
 
 lib_sources = files(
   'src/status.c',
+  'src/version.c',
   'src/params.c',
   'src/signal.c',
   'src/root1d.c',
@@ -64,25 +66,54 @@ solver_sources = files(
   'solvers/ceres_fit.cc',
 )
 
+# The shared library exports the VF_API declarations only (hidden
+# visibility, and a version script that keeps the C++ template instances
+# of Ceres, Eigen and the standard library local): tests/exports.txt.
+# In a subproject (the Python package built by pip, python/meson.build)
+# nothing of it is installed: the extension links the static library.
+vf_map = meson.current_source_dir() / 'src' / 'vibroforce.map'
 libvibroforce = library('vibroforce',
-  lib_sources, solver_sources,
+  lib_sources, solver_sources, vf_version_h,
   include_directories: inc,
   dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep, nlopt_dep] + suitesparse_deps,
+  gnu_symbol_visibility: 'hidden',
+  link_args: cc.get_linker_id().startswith('ld.') ? ['-Wl,--version-script=' + vf_map] : [],
+  link_depends: vf_map,
   version: meson.project_version(),
-  install: true)
+  install: not meson.is_subproject())
+
+# The same objects as a static library, for what is built here and may use
+# internal functions: the command, the tests, the benchmark, the fuzzers
+# and the Python extension (whose wheel then needs no libvibroforce.so).
+libvibroforce_static = static_library('vibroforce_static',
+  objects: libvibroforce.extract_all_objects(recursive: true),
+  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps,
+  pic: true,
+  install: false)
 
 vibroforce_dep = declare_dependency(
-  link_with: libvibroforce,
+  link_with: libvibroforce_static,
+  sources: vf_version_h,
   include_directories: inc,
-  dependencies: [m_dep])
+  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps)
 
-install_subdir('include/vibroforce', install_dir: get_option('includedir'))
+if not meson.is_subproject()
+  install_subdir('include/vibroforce', install_dir: get_option('includedir'),
+    exclude_files: ['version.h.in', 'meson.build'])
 
-pkg = import('pkgconfig')
-pkg.generate(libvibroforce,
-  name: 'vibroforce',
-  description: 'Design of the manipulator of a vibration-driven microrobot',
-  subdirs: [])
+  pkg = import('pkgconfig')
+  # Cflags and Libs only: the headers need no Eigen, Ceres or NLopt
+  # headers, and the shared library brings its own run-time libraries
+  # (tests/pkgconfig_test.sh builds a C program with it alone)
+  pkg.generate(
+    name: 'vibroforce',
+    description: 'Design of the manipulator of a vibration-driven microrobot',
+    version: meson.project_version(),
+    libraries: ['-L${libdir}', '-lvibroforce'],
+    subdirs: [])
+endif
 
 subdir('src/cli')
-subdir('tests')
+if not meson.is_subproject()
+  subdir('tests')
+endif

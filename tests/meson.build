@@ -54,3 +54,15 @@ test('files', find_program('bash'),
 test('fit_cli', find_program('bash'),
   args: [files('fit_cli_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 300)
+
+# the C packaging: only the public API exported, and a plain C program
+# built from the installed headers, library and pkg-config file alone
+test('exports', find_program('bash'),
+  args: [files('exports_test.sh'), libvibroforce.full_path(), files('exports.txt'),
+         meson.project_source_root() / 'include', meson.project_build_root() / 'include'],
+  depends: libvibroforce, timeout: 60)
+
+test('pkgconfig', find_program('bash'),
+  args: [files('pkgconfig_test.sh'), meson.project_build_root(), files('pkgconfig/embed.c'),
+         vibroforce_exe.full_path(), cc.cmd_array()[0]],
+  depends: [libvibroforce, vibroforce_exe], timeout: 120, is_parallel: false)

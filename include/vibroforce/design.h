@@ -24,11 +24,11 @@ extern "C" {
 
 typedef enum vf_objective { VF_OBJ_RIPPLE = 0, VF_OBJ_OMEGA, VF_OBJ_STRESS } vf_objective;
 
-const char *vf_objective_str(vf_objective o);
-int vf_objective_parse(const char *s, vf_objective *o); /* 0 on success */
+VF_API const char *vf_objective_str(vf_objective o);
+VF_API int vf_objective_parse(const char *s, vf_objective *o); /* 0 on success */
 
 #define VF_DESIGN_NCONS 6 /* force above, force below, ripple, margin, stress, deflection */
-const char *vf_design_constraint_name(int i);
+VF_API const char *vf_design_constraint_name(int i);
 
 typedef struct vf_design_problem {
     vf_params params;          /* platform and friction; k, b, omega are designed */
@@ -52,15 +52,15 @@ typedef struct vf_design_problem {
  * 0.99 lift-off, b in [1e-4, 0.1], t in [20, 500] um, l in [5, 30] mm,
  * B in [2, 15] mm, aluminium (E = 70 GPa, yield 240 MPa), safety 2,
  * deflection <= 10 % of l, minimise ripple, 6 starts. */
-void vf_design_problem_default(vf_design_problem *p);
+VF_API void vf_design_problem_default(vf_design_problem *p);
 
 /* Checks the problem: ranges not empty or inverted, margin in [0, 1), ...
  * Returns VF_ERR_INVALID_INPUT with the offending option's name
  * ("force-tol", "b-range", ...) in *what. */
-vf_status vf_design_check(const vf_design_problem *p, const char **what, char *msg, size_t n);
+VF_API vf_status vf_design_check(const vf_design_problem *p, const char **what, char *msg, size_t n);
 
 /* One line with every setting (for the headers of study files). */
-void vf_design_describe(const vf_design_problem *p, char *buf, size_t n);
+VF_API void vf_design_describe(const vf_design_problem *p, char *buf, size_t n);
 
 typedef struct vf_design_result {
     vf_status status;          /* VF_OK, VF_ERR_INFEASIBLE, ... */
@@ -80,7 +80,7 @@ typedef struct vf_design_result {
 
 /* The best design found; VF_ERR_INFEASIBLE with the closest design found
  * (smallest largest violation) when none meets every constraint. */
-vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *out);
+VF_API vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *out);
 
 #ifdef __cplusplus
 }

@@ -63,7 +63,7 @@ typedef struct vf_fit_run {
     double sd[VF_FIT_NQ];
 } vf_fit_run;
 
-void vf_fit_run_clear(vf_fit_run *r); /* every field NaN, kind FORCE */
+VF_API void vf_fit_run_clear(vf_fit_run *r); /* every field NaN, kind FORCE */
 
 /* A fitted parameter: a field ("r", "mu-static-forward") or a shorthand
  * ("mu-forward": one value shared by mu_static_forward and
@@ -79,7 +79,7 @@ typedef struct vf_fit_param {
  * message if the name is not a parameter or cannot be fitted from forces
  * against a wall (omega is per run; the object's mass and friction and g
  * ... see the message). */
-vf_status vf_fit_param_from_name(const char *name, vf_fit_param *out, char *msg,
+VF_API vf_status vf_fit_param_from_name(const char *name, vf_fit_param *out, char *msg,
                                  size_t msg_size);
 
 typedef enum vf_fit_linear_solver {
@@ -105,7 +105,7 @@ typedef struct vf_fit_options {
     vf_steady_options steady;   /* the certification's tolerances */
 } vf_fit_options;
 
-void vf_fit_options_default(vf_fit_options *o);
+VF_API void vf_fit_options_default(vf_fit_options *o);
 
 /* Per run, after the fit. */
 typedef struct vf_fit_run_result {
@@ -154,12 +154,12 @@ typedef struct vf_fit_result {
  * `unidentifiable` mask; standard errors NaN); VF_ERR_NOT_CONVERGED;
  * VF_ERR_FIT_NOT_CERTIFIED (runs named); VF_ERR_NO_MEMORY. On every status
  * but the input errors the fields hold the last iterate. */
-vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nruns,
+VF_API vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nruns,
                        const vf_fit_param *params, int nparams, const vf_fit_options *o,
                        vf_fit_result *out, vf_fit_run_result *runs_out);
 
 /* The parameters at theta (values in params order) on top of *start. */
-void vf_fit_apply(const vf_params *start, const vf_fit_param *params, int nparams,
+VF_API void vf_fit_apply(const vf_params *start, const vf_fit_param *params, int nparams,
                   const double *theta, vf_params *out);
 
 /* ---- raw force logs ---------------------------------------------------- */
@@ -170,7 +170,7 @@ typedef struct vf_trace_options {
                               the cycles (default 0.5) */
 } vf_trace_options;
 
-void vf_trace_options_default(vf_trace_options *o);
+VF_API void vf_trace_options_default(vf_trace_options *o);
 
 /* What a force log at a known motor speed reduces to. Each actuation cycle
  * (2 pi / omega, from the first sample on) gives its mean (trapezoid rule
@@ -200,7 +200,7 @@ typedef struct vf_trace_stats {
 /* t strictly increasing and finite, force finite. VF_ERR_INVALID_INPUT with
  * a message (the first bad sample's index) otherwise, or when fewer than
  * min_cycles steady cycles or fewer than 8 samples per cycle remain. */
-vf_status vf_trace_analyze(const double *t_s, const double *force_n, long n, double omega_rad_s,
+VF_API vf_status vf_trace_analyze(const double *t_s, const double *force_n, long n, double omega_rad_s,
                            const vf_trace_options *o, vf_trace_stats *out, char *msg,
                            size_t msg_size);
 
@@ -208,7 +208,7 @@ vf_status vf_trace_analyze(const double *t_s, const double *force_n, long n, dou
  * pushes in impulses): min below 3 sd of 0, or below 1 % of the mean when
  * no sd is given. The model's steady push keeps contact, so such a run is
  * refused. */
-int vf_fit_run_detached(const vf_fit_run *r);
+VF_API int vf_fit_run_detached(const vf_fit_run *r);
 
 #ifdef __cplusplus
 }

@@ -32,11 +32,11 @@ typedef struct vf_flexure {
  * the range of normal doubles (above ~1.8e308 or below ~2.2e-308: E = 1e300
  * with l = 1e-300). Intermediate over- and underflow alone does not lose a
  * result. */
-vf_status vf_flexure_solve(vf_flexure *f, vf_flexure_unknown unknown);
+VF_API vf_status vf_flexure_solve(vf_flexure *f, vf_flexure_unknown unknown);
 
 /* sigma = 6 P l / (B t^2), Pa; inf or a value below DBL_MIN (the caller
  * must refuse it) only if the stress itself is beyond the range of doubles */
-double vf_flexure_tip_stress_pa(const vf_flexure *f, double force_n);
+VF_API double vf_flexure_tip_stress_pa(const vf_flexure *f, double force_n);
 
 #ifdef __cplusplus
 }

@@ -28,16 +28,16 @@ typedef struct vf_axis {
 
 /* Parses `text`; on failure VF_ERR_INVALID_INPUT and a message (without
  * the axis name) in err. */
-vf_status vf_axis_parse(const char *text, vf_axis *ax, char *err, size_t n);
+VF_API vf_status vf_axis_parse(const char *text, vf_axis *ax, char *err, size_t n);
 
 /* A single value. */
-void vf_axis_single(vf_axis *ax, double v);
+VF_API void vf_axis_single(vf_axis *ax, double v);
 
 /* The i-th value (0 <= i < n); lin and log hit START and STOP exactly. */
-double vf_axis_value(const vf_axis *ax, long i);
+VF_API double vf_axis_value(const vf_axis *ax, long i);
 
 /* Smallest and largest value. */
-void vf_axis_range(const vf_axis *ax, double *lo, double *hi);
+VF_API void vf_axis_range(const vf_axis *ax, double *lo, double *hi);
 
 #ifdef __cplusplus
 }

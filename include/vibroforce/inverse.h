@@ -25,17 +25,17 @@ typedef struct vf_kc {
  * attached, VF_ERR_STATIC_PUSH where the push is static for every k.
  * Continuation from a soft manipulator upward, then false position on
  * the attachment margin, with the certification deciding each side. */
-vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
+VF_API vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
                         const vf_steady_options *o, vf_kc *out);
 
 /* The same, marching up from `ok`, a certified state at p's k (the last
  * attached point of a sweep along k). */
-vf_status vf_kc_from_state(vf_steady_workspace *ws, const vf_params *p,
+VF_API vf_status vf_kc_from_state(vf_steady_workspace *ws, const vf_params *p,
                            const vf_steady_options *o, const vf_steady *ok, vf_kc *out);
 
 /* The same, starting just below `near`, the k_c of a neighbouring speed or
  * damping (NULL or not ok: as vf_kc_compute). */
-vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p,
+VF_API vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p,
                              const vf_steady_options *o, const vf_kc *near, vf_kc *out);
 
 /* Certified mean force over the speed range (onset, lift-off) at fixed
@@ -54,7 +54,7 @@ typedef struct vf_omega_scan {
     vf_steady edge[VF_OMEGA_SCAN_N];
 } vf_omega_scan;
 
-vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
+VF_API vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
                                 const vf_steady_options *o, vf_omega_scan *scan);
 
 typedef struct vf_omega_result {
@@ -77,7 +77,7 @@ typedef struct vf_omega_result {
  * branch (lower speeds: k past k_c), VF_ERR_STATIC_PUSH when the speeds
  * below that edge give a static push (steady.h) instead. This assumes the certified mean force
  * rises with omega along a branch, as it does in the paper's model. */
-vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
+VF_API vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
                              const vf_steady_options *o, double force_n,
                              vf_omega_result *out);
 

@@ -51,7 +51,7 @@ typedef enum vf_kc_event {
     VF_KC_EV_STOPPED  /* the curve could not be continued: status says why */
 } vf_kc_event;
 
-const char *vf_kc_event_str(vf_kc_event e);
+VF_API const char *vf_kc_event_str(vf_kc_event e);
 
 typedef struct vf_kc_point {
     double omega_rad_s;
@@ -79,7 +79,7 @@ typedef int (*vf_kc_curve_fn)(void *user, const vf_kc_point *pt);
  * VF_ERR_LIFTOFF) and hi above the locomotion onset (else
  * VF_ERR_BELOW_ONSET); along b 0 <= lo. Returns VF_OK if the curve reached
  * hi, else the status of the point where it stopped (or of the start). */
-vf_status vf_kc_curve(vf_steady_workspace *ws, const vf_params *p, const vf_steady_options *o,
+VF_API vf_status vf_kc_curve(vf_steady_workspace *ws, const vf_params *p, const vf_steady_options *o,
                       vf_kc_axis axis, double lo, double hi, vf_kc_curve_fn cb, void *user);
 
 #ifdef __cplusplus

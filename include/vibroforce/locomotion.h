@@ -38,7 +38,7 @@ typedef struct vf_locomotion {
  * object_mass_kg along as in eq 5 (0: the platform alone). Uses M, m, r,
  * g, omega, the friction coefficients (and the object's if it carries
  * one); not k, b. */
-vf_status vf_locomotion_compute(const vf_params *p, double object_mass_kg,
+VF_API vf_status vf_locomotion_compute(const vf_params *p, double object_mass_kg,
                                 vf_locomotion *out);
 
 #ifdef __cplusplus

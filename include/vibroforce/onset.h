@@ -40,7 +40,7 @@ typedef enum vf_onset_method {
                                periodic motion (no closed form) */
 } vf_onset_method;
 
-const char *vf_onset_method_str(vf_onset_method m);
+VF_API const char *vf_onset_method_str(vf_onset_method m);
 
 typedef struct vf_onset {
     double omega_c_min_rad_s;   /* eq 7, forward (mu_static_forward) */
@@ -59,17 +59,17 @@ typedef struct vf_onset {
 
 /* eq 6, forward breakaway: NaN where sin(theta) - mu_sf cos(theta) <= 0
  * (friction never broken). */
-double vf_omega_c_rad_s(const vf_params *p, double object_mass_kg, double theta_rad);
+VF_API double vf_omega_c_rad_s(const vf_params *p, double object_mass_kg, double theta_rad);
 /* eq 7, forward */
-double vf_omega_c_min_rad_s(const vf_params *p, double object_mass_kg);
+VF_API double vf_omega_c_min_rad_s(const vf_params *p, double object_mass_kg);
 /* eq 7 for direction dir (+1 forward, -1 backward) */
-double vf_omega_c_min_dir_rad_s(const vf_params *p, double object_mass_kg, int dir);
+VF_API double vf_omega_c_min_dir_rad_s(const vf_params *p, double object_mass_kg, int dir);
 
 /* Uses M, m, r, g and the friction coefficients of p (not k, b, omega).
  * VF_ERR_NO_LOCOMOTION (with the other fields filled in) when there is no
  * forward onset below lift-off; VF_ERR_INVALID_INPUT when every platform
  * coefficient is 0 (no friction, no stick-slip). */
-vf_status vf_onset_compute(const vf_params *p, double object_mass_kg,
+VF_API vf_status vf_onset_compute(const vf_params *p, double object_mass_kg,
                            vf_onset *out);
 
 #ifdef __cplusplus

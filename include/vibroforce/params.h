@@ -59,31 +59,31 @@ typedef enum vf_param_field {
 
 /* Table I and II of the paper (k, b of the needle are NOT the defaults:
  * Table II's stiff pin is, as printed); every friction coefficient 0.5. */
-void vf_params_default(vf_params *p);
+VF_API void vf_params_default(vf_params *p);
 
 /* Sets all four platform coefficients and both of the object to mu: the
  * paper's single Coulomb coefficient (the CLI's --mu). */
-void vf_params_set_mu(vf_params *p, double mu);
+VF_API void vf_params_set_mu(vf_params *p, double mu);
 
 /* 1 if every platform and object coefficient equals mu_static_forward:
  * the paper's friction law, whose slips mirror each other. */
-int vf_params_isotropic(const vf_params *p);
+VF_API int vf_params_isotropic(const vf_params *p);
 
 /* The coefficients of a direction: dir +1 forward, -1 backward. */
-double vf_mu_static(const vf_params *p, int dir);
-double vf_mu_kinetic(const vf_params *p, int dir);
+VF_API double vf_mu_static(const vf_params *p, int dir);
+VF_API double vf_mu_kinetic(const vf_params *p, int dir);
 
 /* The flag name of a field ("M", "mu-static-forward", "object-mass"...). */
-const char *vf_param_name(vf_param_field f);
+VF_API const char *vf_param_name(vf_param_field f);
 /* Its INI section and key ("platform", "mu_static_forward"). */
-const char *vf_param_section(vf_param_field f);
-const char *vf_param_key(vf_param_field f);
+VF_API const char *vf_param_section(vf_param_field f);
+VF_API const char *vf_param_key(vf_param_field f);
 /* Its unit, for messages ("kg", "rad/s", "" for a coefficient). */
-const char *vf_param_unit(vf_param_field f);
+VF_API const char *vf_param_unit(vf_param_field f);
 /* Its column / JSON name with the unit ("M_kg", "mu_static_forward"). */
-const char *vf_param_column(vf_param_field f);
+VF_API const char *vf_param_column(vf_param_field f);
 /* The field of a flag name, VF_PARAM_NONE if none. */
-vf_param_field vf_param_from_name(const char *name);
+VF_API vf_param_field vf_param_from_name(const char *name);
 
 /* Settings that name several fields at once, and how specific they are:
  * "mu" (every coefficient, the object's included; level 0),
@@ -99,12 +99,12 @@ typedef struct vf_param_alias {
     int level;
 } vf_param_alias;
 #define VF_PARAM_NALIASES 6
-extern const vf_param_alias vf_param_aliases[VF_PARAM_NALIASES];
+VF_API extern const vf_param_alias vf_param_aliases[VF_PARAM_NALIASES];
 /* The alias of a flag name, NULL if none. */
-const vf_param_alias *vf_param_alias_find(const char *name);
+VF_API const vf_param_alias *vf_param_alias_find(const char *name);
 
-double vf_param_get(const vf_params *p, vf_param_field f);
-void vf_param_set(vf_params *p, vf_param_field f, double v);
+VF_API double vf_param_get(const vf_params *p, vf_param_field f);
+VF_API void vf_param_set(vf_params *p, vf_param_field f, double v);
 
 /* Bit of a field in a validation mask. */
 #define VF_PARAM_BIT(f) (1u << (unsigned)(f))
@@ -128,16 +128,16 @@ void vf_param_set(vf_params *p, vf_param_field f, double v);
  * kinetic field). On failure returns VF_ERR_INVALID_INPUT or
  * VF_ERR_LIFTOFF, stores the field in *field (if not NULL) and a message
  * that starts with the problem (not the field's name) in msg. */
-vf_status vf_params_validate(const vf_params *p, unsigned mask,
+VF_API vf_status vf_params_validate(const vf_params *p, unsigned mask,
                              vf_param_field *field, char *msg,
                              size_t msg_size);
 
 /* A = 2 m r omega^2, the amplitude of the combined horizontal drive, N. */
-double vf_drive_amplitude_n(const vf_params *p);
+VF_API double vf_drive_amplitude_n(const vf_params *p);
 /* W = (M + 2 m) g, the platform's weight with both motors, N. */
-double vf_weight_n(const vf_params *p);
+VF_API double vf_weight_n(const vf_params *p);
 /* omega at which A = W: above it the normal reaction W + A cos(theta) < 0. */
-double vf_omega_liftoff_rad_s(const vf_params *p);
+VF_API double vf_omega_liftoff_rad_s(const vf_params *p);
 
 #ifdef __cplusplus
 }

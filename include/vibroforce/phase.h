@@ -27,29 +27,29 @@ typedef enum vf_damping {
     VF_OVERDAMPED = 1    /* b^2 > 4 k M */
 } vf_damping;
 
-vf_damping vf_damping_of(const vf_params *p);
-const char *vf_damping_str(vf_damping d);
+VF_API vf_damping vf_damping_of(const vf_params *p);
+VF_API const char *vf_damping_str(vf_damping d);
 
 /* x(tau) of a slip in direction dir starting at theta_a with deformation
  * x_a and velocity v_a (v_a = 0 for a phase that starts from stick). */
-vf_status vf_phase_slip(const vf_params *p, int dir, double theta_a_rad,
+VF_API vf_status vf_phase_slip(const vf_params *p, int dir, double theta_a_rad,
                         double x_a_m, double v_a_m_s, vf_signal *x_of_tau);
 
 /* The candidate contact force F = k x + b x' of a phase signal x. */
-void vf_phase_force_signal(const vf_params *p, const vf_signal *x_of_tau, vf_signal *F);
+VF_API void vf_phase_force_signal(const vf_params *p, const vf_signal *x_of_tau, vf_signal *F);
 
 /* Deformation, velocity and acceleration at absolute angle theta. */
 typedef struct vf_kinematics {
     double x_m, v_m_s, a_m_s2;
 } vf_kinematics;
-void vf_phase_at(const vf_signal *x_of_tau, double omega_rad_s,
+VF_API void vf_phase_at(const vf_signal *x_of_tau, double omega_rad_s,
                  double theta_a_rad, double theta_rad, vf_kinematics *out);
 
 /* The paper's printed form, underdamped only, for a phase that starts at
  * rest at theta_a with deformation x_a; theta is absolute (the paper's own
  * argument is theta - theta_a, the clock restarted at the phase start).
  * VF_ERR_INVALID_INPUT unless b^2 < 4 k M. */
-vf_status vf_paper_slip(const vf_params *p, int dir, double theta_a_rad,
+VF_API vf_status vf_paper_slip(const vf_params *p, int dir, double theta_a_rad,
                         double x_a_m, double theta_rad, double *x_m,
                         double *v_m_s);
 

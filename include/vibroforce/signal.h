@@ -48,41 +48,41 @@ typedef struct vf_signal {
 } vf_signal;
 
 /* A zero signal whose mode has rate alpha and wn2, sinusoid frequency omega. */
-void vf_signal_zero(vf_signal *s, double alpha_1_s, double wn2_1_s2,
+VF_API void vf_signal_zero(vf_signal *s, double alpha_1_s, double wn2_1_s2,
                     double omega_rad_s);
 
 /* The two mode functions at tau: e^{-alpha tau} c_q(tau), e^{-alpha tau}
  * s_q(tau). With them, the mode with any coefficients (C, D) is
  * C ec + D es and d/dtau maps (C, D) to (D - alpha C, q C - alpha D). */
-void vf_signal_mode_basis(const vf_signal *s, double tau_s, double *ec,
+VF_API void vf_signal_mode_basis(const vf_signal *s, double tau_s, double *ec,
                           double *es);
 
 /* y and its derivatives up to order nder (<= 4) at tau: out[0..nder]. */
-void vf_signal_eval(const vf_signal *s, double tau_s, int nder, double *out);
-double vf_signal_value(const vf_signal *s, double tau_s);
+VF_API void vf_signal_eval(const vf_signal *s, double tau_s, int nder, double *out);
+VF_API double vf_signal_value(const vf_signal *s, double tau_s);
 
 /* out = d/dtau in (out may alias in). */
-void vf_signal_deriv(const vf_signal *in, vf_signal *out);
+VF_API void vf_signal_deriv(const vf_signal *in, vf_signal *out);
 
 /* y += a * x. The modes must match (same alpha, wn2) unless one of them is
  * zero; the sinusoid frequencies likewise. Returns VF_ERR_INVALID_INPUT if
  * they do not. */
-vf_status vf_signal_axpy(double a, const vf_signal *x, vf_signal *y);
+VF_API vf_status vf_signal_axpy(double a, const vf_signal *x, vf_signal *y);
 
 /* Adds A cos(theta) + B sin(theta) with theta = theta0 + omega tau, i.e. a
  * sinusoid given in absolute motor angle, and a constant c. */
-void vf_signal_add_angle_sinusoid(vf_signal *s, double A_cos, double B_sin,
+VF_API void vf_signal_add_angle_sinusoid(vf_signal *s, double A_cos, double B_sin,
                                   double theta0_rad, double c);
 
 /* out(u) = in(tau0 + u): the same function with its origin moved to tau0. */
-void vf_signal_shift(const vf_signal *in, double tau0_s, vf_signal *out);
+VF_API void vf_signal_shift(const vf_signal *in, double tau0_s, vf_signal *out);
 
 /* Exact integral of y over [tau0, tau1]. Needs wn2 > 0 if the mode is not
  * zero (every contact phase has k > 0). */
-double vf_signal_integral(const vf_signal *s, double tau0_s, double tau1_s);
+VF_API double vf_signal_integral(const vf_signal *s, double tau0_s, double tau1_s);
 
 /* A rigorous bound on |d^n y / dtau^n| over [tau0, tau1], tau0 >= 0. */
-double vf_signal_deriv_bound(const vf_signal *s, int n, double tau0_s,
+VF_API double vf_signal_deriv_bound(const vf_signal *s, int n, double tau0_s,
                              double tau1_s);
 
 /* Outcome of the searches below. A negative value is not a decision:
@@ -101,7 +101,7 @@ typedef enum vf_signal_result {
 
 /* The status of a search result: VF_ERR_BUDGET for VF_SIGNAL_GAVE_UP,
  * VF_ERR_PRECISION for VF_SIGNAL_UNDECIDED, VF_OK for a decision. */
-vf_status vf_signal_status(vf_signal_result r);
+VF_API vf_status vf_signal_status(vf_signal_result r);
 
 /* Steps (bracketing steps of first_crossing, summed over all the searches
  * of one vf_signal_range call) before a search gives up. A step covers at
@@ -126,7 +126,7 @@ vf_status vf_signal_status(vf_signal_result r);
  * decide at all is judged on the same expression with `err` in place of
  * `mag`, which does not charge the slow mode of a soft spring with the
  * drive's rate.) */
-double vf_signal_rounding_level(const vf_signal *s, double tau0_s, double tau1_s);
+VF_API double vf_signal_rounding_level(const vf_signal *s, double tau0_s, double tau1_s);
 
 /* First tau in (0, tau_max] at which sign * y(tau) drops below zero, given
  * that sign * y >= 0 just after tau = 0 (up to rounding, see below).
@@ -144,7 +144,7 @@ double vf_signal_rounding_level(const vf_signal *s, double tau0_s, double tau1_s
  * result is VF_SIGNAL_UNDECIDED; after VF_SIGNAL_STEP_BUDGET steps it is
  * VF_SIGNAL_GAVE_UP. On every result but VF_SIGNAL_CROSSING, *tau_root is
  * NaN. tau_max <= 0 or NaN: VF_SIGNAL_NO_CROSSING (an empty interval). */
-vf_signal_result vf_signal_first_crossing(const vf_signal *s, double sign,
+VF_API vf_signal_result vf_signal_first_crossing(const vf_signal *s, double sign,
                                           double tau_max_s, double *tau_root_s);
 
 /* Minimum and maximum of y over [tau0, tau1] from its endpoints and the
@@ -158,7 +158,7 @@ vf_signal_result vf_signal_first_crossing(const vf_signal *s, double sign,
  * interval, min >= -rho, and if it finds one, min < 0 (the caller that
  * needs y > 0 therefore checks min > 0 as well: a min in [-rho, 0] is a
  * touch of zero within rounding). */
-vf_signal_result vf_signal_range(const vf_signal *s, double tau0_s, double tau1_s,
+VF_API vf_signal_result vf_signal_range(const vf_signal *s, double tau0_s, double tau1_s,
                                  double *min, double *max, double *tau_min_s,
                                  double *tau_max_s);
 
@@ -168,7 +168,7 @@ vf_signal_result vf_signal_range(const vf_signal *s, double tau0_s, double tau1_
  * with a nonzero sinusoid. VF_ERR_PRECISION if the solution cannot be
  * represented: a rate (c / 2m, k / m, their combination q) or a
  * coefficient overflows, as with c or k near 1e150 and beyond. */
-vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
+VF_API vf_status vf_oscillator(double m, double c, double k, double F0, double Fc,
                         double Fs, double omega_rad_s, double y0, double v0,
                         vf_signal *out);
 

@@ -55,7 +55,7 @@ typedef struct vf_sim_options {
                                 added to the platform's (default 0) */
 } vf_sim_options;
 
-void vf_sim_options_default(vf_sim_options *o);
+VF_API void vf_sim_options_default(vf_sim_options *o);
 
 /* One trace row: the state just after an event, or a uniform sample. */
 typedef struct vf_sim_row {
@@ -105,11 +105,11 @@ typedef struct vf_sim_summary {
  * VF_ERR_RESONANCE, VF_ERR_PRECISION (a phase that cannot be represented
  * or whose next event cannot be decided: b or k at extreme values),
  * VF_ERR_BUDGET, VF_ERR_EVENT_LIMIT, VF_ERR_INTERRUPTED or an input error. */
-vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
+VF_API vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
                       vf_sim_callback row_cb, void *user,
                       vf_sim_summary *out);
 
-const char *vf_sim_event_str(vf_sim_event e);
+VF_API const char *vf_sim_event_str(vf_sim_event e);
 
 #ifdef __cplusplus
 }

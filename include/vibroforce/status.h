@@ -7,6 +7,8 @@
 #ifndef VIBROFORCE_STATUS_H
 #define VIBROFORCE_STATUS_H
 
+#include "vibroforce/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -59,10 +61,10 @@ typedef enum vf_status {
 } vf_status;
 
 /* Short machine token, e.g. "ok", "below_onset": used in CSV and JSON. */
-const char *vf_status_str(vf_status status);
+VF_API const char *vf_status_str(vf_status status);
 
 /* One sentence for people. */
-const char *vf_status_message(vf_status status);
+VF_API const char *vf_status_message(vf_status status);
 
 #ifdef __cplusplus
 }

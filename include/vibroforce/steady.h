@@ -49,7 +49,7 @@ typedef struct vf_steady_options {
     unsigned guesses;      /* VF_GUESS_* to try, in this order (default all) */
 } vf_steady_options;
 
-void vf_steady_options_default(vf_steady_options *o);
+VF_API void vf_steady_options_default(vf_steady_options *o);
 
 /* One phase of a periodic push: the platform sticks or slips. Every phase
  * boundary has v = 0 (a slip starts from rest and ends at rest), so a phase
@@ -68,7 +68,7 @@ typedef enum vf_stability {
     VF_STABLE = 1      /* inside: the simulator settles into this orbit */
 } vf_stability;
 
-const char *vf_stability_str(vf_stability s);
+VF_API const char *vf_stability_str(vf_stability s);
 
 typedef struct vf_steady {
     vf_status status;
@@ -104,28 +104,28 @@ typedef struct vf_steady {
 /* Per-thread solver memory (a ceres::TinySolver and cached onset speeds),
  * allocated once; reuse it for every point of a sweep. */
 typedef struct vf_steady_workspace vf_steady_workspace;
-vf_steady_workspace *vf_steady_workspace_new(void);
-void vf_steady_workspace_free(vf_steady_workspace *ws); /* accepts NULL */
+VF_API vf_steady_workspace *vf_steady_workspace_new(void);
+VF_API void vf_steady_workspace_free(vf_steady_workspace *ws); /* accepts NULL */
 
 /* Cold solve: initial guesses from the physics (steady.c explains them). */
-vf_status vf_steady_solve(vf_steady_workspace *ws, const vf_params *p,
+VF_API vf_status vf_steady_solve(vf_steady_workspace *ws, const vf_params *p,
                           const vf_steady_options *o, vf_steady *out);
 
 /* Warm solve from a neighbour's solution (continuation); falls back to the
  * cold guesses if that does not give a certified state. */
-vf_status vf_steady_solve_from(vf_steady_workspace *ws, const vf_params *p,
+VF_API vf_status vf_steady_solve_from(vf_steady_workspace *ws, const vf_params *p,
                                const vf_steady_options *o,
                                const vf_steady *guess, vf_steady *out);
 
 /* Certifies a candidate (x1, x2, x3, theta1, theta2, theta3) and fills
  * every output field; the status names the first failed check. */
-vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
+VF_API vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
                             const double x_m[3], const double theta_rad[3],
                             vf_steady *out);
 
 /* The locomotion onset used to reject speeds below it (cached per
  * platform in the workspace). */
-double vf_steady_onset_rad_s(vf_steady_workspace *ws, const vf_params *p);
+VF_API double vf_steady_onset_rad_s(vf_steady_workspace *ws, const vf_params *p);
 
 #ifdef __cplusplus
 }

@@ -75,15 +75,15 @@ typedef struct vf_study {
     long points, chain_length, chains;
 } vf_study;
 
-const char *vf_quantity_str(vf_quantity q);
+VF_API const char *vf_quantity_str(vf_quantity q);
 /* 0 on success */
-int vf_quantity_parse(const char *s, vf_quantity *q);
+VF_API int vf_quantity_parse(const char *s, vf_quantity *q);
 /* The flag name of an axis: "k", "mu-forward", "object-mass", "force"... */
-const char *vf_study_axis_name(int axis);
+VF_API const char *vf_study_axis_name(int axis);
 /* The id of an axis name, -1 if none. */
-int vf_study_axis_from_name(const char *name);
+VF_API int vf_study_axis_from_name(const char *name);
 /* Its CSV column: "k_n_per_m", "mu_forward", "force_target_n"... */
-const char *vf_study_axis_column(int axis);
+VF_API const char *vf_study_axis_column(int axis);
 
 /* Completes and validates a study: axes the quantity does not use are an
  * error, missing ones take the parameter's value, every value must be in
@@ -93,29 +93,29 @@ const char *vf_study_axis_column(int axis);
  * same specificity naming one field are an error. On failure
  * VF_ERR_INVALID_INPUT with the axis in *bad_axis (-1 if about the study
  * as a whole) and a message in err. */
-vf_status vf_study_check(vf_study *s, int *bad_axis, char *err, size_t n);
+VF_API vf_status vf_study_check(vf_study *s, int *bad_axis, char *err, size_t n);
 
 /* The CSV header: '#' comment lines (tool version, study, grid with every
  * value of every axis, model, solver, a study id that identifies them) and
  * the column line. Returns its whole length, as snprintf does, and writes
  * at most n bytes (NUL-terminated): vf_study_header(s, NULL, 0) + 1 is
  * the size it needs. Nothing in it is ever cut short. */
-size_t vf_study_header(const vf_study *s, char *buf, size_t n);
+VF_API size_t vf_study_header(const vf_study *s, char *buf, size_t n);
 
 /* The id written in the header (FNV-1a of the whole description). */
-unsigned long long vf_study_id(const vf_study *s);
+VF_API unsigned long long vf_study_id(const vf_study *s);
 
 /* Growable text that chains append their rows to. */
 typedef struct vf_text {
     char *data;
     size_t len, cap;
 } vf_text;
-void vf_text_free(vf_text *t);
+VF_API void vf_text_free(vf_text *t);
 
 /* Computes chain c (0 <= c < chains) and appends its rows, one line each
  * ending in '\n', to out. Every point gets a row whatever its status;
  * VF_ERR_NO_MEMORY is the only failure. */
-vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
+VF_API vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
                              vf_text *out);
 
 #ifdef __cplusplus

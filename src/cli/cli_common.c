@@ -12,6 +12,7 @@
 
 #include "../../solvers/solvers.h"
 #include "ini_file.h"
+#include "vibroforce/version.h"
 
 /* the first error of the run: its kind and its message */
 enum { ERR_NONE = 0, ERR_INPUT, ERR_IO };
@@ -526,7 +527,7 @@ void cli_print_version(FILE *f)
             "Model: Vartholomeos and Papadopoulos, IEEE Trans. Robotics 24(3), 2008.\n"
             "This is free software: you are free to change and redistribute it.\n"
             "There is NO WARRANTY, to the extent permitted by law.\n",
-            VF_VERSION, vf_ceres_version(),
+            vf_version(), vf_ceres_version(),
             vf_ceres_has_suitesparse() ? "available" : "NOT available", major,
             minor, bugfix);
 }
