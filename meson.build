@@ -114,6 +114,43 @@ if not meson.is_subproject()
 endif
 
 subdir('src/cli')
+
+# The Python package (python/), an extension module over the library. In a
+# subproject it is the pip build's own (python/meson.build).
+vf_python_version = meson.project_version()
+py_enabled = false
+if not meson.is_subproject()
+  py = import('python').find_installation(required: get_option('python'))
+  if py.found()
+    numpy_check = run_command(py, ['-c', 'import numpy; print(numpy.get_include())'],
+      check: false)
+    if numpy_check.returncode() == 0
+      py_enabled = true
+      subdir('python/vibroforce')
+    elif get_option('python').enabled()
+      error('the Python package needs numpy (python3-numpy): ' + numpy_check.stderr())
+    endif
+  endif
+endif
+
 if not meson.is_subproject()
   subdir('tests')
+endif
+
+# The Python package's tests (pytest on the build tree's python/ folder,
+# against the CLI's JSON and CSV) and its doctests
+if py_enabled
+  pytest_check = run_command(py, ['-c', 'import pytest'], check: false)
+  if pytest_check.returncode() == 0
+    test('python', py,
+      args: ['-m', 'pytest', '-q', '-p', 'no:cacheprovider',
+             meson.project_source_root() / 'python' / 'tests'],
+      env: ['PYTHONPATH=' + meson.project_build_root() / 'python',
+            'VIBROFORCE_CLI=' + vibroforce_exe.full_path(),
+            'VIBROFORCE_SOURCE=' + meson.project_source_root(),
+            'PYTHONDONTWRITEBYTECODE=1'],
+      depends: [vf_py_ext, vibroforce_exe], timeout: 900, is_parallel: false)
+  elif get_option('python').enabled()
+    error('the Python package\'s tests need pytest (python3-pytest)')
+  endif
 endif

@@ -29,6 +29,12 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * written, a full disk): the run exits 1 even where the command returns 2
  * for every failure of its input (a --params file that cannot be read). */
 void cli_error_io(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* Where the messages of cli_error, cli_error_io and cli_warn go instead
+ * of stderr (the Python extension, python/vibroforce/_ext, turns them into
+ * exceptions): fn gets the line without the "vibroforce: " prefix and its
+ * kind, 1 bad input, 2 an I/O failure, 0 a warning. NULL: stderr again. */
+typedef void (*cli_report_fn)(int kind, const char *line);
+void cli_set_report(cli_report_fn fn);
 /* "vibroforce: warning: <message>" on stderr; not an error. */
 void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* What main() returns for a command that returned rc: rc, or 1 when rc is

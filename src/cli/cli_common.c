@@ -19,6 +19,12 @@ enum { ERR_NONE = 0, ERR_INPUT, ERR_IO };
 static int first_kind;
 static char first_msg[1024];
 static int json_on_stdout; /* a JSON object was printed on stdout */
+static cli_report_fn report_hook; /* cli_set_report */
+
+void cli_set_report(cli_report_fn fn)
+{
+    report_hook = fn;
+}
 
 /* one line: every control character becomes \xNN */
 static void report(int kind, const char *prefix, const char *fmt, va_list ap)
@@ -33,6 +39,10 @@ static void report(int kind, const char *prefix, const char *fmt, va_list ap)
             line[o++] = (char)*p;
     }
     line[o] = '\0';
+    if (report_hook) {
+        report_hook(kind, line);
+        return;
+    }
     fprintf(stderr, "vibroforce: %s%s\n", prefix, line);
     if (kind != ERR_NONE && first_kind == ERR_NONE) {
         first_kind = kind;

@@ -41,3 +41,12 @@ if cc.get_id() == 'clang'
       build_by_default: false)
   endforeach
 endif
+
+# The CLI's readers and checks as a library, for the Python extension
+# (python/vibroforce/meson.build): it reads params files and studies with
+# them, and runs a study through cmd_sweep() with its own sweep_run().
+vf_cli_core = static_library('vfcli',
+  files('cli_common.c', 'ini_file.c', 'out_file.c', 'design_opts.c', 'sweep_file.c',
+        'cmd_sweep.c'),
+  dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
+  pic: true, build_by_default: false, install: false)
