@@ -154,3 +154,15 @@ if py_enabled
     error('the Python package\'s tests need pytest (python3-pytest)')
   endif
 endif
+
+# studies/paper.ipynb executed headless: fails if any cell fails
+nbconvert = find_program('jupyter-nbconvert', required: false)
+if py_enabled and nbconvert.found()
+  test('notebook', nbconvert,
+    args: ['--to', 'notebook', '--execute', '--ExecutePreprocessor.timeout=600',
+           '--output-dir', meson.project_build_root() / 'studies-out',
+           meson.project_source_root() / 'studies' / 'paper.ipynb'],
+    env: ['PYTHONPATH=' + meson.project_build_root() / 'python',
+          'PYDEVD_DISABLE_FILE_VALIDATION=1', 'MPLBACKEND=Agg'],
+    depends: vf_py_ext, timeout: 900, is_parallel: false)
+endif
