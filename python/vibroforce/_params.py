@@ -58,7 +58,7 @@ class Params:
         >>> Params(M_kg=-1)
         Traceback (most recent call last):
         ...
-        ValueError: M_kg: must be > 0, got -1
+        ValueError: M_kg: must be > 0 kg, got -1
     """
 
     __slots__ = ("_values", "_given", "_kwargs")
