@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 B=${FUZZ_BUILD_DIR:-build-fuzz}
 if [ ! -f "$B/build.ninja" ]; then
     CC=clang CXX=clang++ meson setup "$B" -Db_sanitize=address,undefined -Db_lundef=false \
-        -Dc_args=-fsanitize=fuzzer-no-link >/dev/null
+        -Dc_args=-fsanitize=fuzzer-no-link -Dpython=disabled >/dev/null
 fi
 targets=(ini study grid csv)
 meson compile -C "$B" "${targets[@]/#/fuzz_}" >/dev/null
