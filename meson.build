@@ -91,6 +91,14 @@ libvibroforce_static = static_library('vibroforce_static',
   pic: true,
   install: false)
 
+# the command links the shared library, as a C user would (and so that
+# tests/fault can interpose its public functions with LD_PRELOAD)
+vibroforce_shared_dep = declare_dependency(
+  link_with: libvibroforce,
+  sources: vf_version_h,
+  include_directories: inc,
+  dependencies: [m_dep, thread_dep])
+
 vibroforce_dep = declare_dependency(
   link_with: libvibroforce_static,
   sources: vf_version_h,

@@ -19,8 +19,10 @@ cli_sources = files(
   'cmd_fit.c',
 )
 
-vibroforce_exe = executable('vibroforce', cli_sources,
-  dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
+# the shared library exports the public API only: --version's Ceres and
+# SuiteSparse report (solvers/version.cc, internal) is compiled in
+vibroforce_exe = executable('vibroforce', cli_sources, files('../../solvers/version.cc'),
+  dependencies: [vibroforce_shared_dep, ceres_dep, inih_dep, nlopt_dep, thread_dep],
   install: true)
 
 # libFuzzer targets, one per parser (fuzz/; run by .ci/fuzz.sh): only in a
