@@ -35,9 +35,11 @@ boost_dep = dependency('boost')
 inih_dep = dependency('inih')
 
 inc = include_directories('include')
+subdir('include/vibroforce')
 
 lib_sources = files(
   'src/status.c',
+  'src/version.c',
   'src/params.c',
   'src/signal.c',
   'src/root1d.c',
@@ -68,25 +70,111 @@ solver_sources = files(
   'solvers/sobol_table.cc',
 )
 
+# The shared library exports the VF_API declarations only (hidden
+# visibility, and a version script that keeps the C++ template instances
+# of Ceres, Eigen and the standard library local): tests/exports.txt.
+# In a subproject (the Python package built by pip, python/meson.build)
+# nothing of it is installed: the extension links the static library.
+vf_map = meson.current_source_dir() / 'src' / 'vibroforce.map'
 libvibroforce = library('vibroforce',
-  lib_sources, solver_sources,
+  lib_sources, solver_sources, vf_version_h,
   include_directories: inc,
   dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep, nlopt_dep, boost_dep] + suitesparse_deps,
+  gnu_symbol_visibility: 'hidden',
+  link_args: cc.get_linker_id().startswith('ld.') ? ['-Wl,--version-script=' + vf_map] : [],
+  link_depends: vf_map,
   version: meson.project_version(),
-  install: true)
+  install: not meson.is_subproject())
+
+# The same objects as a static library, for what is built here and may use
+# internal functions: the command, the tests, the benchmark, the fuzzers
+# and the Python extension (whose wheel then needs no libvibroforce.so).
+libvibroforce_static = static_library('vibroforce_static',
+  objects: libvibroforce.extract_all_objects(recursive: true),
+  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps,
+  pic: true,
+  install: false)
+
+# the command links the shared library, as a C user would (and so that
+# tests/fault can interpose its public functions with LD_PRELOAD)
+vibroforce_shared_dep = declare_dependency(
+  link_with: libvibroforce,
+  sources: vf_version_h,
+  include_directories: inc,
+  dependencies: [m_dep, thread_dep])
 
 vibroforce_dep = declare_dependency(
-  link_with: libvibroforce,
+  link_with: libvibroforce_static,
+  sources: vf_version_h,
   include_directories: inc,
-  dependencies: [m_dep])
+  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps)
 
-install_subdir('include/vibroforce', install_dir: get_option('includedir'))
+if not meson.is_subproject()
+  install_subdir('include/vibroforce', install_dir: get_option('includedir'),
+    exclude_files: ['version.h.in', 'meson.build'])
 
-pkg = import('pkgconfig')
-pkg.generate(libvibroforce,
-  name: 'vibroforce',
-  description: 'Design of the manipulator of a vibration-driven microrobot',
-  subdirs: [])
+  pkg = import('pkgconfig')
+  # Cflags and Libs only: the headers need no Eigen, Ceres or NLopt
+  # headers, and the shared library brings its own run-time libraries
+  # (tests/pkgconfig_test.sh builds a C program with it alone)
+  pkg.generate(
+    name: 'vibroforce',
+    description: 'Design of the manipulator of a vibration-driven microrobot',
+    version: meson.project_version(),
+    libraries: ['-L${libdir}', '-lvibroforce'],
+    subdirs: [])
+endif
 
 subdir('src/cli')
-subdir('tests')
+
+# The Python package (python/), an extension module over the library. In a
+# subproject it is the pip build's own (python/meson.build).
+vf_python_version = meson.project_version()
+py_enabled = false
+if not meson.is_subproject()
+  py = import('python').find_installation(required: get_option('python'))
+  if py.found()
+    numpy_check = run_command(py, ['-c', 'import numpy; print(numpy.get_include())'],
+      check: false)
+    if numpy_check.returncode() == 0
+      py_enabled = true
+      subdir('python/vibroforce')
+    elif get_option('python').enabled()
+      error('the Python package needs numpy (python3-numpy): ' + numpy_check.stderr())
+    endif
+  endif
+endif
+
+if not meson.is_subproject()
+  subdir('tests')
+endif
+
+# The Python package's tests (pytest on the build tree's python/ folder,
+# against the CLI's JSON and CSV) and its doctests
+if py_enabled
+  pytest_check = run_command(py, ['-c', 'import pytest'], check: false)
+  if pytest_check.returncode() == 0
+    test('python', py,
+      args: ['-m', 'pytest', '-q', '-p', 'no:cacheprovider',
+             meson.project_source_root() / 'python' / 'tests'],
+      env: ['PYTHONPATH=' + meson.project_build_root() / 'python',
+            'VIBROFORCE_CLI=' + vibroforce_exe.full_path(),
+            'VIBROFORCE_SOURCE=' + meson.project_source_root(),
+            'PYTHONDONTWRITEBYTECODE=1'],
+      depends: [vf_py_ext, vibroforce_exe], timeout: 900, is_parallel: false)
+  elif get_option('python').enabled()
+    error('the Python package\'s tests need pytest (python3-pytest)')
+  endif
+endif
+
+# studies/paper.ipynb executed headless: fails if any cell fails
+nbconvert = find_program('jupyter-nbconvert', required: false)
+if py_enabled and nbconvert.found()
+  test('notebook', nbconvert,
+    args: ['--to', 'notebook', '--execute', '--ExecutePreprocessor.timeout=600',
+           '--output-dir', meson.project_build_root() / 'studies-out',
+           meson.project_source_root() / 'studies' / 'paper.ipynb'],
+    env: ['PYTHONPATH=' + meson.project_build_root() / 'python',
+          'PYDEVD_DISABLE_FILE_VALIDATION=1', 'MPLBACKEND=Agg'],
+    depends: vf_py_ext, timeout: 900, is_parallel: false)
+endif

@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "vibroforce/export.h"
 #include "vibroforce/status.h"
 
 #ifdef __cplusplus
@@ -41,18 +42,18 @@ typedef struct vf_dist {
  * VF_ERR_INVALID_INPUT with a message naming what is wrong (an unknown
  * kind, a field that is not a number, SD <= 0, LO >= HI, a mode outside
  * [LO, HI], ...). */
-vf_status vf_dist_parse(const char *spec, vf_dist *d, char *msg, size_t n);
+VF_API vf_status vf_dist_parse(const char *spec, vf_dist *d, char *msg, size_t n);
 /* The spec again, with 17 significant digits (reads back to the same d). */
-void vf_dist_format(const vf_dist *d, char *buf, size_t n);
+VF_API void vf_dist_format(const vf_dist *d, char *buf, size_t n);
 /* The quantile (inverse CDF) at u in (0, 1). */
-double vf_dist_quantile(const vf_dist *d, double u);
+VF_API double vf_dist_quantile(const vf_dist *d, double u);
 /* Mean and standard deviation, exact. */
-double vf_dist_mean(const vf_dist *d);
-double vf_dist_sd(const vf_dist *d);
+VF_API double vf_dist_mean(const vf_dist *d);
+VF_API double vf_dist_sd(const vf_dist *d);
 
 /* Standard normal CDF and its inverse (to about 1e-15 relative). */
-double vf_normal_cdf(double x);
-double vf_normal_quantile(double u);
+VF_API double vf_normal_cdf(double x);
+VF_API double vf_normal_quantile(double u);
 
 /* ---- a set of uncertain inputs ----------------------------------------- */
 
@@ -78,10 +79,10 @@ static inline int vf_uq_dim(const vf_uq_set *s) { return s->nind + s->nmvn; }
 /* The normal block from a covariance (row-major k x k, symmetric):
  * VF_ERR_INVALID_INPUT with a message if it is not symmetric or not
  * positive definite (Cholesky), or k + nind > VF_UQ_MAX_DIM. */
-vf_status vf_uq_set_mvn(vf_uq_set *s, int k, const int *ids, const double *mean,
+VF_API vf_status vf_uq_set_mvn(vf_uq_set *s, int k, const int *ids, const double *mean,
                         const double *cov, char *msg, size_t n);
 /* Values x[0..d-1] (in the order of s->id) of the point u. */
-void vf_uq_transform(const vf_uq_set *s, const double *u, double *x);
+VF_API void vf_uq_transform(const vf_uq_set *s, const double *u, double *x);
 
 /* ---- samples ------------------------------------------------------------- */
 
@@ -96,7 +97,7 @@ typedef enum vf_sampling {
  * `dim` <= VF_SOBOL_MAX_DIM dimensions, as 32-bit integers (the point is
  * x / 2^32). Dimension 0 is van der Corput's, the others use Joe and
  * Kuo's new-joe-kuo-6.21201 direction numbers. */
-void vf_sobol_point_u32(uint32_t index, int dim, uint32_t *x);
+VF_API void vf_sobol_point_u32(uint32_t index, int dim, uint32_t *x);
 
 /* Point `index` in (0, 1)^dim: for VF_SAMPLING_SOBOL the Sobol' point
  * with each coordinate scrambled by a nested uniform (Owen) scramble keyed
@@ -106,16 +107,16 @@ void vf_sobol_point_u32(uint32_t index, int dim, uint32_t *x);
  * keyed by seed, index and dimension. Coordinates have 52 bits (Sobol':
  * the 32 of the scrambled point and 20 uniform ones below them), never 0
  * or 1. */
-void vf_sample_point(vf_sampling how, uint64_t seed, uint64_t index, int dim, double *u);
+VF_API void vf_sample_point(vf_sampling how, uint64_t seed, uint64_t index, int dim, double *u);
 
 /* ---- statistics ----------------------------------------------------------- */
 
 /* The 95 % (z = 1.959963984540054) Wilson score interval of k successes
  * in n trials. */
-void vf_wilson_interval(long k, long n, double z, double *lo, double *hi);
+VF_API void vf_wilson_interval(long k, long n, double z, double *lo, double *hi);
 /* The p-quantile of sorted x[0..n-1], linear between order statistics
  * (Hyndman-Fan type 7, R's and numpy's default); NaN if n == 0. */
-double vf_quantile_sorted(const double *x, long n, double p);
+VF_API double vf_quantile_sorted(const double *x, long n, double p);
 
 /* ---- Sobol' indices ---------------------------------------------------- */
 
@@ -141,7 +142,7 @@ typedef struct vf_sobol_result {
 
 /* VF_ERR_INVALID_INPUT if d or N is out of range or fewer than 2 rows are
  * usable or the variance is 0 (every index then undefined: NaN), VF_ERR_NO_MEMORY. */
-vf_status vf_sobol_indices(int d, long N, const double *fA, const double *fB,
+VF_API vf_status vf_sobol_indices(int d, long N, const double *fA, const double *fB,
                            const double *fAB, int nboot, uint64_t seed, double level,
                            vf_sobol_result *out);
 
@@ -151,7 +152,7 @@ vf_status vf_sobol_indices(int d, long N, const double *fA, const double *fB,
  * in (0, 1)^d: levels 1/8, 3/8, 5/8, 7/8 and the step Delta = 1/2. Fills
  * u[(d + 1) * d] (point k at u + k d) and moved[d]: step k (from point k
  * to k + 1) changes coordinate moved[k] by sign[k] * Delta. */
-void vf_morris_trajectory(int d, uint64_t seed, long t, double *u, int *moved, int *sign);
+VF_API void vf_morris_trajectory(int d, uint64_t seed, long t, double *u, int *moved, int *sign);
 
 typedef struct vf_morris_index {
     double mu, mu_star, sigma; /* of the elementary effects, per unit of u */
@@ -161,7 +162,7 @@ typedef struct vf_morris_index {
 /* From the values f[t * (d + 1) + k] of r trajectories: the elementary
  * effect of step k is (f_{k+1} - f_k) / (sign Delta). A NaN skips that
  * step only. */
-void vf_morris_effects(int d, long r, uint64_t seed, const double *f, vf_morris_index *out);
+VF_API void vf_morris_effects(int d, long r, uint64_t seed, const double *f, vf_morris_index *out);
 
 #ifdef __cplusplus
 }
