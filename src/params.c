@@ -5,6 +5,7 @@
  */
 #include "vibroforce/params.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -180,6 +181,62 @@ static vf_status check(double v, domain d, vf_param_field f, unsigned mask,
     return VF_ERR_INVALID_INPUT;
 }
 
+/* the one of fields fs[0..nf) furthest from its Table I value (in
+ * decades): the one to blame when a product of them leaves the doubles */
+static vf_param_field most_extreme(const vf_params *p, const vf_param_field *fs, int nf)
+{
+    vf_params d;
+    vf_params_default(&d);
+    vf_param_field best = fs[0];
+    double worst = -1.0;
+    for (int i = 0; i < nf; ++i) {
+        const double dev = fabs(log10(vf_param_get(p, fs[i]) / vf_param_get(&d, fs[i])));
+        if (dev > worst) {
+            worst = dev;
+            best = fs[i];
+        }
+    }
+    return best;
+}
+
+/* The platform's derived quantities must be normal doubles too: the
+ * weight W = (M + 2 m) g, the drive's 2 m r and the lift-off speed
+ * sqrt(W / (2 m r)) (eq 7 and every speed scale with them). Valid fields
+ * whose product overflows or underflows would otherwise give infinite or
+ * zero speeds that look like results. */
+static vf_status check_derived(const vf_params *p, unsigned mask, vf_param_field *field,
+                               char *msg, size_t n)
+{
+    const unsigned need = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
+                          VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_g);
+    if ((mask & need) != need)
+        return VF_OK;
+    const double W = (p->M_kg + 2.0 * p->m_kg) * p->g_m_s2, mr2 = 2.0 * p->m_kg * p->r_m;
+    const double lift = sqrt(W / mr2);
+    static const vf_param_field wf[3] = {VF_PARAM_M, VF_PARAM_m, VF_PARAM_g};
+    static const vf_param_field df[2] = {VF_PARAM_m, VF_PARAM_r};
+    static const vf_param_field lf[4] = {VF_PARAM_M, VF_PARAM_m, VF_PARAM_r, VF_PARAM_g};
+    vf_param_field f;
+    if (!(isfinite(W) && W >= DBL_MIN)) {
+        f = most_extreme(p, wf, 3);
+        vf_msg(msg, n, "makes the weight (M + 2 m) g = %g N, beyond the range of doubles", W);
+    } else if (!(isfinite(mr2) && mr2 >= DBL_MIN)) {
+        f = most_extreme(p, df, 2);
+        vf_msg(msg, n, "makes the motors' 2 m r = %g kg m, beyond the range of doubles", mr2);
+    } else if (!(isfinite(lift) && lift >= DBL_MIN)) {
+        f = most_extreme(p, lf, 4);
+        vf_msg(msg, n,
+               "makes the lift-off speed sqrt(W / (2 m r)) = %g rad/s, beyond the range of "
+               "doubles",
+               lift);
+    } else {
+        return VF_OK;
+    }
+    if (field)
+        *field = f;
+    return VF_ERR_INVALID_INPUT;
+}
+
 /* kinetic <= static: reported on the kinetic field */
 static vf_status check_pair(const vf_params *p, vf_param_field fs, vf_param_field fk,
                             unsigned mask, vf_param_field *field, char *msg, size_t n)
@@ -225,6 +282,8 @@ vf_status vf_params_validate(const vf_params *p, unsigned mask,
     CHECK(check(p->object_mu_kinetic, NON_NEGATIVE, VF_PARAM_OBJECT_MU_K, mask, field, msg, n));
     CHECK(check_pair(p, VF_PARAM_OBJECT_MU_S, VF_PARAM_OBJECT_MU_K, mask, field, msg, n));
 #undef CHECK
+    if ((s = check_derived(p, mask, field, msg, n)) != VF_OK)
+        return s;
     if (mask & VF_PARAM_BIT(VF_PARAM_OMEGA)) {
         const double lift = vf_omega_liftoff_rad_s(p);
         if (!(p->omega_rad_s < lift)) {

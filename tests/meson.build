@@ -73,5 +73,5 @@ test('exports', find_program('bash'),
 
 test('pkgconfig', find_program('bash'),
   args: [files('pkgconfig_test.sh'), meson.project_build_root(), files('pkgconfig/embed.c'),
-         vibroforce_exe.full_path(), cc.cmd_array()[0]],
+         vibroforce_exe.full_path(), cc.cmd_array()[0], get_option('b_sanitize')],
   depends: [libvibroforce, vibroforce_exe], timeout: 120, is_parallel: false)

@@ -5,9 +5,15 @@
 # .pc file, so a Requires on eigen3 or nlopt fails), check that it includes
 # no Ceres, Eigen or NLopt header, run it against the installed
 # libvibroforce.so and compare its numbers with the CLI's JSON.
-# Usage: pkgconfig_test.sh BUILD_DIR EMBED.c VIBROFORCE_CLI CC
+# Usage: pkgconfig_test.sh BUILD_DIR EMBED.c VIBROFORCE_CLI CC [B_SANITIZE]
+# B_SANITIZE is meson's b_sanitize of the build: a library built with
+# AddressSanitizer loads only into a program linked with its runtime, so the
+# embedding program is compiled with the same -fsanitize (a user of such a
+# build would have to do the same).
 set -euo pipefail
-build=$1 src=$2 cli=$3 cc=$4
+build=$1 src=$2 cli=$3 cc=$4 sanitize=${5:-none}
+san=()
+[ "$sanitize" = none ] || san=("-fsanitize=$sanitize")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 meson install -C "$build" --destdir "$tmp/root" --no-rebuild --quiet >/dev/null
@@ -16,7 +22,7 @@ pc=$(find "$tmp/root" -name vibroforce.pc | head -1)
 prefix=$(sed -n 's/^prefix=//p' "$pc")
 pcflags() { PKG_CONFIG_LIBDIR=$(dirname "$pc") pkg-config --define-variable=prefix="$tmp/root$prefix" "$@" vibroforce; }
 cflags=$(pcflags --cflags) libs=$(pcflags --libs)
-"$cc" -std=c99 -Wall -Werror -H $cflags "$src" $libs -o "$tmp/embed" 2> "$tmp/headers"
+"$cc" -std=c99 -Wall -Werror "${san[@]}" -H $cflags "$src" $libs -o "$tmp/embed" 2> "$tmp/headers"
 if grep -E 'ceres|eigen|nlopt|Eigen' "$tmp/headers"; then
     echo "the umbrella header pulls in the headers above"; exit 1
 fi

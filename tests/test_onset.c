@@ -146,6 +146,31 @@ static void test_params_validation(void **st)
                          VF_ERR_INVALID_INPUT);
         assert_int_equal(f, cases[i].expect);
     }
+    /* each field valid, their products not doubles: the lift-off speed
+     * overflows, W = (M + 2 m) g overflows, 2 m r underflows; the field
+     * named is the one furthest from Table I */
+    struct {
+        double M, m, r, g;
+        vf_param_field expect;
+        const char *says;
+    } derived[] = {
+        {0.4, 0.0115, 5e-4, 1e308, VF_PARAM_g, "lift-off"},
+        {1e308, 0.0115, 5e-4, 9.81, VF_PARAM_M, "weight"},
+        {0.4, 1e-320, 5e-4, 9.81, VF_PARAM_m, "2 m r"},
+        {0.4, 0.0115, 1e-310, 9.81, VF_PARAM_r, "2 m r"},
+        {1e300, 0.0115, 1e-300, 9.81, VF_PARAM_M, "lift-off"},
+    };
+    for (size_t i = 0; i < sizeof derived / sizeof derived[0]; ++i) {
+        vf_params_default(&p);
+        p.M_kg = derived[i].M;
+        p.m_kg = derived[i].m;
+        p.r_m = derived[i].r;
+        p.g_m_s2 = derived[i].g;
+        assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg),
+                         VF_ERR_INVALID_INPUT);
+        assert_int_equal(f, derived[i].expect);
+        assert_non_null(strstr(msg, derived[i].says));
+    }
     vf_params_default(&p);
     const double lift = vf_omega_liftoff_rad_s(&p);
     p.omega_rad_s = lift;
