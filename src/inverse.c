@@ -170,13 +170,25 @@ vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p0,
         }
         ks.p.k_n_per_m = 1.0;
     }
-    /* a soft start that is certified */
+    /* a soft start that is certified: k = 1 N/m, then down by decades to
+     * 1e-6 N/m. The last physical verdict on the way down (detaches, a
+     * static push) stands when the softest tries are undecided: with
+     * strong damping the ripple b v outgrows the mean force at every k,
+     * and below 1e-3 N/m the equations lose their conditioning before
+     * they lose the verdict */
+    vf_status verdict = VF_OK;
     rc = vf_steady_solve(ws, &ks.p, o, &ks.ok);
+    if (rc != VF_OK && !undecided(rc))
+        verdict = rc;
     for (int i = 0; rc != VF_OK && i < 6; ++i) {
         ks.k_ok /= 10.0;
         ks.p.k_n_per_m = ks.k_ok;
         rc = vf_steady_solve(ws, &ks.p, o, &ks.ok);
+        if (rc != VF_OK && !undecided(rc))
+            verdict = rc;
     }
+    if (undecided(rc) && verdict != VF_OK)
+        rc = verdict;
     if (rc == VF_ERR_STATIC_PUSH)
         return out->status = rc; /* static for every k: no k_c to find */
     if (undecided(rc))

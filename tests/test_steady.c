@@ -412,6 +412,35 @@ static void test_kc(void **st)
     assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc), VF_ERR_BELOW_ONSET);
 }
 
+/* Strong damping: past b = 11.575 N s/m at 1100 rad/s (Table I) the
+ * ripple b v outgrows the mean force at every stiffness. The softest
+ * tries (k < 1e-3 N/m) are ill-conditioned and undecided; the verdict of
+ * the stiffer ones stands: no permissible k, not "not converged". The
+ * simulator, independently, loses contact from 1e-2 to 1e4 N/m. */
+static void test_kc_none_with_strong_damping(void **st)
+{
+    (void)st;
+    vf_params p = pt(0.0, 12.0, 1100.0, 0.5);
+    vf_kc kc;
+    assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc), VF_ERR_NO_PERMISSIBLE_K);
+    assert_int_equal(kc.beyond, VF_ERR_DETACHES);
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    o.cycles = 2000;
+    o.tail_cycles = 300;
+    o.samples_per_cycle = 0;
+    vf_sim_summary sum;
+    for (double k = 1e-2; k <= 1e4; k *= 100.0) {
+        p.k_n_per_m = k;
+        assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &sum), VF_OK);
+        assert_true(sum.tail_contacts_made > 0);
+    }
+    /* and just below the damping limit a k_c exists */
+    p.b_n_s_per_m = 11.5;
+    assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc), VF_OK);
+    assert_true(kc.k_c_n_per_m > 1000.0 && kc.k_c_n_per_m < 2000.0);
+}
+
 /* ---- speed for a target force (eq 31) --------------------------------------- */
 
 static void test_omega_for_force(void **st)
@@ -525,6 +554,7 @@ int main(void)
         cmocka_unit_test(test_no_reverse_slip),
         cmocka_unit_test(test_warm_equals_cold),
         cmocka_unit_test(test_kc),
+        cmocka_unit_test(test_kc_none_with_strong_damping),
         cmocka_unit_test(test_omega_for_force),
         cmocka_unit_test(test_omega_up_to_kc),
         cmocka_unit_test(test_flexure),
