@@ -40,13 +40,16 @@ const char *vf_kc_event_str(vf_kc_event e)
 #define U_TOL 1e-8      /* where the push onset is bisected to */
 #define DS_MAX 0.05     /* the longest step */
 #define K_INF_DECADES 9.0 /* log10 of the k above which k_c is infinite (as vf_kc) */
+#define B_SCALE 1e-3    /* N s/m: a b-range from 0 is traced in u ~ ln(1 + b / B_SCALE) */
 
 typedef struct {
     vf_steady_workspace *ws;
     const vf_steady_options *o;
     vf_params p;
     vf_kc_axis axis;
-    int log_x;      /* u is log10(b) scaled */
+    int log_x;      /* along b: u is log10(b) scaled (1) when lo > 0, or
+                       ln(1 + b / B_SCALE) scaled (2) when lo = 0, so that a
+                       range of decades (0:1e5) is stepped evenly in them */
     int rev;        /* traced from hi down (u = 0 at hi): along omega, where k_c
                        falls towards the push onset and is best found from above */
     double lo, hi;
@@ -65,15 +68,18 @@ static double x_of(const curve *c, double u)
         return c->hi;
     if (u <= 0.0)
         return c->lo;
-    if (c->log_x)
+    if (c->log_x == 1)
         return pow(10.0, log10(c->lo) + u * (log10(c->hi) - log10(c->lo)));
+    if (c->log_x == 2)
+        return B_SCALE * expm1(u * log1p(c->hi / B_SCALE));
     return c->lo + u * (c->hi - c->lo);
 }
 
 static double u_of(const curve *c, double x)
 {
-    const double u = c->log_x ? (log10(x) - log10(c->lo)) / (log10(c->hi) - log10(c->lo))
-                              : (x - c->lo) / (c->hi - c->lo);
+    const double u = c->log_x == 1   ? (log10(x) - log10(c->lo)) / (log10(c->hi) - log10(c->lo))
+                     : c->log_x == 2 ? log1p(x / B_SCALE) / log1p(c->hi / B_SCALE)
+                                     : (x - c->lo) / (c->hi - c->lo);
     return c->rev ? 1.0 - u : u;
 }
 
@@ -412,12 +418,23 @@ vf_status vf_kc_curve(vf_steady_workspace *ws, const vf_params *p0, const vf_ste
     c.o = o;
     c.p = p;
     c.axis = axis;
-    c.log_x = axis == VF_KC_ALONG_B && lo > 0.0;
+    c.log_x = axis != VF_KC_ALONG_B ? 0 : (lo > 0.0 ? 1 : 2);
     c.rev = axis == VF_KC_ALONG_OMEGA;
     c.lo = lo;
     c.hi = hi;
     c.why = VF_OK;
     rc = trace(&c, onset);
+    /* traced from hi down, a shape change is flagged on the first point of
+     * the new shape in the order traced: in order of x that point holds
+     * the old shape, so the flag moves to its neighbour below in x, the
+     * first point of the other shape there */
+    if (c.rev)
+        for (size_t j = 1; j < c.npts; ++j)
+            if (c.pts[j].event == VF_KC_EV_SHAPE) {
+                c.pts[j].event = VF_KC_EV_NONE;
+                if (c.pts[j - 1].event == VF_KC_EV_NONE)
+                    c.pts[j - 1].event = VF_KC_EV_SHAPE;
+            }
     /* hand the points over in order of x, the events named for it */
     for (size_t i = 0; i < c.npts; ++i) {
         vf_kc_point *pt = &c.pts[c.rev ? c.npts - 1 - i : i];

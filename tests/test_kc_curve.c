@@ -159,6 +159,15 @@ static void test_along_b(void **st)
         vf_steady s;
         assert_int_not_equal(vf_steady_solve(ws, &q, &opt, &s), VF_OK);
     }
+    /* a range of decades from 0 is stepped evenly in ln(1 + b / 1e-3): it
+     * finds the same zero (the linear steps of 5000 N s/m stepped over it) */
+    static points wide;
+    wide.n = 0;
+    assert_int_equal(vf_kc_curve(ws, &p, &opt, VF_KC_ALONG_B, 0.0, 1e5, keep, &wide), VF_OK);
+    assert_true(wide.n > 10);
+    assert_int_equal(wide.pt[wide.n - 1].event, VF_KC_EV_ZERO);
+    assert_true(fabs(wide.pt[wide.n - 1].b_n_s_per_m / bz - 1.0) < 1e-5);
+    assert_true(check_against_kc(&p, &wide, 1, 0.0) >= 15);
 }
 
 /* With backward friction higher than forward the stick-fwd-stick-rev
@@ -185,7 +194,11 @@ static void test_fold_and_shape(void **st)
     }
     assert_true(fold >= 0);
     assert_true(shape > fold);
-    assert_true(strcmp(ps.pt[shape].at_kc.cycle_shape, ps.pt[shape + 1].at_kc.cycle_shape) != 0);
+    /* the flag is on the first point of the new shape in order of omega:
+     * it differs from the point before it and agrees with the one after */
+    assert_true(strcmp(ps.pt[shape].at_kc.cycle_shape, ps.pt[shape - 1].at_kc.cycle_shape) != 0);
+    if (shape + 1 < ps.n)
+        assert_string_equal(ps.pt[shape].at_kc.cycle_shape, ps.pt[shape + 1].at_kc.cycle_shape);
     /* a step past the fold, the band: certified below the curve, detaching
      * just above it, certified again well above */
     const vf_kc_point *f1 = &ps.pt[fold + 1];
