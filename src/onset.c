@@ -156,22 +156,27 @@ static int drift_sign(const vf_params *p, double MO, double w)
     return l.direction;
 }
 
-static int walks_forward(const vf_params *p, double MO, double w)
+/* does the free platform drift at w: forward (want > 0), or either way
+ * (want = 0) */
+static int drifts(const vf_params *p, double MO, double w, int want)
 {
-    return drift_sign(p, MO, w) > 0;
+    const int d = drift_sign(p, MO, w);
+    return want > 0 ? d > 0 : d != 0;
 }
 
-/* the lowest speed in (lo, hi) from which the free platform walks forward */
-static vf_status onset_drift(const vf_params *p, double MO, double lo, double hi, double *w)
+/* the lowest speed in (lo, hi) from which the free platform walks forward
+ * (want > 0) or either way (want = 0) */
+static vf_status onset_drift(const vf_params *p, double MO, double lo, double hi, int want,
+                             double *w)
 {
     const int n = 128;
     double a = lo;
     for (int i = 1; i < n; ++i) {
         double b = lo + (hi - lo) * i / n;
-        if (walks_forward(p, MO, b)) {
+        if (drifts(p, MO, b, want)) {
             for (int it = 0; it < 200 && b - a > 1e-10 * b; ++it) {
                 const double c = 0.5 * (a + b);
-                if (walks_forward(p, MO, c))
+                if (drifts(p, MO, c, want))
                     b = c;
                 else
                     a = c;
@@ -221,21 +226,34 @@ vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
     const double wlo = fmin(wf, wb);
     if (!(wlo < lift))
         return VF_ERR_NO_LOCOMOTION;
+    int drift_at_break = 0; /* equal breakaways: the drift just above them */
     if (wf != wb) {
         out->omega_locomotion_rad_s = wlo;
         out->locomotion_direction = wf < wb ? 1 : -1;
     } else {
-        /* both break together: the direction is that of the first drift */
+        /* both break together: the direction is that of the first drift,
+         * which may begin only well above, where the slips stop mirroring
+         * each other (an object whose friction differs from the
+         * platform's, with equal platform coefficients) */
         out->omega_locomotion_rad_s = wlo;
-        out->locomotion_direction = drift_sign(p, MO, wlo * (1.0 + 1e-9));
+        out->locomotion_direction = drift_at_break = drift_sign(p, MO, wlo * (1.0 + 1e-9));
+        double w;
+        if (out->locomotion_direction == 0) {
+            if (onset_drift(p, MO, wlo, lift, 0, &w) == VF_OK) {
+                out->omega_locomotion_rad_s = w;
+                out->locomotion_direction = drift_sign(p, MO, w);
+            } else {
+                out->omega_locomotion_rad_s = NAN;
+            }
+        }
     }
-    if (wf < wb || (wf == wb && out->locomotion_direction > 0)) {
+    if (wf < wb || (wf == wb && drift_at_break > 0)) {
         out->method = VF_ONSET_BREAKAWAY;
         out->omega_onset_rad_s = wf;
     } else {
         out->method = VF_ONSET_DRIFT;
         double w;
-        if ((rc = onset_drift(p, MO, wlo, lift, &w)) != VF_OK)
+        if ((rc = onset_drift(p, MO, wlo, lift, 1, &w)) != VF_OK)
             return rc;
         out->omega_onset_rad_s = w;
     }

@@ -6,6 +6,7 @@
 
 #include "reference/hybrid_ref.h"
 #include "testutil.h"
+#include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
 
 #define PI 3.14159265358979323846
@@ -116,6 +117,32 @@ static void test_liftoff_and_heavy_object(void **st)
     assert_int_equal(vf_onset_compute(&p, 0.0, &on), VF_ERR_INVALID_INPUT);
 }
 
+/* Equal platform coefficients, an object with less friction: both
+ * breakaways are at omega_c_min, but the slips mirror each other there and
+ * the first drift comes far above. omega_locomotion is that drift's start
+ * (checked by the free platform's periodic motion on either side), not the
+ * breakaway with "no direction". */
+static void test_locomotion_above_breakaway(void **st)
+{
+    (void)st;
+    vf_params p = table1();
+    p.object_mu_static = p.object_mu_kinetic = 0.2;
+    const double MO = 0.01;
+    vf_onset on;
+    assert_int_equal(vf_onset_compute(&p, MO, &on), VF_OK);
+    assert_true(on.omega_c_min_rad_s == on.omega_c_min_backward_rad_s);
+    assert_int_equal(on.locomotion_direction, 1);
+    assert_true(on.omega_locomotion_rad_s > 1.1 * on.omega_c_min_rad_s);
+    assert_close(on.omega_onset_rad_s, on.omega_locomotion_rad_s, 1e-12, 0);
+    vf_locomotion l;
+    p.omega_rad_s = on.omega_locomotion_rad_s * 0.999;
+    assert_int_equal(vf_locomotion_compute(&p, MO, &l), VF_OK);
+    assert_int_equal(l.direction, 0);
+    p.omega_rad_s = on.omega_locomotion_rad_s * 1.001;
+    assert_int_equal(vf_locomotion_compute(&p, MO, &l), VF_OK);
+    assert_int_equal(l.direction, 1);
+}
+
 static void test_params_validation(void **st)
 {
     (void)st;
@@ -192,6 +219,7 @@ int main(void)
         cmocka_unit_test(test_onset_vs_cvode),
         cmocka_unit_test(test_onset_scaling),
         cmocka_unit_test(test_liftoff_and_heavy_object),
+        cmocka_unit_test(test_locomotion_above_breakaway),
         cmocka_unit_test(test_params_validation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -99,9 +99,12 @@ int cmd_onset(int argc, char **argv)
                on.omega_c_min_backward_rad_s, cp.p.mu_static_backward,
                on.theta_c_min_backward_rad);
         if (on.locomotion_direction != 0)
-            printf("locomotion       net locomotion begins at %.10g rad/s, %s (the first "
-                   "breakaway)\n",
-                   on.omega_locomotion_rad_s, dir);
+            printf("locomotion       net locomotion begins at %.10g rad/s, %s (%s)\n",
+                   on.omega_locomotion_rad_s, dir,
+                   on.omega_locomotion_rad_s ==
+                           fmin(on.omega_c_min_rad_s, on.omega_c_min_backward_rad_s)
+                       ? "the first breakaway"
+                       : "above both breakaways: the free platform's first drift");
         if (s == VF_OK && on.method == VF_ONSET_BREAKAWAY)
             printf("omega_onset      %.10g rad/s   (forward locomotion begins: the forward "
                    "breakaway, closed form)\n",
