@@ -53,6 +53,31 @@ static double interp(const double *t, const double *f, long i, double tt)
     return f[i] + a * (f[i + 1] - f[i]);
 }
 
+/* How far bin b's mean may sit from the waveform's extreme: half the
+ * larger step to a neighbouring bin (the bins wrap round the cycle; a
+ * neighbour with fewer than 2 samples is skipped over). Where the force
+ * is smooth that is about f'' (width)^2; where the extreme is a slip's
+ * kink, the first-order offset a kink between two bins gives. The noise's
+ * share, 2 se^2 in the squared step, is taken out. */
+static double bin_offset(const double *sum, const long *cnt, int B, int b, double se)
+{
+    int lo = b, hi = b;
+    for (int s = 1; s < B; ++s)
+        if (cnt[(b - s + B) % B] >= 2) {
+            lo = (b - s + B) % B;
+            break;
+        }
+    for (int s = 1; s < B; ++s)
+        if (cnt[(b + s) % B] >= 2) {
+            hi = (b + s) % B;
+            break;
+        }
+    const double m = sum[b] / (double)cnt[b];
+    const double d = fmax(fabs(sum[lo] / (double)cnt[lo] - m), fabs(sum[hi] / (double)cnt[hi] - m));
+    const double v = d * d - 2.0 * se * se;
+    return v > 0.0 ? 0.5 * sqrt(v) : 0.0;
+}
+
 vf_status vf_trace_analyze(const double *t, const double *f, long n, double omega,
                            const vf_trace_options *o, vf_trace_stats *out, char *msg, size_t mn)
 {
@@ -183,6 +208,35 @@ vf_status vf_trace_analyze(const double *t, const double *f, long n, double omeg
     mean_sd(cmax + start, used, &out->cycle_max_n, &out->cycle_max_sd_n);
     out->mean_n = out->cycle_mean_n;
     out->mean_se_n = out->cycle_mean_sd_n / sqrt((double)used);
+    /* the trapezoid rule's error over the steady part: the same integral
+     * from every other sample differs by about it (3 times it where the
+     * force is smooth, less where the grid straddles a slip's kink) */
+    double rich;
+    long rich_n;
+    {
+        const double a = out->t_steady_s, b = t0 + (double)ncyc * T;
+        long k0 = 0;
+        while (k0 < n && t[k0] <= a)
+            ++k0;
+        double full = 0.0, half = 0.0, ta = a, fa = k0 ? interp(t, f, k0 - 1, a) : f[0];
+        double th = ta, fh = fa;
+        long k = k0;
+        for (; k < n && t[k] < b; ++k) {
+            full += 0.5 * (fa + f[k]) * (t[k] - ta);
+            ta = t[k];
+            fa = f[k];
+            if ((k - k0) % 2 == 1) {
+                half += 0.5 * (fh + f[k]) * (t[k] - th);
+                th = t[k];
+                fh = f[k];
+            }
+        }
+        const double fb = k < n && k > 0 ? interp(t, f, k - 1, b) : f[n - 1];
+        full += 0.5 * (fa + fb) * (b - ta);
+        half += 0.5 * (fh + fb) * (b - th);
+        rich = fabs(full - half) / (b - a);
+        rich_n = k - k0;
+    }
     /* the waveform: the steady samples folded on the motor angle */
     int B = (int)floor(spc);
     B = B < 8 ? 8 : (B > 512 ? 512 : B);
@@ -235,6 +289,19 @@ vf_status vf_trace_analyze(const double *t, const double *f, long n, double omeg
     out->wave_min_se_n = out->noise_sd_n / sqrt((double)cnt[imin]);
     out->wave_max_n = wmax;
     out->wave_max_se_n = out->noise_sd_n / sqrt((double)cnt[imax]);
+    /* the sampling's own errors, with the noise's share of each estimate
+     * taken out (in variance): the Richardson difference carries
+     * 0.75 sigma^2 / samples of noise, a bin difference 2 se^2 */
+    {
+        const double sn = out->noise_sd_n;
+        const double v = rich * rich - 0.75 * sn * sn / (double)(rich_n > 0 ? rich_n : 1);
+        out->sampling_mean_n = v > 0.0 ? sqrt(v) : 0.0;
+        out->mean_se_n = hypot(out->mean_se_n, out->sampling_mean_n);
+    }
+    out->sampling_min_n = bin_offset(sum, cnt, B, imin, out->wave_min_se_n);
+    out->sampling_max_n = bin_offset(sum, cnt, B, imax, out->wave_max_se_n);
+    out->wave_min_se_n = hypot(out->wave_min_se_n, out->sampling_min_n);
+    out->wave_max_se_n = hypot(out->wave_max_se_n, out->sampling_max_n);
     free(w);
     free(cm);
     return VF_OK;

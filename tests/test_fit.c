@@ -392,12 +392,36 @@ static void test_trace(void **state)
     assert_true(ts.cycles_used >= ts.cycles_total / 2 && ts.cycles_used < ts.cycles_total);
     /* the noise level is found (10 %) */
     assert_close(ts.noise_sd_n, noise, 0.1, 0);
-    /* mean within 4 standard errors; the waveform's min and max within 4
-     * standard errors plus the bins' width effect (1e-6 N, from the curvature
-     * of the needle's force over a bin of 2 pi / bins) */
+    /* mean, the waveform's min and max within 4 standard errors (which
+     * include the bins' width effect) */
     assert_true(fabs(ts.mean_n - s.force_mean_n) <= 4.0 * ts.mean_se_n);
-    assert_true(fabs(ts.wave_min_n - s.force_min_n) <= 4.0 * ts.wave_min_se_n + 1e-6);
-    assert_true(fabs(ts.wave_max_n - s.force_max_n) <= 4.0 * ts.wave_max_se_n + 1e-6);
+    assert_true(fabs(ts.wave_min_n - s.force_min_n) <= 4.0 * ts.wave_min_se_n);
+    assert_true(fabs(ts.wave_max_n - s.force_max_n) <= 4.0 * ts.wave_max_se_n);
+    /* the same log without noise: the sampling's own error remains, and
+     * the standard errors say so (a fit weighted by the cycles' spread
+     * alone, ~1e-13 N, would call every parameter unidentifiable) */
+    vf_trace_stats q;
+    {
+        double *g = malloc(sizeof(double) * (size_t)n);
+        assert_non_null(g);
+        j = 0;
+        for (long i = 0; i < n; ++i) {
+            while (j + 2 < fine.n && fine.t[j + 1] <= t[i])
+                ++j;
+            const double a = (t[i] - fine.t[j]) / (fine.t[j + 1] - fine.t[j]);
+            g[i] = fine.f[j] + a * (fine.f[j + 1] - fine.f[j]);
+        }
+        assert_int_equal(vf_trace_analyze(t, g, n, p.omega_rad_s, &to, &q, msg, sizeof msg), VF_OK);
+        free(g);
+    }
+    printf("  noise-free: mean %.9g +- %.2g, min %.9g +- %.2g, max %.9g +- %.2g\n", q.mean_n,
+           q.mean_se_n, q.wave_min_n, q.wave_min_se_n, q.wave_max_n, q.wave_max_se_n);
+    assert_true(q.wave_min_se_n > 0.0 && q.wave_max_se_n > 0.0 && q.mean_se_n > 0.0);
+    assert_true(fabs(q.mean_n - s.force_mean_n) <= 4.0 * q.mean_se_n);
+    assert_true(fabs(q.wave_min_n - s.force_min_n) <= 4.0 * q.wave_min_se_n);
+    assert_true(fabs(q.wave_max_n - s.force_max_n) <= 4.0 * q.wave_max_se_n);
+    /* and stay below the noisy log's */
+    assert_true(q.wave_min_se_n <= ts.wave_min_se_n && q.wave_max_se_n <= ts.wave_max_se_n);
     /* the per-cycle extremes of noisy samples are biased outward by ~2 sigma:
      * why the fit takes the waveform's */
     assert_true(ts.cycle_min_n < s.force_min_n - noise);

@@ -195,6 +195,12 @@ typedef struct vf_trace_stats {
     double wave_min_n, wave_min_se_n, wave_max_n, wave_max_se_n;
     int bins;
     double noise_sd_n;       /* scatter of the samples about the averaged waveform */
+    /* the sampling's own error, included in the standard errors above (a
+     * noise-free log still has one), the noise's share taken out: for the
+     * mean, the trapezoid rule's (|all samples - every other sample|); for
+     * min and max, half the larger step from the extreme bin to a
+     * neighbour (a bin's offset from a smooth extreme or a slip's kink) */
+    double sampling_mean_n, sampling_min_n, sampling_max_n;
 } vf_trace_stats;
 
 /* t strictly increasing and finite, force finite. VF_ERR_INVALID_INPUT with

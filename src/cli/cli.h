@@ -214,4 +214,10 @@ int cmd_verify(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 int cmd_uq(int argc, char **argv);
 
+/* the columns of a simulate --out trace (cmd_simulate.c writes them, fit
+ * --trace reads t_s and force_n from such a file and ignores the others) */
+#define CLI_SIM_TRACE_COLUMNS                                                               \
+    "t_s,theta_rad,x_platform_m,v_platform_m_s,x_object_m,v_object_m_s,deformation_m,"   \
+    "force_n,platform_mode,object_mode,contact"
+
 #endif

@@ -157,6 +157,21 @@ static const char known_data_cols[] =
 
 /* an input file (out_file.h: a regular file, recorded as an input), or
  * NULL after printing why: an I/O failure or bad input (cli.h) */
+/* a column of a simulate --out trace other than t_s and force_n */
+static int sim_column(const char *name)
+{
+    const size_t n = strlen(name);
+    const char *s = CLI_SIM_TRACE_COLUMNS;
+    while (n && *s) {
+        const char *e = strchr(s, ',');
+        const size_t len = e ? (size_t)(e - s) : strlen(s);
+        if (len == n && strncmp(s, name, n) == 0)
+            return strcmp(name, "t_s") != 0 && strcmp(name, "force_n") != 0;
+        s += len + (e ? 1 : 0);
+    }
+    return 0;
+}
+
 static FILE *open_input(const char *flag, const char *what, const char *path)
 {
     struct stat st;
@@ -362,9 +377,11 @@ static int read_trace(const trace_spec *ts, run_list *l, int *json)
             ct = c;
         else if (strcmp(cell[c], "force_n") == 0 && cf < 0)
             cf = c;
+        else if (sim_column(cell[c]))
+            continue; /* a simulate --out trace: the model's own log */
         else {
             cli_error("%s:%ld: column %d: unknown column '%s' (a trace has t_s and force_n, SI "
-                      "units)",
+                      "units, and may have the other columns of a simulate --out trace)",
                       ts->path, ln, c + 1, cell[c]);
             goto done;
         }
@@ -406,6 +423,9 @@ static int read_trace(const trace_spec *ts, run_list *l, int *json)
                 goto done;
             }
         }
+        if (n && t[n] == t[n - 1])
+            continue; /* a time given twice (simulate writes an event row where
+                         it falls on a sample): the first row stands */
         if (n && !(t[n] > t[n - 1])) {
             cli_error("%s:%ld: column %d (t_s): %.17g is not after %.17g on line %ld: time must "
                       "increase",

@@ -163,8 +163,7 @@ int cmd_simulate(int argc, char **argv)
                 "# platform_mode, object_mode: -1 reverse slip, 0 stick, 1 forward slip; "
                 "contact: 1 while the manipulator transmits force. Rows at every mode "
                 "switch and at uniform samples.\n"
-                "t_s,theta_rad,x_platform_m,v_platform_m_s,x_object_m,v_object_m_s,"
-                "deformation_m,force_n,platform_mode,object_mode,contact\n",
+                CLI_SIM_TRACE_COLUMNS "\n",
                 VF_VERSION,
                 o.target == VF_TARGET_WALL ? "wall" : (o.target == VF_TARGET_OBJECT ? "object" : "none"),
                 o.gap_m, o.cycles, o.samples_per_cycle, p->M_kg, p->m_kg, p->r_m,
