@@ -51,6 +51,7 @@ lib_sources = files(
   'src/steady_eqs.c',
   'src/steady.c',
   'src/cycle.c',
+  'src/subharmonic.c',
   'src/inverse.c',
   'src/kc_curve.c',
   'src/flexure.c',

@@ -14,6 +14,7 @@
 
 #include "internal.h"
 #include "steady_eqs.h"
+#include "subharmonic.h"
 #include "vibroforce/phase.h"
 #include "vibroforce/sim.h"
 
@@ -191,6 +192,7 @@ void vf_steady_clear(vf_steady *out, double omega)
     out->return_map_slope = NAN;
     out->stability = VF_STABILITY_UNKNOWN;
     out->x1_rel_error_est = NAN;
+    out->period_cycles = 1;
 }
 
 /* the phases, the shape and the paper's variables of a canonical cycle */
@@ -573,11 +575,24 @@ typedef struct {
     double theta[DISCOVER_EVENTS], x[DISCOVER_EVENTS];
     int mode[DISCOVER_EVENTS];
     long cycle[DISCOVER_EVENTS];
+    vf_section_watch *watch; /* NULL, or the sections of the last cycles */
+    long watch_from;
 } discover_log;
 
 static int discover_cb(void *user, const vf_sim_row *r)
 {
     discover_log *d = user;
+    vf_section_watch *w = d->watch;
+    if (w && r->cycle >= d->watch_from) {
+        if (r->event == VF_EV_CONTACT_LOSS || r->event == VF_EV_CONTACT_MADE)
+            w->contact_events++;
+        if (r->event == VF_EV_SAMPLE && w->n < VF_WATCH_CYCLES) {
+            w->d_m[w->n] = r->deformation_m;
+            w->v_m_s[w->n] = r->v_platform_m_s;
+            w->mode[w->n] = r->platform_mode;
+            w->n++;
+        }
+    }
     if (r->cycle < d->from_cycle)
         return 0;
     if (r->event == VF_EV_CONTACT_LOSS || r->event == VF_EV_CONTACT_MADE) {
@@ -599,7 +614,7 @@ static int discover_cb(void *user, const vf_sim_row *r)
 }
 
 int vf_cycle_discover(const vf_params *p, double theta0, double x0, long cycles, vf_cycle *c,
-                      int *lost)
+                      int *lost, vf_section_watch *watch)
 {
     *lost = 0;
     if (!(x0 > 0.0) || !isfinite(x0) || !isfinite(theta0) || cycles < 2)
@@ -616,7 +631,18 @@ int vf_cycle_discover(const vf_params *p, double theta0, double x0, long cycles,
     discover_log d;
     memset(&d, 0, sizeof d);
     d.from_cycle = cycles - 2;
-    const vf_status rc = vf_simulate(p, &o, discover_cb, &d, NULL);
+    if (watch && cycles > VF_WATCH_CYCLES) {
+        watch->n = 0;
+        watch->contact_events = 0;
+        watch->have_sum = 0;
+        d.watch = watch;
+        d.watch_from = cycles - VF_WATCH_CYCLES;
+        o.samples_per_cycle = 1; /* a row at the start of each cycle */
+        o.tail_cycles = VF_WATCH_CYCLES;
+    }
+    const vf_status rc = vf_simulate(p, &o, discover_cb, &d, watch ? &watch->sum : NULL);
+    if (watch && d.watch && rc == VF_OK)
+        watch->have_sum = 1;
     if (d.overflow)
         return 0;
     if (rc != VF_OK)

@@ -97,9 +97,13 @@ vf_status vf_cycle_solve(vf_tinyn *solver, const vf_params *p, const vf_steady_o
  * the platform pressed x0 into the wall: the mode sequence and boundaries
  * of its last cycle after `cycles` cycles. Returns 1 with *c (canonical),
  * 0 if no attached cycle was seen (*lost set if the tip lost contact in
- * the last cycles), -1 if the simulation could not run. */
+ * the last cycles), -1 if the simulation could not run. With `watch`
+ * (and cycles > VF_WATCH_CYCLES) the state at the start of each of the
+ * last VF_WATCH_CYCLES cycles and the run's summary over them are logged
+ * there (subharmonic.h). */
+struct vf_section_watch;
 int vf_cycle_discover(const vf_params *p, double theta0, double x0, long cycles, vf_cycle *c,
-                      int *lost);
+                      int *lost, struct vf_section_watch *watch);
 
 /* Every output field of *out NaN / unknown, no phases, for speed omega. */
 void vf_steady_clear(vf_steady *out, double omega_rad_s);

@@ -38,6 +38,7 @@ static const status_row rows[] = {
     {VF_ERR_UNIDENTIFIABLE, "unidentifiable", "the data cannot determine a combination of the fitted parameters (rank-deficient Jacobian)"},
     {VF_ERR_FIT_START, "start_not_certified", "a run has no certified steady push at the starting parameters: the fit cannot start from them"},
     {VF_ERR_FIT_NOT_CERTIFIED, "not_certified", "at the fitted parameters a run's cycle is not certified"},
+    {VF_ERR_SUBHARMONIC, "subharmonic", "the simulator settles into a push that repeats only every few actuation cycles (period_cycles) and no one-cycle push was found: its forces are the simulator's"},
     {VF_ERR_EVENT_LIMIT, "event_limit", "too many mode switches in one cycle (chattering)"},
     {VF_ERR_INTERRUPTED, "interrupted", "stopped by the caller"},
 };

@@ -42,6 +42,7 @@
 #include "internal.h"
 #include "root1d.h"
 #include "steady_eqs.h"
+#include "subharmonic.h"
 #include "vibroforce/onset.h"
 #include "vibroforce/phase.h"
 #include "vibroforce/signal.h"
@@ -727,15 +728,22 @@ typedef struct {
 } sim_start;
 
 static int discover(vf_steady_workspace *ws, const vf_params *p, const vf_steady_options *o,
-                    sim_start *st, int ns, vf_steady *out, int *have, int *lost)
+                    sim_start *st, int ns, vf_steady *out, int *have, int *lost,
+                    vf_section_watch *watch, int *watched)
 {
     long cycles = 24;
+    *watched = 0;
     for (int stage = 0; stage < 3; ++stage, cycles *= 10) {
         for (int i = 0; i < ns; ++i) {
             if (st[i].dead)
                 continue;
             vf_cycle c;
-            const int r = vf_cycle_discover(p, st[i].th, st[i].x, cycles, &c, &st[i].lost);
+            /* the longest run of the first live start logs its last cycles'
+             * sections, for a push of several cycles (subharmonic.c) */
+            vf_section_watch *w = stage == 2 && !*watched ? watch : NULL;
+            const int r = vf_cycle_discover(p, st[i].th, st[i].x, cycles, &c, &st[i].lost, w);
+            if (w && r >= 0 && !st[i].lost)
+                *watched = 1;
             st[i].attached = 0;
             if (r < 0 || st[i].lost) {
                 st[i].dead = 1;
@@ -847,11 +855,17 @@ static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
             ns = add_start(st, ns, z[3], z[0] * L);
         ns = add_start(st, ns, out->theta1_rad, out->x1_m);
         ns = add_start(st, ns, 0.5 * VF_PI, 0.5 * vf_drive_amplitude_n(p) / p->k_n_per_m);
-        if (discover(ws, p, o, st, ns, out, &have, &lost))
+        vf_section_watch watch;
+        int watched;
+        if (discover(ws, p, o, st, ns, out, &have, &lost, &watch, &watched))
             return VF_OK;
         /* the simulated push lets go, and no run ended attached */
         if (lost && out->status != VF_OK)
             out->status = VF_ERR_DETACHES;
+        /* no contact lost, but no one-cycle push certified: the longest
+         * run may have settled into a push of several cycles */
+        if (!lost && watched && out->status != VF_OK && out->status != VF_ERR_DETACHES)
+            vf_subharmonic_classify(p, &watch, out);
     }
     return out->status;
 }

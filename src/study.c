@@ -657,6 +657,12 @@ static void point_params(const vf_study *s, long index, vf_params *p, double *fo
 /* ",<shape>" with the shape or an empty field */
 static void put_shape(vf_text *t, const vf_steady *s, int ok)
 {
+    if (s->status == VF_ERR_SUBHARMONIC) {
+        char buf[24];
+        snprintf(buf, sizeof buf, "period-%d", s->period_cycles);
+        put_str(t, buf);
+        return;
+    }
     put_str(t, ok ? s->cycle_shape : "");
 }
 
@@ -720,13 +726,14 @@ static void steady_point(vf_steady_workspace *ws, const vf_steady_options *o, co
 static void put_steady(vf_text *out, const vf_steady *st)
 {
     put_str(out, vf_status_str(st->status));
-    /* a rejected root is not a result: NaN in every result column */
-    const int ok = st->status == VF_OK;
+    /* a rejected root is not a result: NaN in every result column; a push
+     * of n cycles (cycle_shape period-n) has the simulator's forces */
+    const int ok = st->status == VF_OK, sub = st->status == VF_ERR_SUBHARMONIC;
     const double v[] = {st->x1_m, st->x2_m, st->x3_m, st->theta1_rad, st->theta2_rad,
                         st->theta3_rad, st->force_mean_n, st->force_mean_eq30_n,
                         st->force_min_n, st->force_max_n, st->ripple, st->residual_norm};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
-        put_num(out, ok ? v[i] : NAN, 0);
+        put_num(out, ok || (sub && (i == 6 || i == 8 || i == 9 || i == 10)) ? v[i] : NAN, 0);
     put_long(out, st->iterations, 0);
     put_shape(out, st, ok);
     put_str(out, ok ? vf_stability_str(st->stability) : "");

@@ -441,6 +441,62 @@ static void test_kc_none_with_strong_damping(void **st)
     assert_true(kc.k_c_n_per_m > 1000.0 && kc.k_c_n_per_m < 2000.0);
 }
 
+/* Low forward and kinetic friction under a high backward static one
+ * (mu_s+ = mu_k+ = mu_k- = 0.3, mu_s- = 0.6) at 850 rad/s, k = 1000 N/m:
+ * no one-cycle push; the platform settles into stick, reverse slip, stick
+ * over three cycles. Independently of the solver's own simulation (which
+ * starts pressed in where its runs ended), a run from rest at the wall
+ * for 6000 cycles: its state at the start of each cycle repeats every 3
+ * cycles (to 1e-12 of the deformation) and not every cycle, and its mean
+ * force over 300 whole periods agrees with the reported one to 1e-9. */
+typedef struct {
+    long from, n;
+    double d[900];
+} sections;
+
+static int keep_section(void *user, const vf_sim_row *r)
+{
+    sections *s = user;
+    if (r->event == VF_EV_SAMPLE && r->cycle >= s->from && s->n < 900)
+        s->d[s->n++] = r->deformation_m;
+    return 0;
+}
+
+static void test_subharmonic(void **st)
+{
+    (void)st;
+    vf_params p = pt(1000.0, 0.01, 850.0, 0.3);
+    p.mu_static_backward = 0.6;
+    vf_steady s;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_SUBHARMONIC);
+    assert_int_equal(s.period_cycles, 3);
+    assert_true(0.0 < s.force_min_n && s.force_min_n <= s.force_mean_n &&
+                s.force_mean_n <= s.force_max_n);
+    assert_true(isnan(s.x1_m));
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    o.cycles = 6000;
+    o.tail_cycles = 900;
+    o.samples_per_cycle = 1;
+    static sections sec;
+    sec.from = 5100;
+    sec.n = 0;
+    vf_sim_summary sum;
+    assert_int_equal(vf_simulate(&p, &o, keep_section, &sec, &sum), VF_OK);
+    assert_int_equal(sec.n, 900);
+    assert_int_equal(sum.tail_contacts_made, 0);
+    double one = 0.0, three = 0.0;
+    for (long j = 3; j < sec.n; ++j) {
+        one = fmax(one, fabs(sec.d[j] - sec.d[j - 1]));
+        three = fmax(three, fabs(sec.d[j] - sec.d[j - 3]));
+    }
+    assert_true(three <= 1e-12 * fabs(sec.d[0]));
+    assert_true(one > 1e-3 * fabs(sec.d[0]));
+    assert_close(sum.force_mean_n, s.force_mean_n, 1e-9, 0);
+    assert_close(sum.force_min_n, s.force_min_n, 1e-9, 0);
+    assert_close(sum.force_max_n, s.force_max_n, 1e-9, 0);
+}
+
 /* ---- speed for a target force (eq 31) --------------------------------------- */
 
 static void test_omega_for_force(void **st)
@@ -555,6 +611,7 @@ int main(void)
         cmocka_unit_test(test_warm_equals_cold),
         cmocka_unit_test(test_kc),
         cmocka_unit_test(test_kc_none_with_strong_damping),
+        cmocka_unit_test(test_subharmonic),
         cmocka_unit_test(test_omega_for_force),
         cmocka_unit_test(test_omega_up_to_kc),
         cmocka_unit_test(test_flexure),

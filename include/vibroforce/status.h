@@ -41,6 +41,9 @@ typedef enum vf_status {
     VF_ERR_STATIC_PUSH = -19,     /* backward friction never breaks: the platform only slips
                                      forward, ratchets the manipulator up to its forward
                                      breakaway limit and then stays stuck (no slipping cycle) */
+    VF_ERR_SUBHARMONIC = -29,     /* no one-cycle push found, and the simulator settles into an
+                                     attached push that repeats every n = 2..8 cycles
+                                     (period_cycles; its forces are the simulator's) */
 
     /* inverse questions */
     VF_ERR_FORCE_UNREACHABLE = -20, /* no speed below lift-off gives that mean force */

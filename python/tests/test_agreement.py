@@ -35,7 +35,7 @@ def flags(settings):
 def compare(cli_obj, py, skip=()):
     bad = []
     for key, value in cli_obj.items():
-        if key in ("model", "rejected") or key in skip:
+        if key in ("model", "rejected", "subharmonic") or key in skip:
             continue
         if key == "phases":
             n = int(py["nphases"]) if len(value) else 0

@@ -67,7 +67,9 @@ def steady(params=None, k=None, b=None, omega=None, *, threads=None):
     ``vibroforce steady --json``: ``status`` (str), ``x1_m x2_m x3_m``
     (m), ``theta1_rad theta2_rad theta3_rad`` (rad), ``force_mean_n``
     ``force_mean_eq30_n`` ``force_min_n`` ``force_max_n`` (N), ``ripple``
-    (dimensionless), ``residual_norm``, ``iterations``, ``k_n_per_m``
+    (dimensionless), ``residual_norm``, ``iterations``, ``period_cycles``
+    (1, or n for status ``subharmonic``: a push that repeats every n
+    cycles, whose forces ``vibroforce steady`` gives), ``k_n_per_m``
     ``b_n_s_per_m`` ``omega_rad_s`` (the inputs), ``damping``,
     ``omega_onset_rad_s``, ``cycle_shape``, ``stability``,
     ``return_map_slope``, ``x1_rel_error_est``, ``force_static_limit_n``

@@ -15,7 +15,9 @@ static void steady_values(cli_json *j, const vf_steady *s);
 void cli_json_steady_fields(cli_json *j, const vf_steady *s)
 {
     /* a rejected root is not a result: null in every result key, and the
-     * root under "rejected" for diagnosis */
+     * root under "rejected" for diagnosis; a push of n cycles has its
+     * simulated forces under "subharmonic" */
+    cli_json_int(j, "period_cycles", s->period_cycles);
     if (s->status == VF_OK) {
         steady_values(j, s);
         return;
@@ -26,7 +28,18 @@ void cli_json_steady_fields(cli_json *j, const vf_steady *s)
     none.force_mean_n = none.force_mean_eq30_n = none.force_min_n = none.force_max_n = NAN;
     none.ripple = none.residual_norm = NAN;
     steady_values(j, &none);
-    if (isfinite(s->x1_m) || isfinite(s->force_mean_n)) {
+    if (s->status == VF_ERR_SUBHARMONIC) {
+        cli_json_key(j, "subharmonic");
+        cli_json r;
+        cli_json_begin(&r, j->f);
+        cli_json_int(&r, "period_cycles", s->period_cycles);
+        cli_json_num(&r, "force_mean_n", s->force_mean_n);
+        cli_json_num(&r, "force_min_n", s->force_min_n);
+        cli_json_num(&r, "force_max_n", s->force_max_n);
+        cli_json_num(&r, "ripple", s->ripple);
+        cli_json_str(&r, "source", "simulator");
+        fputc('}', j->f);
+    } else if (isfinite(s->x1_m) || isfinite(s->force_mean_n)) {
         cli_json_key(j, "rejected");
         cli_json r;
         cli_json_begin(&r, j->f);
@@ -94,6 +107,14 @@ void cli_print_steady(FILE *f, const vf_steady *s, int in)
     const double deg = 180.0 / 3.14159265358979323846;
     fprintf(f, "%*sstatus            %s: %s\n", in, "", vf_status_str(s->status),
             vf_status_message(s->status));
+    if (s->status == VF_ERR_SUBHARMONIC) {
+        fprintf(f, "%*speriod            %d actuation cycles (the simulator's orbit)\n", in, "",
+                s->period_cycles);
+        fprintf(f, "%*sforce mean        %.9g N (over whole periods)\n", in, "", s->force_mean_n);
+        fprintf(f, "%*sforce min / max   %.9g / %.9g N, ripple %.4g %%\n", in, "", s->force_min_n,
+                s->force_max_n, 100.0 * s->ripple);
+        return;
+    }
     if (isnan(s->x1_m))
         return;
     if (s->status != VF_OK)

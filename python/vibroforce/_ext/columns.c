@@ -87,7 +87,8 @@ int steady_cols_add(columns *C, npy_intp n, steady_cols *S, int values, int cycl
             (S->fmax = cols_add(C, n, "force_max_n", COL_F64, 1)) < 0 ||
             (S->ripple = cols_add(C, n, "ripple", COL_F64, 1)) < 0 ||
             (S->res = cols_add(C, n, "residual_norm", COL_F64, 1)) < 0 ||
-            (S->iters = cols_add(C, n, "iterations", COL_I64, 1)) < 0)
+            (S->iters = cols_add(C, n, "iterations", COL_I64, 1)) < 0 ||
+            (S->period = cols_add(C, n, "period_cycles", COL_I64, 1)) < 0)
             return -1;
     }
     if (cycle) {
@@ -124,6 +125,7 @@ void steady_cols_fill(const columns *C, const steady_cols *S, long i, const vf_s
             col_f(C, S->res, i, s->residual_norm);
         }
         col_i(C, S->iters, i, s->iterations);
+        col_i(C, S->period, i, s->period_cycles);
     }
     if (cycle) {
         col_s(C, S->stab, i, ok ? vf_stability_str(s->stability) : "unknown");

@@ -48,7 +48,7 @@ void col_s(const columns *C, int j, long i, const char *s);
  * phases as three arrays of VF_CYCLE_MAX_PHASES per element (nphases
  * used) */
 typedef struct {
-    int x1, x2, x3, t1, t2, t3, fmean, feq30, fmin, fmax, ripple, res, iters;
+    int x1, x2, x3, t1, t2, t3, fmean, feq30, fmin, fmax, ripple, res, iters, period;
     int shape, stab, slope, x1err, nph, ph_mode, ph_theta, ph_x;
 } steady_cols;
 int steady_cols_add(columns *C, npy_intp n, steady_cols *S, int values, int cycle);
