@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # install-deps.sh - installs, with apt-get, whatever vibroforce needs that
-# is missing (Debian 12 package names; see BUILD-NOTES). Quiet if nothing is.
+# is missing (Debian 12 package names; see docs/build.md). Quiet if nothing is.
 set -euo pipefail
 pkgs=(meson ninja-build pkg-config gcc g++ libceres-dev libeigen3-dev libnlopt-dev
       libsuitesparse-dev libinih-dev libcmocka-dev libsundials-dev gnuplot-nox parallel

@@ -85,7 +85,8 @@ int vf_opt_minimize(unsigned n, const double *lb, const double *ub, double *x, u
         nlopt_set_initial_step(opt, dx);
     }
     if (o->algorithm == VF_OPT_ISRES)
-        nlopt_srand(o->seed); /* NLopt's generator is global: ISRES runs one at a time */
+        nlopt_srand(o->seed); /* NLopt's generator is thread-local: seeded on the
+                                  thread that runs ISRES, right before it */
     double fx = NAN;
     const nlopt_result r = nlopt_optimize(opt, x, &fx);
     nlopt_destroy(opt);

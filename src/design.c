@@ -472,7 +472,9 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
     free(jobs);
     free(th);
     free(created);
-    /* the global search (NLopt's generator is global: on this thread, seeded) */
+    /* the global search, on this thread: NLopt's generator is thread-local
+     * (Debian's NLopt 2.7 keeps it in TLS), so it is seeded here, just
+     * before ISRES runs, and the result does not depend on --threads */
     if (p->global) {
         ctx *C = &res[S - 1];
         ctx_init(C, p, lo, hi);

@@ -385,7 +385,8 @@ static double refine_root(const vf_signal *s, double sign, double a, double b,
         if (!(xn > a && xn < b))
             xn = 0.5 * (a + b);
         if (fabs(xn - x) <= 2.0 * DBL_EPSILON * fabs(x)) {
-            /* Newton has converged; one bisection-free step confirms */
+            /* Newton no longer moves x: converged; no confirming step is
+             * taken, the best iterate so far is returned */
             break;
         }
         x = xn;

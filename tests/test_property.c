@@ -1,6 +1,6 @@
 /* test_property.c - what an ok promises, over the whole input domain
  * (issue 12): random points of every parameter, extremes included, through
- * the certified steady state (eqs 22-30, MODEL.md sections 5-6) and the
+ * the certified steady state (eqs 22-30, docs/model.md sections 5-6) and the
  * event-driven simulator (section 3). Every ok must be finite and satisfy
  * 0 < F_min <= F_mean <= F_max (the simulator: 0 <= min <= mean <= max),
  * with the cycle's own ordering theta1 < theta2 < theta3 < theta1 + 2 pi

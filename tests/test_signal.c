@@ -1,4 +1,4 @@
-/* test_signal.c - the closed forms of signal.c / phase.c (MODEL.md section
+/* test_signal.c - the closed forms of signal.c / phase.c (docs/model.md section
  * 4) against CVODE integration of the same ODE at rtol 1e-13, in every
  * damping regime and within 1e-6 of critical damping; the paper's printed
  * formulas (16)-(21) against the general closed form; the first-crossing
@@ -25,7 +25,7 @@ static vf_params table1(double k, double b, double w)
 }
 
 /* A slip phase of vf_phase_slip against CVODE on the ODE written directly
- * from MODEL section 4 (forcing in absolute angle), over at least two
+ * from docs/model.md section 4 (forcing in absolute angle), over at least two
  * periods of the slower of drive and manipulator. Max error of x, v, a
  * relative to the largest |x|, |v|, |a| seen. */
 static void check_phase(const vf_params *p, int dir, double theta_a, double xa,
@@ -64,7 +64,7 @@ static void check_phase(const vf_params *p, int dir, double theta_a, double xa,
 static void test_underdamped_needle(void **st)
 {
     (void)st;
-    /* MODEL section 9's point: k = 300, b = 0.02, omega = 1120 */
+    /* docs/model.md section 10's point: k = 300, b = 0.02, omega = 1120 */
     const vf_params p = table1(300.0, 0.02, 1120.0);
     assert_int_equal(vf_damping_of(&p), VF_UNDERDAMPED);
     check_phase(&p, 1, 1.13053, 1.807468e-4, 0.0, 1e-9);

@@ -1,7 +1,7 @@
-/* test_sim.c - the event-driven simulator (sim.c, MODEL.md section 3)
+/* test_sim.c - the event-driven simulator (sim.c, docs/model.md section 3)
  * against independent evidence: CVODE integration of the same hybrid model
  * (tests/reference), the exact mirror symmetry of the free platform's
- * slips (MODEL section 2), and the static-friction identity that holds at
+ * slips (docs/model.md section 2), and the static-friction identity that holds at
  * every located slip onset. */
 #include <string.h>
 

@@ -1,5 +1,5 @@
 /* flexure.h - the cantilever sheet that gives the needle its stiffness
- * (the paper's eqs 32-35, MODEL.md section 7):
+ * (the paper's eqs 32-35, docs/model.md section 7):
  *   P = 3 E I / l^3 dz,  I = B t^3 / 12,  so  k = E B t^3 / (4 l^3),
  * and the tip stress at a force P, sigma = 6 P l / (B t^2).
  * B is the sheet's width (the paper's "b", not the damping).

@@ -1,6 +1,6 @@
 /* signal.h - closed-form functions of the time tau since a phase began.
  *
- * Every phase of the 1-D model (MODEL.md sections 3-4, the paper's eqs 15-21)
+ * Every phase of the 1-D model (docs/model.md sections 3-4, the paper's eqs 15-21)
  * is a linear ODE  m y'' + c y' + k y = F0 + Fc cos(omega tau) + Fs sin(omega tau)
  * whose solution, and every quantity built from it (velocity, contact force
  * k x + b v, friction margins), has the one form

@@ -1,8 +1,10 @@
 /* status.h - the one result code of every vibroforce call.
  *
- * Convention (after NLopt): VF_OK is 0, failures are negative. A steady
- * state that fails a physical check (docs/model.md section 5) is a failure code
- * naming that check, never a number that looks like a result.
+ * Convention (after CVODE, whose CV_SUCCESS is 0 and whose failures are
+ * negative; NLopt's successes count from 1): VF_OK is 0, failures are
+ * negative. A steady state that fails a physical check (docs/model.md
+ * section 5) is a failure code naming that check, never a number that
+ * looks like a result.
  */
 #ifndef VIBROFORCE_STATUS_H
 #define VIBROFORCE_STATUS_H

@@ -1,5 +1,5 @@
 /* cmd_simulate.c - `vibroforce simulate`: the event-driven hybrid model
- * (sim.h; MODEL.md section 3) from rest, an optional trace CSV, and a
+ * (sim.h; docs/model.md section 3) from rest, an optional trace CSV, and a
  * summary of the last --tail-cycles cycles. */
 #include <errno.h>
 #include <limits.h>
