@@ -244,7 +244,8 @@ static void evaluate(ctx *C, const double *u, design_eval *d)
         d->f = PENALTY;
     } else {
         const double F = d->st.force_mean_n, Fmax = d->st.force_max_n, Ft = p->force_n;
-        const double sigma = 6.0 * Fmax * d->l / (d->B * d->t * d->t);
+        const vf_flexure fx = {p->E_pa, d->l, d->t, d->B, d->k};
+        const double sigma = vf_flexure_tip_stress_pa(&fx, Fmax);
         d->c[0] = (F - Ft - p->force_tol_n) / Ft;
         d->c[1] = (Ft - p->force_tol_n - F) / Ft;
         d->c[2] = d->st.ripple / p->max_ripple - 1.0;
@@ -386,7 +387,8 @@ static void fill_result(const vf_design_problem *p, const ctx *C, const design_e
     r->width_m = d->B;
     r->state = d->st;
     memcpy(r->constraint, d->c, sizeof r->constraint);
-    r->stress_pa = 6.0 * d->st.force_max_n * d->l / (d->B * d->t * d->t);
+    const vf_flexure fx = {p->E_pa, d->l, d->t, d->B, d->k};
+    r->stress_pa = vf_flexure_tip_stress_pa(&fx, d->st.force_max_n);
     r->safety_factor = p->yield_pa / r->stress_pa;
     r->deflection_m = d->st.force_max_n / d->k;
     /* active: constraints within 1e-3 of their limit, variables at a bound */

@@ -99,3 +99,15 @@ double vf_flexure_tip_stress_pa(const vf_flexure *f, double P)
         s = scaled(6.0, (const double[]){P, l, B, t}, (const int[]){1, 1, -1, -2}, 4, 0);
     return s;
 }
+
+vf_status vf_flexure_load_at(const vf_flexure *f, double P, double yield_pa, vf_flexure_load *out)
+{
+    out->force_n = P;
+    out->stress_pa = vf_flexure_tip_stress_pa(f, P);
+    out->deflection_m = P / f->k_n_per_m;
+    out->safety_factor = yield_pa > 0.0 ? yield_pa / out->stress_pa : NAN;
+    if (!normal_pos(out->stress_pa) || !normal_pos(out->deflection_m) ||
+        (yield_pa > 0.0 && !normal_pos(out->safety_factor)))
+        return VF_ERR_INVALID_INPUT;
+    return VF_OK;
+}

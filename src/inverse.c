@@ -24,6 +24,7 @@
 #include "vibroforce/inverse.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "../solvers/lsq.h"
@@ -452,4 +453,140 @@ vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
     if (below_low == VF_ERR_STATIC_PUSH)
         return out->status = VF_ERR_STATIC_PUSH;
     return out->status = VF_ERR_DETACHES;
+}
+
+/* ---- the permissible stiffness for a target force ---------------------------- */
+
+/* the speed for F at stiffness k, and k_c there (with_kc) */
+static void k_point(vf_steady_workspace *ws, const vf_params *p0, const vf_steady_options *o,
+                    double force_n, double k, int with_kc, vf_omega_scan *scan,
+                    vf_k_for_force_point *pt)
+{
+    vf_params p = *p0;
+    p.k_n_per_m = k;
+    pt->k_n_per_m = k;
+    pt->omega_rad_s = pt->k_c_n_per_m = pt->ripple = NAN;
+    vf_omega_result r;
+    vf_status st = vf_omega_scan_compute(ws, &p, o, scan);
+    if (st == VF_OK)
+        st = vf_omega_for_force(ws, scan, o, force_n, &r);
+    pt->status = st;
+    if (st != VF_OK)
+        return;
+    pt->omega_rad_s = r.omega_rad_s;
+    pt->ripple = r.state.ripple;
+    if (with_kc) {
+        vf_kc kc;
+        p.omega_rad_s = r.omega_rad_s;
+        if (vf_kc_compute(ws, &p, o, &kc) == VF_OK)
+            pt->k_c_n_per_m = kc.k_c_n_per_m;
+    }
+}
+
+/* bisection in log k between a (inside: pred true) and b (outside) */
+static double k_edge(vf_steady_workspace *ws, const vf_params *p, const vf_steady_options *o,
+                     double force_n, double max_ripple, vf_omega_scan *scan, double a, double b,
+                     vf_k_for_force_point *at_a, vf_status *beyond)
+{
+    while (fabs(log(b / a)) > 1e-6) {
+        const double m = sqrt(a * b);
+        vf_k_for_force_point pt;
+        k_point(ws, p, o, force_n, m, 0, scan, &pt);
+        const int in = pt.status == VF_OK && (!(max_ripple > 0.0) || pt.ripple <= max_ripple);
+        if (in) {
+            a = m;
+        } else {
+            b = m;
+            if (beyond)
+                *beyond = pt.status;
+        }
+    }
+    k_point(ws, p, o, force_n, a, 1, scan, at_a);
+    return a;
+}
+
+vf_status vf_k_range_for_force(vf_steady_workspace *ws, const vf_params *p,
+                               const vf_steady_options *o, double force_n, double max_ripple,
+                               vf_k_for_force *out)
+{
+    memset(out, 0, sizeof *out);
+    out->force_n = force_n;
+    out->max_ripple = max_ripple;
+    out->k_lo_n_per_m = out->k_hi_n_per_m = NAN;
+    out->k_ripple_lo_n_per_m = out->k_ripple_hi_n_per_m = NAN;
+    out->status = VF_ERR_INVALID_INPUT;
+    if (!(force_n > 0.0) || !isfinite(force_n) || !(max_ripple > 0.0 || isnan(max_ripple)))
+        return out->status;
+    vf_omega_scan *scan = malloc(sizeof *scan);
+    if (!scan)
+        return out->status = VF_ERR_NO_MEMORY;
+    out->n = VF_K_FOR_FORCE_N;
+    int first = -1, last = -1;
+    vf_status seen = VF_ERR_FORCE_UNREACHABLE;
+    for (int i = 0; i < out->n; ++i) {
+        const double k = pow(10.0, -1.0 + 0.25 * i);
+        k_point(ws, p, o, force_n, k, 1, scan, &out->pt[i]);
+        const vf_status st = out->pt[i].status;
+        if (st == VF_ERR_INVALID_INPUT || st == VF_ERR_LIFTOFF || st == VF_ERR_NO_MEMORY) {
+            free(scan);
+            return out->status = st;
+        }
+        if (st == VF_OK && first < 0)
+            first = i;
+        if (st == VF_OK && first >= 0 && (last == i - 1 || last < 0))
+            last = i;
+        if (st != VF_OK && first < 0)
+            seen = st;
+    }
+    if (first < 0) {
+        free(scan);
+        return out->status = seen;
+    }
+    out->lo_open = first == 0;
+    out->hi_open = last == out->n - 1;
+    out->beyond_hi = VF_OK;
+    if (out->lo_open) {
+        out->k_lo_n_per_m = out->pt[0].k_n_per_m;
+        out->at_lo = out->pt[0];
+    } else {
+        vf_status below = VF_OK;
+        out->k_lo_n_per_m = k_edge(ws, p, o, force_n, NAN, scan, out->pt[first].k_n_per_m,
+                                   out->pt[first - 1].k_n_per_m, &out->at_lo, &below);
+    }
+    if (out->hi_open) {
+        out->k_hi_n_per_m = out->pt[last].k_n_per_m;
+        out->at_hi = out->pt[last];
+    } else {
+        out->beyond_hi = out->pt[last + 1].status;
+        out->k_hi_n_per_m = k_edge(ws, p, o, force_n, NAN, scan, out->pt[last].k_n_per_m,
+                                   out->pt[last + 1].k_n_per_m, &out->at_hi, &out->beyond_hi);
+    }
+    if (max_ripple > 0.0) {
+        /* the points of the block within the ripple limit */
+        int rf = -1, rl = -1;
+        for (int i = first; i <= last; ++i)
+            if (out->pt[i].ripple <= max_ripple) {
+                if (rf < 0)
+                    rf = i;
+                if (rl == i - 1 || rl < 0)
+                    rl = i;
+            }
+        if (rf >= 0) {
+            vf_k_for_force_point lo;
+            out->k_ripple_lo_n_per_m =
+                rf == first ? out->k_lo_n_per_m
+                            : k_edge(ws, p, o, force_n, max_ripple, scan, out->pt[rf].k_n_per_m,
+                                     out->pt[rf - 1].k_n_per_m, &lo, NULL);
+            if (rl == last) {
+                out->k_ripple_hi_n_per_m = out->k_hi_n_per_m;
+                out->at_ripple_hi = out->at_hi;
+            } else {
+                out->k_ripple_hi_n_per_m =
+                    k_edge(ws, p, o, force_n, max_ripple, scan, out->pt[rl].k_n_per_m,
+                           out->pt[rl + 1].k_n_per_m, &out->at_ripple_hi, NULL);
+            }
+        }
+    }
+    free(scan);
+    return out->status = VF_OK;
 }

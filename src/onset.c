@@ -194,8 +194,8 @@ vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
         return rc;
     if (!(MO >= 0.0) || !isfinite(MO))
         return VF_ERR_INVALID_INPUT;
-    if (!(p->mu_static_forward > 0.0) && !(p->mu_static_backward > 0.0))
-        return VF_ERR_INVALID_INPUT; /* no friction: no stick-slip */
+    if ((rc = vf_params_check_friction(p, NULL, NULL, 0)) != VF_OK)
+        return rc;
     out->omega_c_min_rad_s = vf_omega_c_min_dir_rad_s(p, MO, 1);
     out->theta_c_min_rad = 0.5 * VF_PI + atan(p->mu_static_forward);
     out->omega_c_min_backward_rad_s = vf_omega_c_min_dir_rad_s(p, MO, -1);

@@ -148,6 +148,18 @@ double vf_drive_amplitude_n(const vf_params *p)
     return 2.0 * p->m_kg * p->r_m * p->omega_rad_s * p->omega_rad_s;
 }
 
+vf_status vf_params_check_friction(const vf_params *p, vf_param_field *field, char *msg,
+                                   size_t n)
+{
+    if (p->mu_static_forward > 0.0 || p->mu_static_backward > 0.0)
+        return VF_OK;
+    if (field)
+        *field = VF_PARAM_MU_SF;
+    vf_msg(msg, n, "must be > 0 (or mu-static-backward > 0): without friction nothing "
+                   "sticks, so there is no stick-slip cycle");
+    return VF_ERR_INVALID_INPUT;
+}
+
 double vf_weight_n(const vf_params *p)
 {
     return (p->M_kg + 2.0 * p->m_kg) * p->g_m_s2;

@@ -424,29 +424,37 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
             }
         }
         const int in_tail = cycle >= tail_start;
-        /* the force over this phase: k d + b d' while in contact, else 0 */
-        if (in_tail) {
-            double fmin = 0.0, fmax = 0.0;
-            if (st.contact) {
-                vf_signal d = xM, dd, F;
-                vf_signal_axpy(-1.0, &xO, &d);
-                vf_signal_deriv(&d, &dd);
-                vf_signal_zero(&F, d.alpha_1_s, d.wn2_1_s2, m.w);
-                vf_signal_axpy(m.k, &d, &F);
-                vf_signal_axpy(m.b, &dd, &F);
+        /* the force over this phase: k d + b d' while in contact, else 0;
+         * its largest value over the whole run (the transient can exceed
+         * the tail), its range and mean over the tail */
+        double fmin = 0.0, fmax = 0.0;
+        if (st.contact) {
+            vf_signal d = xM, dd, F;
+            vf_signal_axpy(-1.0, &xO, &d);
+            vf_signal_deriv(&d, &dd);
+            vf_signal_zero(&F, d.alpha_1_s, d.wn2_1_s2, m.w);
+            vf_signal_axpy(m.k, &d, &F);
+            vf_signal_axpy(m.b, &dd, &F);
+            double tmax = 0.0;
+            const vf_signal_result c = vf_signal_range(&F, 0.0, tau, &fmin, &fmax, NULL, &tmax);
+            if (c < 0)
+                return vf_signal_status(c);
+            /* the loss watch ends the phase where k d + b d' falls to 0,
+             * so a lower value is a touch of 0 within rounding, which
+             * the force law makes 0; anything deeper would mean the
+             * watch and the range disagree */
+            if (fmin < -vf_signal_rounding_level(&F, 0.0, tau))
+                return VF_ERR_PRECISION;
+            if (fmin < 0.0)
+                fmin = 0.0;
+            if (in_tail)
                 force_integral += vf_signal_integral(&F, 0.0, tau);
-                const vf_signal_result c = vf_signal_range(&F, 0.0, tau, &fmin, &fmax, NULL, NULL);
-                if (c < 0)
-                    return vf_signal_status(c);
-                /* the loss watch ends the phase where k d + b d' falls to 0,
-                 * so a lower value is a touch of 0 within rounding, which
-                 * the force law makes 0; anything deeper would mean the
-                 * watch and the range disagree */
-                if (fmin < -vf_signal_rounding_level(&F, 0.0, tau))
-                    return VF_ERR_PRECISION;
-                if (fmin < 0.0)
-                    fmin = 0.0;
+            if (fmax > sum.force_peak_n) {
+                sum.force_peak_n = fmax;
+                sum.t_peak_s = (cycle * VF_TWO_PI + phi) / m.w + tmax;
             }
+        }
+        if (in_tail) {
             if (fmin < sum.force_min_n)
                 sum.force_min_n = fmin;
             if (fmax > sum.force_max_n)
@@ -562,6 +570,8 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
     sum.impacts_per_s = sum.tail_contacts_made / tail_time;
     sum.drift_per_cycle_m = (st.xM - x_tail_start) / o->tail_cycles;
     sum.x_platform_end_m = st.xM;
+    sum.t_end_s = o->cycles * T;
+    sum.speed_m_s = sum.drift_per_cycle_m / T;
     /* an ok summary is finite with 0 <= min <= mean <= max: anything else
      * is rounding that swamped the closed forms, never a result. The mean
      * is a sum of phase integrals over the tail: it may pass a bound it
@@ -571,6 +581,7 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
         !isfinite(sum.force_max_n) || !isfinite(sum.impacts_per_s) ||
         !isfinite(sum.drift_per_cycle_m) || !isfinite(sum.x_platform_end_m) ||
         !(0.0 <= sum.force_min_n && sum.force_min_n <= sum.force_max_n) ||
+        !(sum.force_peak_n >= sum.force_max_n) ||
         !(sum.force_mean_n >= sum.force_min_n - mean_tol &&
           sum.force_mean_n <= sum.force_max_n + mean_tol))
         return VF_ERR_PRECISION;

@@ -653,8 +653,8 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
     *pending = 0;
     vf_steady_clear(out, p->omega_rad_s);
     vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
-    if (rc == VF_OK && !(p->mu_static_forward > 0.0) && !(p->mu_static_backward > 0.0))
-        rc = VF_ERR_INVALID_INPUT; /* no friction: no stick, no cycle (22)-(27) */
+    if (rc == VF_OK)
+        rc = vf_params_check_friction(p, NULL, NULL, 0); /* no stick, no cycle (22)-(27) */
     /* undamped and driven at its natural frequency: no periodic particular
      * solution of (15), (19) */
     if (rc == VF_OK && p->b_n_s_per_m == 0.0 &&
@@ -669,8 +669,8 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
      * gets here.) */
     if (rc == VF_OK) {
         const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p);
-        const double muf = p->mu_static_forward, mub = p->mu_static_backward;
-        const double Ff = A * sqrt(1.0 + muf * muf) - muf * W;
+        const double mub = p->mu_static_backward;
+        const double Ff = vf_static_push_force_n(p);
         const double Fb = mub * W - A * sqrt(1.0 + mub * mub);
         const int static_push = Ff > 0.0 && Ff <= Fb;
         /* below the onset comes first */
@@ -682,6 +682,20 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
             rc = VF_ERR_STATIC_PUSH;
     }
     return out->status = rc;
+}
+
+double vf_static_push_force_n(const vf_params *p)
+{
+    const double mu = p->mu_static_forward;
+    return vf_drive_amplitude_n(p) * sqrt(1.0 + mu * mu) - mu * vf_weight_n(p);
+}
+
+double vf_static_push_omega_rad_s(const vf_params *p, double force_n)
+{
+    /* A sqrt(1 + mu^2) - mu W = F with A = 2 m r omega^2 */
+    const double mu = p->mu_static_forward;
+    const double A = (force_n + mu * vf_weight_n(p)) / sqrt(1.0 + mu * mu);
+    return sqrt(A / (2.0 * p->m_kg * p->r_m));
 }
 
 /* after a solve whose onset check was pending: a point at or below the

@@ -284,12 +284,8 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             f = VF_PARAM_OMEGA;
             vf_msg(m2, sizeof m2, "must be > 0 rad/s, got %.17g", q.omega_rad_s);
         }
-        if (rc == VF_OK && s->quantity != VF_Q_ONSET && !(q.mu_static_forward > 0.0) &&
-            !(q.mu_static_backward > 0.0)) {
-            rc = VF_ERR_INVALID_INPUT;
-            f = VF_PARAM_MU_SF;
-            vf_msg(m2, sizeof m2, "must be > 0 for a stick-slip push");
-        }
+        if (rc == VF_OK && s->quantity != VF_Q_ONSET)
+            rc = vf_params_check_friction(&q, &f, m2, sizeof m2);
         if (rc != VF_OK) {
             const int a = axis_of_field(maxes, nm, f);
             if (a >= 0) {

@@ -38,6 +38,21 @@ vf_status vf_flexure_solve(vf_flexure *f, vf_flexure_unknown unknown);
  * must refuse it) only if the stress itself is beyond the range of doubles */
 double vf_flexure_tip_stress_pa(const vf_flexure *f, double force_n);
 
+/* The sheet under a tip force P (small-deflection beam theory). */
+typedef struct vf_flexure_load {
+    double force_n;
+    double stress_pa;      /* 6 P l / (B t^2) */
+    double deflection_m;   /* P / k */
+    double safety_factor;  /* yield / stress; NaN without a yield strength */
+} vf_flexure_load;
+
+/* Stress, tip deflection and (yield_pa > 0; NaN: none) safety factor of a
+ * solved flexure (k set) at force_n > 0. VF_ERR_INVALID_INPUT, with *out
+ * filled as far as it goes, if any of them is beyond the range of normal
+ * doubles (below DBL_MIN or not finite). */
+vf_status vf_flexure_load_at(const vf_flexure *f, double force_n, double yield_pa,
+                             vf_flexure_load *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -81,6 +81,41 @@ vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
                              const vf_steady_options *o, double force_n,
                              vf_omega_result *out);
 
+/* The permissible stiffness range for a target mean force (the question
+ * "which k can push F?"): at each k of a log grid the speed for F
+ * (vf_omega_for_force; certified, so attached: k < k_c at that speed) and
+ * k_c at that speed; the edges of the block of k that have such a speed
+ * are refined by bisection in log k to 1e-6 relative. With max_ripple > 0
+ * also the block whose ripple at its speed is <= max_ripple. */
+#define VF_K_FOR_FORCE_N 37 /* 0.1 to 1e8 N/m, 4 per decade */
+typedef struct vf_k_for_force_point {
+    double k_n_per_m;
+    vf_status status;       /* of the speed for F at this k */
+    double omega_rad_s;     /* the speed for F (NaN unless ok) */
+    double k_c_n_per_m;     /* k_c at that speed and b (NaN if not computed) */
+    double ripple;          /* at that speed */
+} vf_k_for_force_point;
+
+typedef struct vf_k_for_force {
+    vf_status status;        /* VF_OK: a range was found; else the status of every k */
+    double force_n, max_ripple;
+    double k_lo_n_per_m, k_hi_n_per_m; /* the first block of k with a speed for F */
+    int lo_open;             /* the block starts at the grid's softest k: it goes on below */
+    int hi_open;             /* it ends at the grid's stiffest k */
+    vf_status beyond_hi;     /* the status just above k_hi */
+    vf_k_for_force_point at_lo, at_hi; /* the speed, k_c and ripple at the edges */
+    double k_ripple_lo_n_per_m, k_ripple_hi_n_per_m; /* ripple <= max_ripple: NaN if none */
+    vf_k_for_force_point at_ripple_hi;
+    int n;
+    vf_k_for_force_point pt[VF_K_FOR_FORCE_N];
+} vf_k_for_force;
+
+/* p's k and omega are ignored. On failure *out holds the grid (pt) with
+ * each point's status and NaN edges. */
+vf_status vf_k_range_for_force(vf_steady_workspace *ws, const vf_params *p,
+                               const vf_steady_options *o, double force_n, double max_ripple,
+                               vf_k_for_force *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -132,6 +132,14 @@ vf_status vf_params_validate(const vf_params *p, unsigned mask,
                              vf_param_field *field, char *msg,
                              size_t msg_size);
 
+/* The friction rule of every stick-slip model (onset, steady push, k_c,
+ * speed, design, fit): at least one static coefficient of the platform is
+ * > 0, or nothing ever sticks. VF_OK, or VF_ERR_INVALID_INPUT with the
+ * field (mu_static_forward) in *field and the reason in msg (both may be
+ * NULL). The one place this rule is written. */
+vf_status vf_params_check_friction(const vf_params *p, vf_param_field *field, char *msg,
+                                   size_t msg_size);
+
 /* A = 2 m r omega^2, the amplitude of the combined horizontal drive, N. */
 double vf_drive_amplitude_n(const vf_params *p);
 /* W = (M + 2 m) g, the platform's weight with both motors, N. */

@@ -94,6 +94,11 @@ typedef struct vf_sim_summary {
     double x_platform_end_m;
     long separations;        /* whole run: times the tip left the object (d fell below 0) */
     long tail_separations;   /* the same over the tail */
+    double force_peak_n;     /* whole run: the largest force, what a flexure's stress
+                                check needs (the transient may exceed the tail's max) */
+    double t_peak_s;         /* when it was reached */
+    double t_end_s;          /* the simulated time, cycles x 2 pi / omega */
+    double speed_m_s;        /* platform speed over the tail, drift per cycle / period */
 } vf_sim_summary;
 
 /* Runs from rest at t = 0 (theta = 0) with the platform gap_m behind the

@@ -127,6 +127,14 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
  * platform in the workspace). */
 double vf_steady_onset_rad_s(vf_steady_workspace *ws, const vf_params *p);
 
+/* F_f = A sqrt(1 + mu_sf^2) - mu_sf W, N: the spring force at which the
+ * drive just breaks forward static friction, where a push without backward
+ * slips ends (VF_ERR_STATIC_PUSH: the final force is at least this). */
+double vf_static_push_force_n(const vf_params *p);
+/* The speed at which F_f reaches force_n (p's omega ignored), rad/s: a
+ * static push of force_n or more from there up. */
+double vf_static_push_omega_rad_s(const vf_params *p, double force_n);
+
 #ifdef __cplusplus
 }
 #endif
