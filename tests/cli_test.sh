@@ -3,7 +3,7 @@
 # with one line naming what is wrong and where, and creates no output file;
 # good runs write what they promise. Usage: cli_test.sh PATH/TO/vibroforce
 set -u
-V="$1"
+V="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail=0
@@ -73,7 +73,9 @@ expect 2 "^vibroforce: --object-mass: must be >= 0 kg" -- simulate --object-mass
 expect 2 "^vibroforce: --mu: 'NaN' is not a finite number" -- simulate --mu NaN "${O[@]}"
 expect 2 "^vibroforce: --b: must be >= 0 N s/m, got -1" -- simulate --b -1 "${O[@]}"
 expect 2 "^vibroforce: --omega: 1300 rad/s is at or above lift-off \(omega_liftoff = 1260.58" -- simulate --omega 1300 "${O[@]}"
-expect 2 "lift-off" -- onset --omega 1300 --k 150 --b 0.01 --json
+expect 2 "lift-off" -- locomotion --omega 1300 --json
+# a command lists and accepts only the flags it uses: onset has no speed
+expect 2 "^vibroforce: onset: unknown option '--omega' \(see 'vibroforce onset --help'\)" -- onset --omega 1300 --json
 expect 2 "unknown option '--bogus'" -- simulate --bogus "${O[@]}"
 expect 2 "option '--k' needs a value" -- simulate "${O[@]}" --k
 expect 2 "--target: 'floor' is not one of wall, object, none" -- simulate --target floor "${O[@]}"
@@ -120,8 +122,8 @@ n=$((n + 1)); "$V" steady --k 150 --b 0.01 --omega 947 --json >"$T/stdout" 2>"$T
 n=$((n + 1)); "$V" steady --k 50000 --b 0.01 --omega 1050 >"$T/stdout" 2>"$T/stderr"; rc=$?
 [ $rc = 3 ] && grep -q "detaches" "$T/stdout" || { echo "FAIL: steady stiff rc $rc"; cat "$T/stdout"; fail=1; }
 expect 2 "missing required flag --omega" -- steady --k 150 --b 0.01
-expect 2 "^vibroforce: --mu: must be > 0: without friction" -- steady --k 150 --b 0.01 --omega 1050 --mu 0
-expect 2 "^vibroforce: --mu: must be > 0: without friction" -- design --force 0.03 --mu 0
+expect 2 "^vibroforce: --mu: mu-static-forward must be > 0 .*without friction" -- steady --k 150 --b 0.01 --omega 1050 --mu 0
+expect 2 "^vibroforce: --mu: mu-static-forward must be > 0 .*without friction" -- design --force 0.03 --mu 0
 expect 2 "missing required flag --k" -- steady --b 0.01 --omega 1050
 expect 2 "^vibroforce: --k: must be > 0 N/m, got -150" -- steady --k -150 --b 0.01 --omega 1050
 expect 2 "^vibroforce: --omega: .*lift-off" -- steady --k 150 --b 0.01 --omega 1261
@@ -245,10 +247,113 @@ n=$((n + 1)); "$V" steady --k 300 --b 0.02 --omega 800 --mu-forward 0.3 --mu-bac
 expect_ok --help
 expect_ok --version
 grep -q "Ceres 2" "$T/stdout" || { echo "FAIL: --version"; fail=1; }
-for c in simulate onset locomotion steady kc omega flexure sweep merge design verify; do
+for c in simulate onset locomotion steady kc omega flexure sweep merge design verify fit statuses; do
     expect_ok "$c" --help
     grep -q "^Usage: vibroforce $c" "$T/stdout" || { echo "FAIL: $c --help"; fail=1; }
+    cp "$T/stdout" "$T/help"
+    expect_ok "$c" -h
+    cmp -s "$T/help" "$T/stdout" || { echo "FAIL: $c -h is not --help"; fail=1; }
+    # every flag the help lists is accepted: giving it never says "unknown option"
+    for f in $(grep -E -- '^  (-h, )?--' "$T/help" | grep -oE -- '--[a-zA-Z][a-zA-Z0-9-]*' | sort -u); do
+        n=$((n + 1))
+        # the unknown flag after it stops the run before any work
+        (cd "$T" && "$V" "$c" "$f" 1 --zz-not-a-flag >/dev/null 2>"$T/stderr" </dev/null)
+        if grep -q "unknown option '$f'" "$T/stderr"; then
+            echo "FAIL: $c --help lists $f, which it refuses as unknown"; fail=1
+        fi
+    done
 done
+# the defaults the help shows are the ones used: onset's object mass is 0
+expect_ok onset --help
+grep -q -- "--object-mass KG .*(default 0 kg)" "$T/stdout" || { echo "FAIL: onset help default"; fail=1; }
+expect_ok onset --json
+grep -q '"object_mass_kg": 0,' "$T/stdout" || { echo "FAIL: onset default object mass"; cat "$T/stdout"; fail=1; }
+# a required flag is not shown with a default, and design lists --json once
+expect_ok steady --help
+grep -q -- "--k N_PER_M .*(required)" "$T/stdout" || { echo "FAIL: steady help --k required"; fail=1; }
+expect_ok design --help
+[ "$(grep -c -- '--json' "$T/stdout")" = 1 ] || { echo "FAIL: design help lists --json twice"; fail=1; }
+grep -qE -- '^  --(k|b|omega) ' "$T/stdout" && { echo "FAIL: design help lists a flag it refuses"; fail=1; }
+expect 2 "^vibroforce: --k: design chooses it" -- design --force 0.03 --k 150
+
+# every status token with its meaning, in `vibroforce statuses` and the README
+expect_ok statuses
+for tok in ok below_onset detaches no_stick static_push not_converged liftoff infeasible \
+        unidentifiable precision_lost work_limit; do
+    grep -qE "^$tok +[0-9] +[a-z]" "$T/stdout" || { echo "FAIL: statuses lacks $tok"; fail=1; }
+done
+R="$(dirname "$0")/../README.md"
+for tok in $(awk '{print $1}' "$T/stdout"); do
+    n=$((n + 1))
+    grep -q "^| \`$tok\` |" "$R" || { echo "FAIL: README's status table lacks $tok"; fail=1; }
+done
+
+# units: a suffix where it is unambiguous, plain numbers SI, JSON SI
+expect_ok steady --k 150 --b 0.01 --omega 10300rpm --json
+grep -q '"omega_rad_s": 1078.613' "$T/stdout" || { echo "FAIL: 10300rpm is 1078.6 rad/s"; cat "$T/stdout"; fail=1; }
+expect_ok flexure --E 70GPa --length 15mm --thickness 130um --width 8mm --json
+cp "$T/stdout" "$T/units.json"
+expect_ok flexure --E 70e9 --length 0.015 --thickness 130e-6 --width 0.008 --json
+cmp -s "$T/units.json" "$T/stdout" || { echo "FAIL: 70GPa 15mm 130um 8mm are not the SI numbers"; cat "$T/units.json"; fail=1; }
+expect_ok flexure --E 70e9 --length 0.015 --thickness 130um --width 8e-3
+grep -q "t = 0.00013 m = 130 um" "$T/stdout" || { echo "FAIL: flexure text in um"; cat "$T/stdout"; fail=1; }
+expect 2 "^vibroforce: --omega: '10300rmp' has an unknown unit 'rmp' \(accepted units: rad/s, rpm" -- steady --k 150 --b 0.01 --omega 10300rmp
+expect 2 "^vibroforce: --thickness: '130 um': write the unit right after the number.*accepted units: m, mm, um" -- flexure --E 70e9 --length 0.015 --thickness 130 um --width 8e-3
+expect 2 "^vibroforce: --thickness: '130 um': write the unit right after the number.*accepted units: m, mm, um" -- flexure --E 70e9 --length 0.015 --thickness "130 um" --width 8e-3
+expect 2 "^vibroforce: --omega: '1e3rad' has an unknown unit 'rad' \(accepted units: rad/s, rpm" -- steady --k 150 --b 0.01 --omega 1e3rad
+expect 2 "^vibroforce: --object-mass: '1kgs' has an unknown unit 'kgs'" -- simulate --object-mass 1kgs "${O[@]}"
+expect_ok steady --k 150 --b 0.01 --omega 1050
+grep -q "omega = 1050 rad/s = 10026.8 rpm" "$T/stdout" || { echo "FAIL: rpm beside rad/s"; cat "$T/stdout"; fail=1; }
+
+# JSON carries the text's facts, the inputs and the version
+expect_ok omega --force 0.03 --k 150 --b 0.01 --json
+for key in force_min_n force_max_n x2_m x3_m theta1_rad theta2_rad theta3_rad version model; do
+    grep -q "\"$key\": " "$T/stdout" || { echo "FAIL: omega --json lacks $key"; fail=1; }
+done
+grep -q '"omega_rad_s": 1071.85' "$T/stdout" && grep -q '"model": {[^}]*"omega_rad_s": 1071.85' "$T/stdout" ||
+    { echo "FAIL: omega's model record has the speed found"; cat "$T/stdout"; fail=1; }
+for c in "onset" "steady --k 150 --b 0.01 --omega 1050" "kc --omega 1050 --b 0.01" \
+        "locomotion --omega 900" "simulate --cycles 20" "statuses" \
+        "flexure --E 70e9 --length 0.015 --thickness 1e-4 --width 8e-3"; do
+    n=$((n + 1))
+    $V $c --json >"$T/stdout" 2>/dev/null
+    grep -q '"version": "' "$T/stdout" && grep -q '"status": "' "$T/stdout" ||
+        { echo "FAIL: $c --json lacks version or status"; fail=1; }
+done
+
+# simulate: the peak over the whole run; --cycles below the tail shortens it
+# the stiff pin below the onset: it pushes while the platform starts, then
+# no more (the tail's max is 0, the run's peak is not)
+expect_ok simulate --cycles 400 --json
+grep -q '"force_peak_n": ' "$T/stdout" || { echo "FAIL: simulate peak"; fail=1; }
+peak=$(grep -o '"force_peak_n": [^,]*' "$T/stdout" | sed 's/.*: //')
+fmax=$(grep -o '"force_max_n": [^,]*' "$T/stdout" | sed 's/.*: //')
+awk -v p="$peak" -v m="$fmax" 'BEGIN { exit !(m == 0 && p > 0.1) }' ||
+    { echo "FAIL: the start-up transient's peak ($peak) should exceed the tail's max ($fmax)"; fail=1; }
+expect_ok simulate --cycles 5 --json
+grep -q '"tail_cycles": 5' "$T/stdout" || { echo "FAIL: --cycles 5 shortens the tail"; cat "$T/stdout"; fail=1; }
+expect 2 "^vibroforce: --tail-cycles: 10 is more than --cycles 5" -- simulate --cycles 5 --tail-cycles 10
+
+# kc --force: the permissible stiffness for a target force
+expect_ok kc --force 0.03 --b 0.01 --max-ripple 0.02 --json
+grep -q '"status": "ok"' "$T/stdout" || { echo "FAIL: kc --force"; cat "$T/stdout"; fail=1; }
+khi=$(grep -o '"k_hi_n_per_m": [^,]*' "$T/stdout" | sed 's/.*: //')
+krip=$(grep -o '"k_ripple_hi_n_per_m": [^,]*' "$T/stdout" | sed 's/.*: //')
+whi=$(grep -o '"at_k_hi": {[^}]*' "$T/stdout" | grep -o '"omega_rad_s": [^,]*' | sed 's/.*: //')
+# checked against the tool's independent answers: at k just below k_hi the
+# speed for 30 mN is certified, at 1.01 k_hi it is not; k_c at that speed is k_hi
+"$V" omega --force 0.03 --k "$(awk -v k="$khi" 'BEGIN{print 0.99*k}')" --b 0.01 >/dev/null 2>&1 ||
+    { echo "FAIL: kc --force: 0.99 k_hi has no speed for the force"; fail=1; }
+"$V" omega --force 0.03 --k "$(awk -v k="$khi" 'BEGIN{print 1.01*k}')" --b 0.01 >/dev/null 2>&1 &&
+    { echo "FAIL: kc --force: 1.01 k_hi has a speed for the force"; fail=1; }
+kc=$("$V" kc --omega "$whi" --b 0.01 --json | grep -o '"k_c_n_per_m": [^,]*' | sed 's/.*: //')
+awk -v a="$kc" -v b="$khi" 'BEGIN { exit !(a / b > 0.999 && a / b < 1.001) }' ||
+    { echo "FAIL: kc --force: k_c at the edge's speed ($kc) is not k_hi ($khi)"; fail=1; }
+rip=$("$V" omega --force 0.03 --k "$krip" --b 0.01 --json | grep -o '"ripple": [^,]*' | head -1 | sed 's/.*: //')
+awk -v r="$rip" 'BEGIN { exit !(r > 0.0199 && r < 0.0201) }' ||
+    { echo "FAIL: kc --force: ripple at k_ripple_hi is $rip, not 0.02"; fail=1; }
+expect 2 "^vibroforce: --max-ripple: only with --force" -- kc --omega 1050 --b 0.01 --max-ripple 0.05
+expect 2 "^vibroforce: --force: cannot be given together with --omega" -- kc --force 0.03 --b 0.01 --omega 1050
 
 [ $fail = 0 ] && echo "cli: $n checks passed"
 exit $fail

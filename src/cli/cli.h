@@ -73,74 +73,19 @@ typedef struct cli_params {
     char conflict[CLI_NLAYERS][700];  /* the first conflict in a layer */
 } cli_params;
 
-/* getopt_long option codes of the shared flags */
+/* option codes of the shared flags (cli_opts.c) */
 enum {
     OPT_PARAMS = 1000,
-    OPT_PARAM_FIRST, /* OPT_PARAM_FIRST + vf_param_field */
-    OPT_PARAM_LAST = OPT_PARAM_FIRST + VF_PARAM_COUNT - 1,
-    OPT_ALIAS_FIRST, /* OPT_ALIAS_FIRST + index in vf_param_aliases */
-    OPT_ALIAS_LAST = OPT_ALIAS_FIRST + VF_PARAM_NALIASES - 1,
     OPT_JSON,
     OPT_HELP,
     OPT_COMMAND_FIRST = 1100 /* each command numbers its own from here */
 };
 
-/* the friction flags of the platform */
-#define CLI_FRICTION_OPTIONS                                               \
-    {"mu", required_argument, 0, OPT_ALIAS_FIRST + 0},                     \
-    {"mu-forward", required_argument, 0, OPT_ALIAS_FIRST + 1},             \
-    {"mu-backward", required_argument, 0, OPT_ALIAS_FIRST + 2},            \
-    {"mu-static", required_argument, 0, OPT_ALIAS_FIRST + 3},              \
-    {"mu-kinetic", required_argument, 0, OPT_ALIAS_FIRST + 4},             \
-    {"mu-static-forward", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_MU_SF}, \
-    {"mu-kinetic-forward", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_MU_KF}, \
-    {"mu-static-backward", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_MU_SB}, \
-    {"mu-kinetic-backward", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_MU_KB}
-
-/* the object's friction flags */
-#define CLI_OBJECT_FRICTION_OPTIONS                                        \
-    {"object-mu", required_argument, 0, OPT_ALIAS_FIRST + 5},              \
-    {"object-mu-static", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OBJECT_MU_S}, \
-    {"object-mu-kinetic", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OBJECT_MU_K}
-
-/* the platform's flags (commands where k, b, omega are axes or designed) */
-#define CLI_PLATFORM_OPTIONS                                               \
-    {"params", required_argument, 0, OPT_PARAMS},                          \
-    {"M", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_M},             \
-    {"m", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_m},             \
-    {"r", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_r},             \
-    CLI_FRICTION_OPTIONS,                                                  \
-    {"g", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_g}
-
-#define CLI_PARAM_OPTIONS                                                  \
-    CLI_PLATFORM_OPTIONS,                                                  \
-    CLI_OBJECT_FRICTION_OPTIONS,                                           \
-    {"k", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_k},             \
-    {"b", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_b},             \
-    {"object-mass", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OBJECT_MASS}, \
-    {"omega", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OMEGA},     \
-    {"json", no_argument, 0, OPT_JSON},                                    \
-    {"help", no_argument, 0, OPT_HELP}
-
-/* Help text lines for the shared flags. */
-extern const char cli_params_help[];
-
 void cli_params_init(cli_params *cp);
-/* Handles a shared option: 1 handled, 0 not a shared option, -1 bad value
- * (already reported). */
-int cli_params_option(cli_params *cp, int opt, const char *arg);
 /* Defaults, then the --params file, then the flags; then validates the
  * fields in `mask` and every field the user set. 0 ok, otherwise prints
  * the error and returns -1. */
 int cli_params_finish(cli_params *cp, unsigned mask);
-/* Handles --help (prints `help` and the shared flags), --json, the
- * parameter flags and getopt errors. */
-enum { CLI_UNHANDLED = 0, CLI_HANDLED = 1, CLI_EXIT_HELP = 2, CLI_EXIT_BAD = -1 };
-int cli_common_option(cli_params *cp, int c, const char *arg, int *json,
-                      const char *help);
-/* Rejects positional arguments left after the options. */
-int cli_no_positionals(int argc, char **argv, const char *cmd);
-
 /* The two halves of cli_params_finish. */
 int cli_params_load(cli_params *cp);
 int cli_params_check(cli_params *cp, unsigned mask);
@@ -160,12 +105,6 @@ int cli_params_require(const cli_params *cp, unsigned required);
 /* Prints "<origin>: <name>: <msg>" for a field. */
 void cli_param_error(const cli_params *cp, vf_param_field f, const char *msg);
 
-/* The getopt loop shared by all commands: unknown options and missing
- * arguments are reported with the command name. Returns the option code,
- * -1 at the end, '?' on error (already reported). */
-int cli_getopt(int argc, char **argv, const struct option *opts,
-               const char *cmd);
-
 /* Records a setting (a field's own name or a shorthand) into a layer. */
 void cli_params_record(cli_params *cp, int layer, const char *name, double value,
                        const char *origin);
@@ -183,9 +122,82 @@ void cli_json_bool(cli_json *j, const char *key, int v);
 void cli_json_end(cli_json *j);
 /* The key of a value the caller writes itself (an array). */
 void cli_json_key(cli_json *j, const char *key);
-/* "model": an object with every model parameter under its column name
+/* "version" (of vibroforce) and "model": an object with every model
+ * parameter under its column name
  * (M_kg, mu_static_forward...), the inputs the result is for. */
 void cli_json_model(cli_json *j, const vf_params *p);
+
+/* ---- the one option table and loop (cli_opts.c) ---- */
+
+/* A flag of a command. `arg` is its metavariable (NULL: a switch); `unit`
+ * the SI unit of a number it takes ("m", "rad/s", "N", "Pa", ...), whose
+ * value the loop parses with cli_parse_quantity and hands over in SI, ""
+ * for a dimensionless number, NULL for text the command parses itself.
+ * `help` NULL lists the flag with the entry before it. */
+typedef struct cli_flag {
+    const char *name;
+    int code;
+    const char *arg;
+    const char *unit;
+    const char *help;
+} cli_flag;
+
+/* A flag refused with a reason instead of "unknown option" (design's --k:
+ * it is designed, not given). Not listed in the help. */
+typedef struct cli_refusal {
+    const char *name, *why;
+} cli_refusal;
+
+/* What the help says of a model field instead of its default. */
+typedef struct cli_param_note {
+    vf_param_field field;
+    const char *text;
+} cli_param_note;
+
+typedef struct cli_command {
+    const char *name;        /* "steady" */
+    const char *usage;       /* the usage lines and what the command does */
+    const cli_flag *flags;   /* the command's own, ending with {0} */
+    unsigned params;         /* model fields accepted as flags (VF_PARAM_BIT) */
+    unsigned required;       /* of them, the ones the help calls required */
+    int params_file;         /* --params FILE */
+    int json;                /* --json */
+    int positionals;         /* 0: none allowed; 1: the command takes them */
+    int hook_params;         /* the callback sees a model flag first */
+    const cli_refusal *refused;
+    const cli_param_note *notes;
+    const char *epilog;      /* after the options */
+} cli_command;
+
+/* The callback of cli_parse: a flag's code, its text and, for a flag with a
+ * unit, its value in SI (NaN otherwise). Returns 0 when taken, -1 on bad
+ * input (reported). With hook_params a model field arrives first as
+ * CLI_CODE_PARAM + field; 1 then lets the loop record it as usual. */
+enum { CLI_CODE_PARAM = 0x30000 };
+typedef int (*cli_flag_fn)(void *user, int code, const char *arg, double value);
+
+enum { CLI_PARSE_OK = 0, CLI_PARSE_HELP = 1, CLI_PARSE_BAD = -1 };
+/* Parses argv against the command's table: its flags (to fn), the model
+ * flags it accepts (recorded into cp), --params, --json, -h / --help
+ * (prints the help, returns CLI_PARSE_HELP) and, unless the command takes
+ * positionals, refuses them. */
+int cli_parse(const cli_command *c, int argc, char **argv, cli_params *cp, int *json,
+              cli_flag_fn fn, void *user);
+/* The help generated from the table; the defaults are those in cp. */
+void cli_print_help(const cli_command *c, const cli_params *cp);
+
+/* A number with an optional unit suffix, converted to SI: `si` is the SI
+ * unit ("rad/s": rad/s, rpm; "m": m, mm, um; "kg": kg, g, mg; "N": N, mN,
+ * uN; "Pa": Pa, kPa, MPa, GPa; "N/m": N/m, N/mm; "N s/m": Ns/m); "" or
+ * NULL: a plain number. No space between number and unit; an unknown unit
+ * is refused with the accepted ones. 0 or -1 with the reason in why. */
+int cli_parse_quantity(const char *text, const char *si, double *out, char *why, size_t n);
+/* The same for flag --flag, reporting the error. */
+int cli_flag_quantity(const char *flag, const char *text, const char *si, double *out);
+/* 1 if word is a unit suffix accepted for `si` */
+int cli_unit_word(const char *si, const char *word);
+/* rad/s to rpm, for text output */
+double cli_rpm(double omega_rad_s);
 
 /* Exit code for a computed status. */
 int cli_exit_for(vf_status s);
@@ -206,5 +218,6 @@ int cmd_merge(int argc, char **argv);
 int cmd_design(int argc, char **argv);
 int cmd_verify(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
+int cmd_statuses(int argc, char **argv);
 
 #endif

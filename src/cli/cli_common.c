@@ -79,6 +79,7 @@ int cli_finish(int rc, int json)
         cli_json_begin(&j, stdout);
         cli_json_str(&j, "status", rc == EXIT_RUNTIME ? "io_error" : "invalid_input");
         cli_json_str(&j, "message", first_msg[0] ? first_msg : "failed");
+        cli_json_str(&j, "version", VF_VERSION);
         cli_json_end(&j);
         fflush(stdout);
     }
@@ -154,33 +155,6 @@ int cli_flag_long(const char *flag, const char *text, long lo, long hi, long *ou
     return 0;
 }
 
-const char cli_params_help[] =
-    "Model parameters (SI units; defaults are the paper's Tables I and II):\n"
-    "      --params FILE      INI file with [platform] M m r g omega and the friction\n"
-    "                         keys, [manipulator] k b, [object] mass mu_static\n"
-    "                         mu_kinetic; flags override it\n"
-    "      --M KG             platform mass (0.12)\n"
-    "      --m KG             imbalance mass of one of the two motors (0.00021)\n"
-    "      --r M              eccentricity (0.00177)\n"
-    "      --g M_S2           gravity (9.81)\n"
-    "      --mu MU            every friction coefficient, the object's included (0.5)\n"
-    "      --mu-forward MU, --mu-backward MU\n"
-    "                         static and kinetic coefficient of one direction\n"
-    "      --mu-static MU, --mu-kinetic MU\n"
-    "                         one kind of coefficient, both directions\n"
-    "      --mu-static-forward, --mu-kinetic-forward, --mu-static-backward,\n"
-    "      --mu-kinetic-backward MU\n"
-    "                         one coefficient; 0 <= kinetic <= static in each\n"
-    "                         direction; the most specific setting wins\n"
-    "      --object-mu MU, --object-mu-static MU, --object-mu-kinetic MU\n"
-    "                         the object's own friction (default: the --mu value)\n"
-    "      --k N_PER_M        manipulator stiffness (2.5e6)\n"
-    "      --b N_S_PER_M      manipulator damping (200)\n"
-    "      --omega RAD_S      motor speed (900)\n"
-    "      --object-mass KG   object mass M_O (0.001)\n"
-    "      --json             print the result as one JSON object\n"
-    "      --help             show this help\n";
-
 void cli_params_init(cli_params *cp)
 {
     memset(cp, 0, sizeof *cp);
@@ -232,28 +206,6 @@ void cli_params_record(cli_params *cp, int layer, const char *name, double value
         snprintf(s->name, sizeof s->name, "%s", name);
         snprintf(s->origin, sizeof s->origin, "%s", origin);
     }
-}
-
-int cli_params_option(cli_params *cp, int opt, const char *arg)
-{
-    if (opt == OPT_PARAMS) {
-        cp->params_path = arg;
-        return 1;
-    }
-    const char *name = NULL;
-    if (opt >= OPT_PARAM_FIRST && opt <= OPT_PARAM_LAST)
-        name = vf_param_name((vf_param_field)(opt - OPT_PARAM_FIRST));
-    else if (opt >= OPT_ALIAS_FIRST && opt <= OPT_ALIAS_LAST)
-        name = vf_param_aliases[opt - OPT_ALIAS_FIRST].name;
-    if (!name)
-        return 0;
-    double v;
-    if (cli_flag_double(name, arg, &v) != 0)
-        return -1;
-    char origin[64];
-    snprintf(origin, sizeof origin, "--%s", name);
-    cli_params_record(cp, CLI_LAYER_FLAGS, name, v, origin);
-    return 1;
 }
 
 /* INI keys of each section: every field and shorthand of that section */
@@ -370,39 +322,13 @@ int cli_params_finish(cli_params *cp, unsigned mask)
     return cli_params_load(cp) != 0 ? -1 : cli_params_check(cp, mask);
 }
 
-int cli_common_option(cli_params *cp, int c, const char *arg, int *json,
-                      const char *help)
-{
-    if (c == '?')
-        return CLI_EXIT_BAD;
-    if (c == OPT_HELP) {
-        fputs(help, stdout);
-        fputs(cli_params_help, stdout);
-        return CLI_EXIT_HELP;
-    }
-    if (c == OPT_JSON) {
-        *json = 1;
-        return CLI_HANDLED;
-    }
-    const int h = cli_params_option(cp, c, arg);
-    return h < 0 ? CLI_EXIT_BAD : (h ? CLI_HANDLED : CLI_UNHANDLED);
-}
-
-int cli_no_positionals(int argc, char **argv, const char *cmd)
-{
-    if (optind < argc) {
-        cli_error("%s: unexpected argument '%s'", cmd, argv[optind]);
-        return -1;
-    }
-    return 0;
-}
-
 int cli_require_friction(const cli_params *cp)
 {
-    if (cp->p.mu_static_forward > 0.0 || cp->p.mu_static_backward > 0.0)
+    vf_param_field f;
+    char msg[300];
+    if (vf_params_check_friction(&cp->p, &f, msg, sizeof msg) == VF_OK)
         return 0;
-    cli_error("%s: must be > 0: without friction there is no stick-slip cycle",
-              cp->origin[VF_PARAM_MU_SF]);
+    cli_param_error(cp, f, msg);
     return -1;
 }
 
@@ -417,22 +343,6 @@ int cli_params_require(const cli_params *cp, unsigned required)
         }
     }
     return 0;
-}
-
-int cli_getopt(int argc, char **argv, const struct option *opts, const char *cmd)
-{
-    opterr = 0;
-    const int c = getopt_long(argc, argv, ":", opts, NULL);
-    if (c == ':') {
-        cli_error("%s: option '%s' needs a value", cmd, argv[optind - 1]);
-        return '?';
-    }
-    if (c == '?') {
-        cli_error("%s: unknown option '%s' (see 'vibroforce %s --help')", cmd,
-                  argv[optind - 1], cmd);
-        return '?';
-    }
-    return c;
 }
 
 void cli_json_begin(cli_json *j, FILE *f)
@@ -497,6 +407,7 @@ void cli_json_end(cli_json *j)
 
 void cli_json_model(cli_json *j, const vf_params *p)
 {
+    cli_json_str(j, "version", VF_VERSION);
     cli_json_key(j, "model");
     cli_json m;
     cli_json_begin(&m, j->f);

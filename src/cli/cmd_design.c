@@ -10,120 +10,204 @@
 #include "design_opts.h"
 #include "steady_out.h"
 
-static const char help[] =
-    "Usage: vibroforce design --force F [OPTION]...\n"
-    "Choose damping b, an aluminium flexure (thickness t, length l, width B; its\n"
-    "stiffness k = E B t^3 / (4 l^3), eq 35) and the motor speed so that the\n"
-    "certified steady push has mean force F +- tol, and\n"
-    "  ripple <= max-ripple, k <= (1 - margin) k_c at that speed,\n"
-    "  6 F_max l / (B t^2) * safety <= yield, tip deflection <= max-deflection * l.\n"
-    "NLopt's COBYLA from several starts (ISRES first with --global).\n\n"
-    "      --force N              target mean force (required)\n"
-    "      --force-tol N          allowed |F_mean - F| (default 1 % of F)\n"
-    "      --max-ripple R         (F_max - F_min) / F_mean, dimensionless (0.05)\n"
-    "      --margin M             in [0, 1): k <= (1 - M) k_c (0.2)\n"
-    "      --omega-range LO:HI    rad/s (default: the onset to 0.99 lift-off)\n"
-    "      --b-range LO:HI        N s/m (1e-4:0.1)\n"
-    "      --thickness-range LO:HI   m (20e-6:500e-6)\n"
-    "      --length-range LO:HI   m (5e-3:30e-3)\n"
-    "      --width-range LO:HI    m (2e-3:15e-3)\n"
-    "                             a single value V fixes that variable\n"
-    "      --E PA                 Young's modulus (70e9, aluminium)\n"
-    "      --yield PA             yield strength (240e6)\n"
-    "      --safety S             required yield / stress (2)\n"
-    "      --max-deflection D     tip deflection over length (0.1)\n"
-    "      --minimize OBJ         ripple (default), omega or stress\n"
-    "      --global               an ISRES search before the local ones\n"
-    "      --starts N             local searches (6)\n"
-    "      --threads N            threads for the starts (all cores; same result)\n"
-    "      --params FILE, --M, --m, --r, --g, --mu and the friction flags\n"
-    "                         the platform, as elsewhere\n"
-    "      --json                 print the result as one JSON object\n"
-    "      --help                 show this help\n";
+enum {
+    OPT_FORCE = OPT_COMMAND_FIRST,
+    OPT_GLOBAL,
+    OPT_THREADS,
+    OPT_SETTING_FIRST /* + index in cli_design_keys */
+};
 
-enum { OPT_FORCE = OPT_COMMAND_FIRST, OPT_SETTING_FIRST, OPT_GLOBAL = OPT_SETTING_FIRST + 40, OPT_THREADS };
+#define NSETTINGS 15
+
+/* The flags: --force, --global, --threads and the design settings of
+ * design_opts.h (one name for the flag and the study file's key), each
+ * with the default the problem really has (vf_design_problem_default). */
+static char help_text[NSETTINGS][160];
+static cli_flag design_flags[NSETTINGS + 4];
+
+static const char *setting_unit(const char *name)
+{
+    if (!strcmp(name, "force-tol"))
+        return "N";
+    if (!strcmp(name, "E") || !strcmp(name, "yield"))
+        return "Pa";
+    if (!strcmp(name, "max-ripple") || !strcmp(name, "margin") || !strcmp(name, "safety") ||
+        !strcmp(name, "max-deflection"))
+        return "";
+    return NULL; /* ranges, minimize, starts: text */
+}
+
+static void build_flags(const vf_design_problem *d)
+{
+    int n = 0;
+    design_flags[n++] = (cli_flag){"force", OPT_FORCE, "F", "N", "target mean force (required)"};
+    for (int i = 0; cli_design_keys[i] && i < NSETTINGS; ++i) {
+        const char *k = cli_design_keys[i];
+        char *h = help_text[i];
+        const size_t hn = sizeof help_text[i];
+        const char *arg = "X";
+        if (!strcmp(k, "global"))
+            continue;
+        if (!strcmp(k, "force-tol"))
+            snprintf(h, hn, "allowed |F_mean - F| (default 1 %% of F)"), arg = "N";
+        else if (!strcmp(k, "max-ripple"))
+            snprintf(h, hn, "(F_max - F_min) / F_mean, dimensionless (default %g)", d->max_ripple),
+                arg = "R";
+        else if (!strcmp(k, "margin"))
+            snprintf(h, hn, "in [0, 1): k <= (1 - M) k_c (default %g)", d->margin), arg = "M";
+        else if (!strcmp(k, "omega-range"))
+            snprintf(h, hn, "rad/s or rpm (default: the onset to 0.99 lift-off)"), arg = "LO:HI";
+        else if (!strcmp(k, "b-range"))
+            snprintf(h, hn, "N s/m (default %g:%g)", d->b_lo, d->b_hi), arg = "LO:HI";
+        else if (!strcmp(k, "thickness-range"))
+            snprintf(h, hn, "m or um, mm (default %g:%g)", d->t_lo, d->t_hi), arg = "LO:HI";
+        else if (!strcmp(k, "length-range"))
+            snprintf(h, hn, "m or mm (default %g:%g)", d->len_lo, d->len_hi), arg = "LO:HI";
+        else if (!strcmp(k, "width-range"))
+            snprintf(h, hn, "m or mm (default %g:%g); a single value V fixes a variable",
+                     d->width_lo, d->width_hi), arg = "LO:HI";
+        else if (!strcmp(k, "E"))
+            snprintf(h, hn, "Young's modulus (default %g, aluminium)", d->E_pa), arg = "PA";
+        else if (!strcmp(k, "yield"))
+            snprintf(h, hn, "yield strength (default %g)", d->yield_pa), arg = "PA";
+        else if (!strcmp(k, "safety"))
+            snprintf(h, hn, "required yield / stress (default %g)", d->safety), arg = "S";
+        else if (!strcmp(k, "max-deflection"))
+            snprintf(h, hn, "tip deflection over length (default %g)", d->max_deflection),
+                arg = "D";
+        else if (!strcmp(k, "minimize"))
+            snprintf(h, hn, "ripple (default), omega or stress"), arg = "OBJ";
+        else if (!strcmp(k, "starts"))
+            snprintf(h, hn, "local searches (default %d)", d->starts), arg = "N";
+        else
+            snprintf(h, hn, "see the README");
+        design_flags[n++] = (cli_flag){k, OPT_SETTING_FIRST + i, arg, setting_unit(k), h};
+    }
+    design_flags[n++] = (cli_flag){"global", OPT_GLOBAL, NULL, NULL,
+                                   "an ISRES search before the local ones"};
+    design_flags[n++] = (cli_flag){"threads", OPT_THREADS, "N", NULL,
+                                   "threads for the starts (default: all cores; same result)"};
+    design_flags[n] = (cli_flag){0};
+}
+
+static cli_command design_cmd = {
+    .name = "design",
+    .usage =
+        "Usage: vibroforce design --force F [OPTION]...\n"
+        "Choose damping b, an aluminium flexure (thickness t, length l, width B; its\n"
+        "stiffness k = E B t^3 / (4 l^3), eq 35) and the motor speed so that the\n"
+        "certified steady push has mean force F +- tol, and\n"
+        "  ripple <= max-ripple, k <= (1 - margin) k_c at that speed,\n"
+        "  6 F_max l / (B t^2) * safety <= yield, tip deflection <= max-deflection * l.\n"
+        "NLopt's COBYLA from several starts (ISRES first with --global).\n",
+    .flags = design_flags,
+    .params = VF_PARAM_PLATFORM,
+    .refused = (const cli_refusal[]){
+        {"k", "design chooses it, from the flexure (give --thickness-range, --length-range, "
+              "--width-range instead)"},
+        {"b", "design chooses it (give --b-range instead)"},
+        {"omega", "design chooses it (give --omega-range instead)"},
+        {0, 0}},
+    .params_file = 1,
+    .json = 1,
+};
+
+typedef struct {
+    vf_design_problem *p;
+    double force;
+    int tol_given;
+} design_args;
+
+/* a range flag: each end may carry a unit */
+static int set_range(vf_design_problem *p, const char *name, const char *arg, char *err, size_t n)
+{
+    const char *si = !strcmp(name, "omega-range") ? "rad/s" : !strcmp(name, "b-range") ? "N s/m"
+                                                                                       : "m";
+    char buf[200], lo_s[100];
+    const char *colon = strchr(arg, ':');
+    double lo, hi;
+    if (strlen(arg) >= sizeof lo_s || (colon && strchr(colon + 1, ':')))
+        return cli_design_set(p, name, arg, err, n);
+    if (!colon) {
+        if (cli_parse_double(arg, &lo, err, n) == 0)
+            return cli_design_set(p, name, arg, err, n);
+        if (cli_parse_quantity(arg, si, &lo, err, n) != 0)
+            return -1;
+        snprintf(buf, sizeof buf, "%.17g", lo);
+        return cli_design_set(p, name, buf, err, n);
+    }
+    memcpy(lo_s, arg, (size_t)(colon - arg));
+    lo_s[colon - arg] = '\0';
+    if (!lo_s[0] || !colon[1] ||
+        (cli_parse_double(lo_s, &lo, err, n) == 0 && cli_parse_double(colon + 1, &hi, err, n) == 0))
+        return cli_design_set(p, name, arg, err, n); /* plain numbers: its own messages */
+    if (cli_parse_quantity(lo_s, si, &lo, err, n) != 0 ||
+        cli_parse_quantity(colon + 1, si, &hi, err, n) != 0)
+        return -1;
+    snprintf(buf, sizeof buf, "%.17g:%.17g", lo, hi);
+    return cli_design_set(p, name, buf, err, n);
+}
+
+static int design_flag(void *user, int code, const char *arg, double v)
+{
+    design_args *a = user;
+    long n;
+    if (code == OPT_FORCE) {
+        if (!(v > 0.0)) {
+            cli_error("--force: must be > 0 N, got %s", arg);
+            return -1;
+        }
+        a->force = v;
+        return 0;
+    }
+    if (code == OPT_GLOBAL) {
+        a->p->global = 1;
+        return 0;
+    }
+    if (code == OPT_THREADS) {
+        if (cli_flag_long("threads", arg, 1, 4096, &n) != 0)
+            return -1;
+        a->p->threads = (int)n;
+        return 0;
+    }
+    const char *name = cli_design_keys[code - OPT_SETTING_FIRST];
+    char err[400], num[64];
+    int rc;
+    if (strstr(name, "-range"))
+        rc = set_range(a->p, name, arg, err, sizeof err);
+    else if (!isnan(v))
+        snprintf(num, sizeof num, "%.17g", v), rc = cli_design_set(a->p, name, num, err, sizeof err);
+    else
+        rc = cli_design_set(a->p, name, arg, err, sizeof err);
+    if (rc != 0) {
+        cli_error("--%s: %s", name, err);
+        return -1;
+    }
+    a->tol_given |= strcmp(name, "force-tol") == 0;
+    return 0;
+}
 
 int cmd_design(int argc, char **argv)
 {
-    static struct option opts[64];
-    int no = 0;
-    static const struct option shared[] = {
-        CLI_PLATFORM_OPTIONS,
-        {"k", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_k},
-        {"b", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_b},
-        {"omega", required_argument, 0, OPT_PARAM_FIRST + VF_PARAM_OMEGA},
-        {"json", no_argument, 0, OPT_JSON},
-        {"help", no_argument, 0, OPT_HELP},
-        {"force", required_argument, 0, OPT_FORCE},
-        {"global", no_argument, 0, OPT_GLOBAL},
-        {"threads", required_argument, 0, OPT_THREADS}};
-    for (size_t i = 0; i < sizeof shared / sizeof shared[0]; ++i)
-        opts[no++] = shared[i];
-    for (int i = 0; cli_design_keys[i]; ++i)
-        if (strcmp(cli_design_keys[i], "global") != 0)
-            opts[no++] = (struct option){cli_design_keys[i], required_argument, 0, OPT_SETTING_FIRST + i};
-    opts[no] = (struct option){0, 0, 0, 0};
-
     cli_params cp;
     cli_params_init(&cp);
     vf_design_problem p;
     vf_design_problem_default(&p);
+    build_flags(&p);
     const long nc = sysconf(_SC_NPROCESSORS_ONLN);
     p.threads = nc > 0 ? (int)nc : 1;
-    int json = 0, c, tol_given = 0;
-    double force = NAN;
-    long v;
-    while ((c = cli_getopt(argc, argv, opts, "design")) != -1) {
-        if (c == OPT_PARAM_FIRST + VF_PARAM_k || c == OPT_PARAM_FIRST + VF_PARAM_b ||
-            c == OPT_PARAM_FIRST + VF_PARAM_OMEGA) {
-            cli_error("--%s: design chooses it (give --%s-range instead)",
-                      vf_param_name((vf_param_field)(c - OPT_PARAM_FIRST)),
-                      c == OPT_PARAM_FIRST + VF_PARAM_k ? "thickness/length/width" :
-                      c == OPT_PARAM_FIRST + VF_PARAM_b ? "b" : "omega");
-            return EXIT_BAD_INPUT;
-        }
-        const int h = cli_common_option(&cp, c, optarg, &json, help);
-        if (h == CLI_EXIT_HELP)
-            return 0;
-        if (h == CLI_EXIT_BAD)
-            return EXIT_BAD_INPUT;
-        if (h == CLI_HANDLED)
-            continue;
-        if (c == OPT_FORCE) {
-            if (cli_flag_double("force", optarg, &force) != 0)
-                return EXIT_BAD_INPUT;
-            if (!(force > 0.0)) {
-                cli_error("--force: must be > 0 N, got %s", optarg);
-                return EXIT_BAD_INPUT;
-            }
-        } else if (c == OPT_GLOBAL) {
-            p.global = 1;
-        } else if (c == OPT_THREADS) {
-            if (cli_flag_long("threads", optarg, 1, 4096, &v) != 0)
-                return EXIT_BAD_INPUT;
-            p.threads = (int)v;
-        } else if (c >= OPT_SETTING_FIRST && c < OPT_GLOBAL) {
-            const char *name = cli_design_keys[c - OPT_SETTING_FIRST];
-            char err[400];
-            if (cli_design_set(&p, name, optarg, err, sizeof err) != 0) {
-                cli_error("--%s: %s", name, err);
-                return EXIT_BAD_INPUT;
-            }
-            tol_given |= strcmp(name, "force-tol") == 0;
-        } else {
-            return EXIT_BAD_INPUT;
-        }
-    }
-    if (cli_no_positionals(argc, argv, "design") != 0)
-        return EXIT_BAD_INPUT;
+    int json = 0;
+    design_args a = {&p, NAN, 0};
+    const int pr = cli_parse(&design_cmd, argc, argv, &cp, &json, design_flag, &a);
+    if (pr != CLI_PARSE_OK)
+        return pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    const double force = a.force;
+    const int tol_given = a.tol_given;
     if (isnan(force)) {
         cli_error("missing required flag --force");
         return EXIT_BAD_INPUT;
     }
-    const unsigned mask = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
-                          VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_FRICTION |
-                          VF_PARAM_BIT(VF_PARAM_g);
-    if (cli_params_finish(&cp, mask) != 0 || cli_require_friction(&cp) != 0)
+    if (cli_params_finish(&cp, VF_PARAM_PLATFORM) != 0 || cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
     p.params = cp.p;
     p.force_n = force;
@@ -163,7 +247,11 @@ int cmd_design(int argc, char **argv)
         cli_json_str(&j, "nlopt_result", r.nlopt_result_str);
         cli_json_int(&j, "evaluations", r.evaluations);
         cli_json_str(&j, "cycle_shape", r.state.cycle_shape);
-        cli_json_model(&j, &p.params);
+        vf_params used = p.params; /* the design's k, b and omega */
+        used.k_n_per_m = r.k_n_per_m;
+        used.b_n_s_per_m = r.b_n_s_per_m;
+        used.omega_rad_s = r.omega_rad_s;
+        cli_json_model(&j, &used);
         cli_json_end(&j);
     } else {
         printf("design for %.6g N +- %.3g N (minimize %s): %s%s%s\n", force, p.force_tol_n,
@@ -172,7 +260,8 @@ int cmd_design(int argc, char **argv)
                st == VF_OK ? "" : r.violated);
         printf("  manipulator     k = %.6g N/m (from the flexure), b = %.6g N s/m\n", r.k_n_per_m,
                r.b_n_s_per_m);
-        printf("  motor speed     omega = %.8g rad/s\n", r.omega_rad_s);
+        printf("  motor speed     omega = %.8g rad/s (%.6g rpm)\n", r.omega_rad_s,
+               cli_rpm(r.omega_rad_s));
         printf("  flexure         t = %.4g um, l = %.4g mm, B = %.4g mm (E = %.3g Pa)\n",
                1e6 * r.thickness_m, 1e3 * r.length_m, 1e3 * r.width_m, p.E_pa);
         printf("  steady push     %s: mean %.6g N, min / max %.6g / %.6g N, ripple %.4g %%, "

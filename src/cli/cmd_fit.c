@@ -20,42 +20,6 @@
 #include "out_file.h"
 #include "vibroforce/fit.h"
 
-static const char help[] =
-    "Usage: vibroforce fit --fit NAME[:LO:HI],... --data FILE [OPTION]...\n"
-    "       vibroforce fit --fit NAME,... --trace LOG --omega W [--k K --b B]... [OPTION]...\n"
-    "Calibrate the model to measured forces: the fitted parameters and every run's\n"
-    "cycle (eqs 22-27, or the conditions of its cycle shape) as one sparse\n"
-    "least-squares problem (Ceres, SPARSE_SCHUR on SuiteSparse), standard errors\n"
-    "and correlations from ceres::Covariance, and every run certified again at the\n"
-    "fitted parameters. Start values and the parameters not fitted come from\n"
-    "--params and the model flags.\n\n"
-    "      --fit LIST         parameters to fit, comma-separated, each NAME or\n"
-    "                         NAME:LO:HI: M, m, r, g, k, b, mu-static-forward,\n"
-    "                         mu-kinetic-forward, mu-static-backward,\n"
-    "                         mu-kinetic-backward, or a shorthand fitting one value\n"
-    "                         shared by the coefficients it names: mu (all),\n"
-    "                         mu-forward, mu-backward, mu-static, mu-kinetic.\n"
-    "                         k and b fitted are one manipulator for all runs\n"
-    "      --data FILE        CSV, one row per run (SI units): omega_rad_s, and\n"
-    "                         force_mean_n or k_c_n_per_m; optional k_n_per_m,\n"
-    "                         b_n_s_per_m, object_mass_kg, force_min_n,\n"
-    "                         force_max_n, force_mean_sd_n, force_min_sd_n,\n"
-    "                         force_max_sd_n, k_c_sd_n_per_m. An empty cell of an\n"
-    "                         optional column: not measured. Lines starting with #\n"
-    "                         are comments. Give an sd for every value or for none\n"
-    "                         (then the covariance is scaled by chi2 / dof)\n"
-    "      --trace FILE       a force log, CSV t_s,force_n: its steady part is cut\n"
-    "                         into cycles and reduced to one run; the --omega (required),\n"
-    "                         --k and --b after it are that run's (before any --trace,\n"
-    "                         --k and --b are the shared manipulator)\n"
-    "      --out FILE         write the fitted model as a params file (status ok only)\n"
-    "      --plot DIR         measured against predicted: DIR/fit_runs.csv and\n"
-    "                         DIR/fit_measured_vs_predicted.png, .svg (gnuplot)\n"
-    "      --threads N        Ceres threads (default 1)\n"
-    "      --max-iterations N Levenberg-Marquardt iterations (default 100)\n"
-    "      --max-condition X  identifiability limit on the condition index (1000)\n"
-    "      --linear-solver S  sparse_schur (default), sparse_normal_cholesky, dense_qr\n\n";
-
 enum {
     OPT_FIT = OPT_COMMAND_FIRST,
     OPT_DATA,
@@ -916,135 +880,178 @@ static void print_text(const vf_fit_result *res, const run_list *l, const vf_fit
 
 /* ---- the command --------------------------------------------------------------- */
 
+static const cli_command fit_cmd = {
+    .name = "fit",
+    .usage =
+        "Usage: vibroforce fit --fit NAME[:LO:HI],... --data FILE [OPTION]...\n"
+        "       vibroforce fit --fit NAME,... --trace LOG --omega W [--k K --b B]... [OPTION]...\n"
+        "Calibrate the model to measured forces: the fitted parameters and every run's\n"
+        "cycle (eqs 22-27, or the conditions of its cycle shape) as one sparse\n"
+        "least-squares problem (Ceres, SPARSE_SCHUR on SuiteSparse), standard errors\n"
+        "and correlations from ceres::Covariance, and every run certified again at the\n"
+        "fitted parameters. Start values and the parameters not fitted come from\n"
+        "--params and the model flags.\n",
+    .flags = (const cli_flag[]){
+        {"fit", OPT_FIT, "LIST", NULL,
+         "parameters to fit, comma-separated, each NAME or NAME:LO:HI: M, m, r, g, k, b, "
+         "mu-static-forward, mu-kinetic-forward, mu-static-backward, mu-kinetic-backward, or a "
+         "shorthand fitting one value shared by the coefficients it names: mu (all), "
+         "mu-forward, mu-backward, mu-static, mu-kinetic. k and b fitted are one manipulator "
+         "for all runs"},
+        {"data", OPT_DATA, "FILE", NULL,
+         "CSV, one row per run (SI units): omega_rad_s, and force_mean_n or k_c_n_per_m; "
+         "optional k_n_per_m, b_n_s_per_m, object_mass_kg, force_min_n, force_max_n, "
+         "force_mean_sd_n, force_min_sd_n, force_max_sd_n, k_c_sd_n_per_m. An empty cell of an "
+         "optional column: not measured. Lines starting with # are comments. Give an sd for "
+         "every value or for none (then the covariance is scaled by chi2 / dof)"},
+        {"trace", OPT_TRACE, "FILE", NULL,
+         "a force log, CSV t_s,force_n: its steady part is cut into cycles and reduced to one "
+         "run; the --omega (required), --k and --b after it are that run's (before any "
+         "--trace, --k and --b are the shared manipulator)"},
+        {"out", OPT_OUT, "FILE", NULL, "write the fitted model as a params file (status ok only)"},
+        {"plot", OPT_PLOT, "DIR", NULL,
+         "measured against predicted: DIR/fit_runs.csv and DIR/fit_measured_vs_predicted.png, "
+         ".svg (gnuplot)"},
+        {"threads", OPT_THREADS, "N", NULL, "Ceres threads (default 1)"},
+        {"max-iterations", OPT_MAXIT, "N", NULL, "Levenberg-Marquardt iterations (default 100)"},
+        {"max-condition", OPT_MAXCOND, "X", "", "identifiability limit on the condition index "
+                                                "(default 1000)"},
+        {"linear-solver", OPT_SOLVER, "S", NULL,
+         "sparse_schur (default), sparse_normal_cholesky, dense_qr"},
+        {0}},
+    .params = VF_PARAM_ALL,
+    .notes = (const cli_param_note[]){
+        {VF_PARAM_OMEGA, "a --trace log's speed, given after its --trace; a run table gives "
+                         "omega_rad_s per row"},
+        {VF_PARAM_NONE, NULL}},
+    .params_file = 1,
+    .json = 1,
+    .hook_params = 1,
+};
+
+typedef struct {
+    vf_fit_options *fo;
+    vf_fit_param *q;
+    int np;
+    const char *out_path, *plot_dir;
+    const char *data[16];
+    int ndata;
+    trace_spec traces[64];
+    int ntr;
+} fit_args;
+
+static int fit_flag(void *user, int code, const char *arg, double v)
+{
+    fit_args *A = user;
+    long n;
+    if (code >= CLI_CODE_PARAM) {
+        const vf_param_field f = (vf_param_field)(code - CLI_CODE_PARAM);
+        const int tr_flag = f == VF_PARAM_OMEGA || f == VF_PARAM_k || f == VF_PARAM_b;
+        if (tr_flag && A->ntr > 0) {
+            /* a trace group's own speed and manipulator */
+            trace_spec *t = &A->traces[A->ntr - 1];
+            double *dst = f == VF_PARAM_OMEGA ? &t->omega : f == VF_PARAM_k ? &t->k : &t->b;
+            const char *flag = vf_param_name(f);
+            if (!isnan(*dst)) {
+                cli_error("--%s given twice for --trace %s", flag, t->path);
+                return -1;
+            }
+            if (!(v > 0.0) && !(f == VF_PARAM_b && v == 0.0)) {
+                cli_error("--%s: must be > 0 (for --trace %s), got %s", flag, t->path, arg);
+                return -1;
+            }
+            *dst = v;
+            return 0;
+        }
+        if (f == VF_PARAM_OMEGA) {
+            cli_error("fit: --omega gives a trace's motor speed and goes after its --trace; a "
+                      "run table gives omega_rad_s per run");
+            return -1;
+        }
+        return 1; /* a model parameter: recorded as usual */
+    }
+    switch (code) {
+    case OPT_FIT:
+        return parse_fit(arg, A->q, &A->np);
+    case OPT_DATA:
+        if (A->ndata == 16) {
+            cli_error("--data: at most 16 files");
+            return -1;
+        }
+        A->data[A->ndata++] = arg;
+        return 0;
+    case OPT_TRACE:
+        if (A->ntr == 64) {
+            cli_error("--trace: at most 64 logs");
+            return -1;
+        }
+        A->traces[A->ntr++] = (trace_spec){arg, NAN, NAN, NAN};
+        return 0;
+    case OPT_OUT:
+        A->out_path = arg;
+        return 0;
+    case OPT_PLOT:
+        A->plot_dir = arg;
+        return 0;
+    case OPT_THREADS:
+        if (cli_flag_long("threads", arg, 1, 256, &n) != 0)
+            return -1;
+        A->fo->threads = (int)n;
+        return 0;
+    case OPT_MAXIT:
+        if (cli_flag_long("max-iterations", arg, 1, 100000, &n) != 0)
+            return -1;
+        A->fo->max_iterations = (int)n;
+        return 0;
+    case OPT_MAXCOND:
+        if (!(v > 1.0)) {
+            cli_error("--max-condition: must be > 1, got %s", arg);
+            return -1;
+        }
+        A->fo->max_condition = v;
+        return 0;
+    case OPT_SOLVER:
+        if (strcmp(arg, "sparse_schur") == 0)
+            A->fo->linear_solver = VF_FIT_SPARSE_SCHUR;
+        else if (strcmp(arg, "sparse_normal_cholesky") == 0)
+            A->fo->linear_solver = VF_FIT_SPARSE_NORMAL_CHOLESKY;
+        else if (strcmp(arg, "dense_qr") == 0)
+            A->fo->linear_solver = VF_FIT_DENSE_QR;
+        else {
+            cli_error("--linear-solver: '%s' is not sparse_schur, sparse_normal_cholesky or "
+                      "dense_qr",
+                      arg);
+            return -1;
+        }
+        return 0;
+    default:
+        return -1;
+    }
+}
+
 int cmd_fit(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        CLI_PARAM_OPTIONS,
-        {"fit", required_argument, 0, OPT_FIT},
-        {"data", required_argument, 0, OPT_DATA},
-        {"trace", required_argument, 0, OPT_TRACE},
-        {"out", required_argument, 0, OPT_OUT},
-        {"plot", required_argument, 0, OPT_PLOT},
-        {"threads", required_argument, 0, OPT_THREADS},
-        {"max-iterations", required_argument, 0, OPT_MAXIT},
-        {"max-condition", required_argument, 0, OPT_MAXCOND},
-        {"linear-solver", required_argument, 0, OPT_SOLVER},
-        {0, 0, 0, 0}};
     cli_params cp;
     cli_params_init(&cp);
     vf_fit_options fo;
     vf_fit_options_default(&fo);
     vf_fit_param q[VF_FIT_MAX_PARAMS];
-    int np = 0, json = 0, c, rc = EXIT_BAD_INPUT;
-    const char *out_path = NULL, *plot_dir = NULL;
-    const char *data[16];
-    int ndata = 0;
-    trace_spec traces[64];
-    int ntr = 0;
+    int json = 0, rc = EXIT_BAD_INPUT;
     run_list l = {0};
     vf_fit_run_result *rr = NULL;
-    while ((c = cli_getopt(argc, argv, opts, "fit")) != -1) {
-        const int tr_flag = c == OPT_PARAM_FIRST + VF_PARAM_OMEGA ||
-                            c == OPT_PARAM_FIRST + VF_PARAM_k || c == OPT_PARAM_FIRST + VF_PARAM_b;
-        if (tr_flag && ntr > 0) {
-            /* a trace group's own speed and manipulator */
-            trace_spec *t = &traces[ntr - 1];
-            double *dst = c == OPT_PARAM_FIRST + VF_PARAM_OMEGA ? &t->omega
-                          : c == OPT_PARAM_FIRST + VF_PARAM_k   ? &t->k
-                                                                : &t->b;
-            const char *flag = c == OPT_PARAM_FIRST + VF_PARAM_OMEGA ? "omega"
-                               : c == OPT_PARAM_FIRST + VF_PARAM_k   ? "k"
-                                                                     : "b";
-            if (!isnan(*dst)) {
-                cli_error("--%s given twice for --trace %s", flag, t->path);
-                goto done;
-            }
-            if (cli_flag_double(flag, optarg, dst) != 0)
-                goto done;
-            if (!(*dst > 0.0) && !(c == OPT_PARAM_FIRST + VF_PARAM_b && *dst == 0.0)) {
-                cli_error("--%s: must be > 0 (for --trace %s), got %s", flag, t->path, optarg);
-                goto done;
-            }
-            continue;
-        }
-        if (c == OPT_PARAM_FIRST + VF_PARAM_OMEGA) {
-            cli_error("fit: --omega gives a trace's motor speed and goes after its --trace; a "
-                      "run table gives omega_rad_s per run");
-            goto done;
-        }
-        const int h = cli_common_option(&cp, c, optarg, &json, help);
-        if (h == CLI_EXIT_HELP) {
-            rc = 0;
-            goto done;
-        }
-        if (h == CLI_EXIT_BAD)
-            goto done;
-        if (h == CLI_HANDLED)
-            continue;
-        long v;
-        switch (c) {
-        case OPT_FIT:
-            if (parse_fit(optarg, q, &np) != 0)
-                goto done;
-            break;
-        case OPT_DATA:
-            if (ndata == 16) {
-                cli_error("--data: at most 16 files");
-                goto done;
-            }
-            data[ndata++] = optarg;
-            break;
-        case OPT_TRACE:
-            if (ntr == 64) {
-                cli_error("--trace: at most 64 logs");
-                goto done;
-            }
-            traces[ntr++] = (trace_spec){optarg, NAN, NAN, NAN};
-            break;
-        case OPT_OUT:
-            out_path = optarg;
-            break;
-        case OPT_PLOT:
-            plot_dir = optarg;
-            break;
-        case OPT_THREADS:
-            if (cli_flag_long("threads", optarg, 1, 256, &v) != 0)
-                goto done;
-            fo.threads = (int)v;
-            break;
-        case OPT_MAXIT:
-            if (cli_flag_long("max-iterations", optarg, 1, 100000, &v) != 0)
-                goto done;
-            fo.max_iterations = (int)v;
-            break;
-        case OPT_MAXCOND:
-            if (cli_flag_double("max-condition", optarg, &fo.max_condition) != 0)
-                goto done;
-            if (!(fo.max_condition > 1.0)) {
-                cli_error("--max-condition: must be > 1, got %s", optarg);
-                goto done;
-            }
-            break;
-        case OPT_SOLVER:
-            if (strcmp(optarg, "sparse_schur") == 0)
-                fo.linear_solver = VF_FIT_SPARSE_SCHUR;
-            else if (strcmp(optarg, "sparse_normal_cholesky") == 0)
-                fo.linear_solver = VF_FIT_SPARSE_NORMAL_CHOLESKY;
-            else if (strcmp(optarg, "dense_qr") == 0)
-                fo.linear_solver = VF_FIT_DENSE_QR;
-            else {
-                cli_error("--linear-solver: '%s' is not sparse_schur, sparse_normal_cholesky or "
-                          "dense_qr",
-                          optarg);
-                goto done;
-            }
-            break;
-        default:
-            goto done;
-        }
-    }
-    if (cli_no_positionals(argc, argv, "fit") != 0)
+    static fit_args A;
+    memset(&A, 0, sizeof A);
+    A.fo = &fo;
+    A.q = q;
+    const int pr = cli_parse(&fit_cmd, argc, argv, &cp, &json, fit_flag, &A);
+    if (pr != CLI_PARSE_OK) {
+        rc = pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
         goto done;
+    }
+    const int np = A.np, ndata = A.ndata, ntr = A.ntr;
+    const char *out_path = A.out_path, *plot_dir = A.plot_dir;
+    const char *const *data = A.data;
+    const trace_spec *traces = A.traces;
     if (!np) {
         cli_error("fit: --fit NAME,... is required (which parameters to fit)");
         goto done;

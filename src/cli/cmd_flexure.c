@@ -9,61 +9,62 @@
 #include "cli.h"
 #include "vibroforce/flexure.h"
 
-static const char help[] =
-    "Usage: vibroforce flexure --E PA --length M --thickness M --width M [OPTION]...\n"
-    "   or: vibroforce flexure --k N_PER_M and three of --E --length --thickness --width\n"
-    "Stiffness of the cantilever sheet that carries the needle, eq 35:\n"
-    "k = E B t^3 / (4 l^3). With --k and one of the four left out, solves for it.\n\n"
-    "      --E PA             Young's modulus (aluminium: 70e9)\n"
-    "      --length M         free length l\n"
-    "      --thickness M      thickness t\n"
-    "      --width M          width B (the paper's b; not the damping)\n"
-    "      --k N_PER_M        target stiffness\n"
-    "      --force-max N      largest working force P: adds the tip stress 6 P l / (B t^2)\n"
-    "      --yield PA         yield strength: adds the safety factor yield / stress\n"
-    "      --json             print the result as one JSON object\n"
-    "      --help             show this help\n";
-
 enum { OPT_E = OPT_COMMAND_FIRST, OPT_LEN, OPT_THICK, OPT_WIDTH, OPT_K, OPT_PMAX, OPT_YIELD };
+
+static const cli_command flexure_cmd = {
+    .name = "flexure",
+    .usage =
+        "Usage: vibroforce flexure --E PA --length M --thickness M --width M [OPTION]...\n"
+        "   or: vibroforce flexure --k N_PER_M and three of --E --length --thickness --width\n"
+        "Stiffness of the cantilever sheet that carries the needle, eq 35:\n"
+        "k = E B t^3 / (4 l^3). With --k and one of the four left out, solves for it.\n"
+        "Numbers are SI; a value may carry a unit: 70GPa, 15mm, 130um, 300mN.\n",
+    .flags = (const cli_flag[]){
+        {"E", OPT_E, "PA", "Pa", "Young's modulus (aluminium: 70e9)"},
+        {"length", OPT_LEN, "M", "m", "free length l"},
+        {"thickness", OPT_THICK, "M", "m", "thickness t"},
+        {"width", OPT_WIDTH, "M", "m", "width B (the paper's b; not the damping)"},
+        {"k", OPT_K, "N_PER_M", "N/m", "target stiffness"},
+        {"force-max", OPT_PMAX, "N", "N",
+         "largest working force P: adds the tip stress 6 P l / (B t^2) and deflection P / k"},
+        {"yield", OPT_YIELD, "PA", "Pa", "yield strength: adds the safety factor yield / stress"},
+        {0}},
+    .json = 1,
+};
+
+static const char *const names[] = {"E", "length", "thickness", "width", "k", "force-max", "yield"};
+
+typedef struct {
+    double v[7];
+    int set[7];
+} flex_args;
+
+static int flex_flag(void *user, int code, const char *arg, double v)
+{
+    flex_args *a = user;
+    const int i = code - OPT_E;
+    if (i < 0 || i > 6)
+        return -1;
+    if (!(v > 0.0)) {
+        cli_error("--%s: must be > 0, got %s", names[i], arg);
+        return -1;
+    }
+    a->v[i] = v;
+    a->set[i] = 1;
+    return 0;
+}
 
 int cmd_flexure(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"E", required_argument, 0, OPT_E},
-        {"length", required_argument, 0, OPT_LEN},
-        {"thickness", required_argument, 0, OPT_THICK},
-        {"width", required_argument, 0, OPT_WIDTH},
-        {"k", required_argument, 0, OPT_K},
-        {"force-max", required_argument, 0, OPT_PMAX},
-        {"yield", required_argument, 0, OPT_YIELD},
-        {"json", no_argument, 0, OPT_JSON},
-        {"help", no_argument, 0, OPT_HELP},
-        {0, 0, 0, 0}};
-    static const char *const names[] = {"E", "length", "thickness", "width", "k", "force-max", "yield"};
-    double v[7];
-    int set[7] = {0}, json = 0, c;
-    while ((c = cli_getopt(argc, argv, opts, "flexure")) != -1) {
-        if (c == OPT_HELP) {
-            fputs(help, stdout);
-            return 0;
-        }
-        if (c == OPT_JSON) {
-            json = 1;
-            continue;
-        }
-        if (c < OPT_E || c > OPT_YIELD)
-            return EXIT_BAD_INPUT;
-        const int i = c - OPT_E;
-        if (cli_flag_double(names[i], optarg, &v[i]) != 0)
-            return EXIT_BAD_INPUT;
-        if (!(v[i] > 0.0)) {
-            cli_error("--%s: must be > 0, got %s", names[i], optarg);
-            return EXIT_BAD_INPUT;
-        }
-        set[i] = 1;
-    }
-    if (cli_no_positionals(argc, argv, "flexure") != 0)
-        return EXIT_BAD_INPUT;
+    cli_params cp;
+    cli_params_init(&cp);
+    flex_args a = {{0}, {0}};
+    int json = 0;
+    const int r = cli_parse(&flexure_cmd, argc, argv, &cp, &json, flex_flag, &a);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    const double *v = a.v;
+    const int *set = a.set;
     int missing = 0, which = -1;
     char list[128] = "";
     for (int i = 0; i < 4; ++i)
@@ -113,21 +114,21 @@ int cmd_flexure(int argc, char **argv)
                   given);
         return EXIT_BAD_INPUT;
     }
-    const double stress = set[5] ? vf_flexure_tip_stress_pa(&f, v[5]) : NAN;
-    const double deflection = set[5] ? v[5] / f.k_n_per_m : NAN;
-    const double safety = set[6] ? v[6] / stress : NAN;
-    if (set[5] && !(isfinite(stress) && stress >= DBL_MIN && isfinite(deflection) &&
-                    deflection >= DBL_MIN && (!set[6] || (isfinite(safety) && safety >= DBL_MIN)))) {
+    vf_flexure_load load = {NAN, NAN, NAN, NAN};
+    if (set[5] && vf_flexure_load_at(&f, v[5], set[6] ? v[6] : NAN, &load) != VF_OK) {
         cli_error("flexure: the tip stress 6 P l / (B t^2), deflection P / k or safety factor "
                   "is beyond the range of doubles with %s%s%g (l = %g m, t = %g m, B = %g m, "
                   "k = %g N/m)", given, set[6] ? " --yield " : "", set[6] ? v[6] : 0.0,
                   f.length_m, f.thickness_m, f.width_m, f.k_n_per_m);
         return EXIT_BAD_INPUT;
     }
+    const double stress = load.stress_pa, deflection = load.deflection_m,
+                 safety = load.safety_factor;
     if (json) {
         cli_json j;
         cli_json_begin(&j, stdout);
         cli_json_str(&j, "status", "ok");
+        cli_json_str(&j, "version", VF_VERSION);
         cli_json_str(&j, "solved_for", solved[u]);
         cli_json_num(&j, "k_n_per_m", f.k_n_per_m);
         cli_json_num(&j, "E_pa", f.E_pa);
@@ -144,11 +145,13 @@ int cmd_flexure(int argc, char **argv)
         cli_json_end(&j);
     } else {
         printf("k = E B t^3 / (4 l^3) = %.9g N/m   (solved for %s)\n", f.k_n_per_m, solved[u]);
-        printf("  E = %.6g Pa, l = %.6g m, t = %.6g m, B = %.6g m\n", f.E_pa, f.length_m,
-               f.thickness_m, f.width_m);
+        printf("  E = %.6g Pa, l = %.6g m = %.4g mm, t = %.6g m = %.4g um, B = %.6g m = %.4g mm\n",
+               f.E_pa, f.length_m, 1e3 * f.length_m, f.thickness_m, 1e6 * f.thickness_m,
+               f.width_m, 1e3 * f.width_m);
         if (set[5])
-            printf("  at P = %g N: tip deflection %.4g m, stress 6 P l / (B t^2) = %.6g Pa\n",
-                   v[5], deflection, stress);
+            printf("  at P = %g N: tip deflection %.4g m = %.4g mm, stress 6 P l / (B t^2) = %.6g "
+                   "Pa\n",
+                   v[5], deflection, 1e3 * deflection, stress);
         if (set[6])
             printf("  safety factor yield / stress = %.4g%s\n", safety,
                    safety < 1.0 ? "  (YIELDS: the sheet would deform plastically)" : "");

@@ -9,13 +9,23 @@
 #include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
 
-static const char help[] =
+static const cli_command locomotion_cmd = {
+    .name = "locomotion",
+    .usage =
     "Usage: vibroforce locomotion --omega W [OPTION]...\n"
     "The free platform (no object in reach) at motor speed W: the periodic motion\n"
     "the event-driven simulator settles into, its drift per cycle and the robot's\n"
     "speed. With the paper's single coefficient it drifts only above the onset;\n"
     "with direction-dependent or static > kinetic friction it can walk at lower\n"
-    "speeds, and backwards. --object-mass carries an object along (eq 5).\n\n";
+    "speeds, and backwards. --object-mass carries an object along (eq 5).\n",
+    .params = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OMEGA) |
+              VF_PARAM_BIT(VF_PARAM_OBJECT_MASS) | VF_PARAM_OBJECT_FRICTION,
+    .required = VF_PARAM_BIT(VF_PARAM_OMEGA),
+    .notes = (const cli_param_note[]){{VF_PARAM_OBJECT_MASS, "default 0 kg: carrying nothing"},
+                                      {VF_PARAM_NONE, NULL}},
+    .params_file = 1,
+    .json = 1,
+};
 
 static const char *mode_name(int m)
 {
@@ -24,25 +34,17 @@ static const char *mode_name(int m)
 
 int cmd_locomotion(int argc, char **argv)
 {
-    static const struct option opts[] = {CLI_PARAM_OPTIONS, {0, 0, 0, 0}};
     cli_params cp;
     cli_params_init(&cp);
-    int json = 0, c;
-    while ((c = cli_getopt(argc, argv, opts, "locomotion")) != -1) {
-        const int h = cli_common_option(&cp, c, optarg, &json, help);
-        if (h == CLI_EXIT_HELP)
-            return 0;
-        if (h != CLI_HANDLED)
-            return EXIT_BAD_INPUT;
-    }
-    if (cli_no_positionals(argc, argv, "locomotion") != 0)
+    cp.p.object_mass_kg = 0.0; /* carrying nothing unless told */
+    int json = 0;
+    const int r = cli_parse(&locomotion_cmd, argc, argv, &cp, &json, NULL, NULL);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    if (cli_params_finish(&cp, locomotion_cmd.params) != 0 ||
+        cli_params_require(&cp, locomotion_cmd.required) != 0)
         return EXIT_BAD_INPUT;
-    const unsigned mask = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OMEGA) |
-                          VF_PARAM_BIT(VF_PARAM_OBJECT_MASS) | VF_PARAM_OBJECT_FRICTION;
-    if (cli_params_finish(&cp, mask) != 0 ||
-        cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0)
-        return EXIT_BAD_INPUT;
-    const double MO = cp.set[VF_PARAM_OBJECT_MASS] ? cp.p.object_mass_kg : 0.0;
+    const double MO = cp.p.object_mass_kg;
     vf_locomotion l;
     const vf_status st = vf_locomotion_compute(&cp.p, MO, &l);
     const char *dir = st != VF_OK ? "" : l.direction > 0 ? "forward"

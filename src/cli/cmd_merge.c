@@ -21,12 +21,15 @@
 #include "out_file.h"
 #include "sweep_file.h"
 
-static const char help[] =
-    "Usage: vibroforce merge OUT.csv PART.csv...\n"
-    "Join the parts of a sharded study (vibroforce sweep --shard I/N) into OUT,\n"
-    "the same bytes a single run writes. Refuses parts of different studies,\n"
-    "gaps, overlaps, and parts whose rows do not match their checksum. OUT may\n"
-    "be - (stdout); it must not be one of the parts.\n";
+static const cli_command merge_cmd = {
+    .name = "merge",
+    .usage = "Usage: vibroforce merge OUT.csv PART.csv...\n"
+             "Join the parts of a sharded study (vibroforce sweep --shard I/N) into OUT,\n"
+             "the same bytes a single run writes. Refuses parts of different studies,\n"
+             "gaps, overlaps, and parts whose rows do not match their checksum. OUT may\n"
+             "be - (stdout); it must not be one of the parts.\n",
+    .positionals = 1,
+};
 
 typedef struct {
     const char *path;
@@ -132,10 +135,14 @@ read_error:
 
 int cmd_merge(int argc, char **argv)
 {
-    if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-        fputs(help, stdout);
-        return 0;
-    }
+    cli_params cp;
+    cli_params_init(&cp);
+    int json = 0;
+    const int pr = cli_parse(&merge_cmd, argc, argv, &cp, &json, NULL, NULL);
+    if (pr != CLI_PARSE_OK)
+        return pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    argv += optind - 1;
+    argc -= optind - 1;
     if (argc < 3) {
         cli_error("merge: usage: vibroforce merge OUT.csv PART.csv...");
         return EXIT_BAD_INPUT;

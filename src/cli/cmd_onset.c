@@ -3,50 +3,97 @@
  * section 2) and the lift-off speed. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "cli.h"
 #include "vibroforce/onset.h"
 
-static const char help[] =
-    "Usage: vibroforce onset [OPTION]...\n"
-    "Speeds at which things start, for the platform carrying an object of mass\n"
-    "--object-mass (default 0 here: the platform alone):\n"
-    "  omega_c_min    eq 7: the drive first overcomes static friction (forward;\n"
-    "                 with direction-dependent friction also backward)\n"
-    "  omega_onset    forward net locomotion begins. With one coefficient the free\n"
-    "                 platform's forward slip ends on the threshold of reverse slip\n"
-    "                 there, so the two merge; below it the net displacement per\n"
-    "                 cycle is zero. With any other friction law net locomotion\n"
-    "                 begins at the first breakaway, forward or backward; the\n"
-    "                 forward onset is then a breakaway speed or, where it has no\n"
-    "                 closed form, the lowest speed at which the free platform's\n"
-    "                 periodic motion drifts forward\n"
-    "  omega_liftoff  A = W: above it the platform hops\n\n";
+static const cli_command onset_cmd = {
+    .name = "onset",
+    .usage =
+        "Usage: vibroforce onset [OPTION]...\n"
+        "Speeds at which things start, for the platform carrying an object of mass\n"
+        "--object-mass (default 0 here: the platform alone):\n"
+        "  omega_c_min    eq 7: the drive first overcomes static friction (forward;\n"
+        "                 with direction-dependent friction also backward)\n"
+        "  omega_onset    forward net locomotion begins. With one coefficient the free\n"
+        "                 platform's forward slip ends on the threshold of reverse slip\n"
+        "                 there, so the two merge; below it the net displacement per\n"
+        "                 cycle is zero. With any other friction law net locomotion\n"
+        "                 begins at the first breakaway, forward or backward; the\n"
+        "                 forward onset is then a breakaway speed or, where it has no\n"
+        "                 closed form, the lowest speed at which the free platform's\n"
+        "                 periodic motion drifts forward\n"
+        "  omega_liftoff  A = W: above it the platform hops\n",
+    .params = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OBJECT_MASS) | VF_PARAM_OBJECT_FRICTION,
+    .params_file = 1,
+    .json = 1,
+};
+
+static const cli_command statuses_cmd = {
+    .name = "statuses",
+    .usage = "Usage: vibroforce statuses [--json]\n"
+             "Every status token vibroforce prints (text, JSON, CSV status columns), its\n"
+             "meaning and the exit code a command gives for it. ok is the only one whose\n"
+             "numbers are a result.\n",
+    .json = 1,
+};
+
+int cmd_statuses(int argc, char **argv)
+{
+    cli_params cp;
+    cli_params_init(&cp);
+    int json = 0;
+    const int r = cli_parse(&statuses_cmd, argc, argv, &cp, &json, NULL, NULL);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    cli_json j;
+    if (json) {
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", "ok");
+        cli_json_str(&j, "version", VF_VERSION);
+        cli_json_key(&j, "statuses");
+        fputc('[', stdout);
+    }
+    int n = 0;
+    /* every code of status.h: 0 and the negative failures */
+    for (int code = 0; code >= -99; --code) {
+        const vf_status s = (vf_status)code;
+        if (strcmp(vf_status_str(s), "unknown_status") == 0)
+            continue;
+        if (json) {
+            cli_json e;
+            if (n)
+                fputs(", ", stdout);
+            cli_json_begin(&e, stdout);
+            cli_json_str(&e, "token", vf_status_str(s));
+            cli_json_int(&e, "exit_code", cli_exit_for(s));
+            cli_json_str(&e, "meaning", vf_status_message(s));
+            fputc('}', stdout);
+        } else {
+            printf("%-20s %d  %s\n", vf_status_str(s), cli_exit_for(s), vf_status_message(s));
+        }
+        ++n;
+    }
+    if (json) {
+        fputc(']', stdout);
+        cli_json_end(&j);
+    }
+    return 0;
+}
 
 int cmd_onset(int argc, char **argv)
 {
-    static const struct option opts[] = {CLI_PARAM_OPTIONS, {0, 0, 0, 0}};
     cli_params cp;
     cli_params_init(&cp);
-    int json = 0, c;
-    while ((c = cli_getopt(argc, argv, opts, "onset")) != -1) {
-        const int h = cli_common_option(&cp, c, optarg, &json, help);
-        if (h == CLI_EXIT_HELP)
-            return 0;
-        if (h != CLI_HANDLED)
-            return EXIT_BAD_INPUT;
-    }
-    if (cli_no_positionals(argc, argv, "onset") != 0)
+    cp.p.object_mass_kg = 0.0; /* the platform alone unless told */
+    int json = 0;
+    const int r = cli_parse(&onset_cmd, argc, argv, &cp, &json, NULL, NULL);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    if (cli_params_finish(&cp, onset_cmd.params) != 0 || cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
-    const unsigned mask = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OBJECT_MASS) |
-                          VF_PARAM_OBJECT_FRICTION;
-    if (cli_params_finish(&cp, mask) != 0)
-        return EXIT_BAD_INPUT;
-    if (!(cp.p.mu_static_forward > 0.0) && !(cp.p.mu_static_backward > 0.0)) {
-        cli_error("%s: must be > 0 for a stick-slip onset, got 0", cp.origin[VF_PARAM_MU_SF]);
-        return EXIT_BAD_INPUT;
-    }
-    const double MO = cp.set[VF_PARAM_OBJECT_MASS] ? cp.p.object_mass_kg : 0.0;
+    const double MO = cp.p.object_mass_kg;
     vf_onset on;
     const vf_status s = vf_onset_compute(&cp.p, MO, &on);
     if (s != VF_OK && s != VF_ERR_NO_LOCOMOTION) {
@@ -79,16 +126,17 @@ int cmd_onset(int argc, char **argv)
         cli_json_end(&j);
     } else if (single) {
         printf("object mass      M_O = %.6g kg\n", MO);
-        printf("omega_c_min      %.10g rad/s   (eq 7, at theta = %.6f rad)\n",
-               on.omega_c_min_rad_s, on.theta_c_min_rad);
+        printf("omega_c_min      %.10g rad/s   (%.6g rpm; eq 7, at theta = %.6f rad)\n",
+               on.omega_c_min_rad_s, cli_rpm(on.omega_c_min_rad_s), on.theta_c_min_rad);
         if (s == VF_OK)
-            printf("omega_onset      %.10g rad/s   (net locomotion begins; A/W_eff = %.10f,\n"
+            printf("omega_onset      %.10g rad/s   (%.6g rpm; net locomotion begins; A/W_eff = %.10f,\n"
                    "                 forward slip %.6f -> %.6f rad, reverse slip follows at once)\n",
-                   on.omega_onset_rad_s, on.drive_ratio_onset, on.theta_slip_start_rad,
+                   on.omega_onset_rad_s, cli_rpm(on.omega_onset_rad_s), on.drive_ratio_onset, on.theta_slip_start_rad,
                    on.theta_slip_end_rad);
         else
             printf("omega_onset      none below lift-off: %s\n", vf_status_message(s));
-        printf("omega_liftoff    %.10g rad/s   (A = W)\n", on.omega_liftoff_rad_s);
+        printf("omega_liftoff    %.10g rad/s   (%.6g rpm; A = W)\n", on.omega_liftoff_rad_s,
+               cli_rpm(on.omega_liftoff_rad_s));
     } else {
         printf("object mass      M_O = %.6g kg\n", MO);
         printf("omega_c_min      %.10g rad/s   (eq 7 forward, mu_static_forward = %g, at theta = "
@@ -114,7 +162,8 @@ int cmd_onset(int argc, char **argv)
                    on.omega_onset_rad_s);
         else
             printf("omega_onset      none below lift-off: %s\n", vf_status_message(s));
-        printf("omega_liftoff    %.10g rad/s   (A = W)\n", on.omega_liftoff_rad_s);
+        printf("omega_liftoff    %.10g rad/s   (%.6g rpm; A = W)\n", on.omega_liftoff_rad_s,
+               cli_rpm(on.omega_liftoff_rad_s));
     }
     return cli_exit_for(s);
 }

@@ -11,23 +11,96 @@
 #include "out_file.h"
 #include "vibroforce/sim.h"
 
-static const char help[] =
-    "Usage: vibroforce simulate [OPTION]...\n"
-    "Simulate the platform pushing through the manipulator, event by event:\n"
-    "Coulomb stick-slip, contact that opens and closes and never pulls. Starts at\n"
-    "rest at theta = 0 with the tip --gap metres from the object.\n\n"
-    "      --target T            wall (default), object (free, mass --object-mass)\n"
-    "                            or none (free platform)\n"
-    "      --gap G               clearance at t = 0, m (default 0: touching, undeformed)\n"
-    "      --cycles N            actuation cycles to simulate (default 2000)\n"
-    "      --tail-cycles N       summary over the last N cycles (default 10)\n"
-    "      --samples-per-cycle N uniform trace rows per cycle (default 64; 0: events only)\n"
-    "      --out FILE.csv        write the trace (t_s, theta_rad, x_platform_m, ...);\n"
-    "                            without it no trace is written; - for stdout (the\n"
-    "                            summary then goes to stderr)\n"
-    "      --trace-cycles N      write only the rows of the last N cycles\n\n";
-
 enum { OPT_TARGET = OPT_COMMAND_FIRST, OPT_GAP, OPT_CYCLES, OPT_TAIL, OPT_SPC, OPT_OUT, OPT_TRACE_CYCLES };
+
+static const cli_command simulate_cmd = {
+    .name = "simulate",
+    .usage =
+        "Usage: vibroforce simulate [OPTION]...\n"
+        "Simulate the platform pushing through the manipulator, event by event:\n"
+        "Coulomb stick-slip, contact that opens and closes and never pulls. Starts at\n"
+        "rest at theta = 0 with the tip --gap metres from the object. Prints the\n"
+        "force over the last --tail-cycles cycles and the peak force of the whole run.\n",
+    .flags = (const cli_flag[]){
+        {"target", OPT_TARGET, "T", NULL,
+         "wall (default), object (free, mass --object-mass) or none (free platform)"},
+        {"gap", OPT_GAP, "G", "m", "clearance at t = 0, m (default 0: touching, undeformed)"},
+        {"cycles", OPT_CYCLES, "N", NULL, "actuation cycles to simulate (default 2000)"},
+        {"tail-cycles", OPT_TAIL, "N", NULL,
+         "summary over the last N cycles (default 10, or --cycles if fewer)"},
+        {"samples-per-cycle", OPT_SPC, "N", NULL, "uniform trace rows per cycle (default 64; 0: "
+                                                  "events only)"},
+        {"out", OPT_OUT, "FILE.csv", NULL,
+         "write the trace (t_s, theta_rad, x_platform_m, ...); without it no trace is "
+         "written; - for stdout (the summary then goes to stderr)"},
+        {"trace-cycles", OPT_TRACE_CYCLES, "N", NULL, "write only the rows of the last N cycles"},
+        {0}},
+    .params = VF_PARAM_ALL,
+    .params_file = 1,
+    .json = 1,
+};
+
+typedef struct {
+    vf_sim_options o;
+    const char *out_path;
+    long trace_cycles;
+    int tail_given;
+} sim_args;
+
+static const char *target_name(vf_target t)
+{
+    return t == VF_TARGET_WALL ? "wall" : (t == VF_TARGET_OBJECT ? "object" : "none");
+}
+
+static int sim_flag(void *user, int code, const char *arg, double v)
+{
+    sim_args *a = user;
+    long n;
+    switch (code) {
+    case OPT_TARGET:
+        if (strcmp(arg, "wall") == 0)
+            a->o.target = VF_TARGET_WALL;
+        else if (strcmp(arg, "object") == 0)
+            a->o.target = VF_TARGET_OBJECT;
+        else if (strcmp(arg, "none") == 0)
+            a->o.target = VF_TARGET_NONE;
+        else {
+            cli_error("--target: '%s' is not one of wall, object, none", arg);
+            return -1;
+        }
+        return 0;
+    case OPT_GAP:
+        if (v < 0.0) {
+            cli_error("--gap: must be >= 0 m, got %s", arg);
+            return -1;
+        }
+        a->o.gap_m = v;
+        return 0;
+    case OPT_CYCLES:
+        if (cli_flag_long("cycles", arg, 1, 100000000, &n) != 0)
+            return -1;
+        a->o.cycles = n;
+        return 0;
+    case OPT_TAIL:
+        if (cli_flag_long("tail-cycles", arg, 1, 100000000, &n) != 0)
+            return -1;
+        a->o.tail_cycles = n;
+        a->tail_given = 1;
+        return 0;
+    case OPT_SPC:
+        if (cli_flag_long("samples-per-cycle", arg, 0, 1000000, &n) != 0)
+            return -1;
+        a->o.samples_per_cycle = (int)n;
+        return 0;
+    case OPT_OUT:
+        a->out_path = arg;
+        return 0;
+    case OPT_TRACE_CYCLES:
+        return cli_flag_long("trace-cycles", arg, 1, 100000000, &a->trace_cycles);
+    default:
+        return -1;
+    }
+}
 
 typedef struct {
     FILE *f;
@@ -53,86 +126,26 @@ static int write_row(void *user, const vf_sim_row *r)
 
 int cmd_simulate(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        CLI_PARAM_OPTIONS,
-        {"target", required_argument, 0, OPT_TARGET},
-        {"gap", required_argument, 0, OPT_GAP},
-        {"cycles", required_argument, 0, OPT_CYCLES},
-        {"tail-cycles", required_argument, 0, OPT_TAIL},
-        {"samples-per-cycle", required_argument, 0, OPT_SPC},
-        {"out", required_argument, 0, OPT_OUT},
-        {"trace-cycles", required_argument, 0, OPT_TRACE_CYCLES},
-        {0, 0, 0, 0}};
     cli_params cp;
     cli_params_init(&cp);
-    vf_sim_options o;
-    vf_sim_options_default(&o);
-    const char *out_path = NULL;
-    int json = 0, c;
-    long v, trace_cycles = -1;
-    while ((c = cli_getopt(argc, argv, opts, "simulate")) != -1) {
-        const int h = cli_common_option(&cp, c, optarg, &json, help);
-        if (h == CLI_EXIT_HELP)
-            return 0;
-        if (h == CLI_EXIT_BAD)
-            return EXIT_BAD_INPUT;
-        if (h == CLI_HANDLED)
-            continue;
-        switch (c) {
-        case OPT_TARGET:
-            if (strcmp(optarg, "wall") == 0)
-                o.target = VF_TARGET_WALL;
-            else if (strcmp(optarg, "object") == 0)
-                o.target = VF_TARGET_OBJECT;
-            else if (strcmp(optarg, "none") == 0)
-                o.target = VF_TARGET_NONE;
-            else {
-                cli_error("--target: '%s' is not one of wall, object, none", optarg);
-                return EXIT_BAD_INPUT;
-            }
-            break;
-        case OPT_GAP:
-            if (cli_flag_double("gap", optarg, &o.gap_m) != 0)
-                return EXIT_BAD_INPUT;
-            if (o.gap_m < 0.0) {
-                cli_error("--gap: must be >= 0 m, got %s", optarg);
-                return EXIT_BAD_INPUT;
-            }
-            break;
-        case OPT_CYCLES:
-            if (cli_flag_long("cycles", optarg, 1, 100000000, &v) != 0)
-                return EXIT_BAD_INPUT;
-            o.cycles = v;
-            break;
-        case OPT_TAIL:
-            if (cli_flag_long("tail-cycles", optarg, 1, 100000000, &v) != 0)
-                return EXIT_BAD_INPUT;
-            o.tail_cycles = v;
-            break;
-        case OPT_SPC:
-            if (cli_flag_long("samples-per-cycle", optarg, 0, 1000000, &v) != 0)
-                return EXIT_BAD_INPUT;
-            o.samples_per_cycle = (int)v;
-            break;
-        case OPT_OUT:
-            out_path = optarg;
-            break;
-        case OPT_TRACE_CYCLES:
-            if (cli_flag_long("trace-cycles", optarg, 1, 100000000, &trace_cycles) != 0)
-                return EXIT_BAD_INPUT;
-            break;
-        default:
-            return EXIT_BAD_INPUT;
-        }
-    }
-    if (cli_no_positionals(argc, argv, "simulate") != 0)
-        return EXIT_BAD_INPUT;
+    sim_args a = {.trace_cycles = -1};
+    vf_sim_options_default(&a.o);
+    int json = 0;
+    const int r = cli_parse(&simulate_cmd, argc, argv, &cp, &json, sim_flag, &a);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    vf_sim_options o = a.o;
+    const char *out_path = a.out_path;
+    const long trace_cycles = a.trace_cycles;
     if (cli_params_finish(&cp, VF_PARAM_ALL) != 0)
         return EXIT_BAD_INPUT;
     if (o.target == VF_TARGET_OBJECT && !(cp.p.object_mass_kg > 0.0)) {
         cli_param_error(&cp, VF_PARAM_OBJECT_MASS, "must be > 0 kg for --target object");
         return EXIT_BAD_INPUT;
     }
+    /* a short run is summarised whole unless a tail was asked for */
+    if (!a.tail_given && o.tail_cycles > o.cycles)
+        o.tail_cycles = o.cycles;
     if (o.tail_cycles > o.cycles) {
         cli_error("--tail-cycles: %ld is more than --cycles %ld", o.tail_cycles, o.cycles);
         return EXIT_BAD_INPUT;
@@ -166,7 +179,7 @@ int cmd_simulate(int argc, char **argv)
                 "t_s,theta_rad,x_platform_m,v_platform_m_s,x_object_m,v_object_m_s,"
                 "deformation_m,force_n,platform_mode,object_mode,contact\n",
                 VF_VERSION,
-                o.target == VF_TARGET_WALL ? "wall" : (o.target == VF_TARGET_OBJECT ? "object" : "none"),
+                target_name(o.target),
                 o.gap_m, o.cycles, o.samples_per_cycle, p->M_kg, p->m_kg, p->r_m,
                 p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
                 p->mu_kinetic_backward, p->g_m_s2, p->k_n_per_m, p->b_n_s_per_m,
@@ -207,24 +220,35 @@ int cmd_simulate(int argc, char **argv)
         cli_json_int(&j, "contacts_made", s.contacts_made);
         cli_json_num(&j, "impacts_per_s", s.impacts_per_s);
         cli_json_num(&j, "drift_per_cycle_m", s.drift_per_cycle_m);
+        cli_json_num(&j, "speed_m_s", s.speed_m_s);
         /* contact_losses counts the force falling to 0; separations the
          * tip leaving the object (deformation below 0), see sim.h */
         cli_json_int(&j, "separations", s.separations);
         cli_json_int(&j, "tail_separations", s.tail_separations);
+        cli_json_num(&j, "force_peak_n", s.force_peak_n);
+        cli_json_num(&j, "t_peak_s", s.t_peak_s);
+        cli_json_num(&j, "t_end_s", s.t_end_s);
+        cli_json_str(&j, "target", target_name(o.target));
+        cli_json_num(&j, "gap_m", o.gap_m);
+        cli_json_int(&j, "samples_per_cycle", o.samples_per_cycle);
         cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else {
-        printf("simulated %ld cycles (%.6g s) against %s; summary of the last %ld cycles:\n",
-               s.cycles, s.cycles * 2.0 * 3.14159265358979323846 / cp.p.omega_rad_s,
+        printf("simulated %ld cycles (%.6g s) at %g rad/s (%.6g rpm) against %s; summary of the "
+               "last %ld cycles:\n",
+               s.cycles, s.t_end_s, cp.p.omega_rad_s, cli_rpm(cp.p.omega_rad_s),
                o.target == VF_TARGET_WALL ? "a wall" : (o.target == VF_TARGET_OBJECT ? "a free object" : "nothing (free platform)"),
                s.tail_cycles);
         printf("  force mean       %.10g N\n", s.force_mean_n);
         printf("  force min / max  %.10g / %.10g N\n", s.force_min_n, s.force_max_n);
         printf("  impacts          %.6g per second (%ld contacts made in the tail)\n",
                s.impacts_per_s, s.tail_contacts_made);
-        printf("  platform drift   %.6g m per cycle\n", s.drift_per_cycle_m);
+        printf("  platform drift   %.6g m per cycle = %.6g mm/s\n", s.drift_per_cycle_m,
+               1e3 * s.speed_m_s);
         printf("  separations      %ld in the tail (the tip left the object)\n",
                s.tail_separations);
+        printf("  peak force       %.10g N at t = %.6g s (whole run, transient included)\n",
+               s.force_peak_n, s.t_peak_s);
         printf("whole run: %ld contact losses (the force fell to 0), %ld separations "
                "(the tip left the object), %ld contacts made, %ld mode switches\n",
                s.contact_losses, s.separations, s.contacts_made, s.events);

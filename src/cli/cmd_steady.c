@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <errno.h>
 #include <limits.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -15,82 +16,93 @@
 #include "vibroforce/kc_curve.h"
 #include "vibroforce/phase.h"
 
-static const char steady_help[] =
-    "Usage: vibroforce steady --k K --b B --omega W [OPTION]...\n"
-    "Solve the steady-state conditions (22)-(27) against a wall with Ceres and\n"
-    "certify the solution: the platform sticks at x1, slips forward from theta1 to\n"
-    "theta2 (x2), back to theta3 (x3 = x1) and sticks until theta1 + 2 pi, with\n"
-    "the manipulator in contact throughout. Prints the mean force over the whole\n"
-    "period (and eq 30's), its min, max and ripple. The status is \"ok\" only for a\n"
-    "certified cycle; otherwise it names the failed check. Angles are absolute\n"
-    "motor angles. --k, --b and --omega are required (flags or --params).\n\n";
+static const cli_command steady_cmd = {
+    .name = "steady",
+    .usage =
+        "Usage: vibroforce steady --k K --b B --omega W [OPTION]...\n"
+        "Solve the steady-state conditions (22)-(27) against a wall with Ceres and\n"
+        "certify the solution: the platform sticks at x1, slips forward from theta1 to\n"
+        "theta2 (x2), back to theta3 (x3 = x1) and sticks until theta1 + 2 pi, with\n"
+        "the manipulator in contact throughout; where that cycle does not certify,\n"
+        "the cycle the simulator settles into, of any shape. Prints the mean force\n"
+        "over the whole period (and eq 30's), its min, max and ripple. The status is\n"
+        "\"ok\" only for a certified cycle; otherwise it names the failed check\n"
+        "(vibroforce statuses). Angles are absolute motor angles.\n",
+    .params = VF_PARAM_ALL,
+    .required = VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA),
+    .params_file = 1,
+    .json = 1,
+};
 
-static const char kc_help[] =
-    "Usage: vibroforce kc --omega W --b B [OPTION]...\n"
-    "       vibroforce kc --omega-range LO:HI --b B [--out FILE.csv] [OPTION]...\n"
-    "       vibroforce kc --b-range LO:HI --omega W [--out FILE.csv] [OPTION]...\n"
-    "Critical stiffness k_c: the largest k with a certified steady push at this\n"
-    "speed and damping (the minimum contact force falls to 0 there). The\n"
-    "permissible range is 0 < k < k_c. Below the locomotion onset there is none.\n"
-    "With a range, traces the curve k_c(omega) or k_c(b) by pseudo-arclength\n"
-    "continuation with step-size control and writes it as CSV (to stdout without\n"
-    "--out): one row per point, with the step it took and the events where the\n"
-    "curve starts, ends or changes: onset (k_c falls to 0 there; a LO below it\n"
-    "starts the curve there), start, end, k_c_zero (k_c falls to 0 before HI),\n"
-    "shape_change (the cycle at k_c changed shape), stopped (could not go on).\n\n"
-    "      --omega-range LO:HI  rad/s, LO < HI < lift-off; HI may be `liftoff`\n"
-    "                           (just below it), LO may be `onset`\n"
-    "      --b-range LO:HI      N s/m, 0 <= LO < HI (log-spaced steps if LO > 0)\n"
-    "      --out FILE.csv       the curve; it appears only when complete\n\n";
+enum { OPT_FORCE = OPT_COMMAND_FIRST, OPT_OMEGA_RANGE, OPT_B_RANGE, OPT_OUT, OPT_MAX_RIPPLE };
 
-static const char omega_help[] =
-    "Usage: vibroforce omega --force F --k K --b B [OPTION]...\n"
-    "The lowest motor speed whose certified steady state has mean force F (N):\n"
-    "eq 31 added to (22)-(27), solved by Ceres with omega as the seventh unknown,\n"
-    "started from a certified scan of speeds between the onset and lift-off.\n\n"
-    "      --force F          target mean force, N (> 0)\n\n";
+static const cli_command kc_cmd = {
+    .name = "kc",
+    .usage =
+        "Usage: vibroforce kc --omega W --b B [OPTION]...\n"
+        "       vibroforce kc --force F --b B [--max-ripple R] [OPTION]...\n"
+        "       vibroforce kc --omega-range LO:HI --b B [--out FILE.csv] [OPTION]...\n"
+        "       vibroforce kc --b-range LO:HI --omega W [--out FILE.csv] [OPTION]...\n"
+        "Critical stiffness k_c: the largest k with a certified steady push at this\n"
+        "speed and damping (the minimum contact force falls to 0 there). The\n"
+        "permissible range is 0 < k < k_c. Below the locomotion onset there is none.\n"
+        "With --force F: the permissible stiffness range for a target mean force,\n"
+        "the k for which a speed gives F with the manipulator attached (k < k_c at\n"
+        "that speed), each with its speed; --max-ripple R limits it to ripple <= R.\n"
+        "With a range, traces the curve k_c(omega) or k_c(b) by pseudo-arclength\n"
+        "continuation with step-size control and writes it as CSV (to stdout without\n"
+        "--out): one row per point, with the step it took and the events where the\n"
+        "curve starts, ends or changes: onset (k_c falls to 0 there; a LO below it\n"
+        "starts the curve there), start, end, liftoff, k_c_zero (k_c falls to 0\n"
+        "before HI), shape_change (the cycle at k_c changed shape), fold, jump,\n"
+        "k_c_inf, stopped (could not go on).\n",
+    .flags = (const cli_flag[]){
+        {"force", OPT_FORCE, "F", "N", "target mean force: the permissible k for it"},
+        {"max-ripple", OPT_MAX_RIPPLE, "R", "",
+         "with --force: also ripple (F_max - F_min) / F_mean <= R"},
+        {"omega-range", OPT_OMEGA_RANGE, "LO:HI", NULL,
+         "rad/s (or rpm), LO < HI < lift-off; HI may be `liftoff` (just below it), LO "
+         "may be `onset`"},
+        {"b-range", OPT_B_RANGE, "LO:HI", NULL, "N s/m, 0 <= LO < HI (log-spaced steps if LO > 0)"},
+        {"out", OPT_OUT, "FILE.csv", NULL, "the curve; it appears only when complete"},
+        {0}},
+    .params = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k),
+    .notes = (const cli_param_note[]){
+        {VF_PARAM_OMEGA, "required, except with --omega-range or --force"},
+        {VF_PARAM_b, "required, except with --b-range"},
+        {VF_PARAM_NONE, NULL}},
+    .params_file = 1,
+    .json = 1,
+};
 
-enum { OPT_FORCE = OPT_COMMAND_FIRST, OPT_OMEGA_RANGE, OPT_B_RANGE, OPT_OUT };
+static const cli_command omega_cmd = {
+    .name = "omega",
+    .usage =
+        "Usage: vibroforce omega --force F --k K --b B [OPTION]...\n"
+        "The lowest motor speed whose certified steady state has mean force F:\n"
+        "eq 31 added to (22)-(27), solved by Ceres with omega as the seventh unknown,\n"
+        "started from a certified scan of speeds between the onset and lift-off.\n",
+    .flags = (const cli_flag[]){
+        {"force", OPT_FORCE, "F", "N", "target mean force (> 0; required)"}, {0}},
+    .params = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA),
+    .required = VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b),
+    .params_file = 1,
+    .json = 1,
+};
 
-/* the spring force at which the drive just breaks forward static friction:
- * where a push without backward slips ends (steady.c, static_push) */
-static double static_limit_n(const vf_params *p)
+static int positive_force(const char *arg, double v, double *force)
 {
-    const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p), mu = p->mu_static_forward;
-    return A * sqrt(1.0 + mu * mu) - mu * W;
-}
-
-/* the shared option loop; `force` is NULL for commands without --force */
-static int parse(int argc, char **argv, const char *cmd, const char *help,
-                 cli_params *cp, int *json, double *force)
-{
-    static const struct option opts[] = {CLI_PARAM_OPTIONS,
-                                         {"force", required_argument, 0, OPT_FORCE},
-                                         {0, 0, 0, 0}};
-    static const struct option opts_noforce[] = {CLI_PARAM_OPTIONS, {0, 0, 0, 0}};
-    int c;
-    while ((c = cli_getopt(argc, argv, force ? opts : opts_noforce, cmd)) != -1) {
-        const int h = cli_common_option(cp, c, optarg, json, help);
-        if (h == CLI_EXIT_HELP)
-            return 1;
-        if (h == CLI_EXIT_BAD)
-            return -1;
-        if (h == CLI_HANDLED)
-            continue;
-        if (c == OPT_FORCE && force) {
-            if (cli_flag_double("force", optarg, force) != 0)
-                return -1;
-            if (!(*force > 0.0)) {
-                cli_error("--force: must be > 0 N, got %s", optarg);
-                return -1;
-            }
-            continue;
-        }
+    if (!(v > 0.0)) {
+        cli_error("--force: must be > 0 N, got %s", arg);
         return -1;
     }
-    if (cli_no_positionals(argc, argv, cmd) != 0)
-        return -1;
+    *force = v;
     return 0;
+}
+
+static int omega_flag(void *user, int code, const char *arg, double v)
+{
+    return code == OPT_FORCE ? positive_force(arg, v, user) : -1;
 }
 
 int cmd_steady(int argc, char **argv)
@@ -98,12 +110,11 @@ int cmd_steady(int argc, char **argv)
     cli_params cp;
     cli_params_init(&cp);
     int json = 0;
-    const int r = parse(argc, argv, "steady", steady_help, &cp, &json, NULL);
-    if (r)
-        return r > 0 ? 0 : EXIT_BAD_INPUT;
+    const int r = cli_parse(&steady_cmd, argc, argv, &cp, &json, NULL, NULL);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
     if (cli_params_finish(&cp, VF_PARAM_ALL) != 0 ||
-        cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
-                                    VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
+        cli_params_require(&cp, steady_cmd.required) != 0 ||
         cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
     vf_steady_workspace *ws = vf_steady_workspace_new();
@@ -128,12 +139,13 @@ int cmd_steady(int argc, char **argv)
         cli_json_num(&j, "omega_onset_rad_s", onset);
         cli_json_cycle(&j, &s);
         if (st == VF_ERR_STATIC_PUSH)
-            cli_json_num(&j, "force_static_limit_n", static_limit_n(&cp.p));
+            cli_json_num(&j, "force_static_limit_n", vf_static_push_force_n(&cp.p));
         cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else {
-        printf("steady state against a wall: k = %g N/m, b = %g N s/m, omega = %g rad/s (%s)\n",
-               cp.p.k_n_per_m, cp.p.b_n_s_per_m, cp.p.omega_rad_s,
+        printf("steady state against a wall: k = %g N/m, b = %g N s/m, omega = %g rad/s = %.6g "
+               "rpm (%s)\n",
+               cp.p.k_n_per_m, cp.p.b_n_s_per_m, cp.p.omega_rad_s, cli_rpm(cp.p.omega_rad_s),
                vf_damping_str(vf_damping_of(&cp.p)));
         cli_print_steady(stdout, &s, 2);
         if (st == VF_ERR_BELOW_ONSET)
@@ -141,7 +153,7 @@ int cmd_steady(int argc, char **argv)
         if (st == VF_ERR_STATIC_PUSH)
             printf("  the push ends static, with a force of at least %.9g N (approached from\n"
                    "  below by ever smaller forward slips where kinetic = static friction)\n",
-                   static_limit_n(&cp.p));
+                   vf_static_push_force_n(&cp.p));
     }
     return cli_exit_for(st);
 }
@@ -161,7 +173,7 @@ static int parse_range(const char *flag, const char *text, kc_range *r)
     r->flag = flag;
     r->lo_onset = r->hi_liftoff = 0;
     const char *colon = strchr(text, ':');
-    char lo_s[64], why[120];
+    char lo_s[64], why[400];
     if (!colon || (size_t)(colon - text) >= sizeof lo_s || strchr(colon + 1, ':')) {
         cli_error("--%s: '%s' is not LO:HI", flag, text);
         return -1;
@@ -173,14 +185,16 @@ static int parse_range(const char *flag, const char *text, kc_range *r)
     if (is_omega && strcmp(lo_s, "onset") == 0) {
         r->lo_onset = 1;
         r->lo = NAN;
-    } else if (cli_parse_double(lo_s, &r->lo, why, sizeof why) != 0) {
+    } else if (cli_parse_quantity(lo_s, is_omega ? "rad/s" : "N s/m", &r->lo, why,
+                                  sizeof why) != 0) {
         cli_error("--%s: LO '%s' %s", flag, lo_s, why);
         return -1;
     }
     if (is_omega && strcmp(hi_s, "liftoff") == 0) {
         r->hi_liftoff = 1;
         r->hi = NAN;
-    } else if (cli_parse_double(hi_s, &r->hi, why, sizeof why) != 0) {
+    } else if (cli_parse_quantity(hi_s, is_omega ? "rad/s" : "N s/m", &r->hi, why,
+                                  sizeof why) != 0) {
         cli_error("--%s: HI '%s' %s", flag, hi_s, why);
         return -1;
     }
@@ -394,51 +408,83 @@ static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char 
     return cli_exit_for(st);
 }
 
+typedef struct {
+    kc_range range;
+    int have_range;
+    const char *out_path;
+    double force, max_ripple;
+} kc_args;
+
+static int kc_flag(void *user, int code, const char *arg, double v)
+{
+    kc_args *k = user;
+    if (code == OPT_OMEGA_RANGE || code == OPT_B_RANGE) {
+        const char *flag = code == OPT_OMEGA_RANGE ? "omega-range" : "b-range";
+        if (k->have_range) {
+            cli_error("--%s: only one of --omega-range and --b-range, once", flag);
+            return -1;
+        }
+        if (parse_range(flag, arg, &k->range) != 0)
+            return -1;
+        k->have_range = 1;
+        return 0;
+    }
+    if (code == OPT_OUT) {
+        if (!*arg) {
+            cli_error("--out: empty path");
+            return -1;
+        }
+        k->out_path = arg;
+        return 0;
+    }
+    if (code == OPT_FORCE)
+        return positive_force(arg, v, &k->force);
+    if (code == OPT_MAX_RIPPLE) {
+        if (!(v > 0.0)) {
+            cli_error("--max-ripple: must be > 0 (a fraction: 0.05 is 5 %%), got %s", arg);
+            return -1;
+        }
+        k->max_ripple = v;
+        return 0;
+    }
+    return -1;
+}
+
+static int kc_force_run(cli_params *cp, double force, double max_ripple, int json);
+
 int cmd_kc(int argc, char **argv)
 {
     cli_params cp;
     cli_params_init(&cp);
     int json = 0;
-    static const struct option opts[] = {CLI_PARAM_OPTIONS,
-                                         {"omega-range", required_argument, 0, OPT_OMEGA_RANGE},
-                                         {"b-range", required_argument, 0, OPT_B_RANGE},
-                                         {"out", required_argument, 0, OPT_OUT},
-                                         {0, 0, 0, 0}};
-    kc_range range;
-    int have_range = 0;
-    const char *out_path = NULL;
-    int c;
-    while ((c = cli_getopt(argc, argv, opts, "kc")) != -1) {
-        const int h = cli_common_option(&cp, c, optarg, &json, kc_help);
-        if (h == CLI_EXIT_HELP)
-            return 0;
-        if (h == CLI_EXIT_BAD)
-            return EXIT_BAD_INPUT;
-        if (h == CLI_HANDLED)
-            continue;
-        if (c == OPT_OMEGA_RANGE || c == OPT_B_RANGE) {
-            const char *flag = c == OPT_OMEGA_RANGE ? "omega-range" : "b-range";
-            if (have_range) {
-                cli_error("--%s: only one of --omega-range and --b-range, once", flag);
-                return EXIT_BAD_INPUT;
-            }
-            if (parse_range(flag, optarg, &range) != 0)
-                return EXIT_BAD_INPUT;
-            have_range = 1;
-            continue;
-        }
-        if (c == OPT_OUT) {
-            if (!*optarg) {
-                cli_error("--out: empty path");
-                return EXIT_BAD_INPUT;
-            }
-            out_path = optarg;
-            continue;
-        }
+    kc_args k = {.force = NAN, .max_ripple = NAN};
+    const int r = cli_parse(&kc_cmd, argc, argv, &cp, &json, kc_flag, &k);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    kc_range range = k.range;
+    const int have_range = k.have_range;
+    const char *out_path = k.out_path;
+    if (!isnan(k.max_ripple) && isnan(k.force)) {
+        cli_error("--max-ripple: only with --force (the ripple at the speed for that force)");
         return EXIT_BAD_INPUT;
     }
-    if (cli_no_positionals(argc, argv, "kc") != 0)
-        return EXIT_BAD_INPUT;
+    if (!isnan(k.force)) {
+        if (have_range || out_path) {
+            cli_error("--force: not with --omega-range, --b-range or --out");
+            return EXIT_BAD_INPUT;
+        }
+        if (cp.layer[CLI_LAYER_FLAGS][VF_PARAM_OMEGA].level >= 0) {
+            cli_error("--force: cannot be given together with --omega (the speed is what it "
+                      "finds for each k)");
+            return EXIT_BAD_INPUT;
+        }
+        if (cli_params_finish(&cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k) &
+                                       ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
+            cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_b)) != 0 ||
+            cli_require_friction(&cp) != 0)
+            return EXIT_BAD_INPUT;
+        return kc_force_run(&cp, k.force, k.max_ripple, json);
+    }
     if (out_path && !have_range) {
         cli_error("--out: only with --omega-range or --b-range (a single k_c prints to stdout)");
         return EXIT_BAD_INPUT;
@@ -474,6 +520,7 @@ int cmd_kc(int argc, char **argv)
     const vf_status st = vf_kc_compute(ws, &cp.p, &o, &kc);
     const double onset = vf_steady_onset_rad_s(ws, &cp.p);
     vf_steady_workspace_free(ws);
+    cp.p.k_n_per_m = NAN; /* not an input: the model record says so */
     if (json) {
         cli_json j;
         cli_json_begin(&j, stdout);
@@ -486,13 +533,15 @@ int cmd_kc(int argc, char **argv)
         if (st == VF_OK) {
             cli_json_num(&j, "x1_at_k_c_m", kc.at_kc.x1_m);
             cli_json_num(&j, "force_mean_at_k_c_n", kc.at_kc.force_mean_n);
+            cli_json_num(&j, "force_min_at_k_c_n", kc.at_kc.force_min_n);
+            cli_json_num(&j, "force_max_at_k_c_n", kc.at_kc.force_max_n);
             cli_json_str(&j, "cycle_shape_at_k_c", kc.at_kc.cycle_shape);
         }
         cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else if (st == VF_OK) {
-        printf("k_c = %.10g N/m at omega = %g rad/s, b = %g N s/m\n", kc.k_c_n_per_m,
-               cp.p.omega_rad_s, cp.p.b_n_s_per_m);
+        printf("k_c = %.10g N/m at omega = %g rad/s (%.6g rpm), b = %g N s/m\n", kc.k_c_n_per_m,
+               cp.p.omega_rad_s, cli_rpm(cp.p.omega_rad_s), cp.p.b_n_s_per_m);
         printf("  permissible range 0 < k < k_c; just above k_c: %s\n",
                vf_status_message(kc.beyond));
         printf("  at k_c: x1 = %.3e m, mean force %.6g N, cycle %s\n", kc.at_kc.x1_m,
@@ -511,16 +560,16 @@ int cmd_omega(int argc, char **argv)
     cli_params_init(&cp);
     int json = 0;
     double force = NAN;
-    const int r = parse(argc, argv, "omega", omega_help, &cp, &json, &force);
-    if (r)
-        return r > 0 ? 0 : EXIT_BAD_INPUT;
+    const int r = cli_parse(&omega_cmd, argc, argv, &cp, &json, omega_flag, &force);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
     const unsigned mask = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA);
     if (isnan(force)) {
         cli_error("missing required flag --force");
         return EXIT_BAD_INPUT;
     }
     if (cli_params_finish(&cp, mask) != 0 ||
-        cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b)) != 0 ||
+        cli_params_require(&cp, omega_cmd.required) != 0 ||
         cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
     vf_steady_workspace *ws = vf_steady_workspace_new();
@@ -538,6 +587,8 @@ int cmd_omega(int argc, char **argv)
     else
         res.omega_rad_s = NAN;
     vf_steady_workspace_free(ws);
+    /* the model record: omega is the answer, not an input */
+    cp.p.omega_rad_s = st == VF_OK ? res.omega_rad_s : NAN;
     double fmax = 0.0;
     for (int i = 0; i < scan.n; ++i)
         if (scan.state[i].status == VF_OK && scan.state[i].force_mean_n > fmax)
@@ -551,29 +602,139 @@ int cmd_omega(int argc, char **argv)
         cli_json_num(&j, "k_n_per_m", cp.p.k_n_per_m);
         cli_json_num(&j, "b_n_s_per_m", cp.p.b_n_s_per_m);
         cli_json_num(&j, "force_max_certified_n", fmax);
+        /* the same facts as the text: the whole steady state at that speed */
+        cli_json_str(&j, "steady_status", vf_status_str(st == VF_OK ? res.state.status : st));
         if (st == VF_OK) {
-            cli_json_num(&j, "force_mean_n", res.state.force_mean_n);
-            cli_json_num(&j, "ripple", res.state.ripple);
-            cli_json_num(&j, "x1_m", res.state.x1_m);
-            cli_json_int(&j, "iterations", res.iterations);
+            cli_json_steady_fields(&j, &res.state);
+            cli_json_int(&j, "omega_solve_iterations", res.iterations);
             cli_json_cycle(&j, &res.state);
         }
+        if (st == VF_ERR_STATIC_PUSH)
+            cli_json_num(&j, "omega_static_push_rad_s", vf_static_push_omega_rad_s(&cp.p, force));
         cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else if (st == VF_OK) {
-        printf("omega = %.10g rad/s gives a mean force of %g N (k = %g N/m, b = %g N s/m)\n",
-               res.omega_rad_s, force, cp.p.k_n_per_m, cp.p.b_n_s_per_m);
+        printf("omega = %.10g rad/s (%.6g rpm) gives a mean force of %g N (k = %g N/m, b = %g "
+               "N s/m)\n",
+               res.omega_rad_s, cli_rpm(res.omega_rad_s), force, cp.p.k_n_per_m,
+               cp.p.b_n_s_per_m);
         cli_print_steady(stdout, &res.state, 2);
     } else {
         printf("no speed for %g N: %s (%s)\n", force, vf_status_message(st), vf_status_str(st));
         printf("  largest certified mean force below lift-off: %.6g N\n", fmax);
         if (st == VF_ERR_STATIC_PUSH) {
-            /* F_f(omega) = A sqrt(1 + mu_sf^2) - mu_sf W = force */
-            const double mu = cp.p.mu_static_forward, W = vf_weight_n(&cp.p);
-            const double A = (force + mu * W) / sqrt(1.0 + mu * mu);
-            printf("  a static push ends at %g N or more from omega = %.10g rad/s\n", force,
-                   sqrt(A / (2.0 * cp.p.m_kg * cp.p.r_m)));
+            const double w = vf_static_push_omega_rad_s(&cp.p, force);
+            printf("  a static push ends at %g N or more from omega = %.10g rad/s (%.6g rpm)\n",
+                   force, w, cli_rpm(w));
         }
     }
+    return cli_exit_for(st);
+}
+
+/* ---- vibroforce kc --force: the permissible k for a target force -------------- */
+
+static void json_k_point(cli_json *j, const char *key, const vf_k_for_force_point *pt)
+{
+    cli_json_key(j, key);
+    cli_json e;
+    cli_json_begin(&e, j->f);
+    cli_json_num(&e, "k_n_per_m", pt->k_n_per_m);
+    cli_json_str(&e, "status", vf_status_str(pt->status));
+    cli_json_num(&e, "omega_rad_s", pt->omega_rad_s);
+    cli_json_num(&e, "k_c_n_per_m", pt->k_c_n_per_m);
+    cli_json_num(&e, "ripple", pt->ripple);
+    fputc('}', j->f);
+}
+
+static int kc_force_run(cli_params *cp, double force, double max_ripple, int json)
+{
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    vf_k_for_force *kf = malloc(sizeof *kf);
+    if (!ws || !kf) {
+        vf_steady_workspace_free(ws);
+        free(kf);
+        cli_error_io("kc: out of memory");
+        return EXIT_RUNTIME;
+    }
+    vf_steady_options o;
+    vf_steady_options_default(&o);
+    const vf_status st = vf_k_range_for_force(ws, &cp->p, &o, force, max_ripple, kf);
+    vf_steady_workspace_free(ws);
+    cp->p.k_n_per_m = cp->p.omega_rad_s = NAN; /* what it finds, not inputs */
+    const double b = cp->p.b_n_s_per_m;
+    if (json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", vf_status_str(st));
+        cli_json_num(&j, "force_target_n", force);
+        cli_json_num(&j, "b_n_s_per_m", b);
+        cli_json_num(&j, "k_lo_n_per_m", kf->k_lo_n_per_m);
+        cli_json_num(&j, "k_hi_n_per_m", kf->k_hi_n_per_m);
+        cli_json_bool(&j, "k_lo_is_grid_end", kf->lo_open);
+        cli_json_bool(&j, "k_hi_is_grid_end", kf->hi_open);
+        cli_json_str(&j, "beyond_k_hi", st == VF_OK ? vf_status_str(kf->beyond_hi) : "");
+        if (st == VF_OK) {
+            json_k_point(&j, "at_k_lo", &kf->at_lo);
+            json_k_point(&j, "at_k_hi", &kf->at_hi);
+        }
+        cli_json_num(&j, "max_ripple", max_ripple);
+        cli_json_num(&j, "k_ripple_lo_n_per_m", kf->k_ripple_lo_n_per_m);
+        cli_json_num(&j, "k_ripple_hi_n_per_m", kf->k_ripple_hi_n_per_m);
+        cli_json_key(&j, "points");
+        fputc('[', stdout);
+        for (int i = 0; i < kf->n; ++i) {
+            cli_json e;
+            if (i)
+                fputs(", ", stdout);
+            cli_json_begin(&e, stdout);
+            cli_json_num(&e, "k_n_per_m", kf->pt[i].k_n_per_m);
+            cli_json_str(&e, "status", vf_status_str(kf->pt[i].status));
+            cli_json_num(&e, "omega_rad_s", kf->pt[i].omega_rad_s);
+            cli_json_num(&e, "k_c_n_per_m", kf->pt[i].k_c_n_per_m);
+            cli_json_num(&e, "ripple", kf->pt[i].ripple);
+            fputc('}', stdout);
+        }
+        fputc(']', stdout);
+        cli_json_model(&j, &cp->p);
+        cli_json_end(&j);
+    } else if (st == VF_OK) {
+        printf("permissible stiffness for a mean force of %g N at b = %g N s/m: every k below\n"
+               "has a speed that gives %g N with the manipulator attached (k < k_c there)\n",
+               force, b, force);
+        printf("  k from %.6g N/m%s to %.6g N/m%s\n", kf->k_lo_n_per_m,
+               kf->lo_open ? " (the softest tried)" : "", kf->k_hi_n_per_m,
+               kf->hi_open ? " (the stiffest tried)" : "");
+        if (!kf->hi_open)
+            printf("  just above %.6g N/m: %s (%s)\n", kf->k_hi_n_per_m,
+                   vf_status_message(kf->beyond_hi), vf_status_str(kf->beyond_hi));
+        const vf_k_for_force_point *e[2] = {&kf->at_lo, &kf->at_hi};
+        for (int i = 0; i < 2; ++i)
+            printf("  at k = %.6g N/m: omega = %.8g rad/s (%.6g rpm), k_c there %.6g N/m, "
+                   "ripple %.4g %%\n",
+                   e[i]->k_n_per_m, e[i]->omega_rad_s, cli_rpm(e[i]->omega_rad_s),
+                   e[i]->k_c_n_per_m, 100.0 * e[i]->ripple);
+        if (max_ripple > 0.0) {
+            if (isnan(kf->k_ripple_hi_n_per_m))
+                printf("  ripple <= %.4g %%: no k in that range\n", 100.0 * max_ripple);
+            else
+                printf("  ripple <= %.4g %%: k from %.6g to %.6g N/m\n", 100.0 * max_ripple,
+                       kf->k_ripple_lo_n_per_m, kf->k_ripple_hi_n_per_m);
+        }
+        printf("  %-12s %-16s %-10s %-14s %s\n", "k [N/m]", "omega [rad/s]", "[rpm]",
+               "k_c [N/m]", "ripple");
+        for (int i = 0; i < kf->n; i += 4) {
+            const vf_k_for_force_point *q = &kf->pt[i];
+            if (q->status == VF_OK)
+                printf("  %-12.6g %-16.8g %-10.6g %-14.6g %.4g %%\n", q->k_n_per_m,
+                       q->omega_rad_s, cli_rpm(q->omega_rad_s), q->k_c_n_per_m,
+                       100.0 * q->ripple);
+            else
+                printf("  %-12.6g %s\n", q->k_n_per_m, vf_status_str(q->status));
+        }
+    } else {
+        printf("no stiffness pushes %g N at b = %g N s/m: %s (%s)\n", force, b,
+               vf_status_message(st), vf_status_str(st));
+    }
+    free(kf);
     return cli_exit_for(st);
 }

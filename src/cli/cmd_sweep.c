@@ -12,43 +12,6 @@
 #include "out_file.h"
 #include "sweep_run.h"
 
-static const char help[] =
-    "Usage: vibroforce sweep [--study FILE.ini] [OPTION]... --out FILE.csv\n"
-    "Run a parameter study to CSV: one row per grid point, each with its status.\n\n"
-    "      --study FILE       INI study: [study] name quantity, [grid] the axes,\n"
-    "                         [solver] residual_tol max_iterations, [design], and the\n"
-    "                         model sections [platform] [manipulator] [object]\n"
-    "      --quantity Q       steady (k x omega x b), kc (omega x b), omega\n"
-    "                         (force x k x b), onset (object-mass), design (margin x\n"
-    "                         force; settings in the file's [design]) or locomotion\n"
-    "                         (omega: the free platform's drift and speed)\n"
-    "      --k, --omega, --b, --object-mass, --force, --margin GRID\n"
-    "      --M, --m, --r, --g, --mu, --mu-forward, --mu-backward, --mu-static,\n"
-    "      --mu-kinetic, --mu-static-forward, --mu-kinetic-forward,\n"
-    "      --mu-static-backward, --mu-kinetic-backward, --object-mu,\n"
-    "      --object-mu-static, --object-mu-kinetic GRID\n"
-    "                         an axis: a value, a list a,b,c, lin:START:STOP:N or\n"
-    "                         log:START:STOP:N (flags override the study file). Axes\n"
-    "                         beyond the quantity's own are outer axes with a column\n"
-    "                         each; of two axes naming one coefficient the more\n"
-    "                         specific wins\n"
-    "      --out FILE.csv     the result; it appears only when complete, rows are\n"
-    "                         written to FILE.csv.partial meanwhile; - (stdout),\n"
-    "                         a device or a pipe is written through\n"
-    "      --resume           continue FILE.csv.partial after an interruption\n"
-    "      --threads N        worker threads (default: all cores); the output is\n"
-    "                         byte-identical for every N\n"
-    "      --shard I/N        compute the I-th of N disjoint parts (join them with\n"
-    "                         vibroforce merge)\n"
-    "      --name NAME        the study's name when there is no --study file\n"
-    "      --quiet            no progress on stderr\n"
-    "      --params FILE      the model, as elsewhere\n"
-    "      --help             show this help\n\n"
-    "Interrupting (SIGINT, SIGTERM) gives the chains in flight 3 s to finish, writes\n"
-    "what is complete and exits 130 / 143; --resume then gives the same bytes as an\n"
-    "uninterrupted run (it checks every chain against its checksum and recomputes\n"
-    "from the first that does not match).\n";
-
 enum {
     OPT_STUDY = OPT_COMMAND_FIRST,
     OPT_QUANTITY,
@@ -137,27 +100,106 @@ static int study_key(void *user, const char *section, const char *key, const cha
 
 extern const cli_ini_section cli_param_sections[3];
 
+static cli_flag sweep_flags[12 + VF_AX_COUNT];
+
+static const cli_command sweep_cmd = {
+    .name = "sweep",
+    .usage = "Usage: vibroforce sweep [--study FILE.ini] [OPTION]... --out FILE.csv\n"
+             "Run a parameter study to CSV: one row per grid point, each with its status.\n"
+             "Grid values are plain SI numbers.\n",
+    .flags = sweep_flags,
+    .params_file = 1,
+    .epilog = "Interrupting (SIGINT, SIGTERM) gives the chains in flight 3 s to finish, writes\n"
+              "what is complete and exits 130 / 143; --resume then gives the same bytes as an\n"
+              "uninterrupted run (it checks every chain against its checksum and recomputes\n"
+              "from the first that does not match).\n",
+};
+
+static void build_flags(void)
+{
+    int n = 0;
+    sweep_flags[n++] = (cli_flag){"study", OPT_STUDY, "FILE", NULL,
+                                  "INI study: [study] name quantity, [grid] the axes, [solver] "
+                                  "residual_tol max_iterations, [design], and the model sections "
+                                  "[platform] [manipulator] [object]"};
+    sweep_flags[n++] = (cli_flag){"quantity", OPT_QUANTITY, "Q", NULL,
+                                  "steady (k x omega x b), kc (omega x b), omega (force x k x b), "
+                                  "onset (object-mass), design (margin x force; settings in the "
+                                  "file's [design]) or locomotion (omega: the free platform's "
+                                  "drift and speed)"};
+    for (int a = 0; a < VF_AX_COUNT; ++a)
+        sweep_flags[n++] = (cli_flag){vf_study_axis_name(a), OPT_AXIS_FIRST + a,
+                                      "GRID", NULL,
+                                      a == 0 ? "an axis: a value, a list a,b,c, lin:START:STOP:N or "
+                                               "log:START:STOP:N (flags override the study file). "
+                                               "Axes beyond the quantity's own are outer axes with a "
+                                               "column each; of two axes naming one coefficient the "
+                                               "more specific wins"
+                                             : NULL};
+    sweep_flags[n++] = (cli_flag){"out", OPT_OUT, "FILE.csv", NULL,
+                                  "the result; it appears only when complete, rows are written to "
+                                  "FILE.csv.partial meanwhile; - (stdout), a device or a pipe is "
+                                  "written through"};
+    sweep_flags[n++] = (cli_flag){"resume", OPT_RESUME, NULL, NULL,
+                                  "continue FILE.csv.partial after an interruption"};
+    sweep_flags[n++] = (cli_flag){"threads", OPT_THREADS, "N", NULL,
+                                  "worker threads (default: all cores); the output is "
+                                  "byte-identical for every N"};
+    sweep_flags[n++] = (cli_flag){"shard", OPT_SHARD, "I/N", NULL,
+                                  "compute the I-th of N disjoint parts (join them with vibroforce "
+                                  "merge)"};
+    sweep_flags[n++] = (cli_flag){"name", OPT_NAME, "NAME", NULL,
+                                  "the study's name when there is no --study file"};
+    sweep_flags[n++] = (cli_flag){"quiet", OPT_QUIET, NULL, NULL, "no progress on stderr"};
+    sweep_flags[n] = (cli_flag){0};
+}
+
+typedef struct {
+    const char *study_path, *axis_text[VF_AX_COUNT], *quantity_text, *name;
+    sweep_run_options ro;
+} sweep_args;
+
+static int sweep_flag(void *user, int code, const char *arg, double v)
+{
+    sweep_args *a = user;
+    long n;
+    (void)v;
+    if (code >= OPT_AXIS_FIRST && code <= OPT_AXIS_LAST) {
+        a->axis_text[code - OPT_AXIS_FIRST] = arg;
+        return 0;
+    }
+    switch (code) {
+    case OPT_STUDY: a->study_path = arg; return 0;
+    case OPT_QUANTITY: a->quantity_text = arg; return 0;
+    case OPT_OUT: a->ro.out = arg; return 0;
+    case OPT_RESUME: a->ro.resume = 1; return 0;
+    case OPT_QUIET: a->ro.quiet = 1; return 0;
+    case OPT_NAME: a->name = arg; return 0;
+    case OPT_THREADS:
+        if (cli_flag_long("threads", arg, 1, 4096, &n) != 0)
+            return -1;
+        a->ro.threads = (int)n;
+        return 0;
+    case OPT_SHARD: {
+        char *e1, *e2 = NULL;
+        const long i = strtol(arg, &e1, 10);
+        const long nsh = (*e1 == '/') ? strtol(e1 + 1, &e2, 10) : 0;
+        if (*e1 != '/' || e2 == e1 + 1 || *e2 != '\0' || nsh < 1 || i < 1 || i > nsh) {
+            cli_error("--shard: '%s' is not I/N with 1 <= I <= N", arg);
+            return -1;
+        }
+        a->ro.shard_i = i;
+        a->ro.shard_n = nsh;
+        return 0;
+    }
+    default:
+        return -1;
+    }
+}
+
 int cmd_sweep(int argc, char **argv)
 {
-    /* every axis is a flag (a single value is the model's value) */
-    static const struct option fixed[] = {
-        {"params", required_argument, 0, OPT_PARAMS},
-        {"study", required_argument, 0, OPT_STUDY},
-        {"quantity", required_argument, 0, OPT_QUANTITY},
-        {"out", required_argument, 0, OPT_OUT},
-        {"resume", no_argument, 0, OPT_RESUME},
-        {"threads", required_argument, 0, OPT_THREADS},
-        {"shard", required_argument, 0, OPT_SHARD},
-        {"name", required_argument, 0, OPT_NAME},
-        {"quiet", no_argument, 0, OPT_QUIET},
-        {"help", no_argument, 0, OPT_HELP}};
-    const int nfixed = sizeof fixed / sizeof fixed[0];
-    struct option opts[sizeof fixed / sizeof fixed[0] + VF_AX_COUNT + 1];
-    memcpy(opts, fixed, sizeof fixed);
-    for (int a = 0; a < VF_AX_COUNT; ++a)
-        opts[nfixed + a] = (struct option){vf_study_axis_name(a), required_argument, 0,
-                                           OPT_AXIS_FIRST + a};
-    opts[nfixed + VF_AX_COUNT] = (struct option){0, 0, 0, 0};
+    build_flags();
     cli_params cp;
     cli_params_init(&cp);
     vf_study *s = calloc(1, sizeof *s);
@@ -173,58 +215,16 @@ int cmd_sweep(int argc, char **argv)
     vf_design_problem_default(&s->design);
     s->design.force_tol_n = -1.0; /* 1 % of each force unless set */
     snprintf(s->name, sizeof s->name, "cli");
-    const char *study_path = NULL, *axis_text[VF_AX_COUNT] = {0}, *quantity_text = NULL,
-               *name = NULL;
-    sweep_run_options ro = {NULL, 0, 0, 0, 1, 1};
-    long v;
-    int c, rc = EXIT_BAD_INPUT;
-    while ((c = cli_getopt(argc, argv, opts, "sweep")) != -1) {
-        if (c == '?')
-            goto done;
-        if (c == OPT_HELP) {
-            fputs(help, stdout);
-            rc = 0;
-            goto done;
-        }
-        const int h = cli_params_option(&cp, c, optarg);
-        if (h < 0)
-            goto done;
-        if (h > 0)
-            continue;
-        if (c >= OPT_AXIS_FIRST && c <= OPT_AXIS_LAST) {
-            axis_text[c - OPT_AXIS_FIRST] = optarg;
-            continue;
-        }
-        switch (c) {
-        case OPT_STUDY: study_path = optarg; break;
-        case OPT_QUANTITY: quantity_text = optarg; break;
-        case OPT_OUT: ro.out = optarg; break;
-        case OPT_RESUME: ro.resume = 1; break;
-        case OPT_QUIET: ro.quiet = 1; break;
-        case OPT_NAME: name = optarg; break;
-        case OPT_THREADS:
-            if (cli_flag_long("threads", optarg, 1, 4096, &v) != 0)
-                goto done;
-            ro.threads = (int)v;
-            break;
-        case OPT_SHARD: {
-            char *e1, *e2;
-            const long i = strtol(optarg, &e1, 10);
-            const long nsh = (*e1 == '/') ? strtol(e1 + 1, &e2, 10) : 0;
-            if (*e1 != '/' || e2 == e1 + 1 || *e2 != '\0' || nsh < 1 || i < 1 || i > nsh) {
-                cli_error("--shard: '%s' is not I/N with 1 <= I <= N", optarg);
-                goto done;
-            }
-            ro.shard_i = i;
-            ro.shard_n = nsh;
-            break;
-        }
-        default:
-            goto done;
-        }
-    }
-    if (cli_no_positionals(argc, argv, "sweep") != 0)
+    sweep_args A = {.ro = {NULL, 0, 0, 0, 1, 1}};
+    int rc = EXIT_BAD_INPUT, json = 0;
+    const int pr = cli_parse(&sweep_cmd, argc, argv, &cp, &json, sweep_flag, &A);
+    if (pr != CLI_PARSE_OK) {
+        rc = pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
         goto done;
+    }
+    const char *study_path = A.study_path, **axis_text = A.axis_text,
+               *quantity_text = A.quantity_text, *name = A.name;
+    sweep_run_options ro = A.ro;
     if (!ro.out) {
         cli_error("sweep: missing required flag --out FILE.csv");
         goto done;

@@ -18,21 +18,39 @@
 #include "cli.h"
 #include "sweep_file.h"
 
-static const char help[] =
-    "Usage: vibroforce verify FILE.csv [--sample N]\n"
-    "Check a sweep file (vibroforce sweep or merge; a shard too): its header must\n"
-    "be the one its own study gives, its rows in order and well formed, and its\n"
-    "end line's checksum must match them. Then N rows spread evenly over the file\n"
-    "(the first and the last included) are recomputed with the chain that holds\n"
-    "each, and compared byte for byte; every row of those chains that differs is\n"
-    "printed with its index.\n\n"
-    "      --sample N         rows to recompute (default 20; 0: none; 'all': every row)\n"
-    "      --help             show this help\n\n"
-    "Exit status: 0 verified, 3 the file does not verify (damaged rows, a wrong\n"
-    "checksum or recomputed rows that differ), 2 not a sweep file of this version,\n"
-    "1 it cannot be read.\n";
-
 enum { OPT_SAMPLE = OPT_COMMAND_FIRST };
+
+static const cli_command verify_cmd = {
+    .name = "verify",
+    .usage = "Usage: vibroforce verify FILE.csv [--sample N]\n"
+             "Check a sweep file (vibroforce sweep or merge; a shard too): its header must\n"
+             "be the one its own study gives, its rows in order and well formed, and its\n"
+             "end line's checksum must match them. Then N rows spread evenly over the file\n"
+             "(the first and the last included) are recomputed with the chain that holds\n"
+             "each, and compared byte for byte; every row of those chains that differs is\n"
+             "printed with its index.\n",
+    .flags = (const cli_flag[]){
+        {"sample", OPT_SAMPLE, "N", NULL, "rows to recompute (default 20; 0: none; 'all': every row)"},
+        {0}},
+    .positionals = 1,
+    .epilog = "Exit status: 0 verified, 3 the file does not verify (damaged rows, a wrong\n"
+              "checksum or recomputed rows that differ), 2 not a sweep file of this version,\n"
+              "1 it cannot be read.\n",
+};
+
+static int verify_flag(void *user, int code, const char *arg, double v)
+{
+    long *sample = user;
+    (void)v;
+    if (code != OPT_SAMPLE)
+        return -1;
+    if (strcmp(arg, "all") == 0) {
+        *sample = -1;
+        return 0;
+    }
+    return cli_flag_long("sample", arg, 0, 1000000000L, sample);
+}
+
 
 typedef struct {
     char *data;
@@ -96,23 +114,13 @@ static long compare_chain(long first_row, const buf *file, const vf_text *tool)
 
 int cmd_verify(int argc, char **argv)
 {
-    static const struct option opts[] = {{"sample", required_argument, 0, OPT_SAMPLE},
-                                         {"help", no_argument, 0, OPT_HELP},
-                                         {0, 0, 0, 0}};
     long sample = 20;
-    int c;
-    while ((c = cli_getopt(argc, argv, opts, "verify")) != -1) {
-        if (c == OPT_HELP) {
-            fputs(help, stdout);
-            return 0;
-        }
-        if (c != OPT_SAMPLE)
-            return EXIT_BAD_INPUT;
-        if (strcmp(optarg, "all") == 0)
-            sample = -1;
-        else if (cli_flag_long("sample", optarg, 0, 1000000000L, &sample) != 0)
-            return EXIT_BAD_INPUT;
-    }
+    cli_params cp;
+    cli_params_init(&cp);
+    int json = 0;
+    const int pr = cli_parse(&verify_cmd, argc, argv, &cp, &json, verify_flag, &sample);
+    if (pr != CLI_PARSE_OK)
+        return pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
     if (optind != argc - 1) {
         cli_error("verify: usage: vibroforce verify FILE.csv [--sample N]");
         return EXIT_BAD_INPUT;

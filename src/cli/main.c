@@ -29,6 +29,7 @@ static const command commands[] = {
     {"design", cmd_design, "inverse design with NLopt under force/ripple/stress limits"},
     {"verify", cmd_verify, "check a sweep file's rows and recompute a sample of them"},
     {"fit", cmd_fit, "calibrate friction, m r, k, b to measured forces, with uncertainty"},
+    {"statuses", cmd_statuses, "every status token the tool prints, with its meaning"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];
 
@@ -40,13 +41,16 @@ static void usage(FILE *f)
           "Commands:\n",
           f);
     for (int i = 0; i < ncommands; ++i)
-        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+        fprintf(f, "  %-11s %s\n", commands[i].name, commands[i].summary);
     fputs("\n  vibroforce COMMAND --help   options of one command\n"
-          "  vibroforce --version        versions of vibroforce and its libraries\n\n"
+          "  vibroforce --version        versions of vibroforce and its libraries\n"
+          "  vibroforce statuses         every status token, its meaning and exit code\n\n"
           "Exit status: 0 ok, 1 I/O failure (or out of memory), 2 bad input, 3 a\n"
           "computed result whose status is not ok (not converged, not physical, ...)\n"
           "or a file that does not verify, 130 / 143 a sweep interrupted by SIGINT /\n"
-          "SIGTERM. With --json a failure also prints {\"status\": ..., \"message\": ...}.\n",
+          "SIGTERM. With --json a failure also prints {\"status\": ..., \"message\": ...}.\n"
+          "Every result carries a status: ok, or the check that failed (vibroforce\n"
+          "statuses lists them all).\n",
           f);
 }
 

@@ -1,6 +1,7 @@
 cli_sources = files(
   'main.c',
   'cli_common.c',
+  'cli_opts.c',
   'ini_file.c',
   'cmd_onset.c',
   'cmd_locomotion.c',
@@ -27,7 +28,7 @@ vibroforce_exe = executable('vibroforce', cli_sources,
 # clang build, and only built when asked for by name
 if cc.get_id() == 'clang'
   fuzz_flags = ['-fsanitize=fuzzer']
-  fuzz_cli = files('cli_common.c', 'ini_file.c', 'out_file.c', 'design_opts.c', 'sweep_file.c')
+  fuzz_cli = files('cli_common.c', 'cli_opts.c', 'ini_file.c', 'out_file.c', 'design_opts.c', 'sweep_file.c')
   fuzz_targets = {
     'fuzz_ini': [],
     'fuzz_grid': [],
