@@ -10,7 +10,7 @@ do for [fmt in "png svg"] {
     if (fmt eq "png") { eval png_term } else { eval svg_term }
     set output dir.'/fig15_force_vs_omega.'.fmt
     set title "Fig. 15: mean force on a wall versus motor speed (certified steady states, b = 0.01 N s/m)"
-    set xlabel "motor speed {/Symbol w} (rad/s)"
+    set xlabel "motor speed ω (rad/s)"
     set ylabel "force (mN)"
     set xrange [920:1265]
     set yrange [0:180]
@@ -18,6 +18,8 @@ do for [fmt in "png svg"] {
     set arrow 1 from onset, graph 0 to onset, graph 1 nohead ls 9
     set label 1 sprintf("onset of net locomotion\n%.1f rad/s", onset) at onset + 3, 168 front
     set label 2 "paper: 30 mN\nat 947 rad/s" at 925, 48 front
+    # the four k curves lie on top of each other: the figure says so
+    set label 3 "the four mean-force curves coincide: the mean force depends\non the speed, hardly on k (k = 5000 N/m lies a little below\nthe others); k changes the ripple, shaded for k = 5000 N/m" at 1005, 150 front
     plot f every 4::3 using "omega_rad_s":(sel("force_min_n")):(sel("force_max_n")) with filledcurves lc rgb "#e2d4f0" title "F_{min}..F_{max}, k = 5000", \
          f every 4::0 using "omega_rad_s":(sel("force_mean_n")) with lines ls 1 title "k = 50 N/m", \
          f every 4::1 using "omega_rad_s":(sel("force_mean_n")) with lines ls 2 dt 2 title "k = 150 N/m", \

@@ -9,7 +9,7 @@ t0 = STATS_min
 do for [fmt in "png svg"] {
     if (fmt eq "png") { eval png_term } else { eval svg_term }
     set output dir.'/fig16_force_traces.'.fmt
-    set multiplot layout 2,1 title "Figs. 12, 16, 17: force on a wall, last 5 cycles of 3000 from rest, {/Symbol w} = 1071.85 rad/s"
+    set multiplot layout 2,1 title "Figs. 12, 16, 17: force on a wall, last 5 cycles of 3000 from rest, ω = 1071.85 rad/s"
     set xlabel "time (ms)"
     set ylabel "force (mN)"
     set key right top

@@ -29,18 +29,18 @@ do for [fmt in "png svg"] {
     set output dir.'/fit_paper_calibration.'.fmt
     set multiplot layout 2,1 title sprintf("The paper's platform calibrated to its own reports (vibroforce fit): two numbers, thin data")
     set xrange [790:1010]
-    set xlabel "motor speed {/Symbol w} (rad/s)"
+    set xlabel "motor speed ω (rad/s)"
     set ylabel "k_c (N/m), b = 0.01 N s/m"
     set logscale y
     set key right bottom
     set arrow 1 from 800, graph 0 to 800, graph 1 nohead dt 3 lc rgb "#777777"
     plot kc('mu') using "omega_rad_s":(okv(column("k_c_n_per_m"))) with lines ls 1 \
-             title sprintf("one coefficient: {/Symbol m} = %.4f {/Symbol \261} %.4f (scaled by {/Symbol c}^2/dof = %.1f)", mu_fit, mu_se_scaled, mu_chi2), \
+             title sprintf("one coefficient: μ = %.4f ± %.4f (scaled by χ^2/dof = %.1f)", mu_fit, mu_se_scaled, mu_chi2), \
          kc('mu_lo') using "omega_rad_s":(okv(column("k_c_n_per_m"))) with lines ls 1 lw 1 dt 2 \
-             title "{/Symbol m} {/Symbol \261} 2 standard errors", \
+             title "μ ± 2 standard errors", \
          kc('mu_hi') using "omega_rad_s":(okv(column("k_c_n_per_m"))) with lines ls 1 lw 1 dt 2 notitle, \
          kc('mu_r') using "omega_rad_s":(okv(column("k_c_n_per_m"))) with lines ls 2 \
-             title sprintf("with the eccentricity: {/Symbol m} = %.3f {/Symbol \261} %.3f, r = %.3f {/Symbol \261} %.3f mm (0 dof)", mur_mu, mur_mu_se, 1e3*mur_r, 1e3*mur_r_se), \
+             title sprintf("with the eccentricity: μ = %.3f ± %.3f, r = %.3f ± %.3f mm (0 dof)", mur_mu, mur_mu_se, 1e3*mur_r, 1e3*mur_r_se), \
          $kc_paper using 1:2:3 with yerrorbars pt 7 ps 1.2 lc rgb "#000000" title "paper: k_c = 980 N/m at 900 rad/s (Fig. 11)"
     unset logscale y
     set ylabel "mean force (mN), k = 150 N/m, b = 0.01 N s/m"

@@ -20,8 +20,8 @@ set xrange [0.3 - h:0.7 + h]
 set yrange [0.3 - h:0.7 + h]
 set xtics 0.1
 set ytics 0.1
-set xlabel "forward coefficient {/Symbol m}_{forward}"
-set ylabel "backward coefficient {/Symbol m}_{backward}"
+set xlabel "forward coefficient μ_{forward}"
+set ylabel "backward coefficient μ_{backward}"
 st(s) = strcol("status") eq s
 # k_c for the colour scale: "inf" (attached up to 1e9 N/m) at its top
 kcv(x) = !st("ok") ? NaN : (strcol("k_c_n_per_m") eq "inf" ? 1e6 : (column("k_c_n_per_m") > 1e6 ? 1e6 : column("k_c_n_per_m")))
@@ -54,14 +54,14 @@ do for [fmt in "png svg"] {
     set title "speed at which the free platform starts to walk forward"
     set palette defined (0 "#0d0887", 1 "#7e03a8", 2 "#cc4778", 3 "#f89540", 4 "#f0f921")
     set cbrange [750:1270]
-    set cblabel "forward onset {/Symbol w}_{onset} (rad/s)"
+    set cblabel "forward onset ω_{onset} (rad/s)"
     plot fo using "mu_forward":"mu_backward":(column("mu_forward")-h):(column("mu_forward")+h):(column("mu_backward")-h):(column("mu_backward")+h):(st("ok") ? column("omega_onset_rad_s") : NaN) \
             with boxxyerror fs solid 1.0 noborder lc palette notitle, \
          fo using (st("no_locomotion") ? column("mu_forward") : NaN):"mu_backward":(column("mu_forward")-h):(column("mu_forward")+h):(column("mu_backward")-h):(column("mu_backward")+h) \
             with boxxyerror fs solid 1.0 noborder lc rgb "#9e9e9e" title "no forward locomotion", \
-         csv(dir.'/friction_onset_900.dat') using 1:2 with lines lw 3.5 lc rgb "#00e5ff" title "{/Symbol w}_{onset} = 900 rad/s (walks at 900 above-left)", \
+         csv(dir.'/friction_onset_900.dat') using 1:2 with lines lw 3.5 lc rgb "#00e5ff" title "ω_{onset} = 900 rad/s (walks at 900 above-left)", \
          x with lines dt 2 lw 1.5 lc rgb "#333333" title "one coefficient", \
-         '+' using (0.5):(0.5) every ::0::0 with points pt 7 ps 2 lc rgb "black" title "Table I ({/Symbol m} = 0.5)"
+         '+' using (0.5):(0.5) every ::0::0 with points pt 7 ps 2 lc rgb "black" title "Table I (μ = 0.5)"
     # top right: k_c at 900 rad/s
     set origin 0.5, 0.42
     set title "critical stiffness k_c at 900 rad/s, b = 0.01 N s/m"
@@ -86,7 +86,7 @@ do for [fmt in "png svg"] {
     set size 0.9, 0.40
     set size noratio
     set title "k_c at 900 rad/s rises steeply from the onset: a backward coefficient higher by a few 0.001 gives the paper's 980 N/m"
-    set xlabel "direction dependence {/Symbol m}_{backward} - {/Symbol m}_{forward}"
+    set xlabel "direction dependence μ_{backward} - μ_{forward}"
     set ylabel "k_c at 900 rad/s (N/m)"
     set logscale xy
     set format x "10^{%L}"
@@ -99,9 +99,9 @@ do for [fmt in "png svg"] {
     set key inside left top Left reverse width 0 maxrows 5 opaque box
     d(m) = column("mu_backward") - m
     kcl(x) = st("ok") ? column("k_c_n_per_m") : NaN
-    plot line("0.3") using (d(0.3)):(kcl(0)) with linespoints ls 1 title "{/Symbol m}_{forward} = 0.3 (one coefficient already walks at 900 rad/s: k_c = 5320 N/m at 0)", \
-         line("0.4") using (d(0.4)):(kcl(0)) with linespoints ls 2 title "{/Symbol m}_{forward} = 0.4", \
-         line("0.5") using (d(0.5)):(kcl(0)) with linespoints ls 3 title "{/Symbol m}_{forward} = 0.5 (Table I's {/Symbol m})", \
+    plot line("0.3") using (d(0.3)):(kcl(0)) with linespoints ls 1 title "μ_{forward} = 0.3 (one coefficient already walks at 900 rad/s: k_c = 5320 N/m at 0)", \
+         line("0.4") using (d(0.4)):(kcl(0)) with linespoints ls 2 title "μ_{forward} = 0.4", \
+         line("0.5") using (d(0.5)):(kcl(0)) with linespoints ls 3 title "μ_{forward} = 0.5 (Table I's μ)", \
          980 with lines ls 9 lw 2 title "k_c = 980 N/m (paper, Fig. 11)"
     unset multiplot
     unset output

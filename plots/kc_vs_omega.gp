@@ -19,7 +19,7 @@ do for [fmt in "png svg"] {
     set output dir.'/kc_vs_omega.'.fmt
     set multiplot layout 1,2 title "Critical stiffness k_c: the manipulator stays attached only for k < k_c"
     set ylabel "stiffness k (N/m)"
-    set xlabel "motor speed {/Symbol w} (rad/s)"
+    set xlabel "motor speed ω (rad/s)"
     set logscale y
     set format y "10^{%L}"
     set yrange [1e-2:1e5]

@@ -7,7 +7,7 @@ ycol = "b_n_s_per_m"
 ylog = 1
 rx = (30000.0 / 10.0) ** (1.0 / 71)
 dy = sqrt((20.0 / 1e-4) ** (1.0 / 59))
-set title "Force ripple over stiffness and damping, {/Symbol w} = 1100 rad/s"
+set title "Force ripple over stiffness and damping, ω = 1100 rad/s"
 set xlabel "manipulator stiffness k (N/m)"
 set ylabel "manipulator damping b (N s/m)"
 xr = sprintf('[%g:%g]', 10 / sqrt(rx), 30000 * sqrt(rx))

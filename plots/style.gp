@@ -1,6 +1,8 @@
 # style.gp - what every vibroforce figure shares. Each figure script is run
 # from the repository root as  gnuplot -e "dir='OUT'" plots/NAME.gp  and
 # reads OUT/NAME.csv (written by vibroforce), writing OUT/NAME.png and .svg.
+# UTF-8 text (the SVGs must be valid XML: no {/Symbol \ooo} bytes)
+set encoding utf8
 set datafile separator comma
 set datafile columnheaders
 set datafile missing "nan"

@@ -111,6 +111,11 @@ for p in plots/*.gp; do
     gnuplot -e "dir='$OUT'; onset=$onset; paper_omega=$paper_omega; paper_ripple=$paper_ripple; paper_margin=$paper_margin" "$p"
     echo "  $(basename "$p" .gp).png .svg"
 done
+# every SVG must be well-formed XML (browsers refuse one that is not)
+for s in "$OUT"/*.svg; do
+    xmllint --noout "$s" || { echo "run-paper: $s is not valid XML" >&2; exit 1; }
+done
+echo "  every SVG parses as XML (xmllint)"
 
 echo "== the paper's numbers and the tool's (Table I platform, computed now)"
 on=$("$V" onset --json)
