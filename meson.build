@@ -77,6 +77,12 @@ vibroforce_dep = declare_dependency(
   dependencies: [m_dep])
 
 install_subdir('include/vibroforce', install_dir: get_option('includedir'))
+# what the main job needs beside the binary: the studies, the figure
+# scripts and the model and build documents
+install_subdir('studies', install_dir: get_option('datadir') / 'vibroforce')
+install_subdir('plots', install_dir: get_option('datadir') / 'vibroforce')
+install_data('docs/model.md', 'docs/build.md', 'README.md',
+  install_dir: get_option('datadir') / 'doc' / 'vibroforce')
 
 pkg = import('pkgconfig')
 pkg.generate(libvibroforce,

@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(meson ninja-build pkg-config gcc g++ libceres-dev libeigen3-dev libnlopt-dev
       libsuitesparse-dev libinih-dev libcmocka-dev libsundials-dev gnuplot-nox parallel
-      clang libclang-rt-14-dev)
+      clang libclang-rt-14-dev help2man libxml2-utils)
 missing=()
 for p in "${pkgs[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

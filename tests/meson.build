@@ -54,3 +54,9 @@ test('files', find_program('bash'),
 test('fit_cli', find_program('bash'),
   args: [files('fit_cli_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 300)
+
+# meson install: the binary, library, headers, man page, completion,
+# studies, plots and docs land where they belong
+test('install', find_program('install_test.sh'),
+  args: [meson.project_build_root()],
+  depends: vibroforce_exe, timeout: 300)

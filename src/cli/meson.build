@@ -24,6 +24,21 @@ vibroforce_exe = executable('vibroforce', cli_sources,
   dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
   install: true)
 
+# the man page, made by help2man from the command's own --help (every
+# command's help a section of it), and bash completion from the same help
+help2man = find_program('help2man', required: false)
+if help2man.found()
+  custom_target('vibroforce.1',
+    output: 'vibroforce.1',
+    command: [find_program('../../share/make-man.sh'), vibroforce_exe, '@OUTPUT@'],
+    depends: vibroforce_exe,
+    build_by_default: true,
+    install: true,
+    install_dir: get_option('mandir') / 'man1')
+endif
+install_data('../../share/vibroforce.bash', rename: 'vibroforce',
+  install_dir: get_option('datadir') / 'bash-completion' / 'completions')
+
 # libFuzzer targets, one per parser (fuzz/; run by .ci/fuzz.sh): only in a
 # clang build, and only built when asked for by name
 if cc.get_id() == 'clang'

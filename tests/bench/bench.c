@@ -33,6 +33,9 @@
  *   sweep_1e6_edge_wall_s  `vibroforce sweep` of k log:100:30000:100 x omega
  *                          lin:980:1250:100 x b log:0.001:1:100 on all cores: a grid
  *                          that leaves the permissible range
+ *   startup_ms, startup_steady_ms, startup_true_ms   median wall time of
+ *                          `vibroforce steady --help`, of one steady solve, and
+ *                          of /bin/true (the floor of a process here)
  *   kc_points_per_s        k_c per second in a kc study (vf_study_run_chain, one
  *                          core): omega lin:1000:1250:100 x b log:0.001:1:10,
  *                          each chain continued along omega from its neighbour
@@ -64,6 +67,7 @@
 #include <time.h>
 #include <stdlib.h>
 #include <sys/resource.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -487,6 +491,51 @@ static void bench_fit(int quick)
     free(runs);
 }
 
+/* startup_ms: the median wall time of `vibroforce steady --help` (all a
+ * call costs before it computes: exec, dynamic linking, initialisers) and
+ * startup_steady_ms of one `vibroforce steady` solve, over 51 runs each,
+ * against startup_true_ms of /bin/true, the floor of a process on this
+ * machine. */
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double spawn_median_ms(char *const argv[], int n)
+{
+    double t[64];
+    if (n > 64)
+        n = 64;
+    for (int i = 0; i < n; ++i) {
+        const double t0 = now_s();
+        const pid_t pid = fork();
+        if (pid == 0) {
+            const int fd = open("/dev/null", O_WRONLY);
+            dup2(fd, 1);
+            dup2(fd, 2);
+            execv(argv[0], argv);
+            _exit(127);
+        }
+        int st;
+        waitpid(pid, &st, 0);
+        t[i] = 1e3 * (now_s() - t0);
+    }
+    qsort(t, (size_t)n, sizeof t[0], cmp_double);
+    return t[n / 2];
+}
+
+static void bench_startup(int quick)
+{
+    const int n = quick ? 11 : 51;
+    char *help[] = {VF_CLI_PATH, "steady", "--help", NULL};
+    char *solve[] = {VF_CLI_PATH, "steady", "--k", "150", "--b", "0.01", "--omega", "1050", NULL};
+    char *tru[] = {"/bin/true", NULL};
+    report("startup_ms", spawn_median_ms(help, n));
+    report("startup_steady_ms", spawn_median_ms(solve, n));
+    report("startup_true_ms", spawn_median_ms(tru, n));
+}
+
 typedef struct {
     const char *name;
     void (*run)(int quick);
@@ -500,6 +549,7 @@ static const bench benches[] = {
     {"sweep", bench_sweep},
     {"design", bench_design},
     {"fit", bench_fit},
+    {"startup", bench_startup},
 };
 
 int main(int argc, char **argv)
@@ -516,7 +566,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--help") == 0) {
             puts("Usage: vibroforce-bench [--json] [--quick] [--only NAME]\n"
                  "Throughput of vibroforce's hot paths on this machine.\n"
-                 "Benchmarks: sim steady edge kc sweep design fit");
+                 "Benchmarks: sim steady edge kc sweep design fit startup");
             return 0;
         } else {
             fprintf(stderr, "vibroforce-bench: unknown argument '%s'\n", argv[i]);
