@@ -15,11 +15,12 @@ _vibroforce()
     fi
     cmd=${COMP_WORDS[1]}
     case "$prev" in
-        --params|--study|--data|--trace|--out|--plot)
+        --params|--study|--data|--trace|--out|--plot|--points|--covariance|--design)
             COMPREPLY=($(compgen -f -- "$cur"))
             return ;;
         --target) COMPREPLY=($(compgen -W "wall object none" -- "$cur")); return ;;
         --quantity) COMPREPLY=($(compgen -W "steady kc omega onset design locomotion" -- "$cur")); return ;;
+        --sampling) COMPREPLY=($(compgen -W "sobol mc" -- "$cur")); return ;;
         --minimize) COMPREPLY=($(compgen -W "ripple omega stress" -- "$cur")); return ;;
         --linear-solver) COMPREPLY=($(compgen -W "sparse_schur sparse_normal_cholesky dense_qr" -- "$cur")); return ;;
     esac

@@ -247,7 +247,7 @@ n=$((n + 1)); "$V" steady --k 300 --b 0.02 --omega 800 --mu-forward 0.3 --mu-bac
 expect_ok --help
 expect_ok --version
 grep -q "Ceres 2" "$T/stdout" || { echo "FAIL: --version"; fail=1; }
-for c in simulate onset locomotion steady kc omega flexure sweep merge design verify fit statuses; do
+for c in simulate onset locomotion steady kc omega flexure sweep merge design verify fit uq statuses; do
     expect_ok "$c" --help
     grep -q "^Usage: vibroforce $c" "$T/stdout" || { echo "FAIL: $c --help"; fail=1; }
     cp "$T/stdout" "$T/help"

@@ -36,7 +36,32 @@ if command -v help2man >/dev/null; then
     n=$((n + 1))
     grep -q 'vibroforce kc' "$m" && grep -q 'permissible' "$m" ||
         { echo "FAIL: the man page lacks the commands' help"; fail=1; }
+    # every command of `vibroforce --help` has its section (uq included)
+    for c in $("$B/src/cli/vibroforce" --help | awk '/^Commands:/ { on = 1; next } on && /^  [a-z]/ { print $1 } on && /^$/ { exit }'); do
+        n=$((n + 1))
+        grep -q "^\.SS vibroforce $c\$" "$m" || { echo "FAIL: the man page has no section for $c"; fail=1; }
+    done
+    n=$((n + 1))
+    grep -q -- '--covariance FILE' "$m" && grep -q 'Usage: vibroforce uq' "$m" ||
+        { echo "FAIL: the man page lacks uq's help"; fail=1; }
 fi
+# bash completion offers the commands and each command's own flags (uq's too)
+comp=$(find "$R" -path '*/bash-completion/completions/vibroforce' | head -1)
+complete_words() {
+    # shellcheck disable=SC1090
+    ( source "$comp"; COMP_WORDS=("$B/src/cli/vibroforce" "$@"); COMP_CWORD=$(($# )); _vibroforce
+      printf '%s\n' "${COMPREPLY[@]}" )
+}
+n=$((n + 1))
+complete_words u | grep -qx uq || { echo "FAIL: completion does not offer uq"; fail=1; }
+n=$((n + 1))
+complete_words uq --cov | grep -qx -- --covariance || { echo "FAIL: completion does not offer uq --covariance"; fail=1; }
+n=$((n + 1))
+complete_words sweep --poi | grep -qx -- --points || { echo "FAIL: completion does not offer sweep --points"; fail=1; }
+n=$((n + 1))
+complete_words design --rob | grep -qx -- --robust || { echo "FAIL: completion does not offer design --robust"; fail=1; }
+n=$((n + 1))
+complete_words uq --sampling '' | grep -qx mc || { echo "FAIL: completion of uq --sampling"; fail=1; }
 # the installed command runs against the installed library
 lib=$(dirname "$(find "$R" -name 'libvibroforce.so*' | head -1)")
 n=$((n + 1))

@@ -29,6 +29,12 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * written, a full disk): the run exits 1 even where the command returns 2
  * for every failure of its input (a --params file that cannot be read). */
 void cli_error_io(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* Where the messages of cli_error, cli_error_io and cli_warn go instead
+ * of stderr (the Python extension, python/vibroforce/_ext, turns them into
+ * exceptions): fn gets the line without the "vibroforce: " prefix and its
+ * kind, 1 bad input, 2 an I/O failure, 0 a warning. NULL: stderr again. */
+typedef void (*cli_report_fn)(int kind, const char *line);
+void cli_set_report(cli_report_fn fn);
 /* "vibroforce: warning: <message>" on stderr; not an error. */
 void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* What main() returns for a command that returned rc: rc, or 1 when rc is
@@ -164,6 +170,8 @@ typedef struct cli_command {
     int json;                /* --json */
     int positionals;         /* 0: none allowed; 1: the command takes them */
     int hook_params;         /* the callback sees a model flag first */
+    int model_text;          /* the callback sees a model flag's text before it is
+                                read as a number (a distribution, uq_opts.h) */
     const cli_refusal *refused;
     const cli_param_note *notes;
     const char *epilog;      /* after the options */
@@ -173,8 +181,14 @@ typedef struct cli_command {
  * unit, its value in SI (NaN otherwise). Returns 0 when taken, -1 on bad
  * input (reported). With hook_params a model field arrives first as
  * CLI_CODE_PARAM + field; 1 then lets the loop record it as usual. */
-enum { CLI_CODE_PARAM = 0x30000 };
+enum { CLI_CODE_PARAM = 0x30000, CLI_CODE_TEXT = 0x40000 };
 typedef int (*cli_flag_fn)(void *user, int code, const char *arg, double value);
+/* With model_text every model flag (a field or a shorthand) arrives first as
+ * CLI_CODE_TEXT + i with its text as given and a NaN value, before the loop
+ * reads it as a number; cli_model_flag_name(i) is its name ("mu-forward").
+ * The callback returns 0 when it took the text, 1 to let the loop go on
+ * (read the number, then hook_params, then record it), -1 on bad input. */
+const char *cli_model_flag_name(int i);
 
 enum { CLI_PARSE_OK = 0, CLI_PARSE_HELP = 1, CLI_PARSE_BAD = -1 };
 /* Parses argv against the command's table: its flags (to fn), the model
@@ -219,5 +233,6 @@ int cmd_design(int argc, char **argv);
 int cmd_verify(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 int cmd_statuses(int argc, char **argv);
+int cmd_uq(int argc, char **argv);
 
 #endif

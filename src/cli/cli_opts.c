@@ -152,6 +152,11 @@ static const model_flag model_flags[] = {
 };
 #define NMODEL (sizeof model_flags / sizeof model_flags[0])
 
+const char *cli_model_flag_name(int i)
+{
+    return i >= 0 && (size_t)i < NMODEL ? model_flags[i].name : NULL;
+}
+
 /* the fields a model setting names */
 static unsigned setting_fields(const char *name)
 {
@@ -271,7 +276,10 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_params *cp, int *
 {
     struct option o[MAX_OPTS];
     build_table(c, o);
-    optind = 1;
+    /* 0, not 1: getopt_long starts a fresh scan (glibc, musl and the BSDs
+     * reset their state), which a second parse in one process needs (the
+     * Python extension runs cmd_sweep once per call) */
+    optind = 0;
     if (unit_as_word(c, argc, argv))
         return CLI_PARSE_BAD;
     int code;
@@ -298,6 +306,13 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_params *cp, int *
         if (code >= CODE_MODEL) {
             const char *name = model_flags[code - CODE_MODEL].name;
             const vf_param_field pf = vf_param_from_name(name);
+            if (fn && c->model_text) {
+                const int r = fn(user, CLI_CODE_TEXT + (code - CODE_MODEL), optarg, NAN);
+                if (r < 0)
+                    return CLI_PARSE_BAD;
+                if (r == 0)
+                    continue; /* the command took the text */
+            }
             double v;
             if (cli_flag_quantity(name, optarg, pf == VF_PARAM_NONE ? "" : vf_param_unit(pf),
                                   &v) != 0)

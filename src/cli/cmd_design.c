@@ -3,17 +3,27 @@
  * constraints (design.h), optimised by NLopt. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "design_opts.h"
 #include "steady_out.h"
+#include "uq_opts.h"
 
 enum {
     OPT_FORCE = OPT_COMMAND_FIRST,
     OPT_GLOBAL,
     OPT_THREADS,
+    OPT_ROBUST,
+    OPT_P_ATTACHED,
+    OPT_FORCE_QUANTILES,
+    OPT_ROBUST_SAMPLES,
+    OPT_CHECK_SAMPLES,
+    OPT_SEED,
+    OPT_COVARIANCE,
+    OPT_SAMPLING,
     OPT_SETTING_FIRST /* + index in cli_design_keys */
 };
 
@@ -23,7 +33,7 @@ enum {
  * design_opts.h (one name for the flag and the study file's key), each
  * with the default the problem really has (vf_design_problem_default). */
 static char help_text[NSETTINGS][160];
-static cli_flag design_flags[NSETTINGS + 4];
+static cli_flag design_flags[NSETTINGS + 12];
 
 static const char *setting_unit(const char *name)
 {
@@ -87,6 +97,31 @@ static void build_flags(const vf_design_problem *d)
                                    "an ISRES search before the local ones"};
     design_flags[n++] = (cli_flag){"threads", OPT_THREADS, "N", NULL,
                                    "threads for the starts (default: all cores; same result)"};
+    /* robust design: chance constraints over uncertain model parameters */
+    design_flags[n++] = (cli_flag){"robust", OPT_ROBUST, NULL, NULL,
+                                   "robust design: the push must hold under the distributions "
+                                   "given on model flags (--mu uniform:0.45:0.55, as for uq) or "
+                                   "by --covariance FILE; the F_mean band replaces the nominal "
+                                   "force constraint"};
+    design_flags[n++] = (cli_flag){"p-attached", OPT_P_ATTACHED, "P", "",
+                                   "with --robust: P(certified, attached push) >= P (default "
+                                   "0.99)"};
+    design_flags[n++] = (cli_flag){"force-quantiles", OPT_FORCE_QUANTILES, "LO:HI", NULL,
+                                   "with --robust: these quantiles of F_mean within F +- tol "
+                                   "(default 0.05:0.95)"};
+    design_flags[n++] = (cli_flag){"robust-samples", OPT_ROBUST_SAMPLES, "N", NULL,
+                                   "with --robust: common random numbers, the same N samples at "
+                                   "every evaluation (default 128)"};
+    design_flags[n++] = (cli_flag){"check-samples", OPT_CHECK_SAMPLES, "N", NULL,
+                                   "with --robust: the achieved values, re-estimated on N fresh "
+                                   "samples (default 4096)"};
+    design_flags[n++] = (cli_flag){"seed", OPT_SEED, "S", NULL,
+                                   "with --robust: the scramble or the random numbers (default 1)"};
+    design_flags[n++] = (cli_flag){"covariance", OPT_COVARIANCE, "FILE", NULL,
+                                   "with --robust: jointly normal platform parameters from "
+                                   "`vibroforce fit --out FILE`, as for uq"};
+    design_flags[n++] = (cli_flag){"sampling", OPT_SAMPLING, "S", NULL,
+                                   "with --robust: sobol (the default) or mc, as for uq"};
     design_flags[n] = (cli_flag){0};
 }
 
@@ -110,13 +145,89 @@ static cli_command design_cmd = {
         {0, 0}},
     .params_file = 1,
     .json = 1,
+    .model_text = 1,
 };
 
 typedef struct {
     vf_design_problem *p;
     double force;
     int tol_given;
+    /* --robust and its settings */
+    uq_inputs *u;
+    int robust, robust_flags;
+    double p_att, q_lo, q_hi;
+    long robust_n, check_n;
+    unsigned long long seed;
+    vf_sampling how;
 } design_args;
+
+/* --robust and its settings; 1 if code is none of them */
+static int robust_flag(design_args *a, int code, const char *arg, double v)
+{
+    char *e;
+    switch (code) {
+    case OPT_ROBUST:
+        a->robust = 1;
+        return 0;
+    case OPT_P_ATTACHED:
+        if (!(v > 0.0 && v < 1.0)) {
+            cli_error("--p-attached: must be in (0, 1), got %s", arg);
+            return -1;
+        }
+        a->p_att = v;
+        break;
+    case OPT_FORCE_QUANTILES: {
+        const char *colon = strchr(arg, ':');
+        char lo[64];
+        if (!colon || (size_t)(colon - arg) >= sizeof lo) {
+            cli_error("--force-quantiles: '%s' is not LO:HI", arg);
+            return -1;
+        }
+        memcpy(lo, arg, (size_t)(colon - arg));
+        lo[colon - arg] = '\0';
+        if (cli_flag_double("force-quantiles", lo, &a->q_lo) != 0 ||
+            cli_flag_double("force-quantiles", colon + 1, &a->q_hi) != 0)
+            return -1;
+        if (!(a->q_lo >= 0.0 && a->q_lo < a->q_hi && a->q_hi <= 1.0)) {
+            cli_error("--force-quantiles: needs 0 <= LO < HI <= 1, got %s", arg);
+            return -1;
+        }
+        break;
+    }
+    case OPT_ROBUST_SAMPLES:
+        if (cli_flag_long("robust-samples", arg, 2, 100000, &a->robust_n) != 0)
+            return -1;
+        break;
+    case OPT_CHECK_SAMPLES:
+        if (cli_flag_long("check-samples", arg, 1, 10000000, &a->check_n) != 0)
+            return -1;
+        break;
+    case OPT_SEED:
+        a->seed = strtoull(arg, &e, 10);
+        if (e == arg || *e || arg[0] == '-') {
+            cli_error("--seed: '%s' is not an integer in [0, 2^64)", arg);
+            return -1;
+        }
+        break;
+    case OPT_COVARIANCE:
+        a->u->cov_path = arg;
+        break;
+    case OPT_SAMPLING:
+        if (strcmp(arg, "sobol") == 0)
+            a->how = VF_SAMPLING_SOBOL;
+        else if (strcmp(arg, "mc") == 0)
+            a->how = VF_SAMPLING_MC;
+        else {
+            cli_error("--sampling: '%s' is not sobol or mc", arg);
+            return -1;
+        }
+        break;
+    default:
+        return 1;
+    }
+    a->robust_flags = 1;
+    return 0;
+}
 
 /* a range flag: each end may carry a unit */
 static int set_range(vf_design_problem *p, const char *name, const char *arg, char *err, size_t n)
@@ -152,6 +263,15 @@ static int design_flag(void *user, int code, const char *arg, double v)
 {
     design_args *a = user;
     long n;
+    if (code >= CLI_CODE_TEXT) { /* a distribution makes the design robust */
+        const int r = uq_inputs_flag(a->u, cli_model_flag_name(code - CLI_CODE_TEXT), arg);
+        if (r == 0)
+            a->robust_flags = 1;
+        return r;
+    }
+    const int rr = robust_flag(a, code, arg, v);
+    if (rr <= 0)
+        return rr;
     if (code == OPT_FORCE) {
         if (!(v > 0.0)) {
             cli_error("--force: must be > 0 N, got %s", arg);
@@ -197,12 +317,20 @@ int cmd_design(int argc, char **argv)
     const long nc = sysconf(_SC_NPROCESSORS_ONLN);
     p.threads = nc > 0 ? (int)nc : 1;
     int json = 0;
-    design_args a = {&p, NAN, 0};
+    static uq_inputs u;
+    uq_inputs_init(&u, VF_PARAM_PLATFORM, "design chooses k, b and omega; only the platform's "
+                                          "parameters (M, m, r, g, friction) can be uncertain");
+    design_args a = {.p = &p, .force = NAN, .u = &u, .p_att = 0.99, .q_lo = 0.05, .q_hi = 0.95,
+                     .robust_n = 128, .check_n = 4096, .seed = 1, .how = VF_SAMPLING_SOBOL};
     const int pr = cli_parse(&design_cmd, argc, argv, &cp, &json, design_flag, &a);
     if (pr != CLI_PARSE_OK)
         return pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
     const double force = a.force;
-    const int tol_given = a.tol_given;
+    const int tol_given = a.tol_given, robust = a.robust;
+    const double p_att = a.p_att, q_lo = a.q_lo, q_hi = a.q_hi;
+    const long robust_n = a.robust_n, check_n = a.check_n;
+    const unsigned long long seed = a.seed;
+    const vf_sampling how = a.how;
     if (isnan(force)) {
         cli_error("missing required flag --force");
         return EXIT_BAD_INPUT;
@@ -213,17 +341,63 @@ int cmd_design(int argc, char **argv)
     p.force_n = force;
     if (!tol_given)
         p.force_tol_n = 0.01 * force;
+    if (a.robust_flags && !robust) {
+        cli_error("design: distributions and robust settings need --robust");
+        return EXIT_BAD_INPUT;
+    }
+    vf_design_robust rb;
+    double *rx = NULL;
+    if (robust) {
+        const int urc = uq_inputs_finish(&u);
+        if (urc != 0)
+            return urc;
+        const int d = vf_uq_dim(&u.set);
+        rx = malloc((size_t)robust_n * (size_t)d * sizeof *rx);
+        if (!rx) {
+            cli_error_io("design: out of memory");
+            return EXIT_RUNTIME;
+        }
+        for (long j = 0; j < robust_n; ++j)
+            uq_point(&u, how, seed, (uint64_t)j, rx + j * d);
+        rb.n = robust_n;
+        rb.d = d;
+        for (int i = 0; i < d; ++i)
+            rb.id[i] = u.set.id[i];
+        rb.x = rx;
+        rb.p_attached = p_att;
+        rb.q_lo = q_lo;
+        rb.q_hi = q_hi;
+        p.robust = &rb;
+    }
     const char *what;
     char msg[300];
     if (vf_design_check(&p, &what, msg, sizeof msg) != VF_OK) {
         cli_error("--%s: %s", what, msg);
+        free(rx);
         return EXIT_BAD_INPUT;
     }
     vf_design_result r;
     const vf_status st = vf_design_solve(&p, &r);
+    free(rx);
+    p.robust = NULL;
     if (st != VF_OK && st != VF_ERR_INFEASIBLE) {
         cli_error("design: %s (%s)", vf_status_message(st), vf_status_str(st));
         return cli_exit_for(st);
+    }
+    /* the achieved probabilities on fresh samples (another seed, more of them) */
+    uq_check ck;
+    const double lv[5] = {q_lo, 0.05, 0.5, 0.95, q_hi};
+    char shown[1400] = "";
+    if (robust) {
+        vf_params at = p.params;
+        at.k_n_per_m = r.k_n_per_m;
+        at.b_n_s_per_m = r.b_n_s_per_m;
+        at.omega_rad_s = r.omega_rad_s;
+        const int crc = uq_check_design(&u, &at, check_n, how, seed ^ 0x9e3779b97f4a7c15ull,
+                                        p.threads, lv, 5, &ck);
+        if (crc != 0)
+            return crc;
+        uq_inputs_describe(&u, shown, sizeof shown, 0);
     }
     if (json) {
         cli_json j;
@@ -247,6 +421,28 @@ int cmd_design(int argc, char **argv)
         cli_json_str(&j, "nlopt_result", r.nlopt_result_str);
         cli_json_int(&j, "evaluations", r.evaluations);
         cli_json_str(&j, "cycle_shape", r.state.cycle_shape);
+        if (robust) {
+            cli_json_key(&j, "robust");
+            cli_json o;
+            cli_json_begin(&o, stdout);
+            cli_json_str(&o, "uncertain", shown);
+            cli_json_num(&o, "p_attached_required", p_att);
+            cli_json_key(&o, "force_quantiles_required");
+            printf("[%.17g, %.17g]", q_lo, q_hi);
+            cli_json_int(&o, "robust_samples", robust_n);
+            cli_json_num(&o, "p_attached_constraint", r.constraint[6]);
+            cli_json_num(&o, "force_quantiles_constraint", r.constraint[7]);
+            cli_json_int(&o, "check_samples", ck.n);
+            cli_json_num(&o, "p_attached", ck.p_attached);
+            cli_json_key(&o, "p_attached_ci");
+            printf("[%.17g, %.17g]", ck.lo, ck.hi);
+            cli_json_num(&o, "force_mean_q_lo_n", ck.q[0]);
+            cli_json_num(&o, "force_mean_q_hi_n", ck.q[4]);
+            cli_json_num(&o, "force_mean_p05_n", ck.q[1]);
+            cli_json_num(&o, "force_mean_p50_n", ck.q[2]);
+            cli_json_num(&o, "force_mean_p95_n", ck.q[3]);
+            fputc('}', stdout);
+        }
         vf_params used = p.params; /* the design's k, b and omega */
         used.k_n_per_m = r.k_n_per_m;
         used.b_n_s_per_m = r.b_n_s_per_m;
@@ -279,6 +475,16 @@ int cmd_design(int argc, char **argv)
         printf("  at their limit  %s\n", r.active[0] ? r.active : "(none)");
         printf("  NLopt           %s, %ld evaluations over %d start%s%s\n", r.nlopt_result_str,
                r.evaluations, p.starts, p.starts > 1 ? "s" : "", p.global ? " and ISRES" : "");
+        if (robust) {
+            printf("  robust          under %s: %ld common samples at every evaluation\n", shown,
+                   robust_n);
+            printf("                  required P(attached) >= %.4g, F_mean quantiles %.3g..%.3g in "
+                   "[%.6g, %.6g] N\n",
+                   p_att, q_lo, q_hi, force - p.force_tol_n, force + p.force_tol_n);
+            printf("  achieved        on %ld fresh samples: P(attached) = %.6g, 95 %% Wilson "
+                   "[%.6g, %.6g]; F_mean %.3g..%.3g quantiles %.6g..%.6g N (median %.6g)\n",
+                   ck.n, ck.p_attached, ck.lo, ck.hi, q_lo, q_hi, ck.q[0], ck.q[4], ck.q[2]);
+        }
     }
     return st == VF_OK ? 0 : EXIT_NOT_OK;
 }

@@ -29,6 +29,7 @@ static const command commands[] = {
     {"design", cmd_design, "inverse design with NLopt under force/ripple/stress limits"},
     {"verify", cmd_verify, "check a sweep file's rows and recompute a sample of them"},
     {"fit", cmd_fit, "calibrate friction, m r, k, b to measured forces, with uncertainty"},
+    {"uq", cmd_uq, "probability and quantiles of the push under uncertain parameters"},
     {"statuses", cmd_statuses, "every status token the tool prints, with its meaning"},
 };
 static const int ncommands = sizeof commands / sizeof commands[0];

@@ -18,16 +18,21 @@ cli_sources = files(
   'sweep_file.c',
   'cmd_verify.c',
   'cmd_fit.c',
+  'cmd_uq.c',
+  'uq_opts.c',
 )
 
-vibroforce_exe = executable('vibroforce', cli_sources,
-  dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
+# the shared library exports the public API only: --version's Ceres and
+# SuiteSparse report (solvers/version.cc, internal) is compiled in
+vibroforce_exe = executable('vibroforce', cli_sources, files('../../solvers/version.cc'),
+  dependencies: [vibroforce_shared_dep, ceres_dep, inih_dep, nlopt_dep, thread_dep],
   install: true)
 
 # the man page, made by help2man from the command's own --help (every
-# command's help a section of it), and bash completion from the same help
+# command's help a section of it), and bash completion from the same help;
+# not in a subproject (the pip build of the Python package ships neither)
 help2man = find_program('help2man', required: false)
-if help2man.found()
+if help2man.found() and not meson.is_subproject()
   custom_target('vibroforce.1',
     output: 'vibroforce.1',
     command: [find_program('../../share/make-man.sh'), vibroforce_exe, '@OUTPUT@'],
@@ -36,8 +41,10 @@ if help2man.found()
     install: true,
     install_dir: get_option('mandir') / 'man1')
 endif
-install_data('../../share/vibroforce.bash', rename: 'vibroforce',
-  install_dir: get_option('datadir') / 'bash-completion' / 'completions')
+if not meson.is_subproject()
+  install_data('../../share/vibroforce.bash', rename: 'vibroforce',
+    install_dir: get_option('datadir') / 'bash-completion' / 'completions')
+endif
 
 # libFuzzer targets, one per parser (fuzz/; run by .ci/fuzz.sh): only in a
 # clang build, and only built when asked for by name
@@ -57,3 +64,12 @@ if cc.get_id() == 'clang'
       build_by_default: false)
   endforeach
 endif
+
+# The CLI's readers and checks as a library, for the Python extension
+# (python/vibroforce/meson.build): it reads params files and studies with
+# them, and runs a study through cmd_sweep() with its own sweep_run().
+vf_cli_core = static_library('vfcli',
+  files('cli_common.c', 'cli_opts.c', 'ini_file.c', 'out_file.c', 'design_opts.c',
+        'sweep_file.c', 'cmd_sweep.c'),
+  dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
+  pic: true, build_by_default: false, install: false)
