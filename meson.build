@@ -113,6 +113,12 @@ vibroforce_dep = declare_dependency(
 if not meson.is_subproject()
   install_subdir('include/vibroforce', install_dir: get_option('includedir'),
     exclude_files: ['version.h.in', 'meson.build'])
+  # what the main job needs beside the binary: the studies, the figure
+  # scripts and the model and build documents
+  install_subdir('studies', install_dir: get_option('datadir') / 'vibroforce')
+  install_subdir('plots', install_dir: get_option('datadir') / 'vibroforce')
+  install_data('docs/model.md', 'docs/build.md', 'README.md',
+    install_dir: get_option('datadir') / 'doc' / 'vibroforce')
 
   pkg = import('pkgconfig')
   # Cflags and Libs only: the headers need no Eigen, Ceres or NLopt

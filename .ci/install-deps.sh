@@ -5,7 +5,7 @@
 set -euo pipefail
 pkgs=(meson ninja-build pkg-config gcc g++ libceres-dev libeigen3-dev libnlopt-dev
       libsuitesparse-dev libboost-dev libinih-dev libcmocka-dev libsundials-dev gnuplot-nox parallel
-      clang libclang-rt-14-dev
+      clang libclang-rt-14-dev help2man libxml2-utils
       python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
       python3-mesonpy python3-venv python3-pip jupyter-nbconvert python3-ipykernel)
 missing=()

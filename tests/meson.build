@@ -75,3 +75,9 @@ test('pkgconfig', find_program('bash'),
   args: [files('pkgconfig_test.sh'), meson.project_build_root(), files('pkgconfig/embed.c'),
          vibroforce_exe.full_path(), cc.cmd_array()[0], get_option('b_sanitize')],
   depends: [libvibroforce, vibroforce_exe], timeout: 120, is_parallel: false)
+
+# meson install: the binary, library, headers, man page, completion,
+# studies, plots and docs land where they belong
+test('install', find_program('install_test.sh'),
+  args: [meson.project_build_root()],
+  depends: vibroforce_exe, timeout: 300)

@@ -112,6 +112,24 @@ n=$((n + 1))
 "$V" design --force 0.03 --robust --k uniform:1:2 >/dev/null 2>"$T/stderr"; rc=$?
 [ $rc = 2 ] || { echo "FAIL: design --robust with an uncertain k (rc $rc)"; fail=1; }
 
+# the one option table: --sobol and --morris refused together in either
+# order, unit suffixes on the numbers beside the distributions, -h is --help
+expect 2 "^vibroforce: uq: --sobol and --morris are two different studies" -- "${U[@]}" --mu uniform:0.45:0.55 --sobol --morris
+expect 2 "^vibroforce: uq: --sobol and --morris are two different studies" -- "${U[@]}" --mu uniform:0.45:0.55 --morris --sobol
+expect 2 "^vibroforce: --omega: '1e4rmp' has an unknown unit 'rmp'" -- uq --k 150 --b 0.01 --omega 1e4rmp --samples 16 --mu uniform:0.45:0.55
+expect 2 "^vibroforce: uq: unknown option '--bogus' \(see 'vibroforce uq --help'\)" -- "${U[@]}" --bogus
+"$V" uq --k 150 --b 10mN/m --omega "$W" --mu uniform:0.45:0.55 --samples 16 >/dev/null 2>"$T/stderr"; rc=$?
+check "[ $rc = 2 ] && grep -q -- '--b: .*unknown unit' '$T/stderr'" "uq --b 10mN/m is not refused as an unknown unit"
+"$V" uq --k 0.15N/mm --b 0.01 --omega "$W" --m 210mg --mu uniform:0.45:0.55 --samples 32 --json >"$T/ju" 2>&1
+"$V" uq --k 150 --b 0.01 --omega "$W" --m 2.1e-4 --mu uniform:0.45:0.55 --samples 32 --json >"$T/js0" 2>&1
+check "grep -q '\"status\": \"ok\"' '$T/ju' && cmp -s '$T/ju' '$T/js0'" "uq: 0.15N/mm and 210mg are not the SI numbers"
+"$V" uq -h >"$T/h1"; "$V" uq --help >"$T/h2"
+check "cmp -s '$T/h1' '$T/h2' && grep -q -- '--covariance FILE' '$T/h1' && grep -q -- '--k N_PER_M .*required' '$T/h1'" "uq -h"
+"$V" design -h >"$T/h1"
+check "grep -q -- '--robust ' '$T/h1' && grep -q -- '--p-attached P' '$T/h1' && grep -q -- '--check-samples N' '$T/h1'" "design -h lacks --robust and its settings"
+"$V" sweep -h >"$T/h1"
+check "grep -q -- '--points FILE.csv' '$T/h1'" "sweep -h lacks --points"
+
 # the result does not depend on the threads; the file is the sweep's
 "$V" uq "${A[@]}" --samples 300 --threads 1 --json >"$T/j1" 2>&1
 "$V" uq "${A[@]}" --samples 300 --threads 2 --json >"$T/j2" 2>&1

@@ -35,7 +35,9 @@ def flags(settings):
 def compare(cli_obj, py, skip=()):
     bad = []
     for key, value in cli_obj.items():
-        if key in ("model", "rejected", "subharmonic") or key in skip:
+        # the record of the inputs and of the build, not results; the
+        # diagnostics of a point that is not ok
+        if key in ("model", "version", "rejected", "subharmonic") or key in skip:
             continue
         if key == "phases":
             n = int(py["nphases"]) if len(value) else 0

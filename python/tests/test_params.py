@@ -10,9 +10,14 @@ def test_every_field_and_defaults():
     assert len(vf.COLUMNS) == 14
     p = vf.Params()
     assert p.given == frozenset()
-    obj, _, _ = run_cli("onset")
+    # simulate records the library's defaults as they are; onset records
+    # the object mass it used, 0 unless given (the platform alone)
+    obj, _, _ = run_cli("simulate", "--cycles", 5)
     for c in vf.COLUMNS:
         assert same(obj["model"][c], getattr(p, c)), c
+    obj, _, _ = run_cli("onset")
+    for c in vf.COLUMNS:
+        assert same(obj["model"][c], 0.0 if c == "object_mass_kg" else getattr(p, c)), c
 
 
 def test_ini_round_trip(tmp_path):

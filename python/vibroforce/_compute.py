@@ -111,7 +111,8 @@ def kc(params=None, omega=None, b=None, *, threads=None):
     Keys of ``vibroforce kc --json``: ``status``, ``k_c_n_per_m`` (N/m),
     ``beyond_k_c`` (the check that fails just above k_c), ``omega_rad_s``,
     ``b_n_s_per_m``, ``omega_onset_rad_s``, ``x1_at_k_c_m`` (m),
-    ``force_mean_at_k_c_n`` (N), ``cycle_shape_at_k_c``; NaN where not ok.
+    ``force_mean_at_k_c_n``, ``force_min_at_k_c_n``,
+    ``force_max_at_k_c_n`` (N), ``cycle_shape_at_k_c``; NaN where not ok.
     NaN/inf inputs as for ``steady``.
 
     Example::
@@ -140,9 +141,13 @@ def omega_for_force(params=None, force=None, k=None, b=None, *, threads=None):
     Keys of ``vibroforce omega --json``: ``status``, ``omega_rad_s``
     (rad/s), ``force_target_n``, ``k_n_per_m``, ``b_n_s_per_m``,
     ``force_max_certified_n`` (the largest certified mean force below
-    lift-off), ``force_mean_n``, ``ripple``, ``x1_m``, ``iterations`` and
-    the cycle (``cycle_shape``, ``stability``, ``return_map_slope``,
-    ``x1_rel_error_est``, phases); NaN where not ok. Elements with the same
+    lift-off), ``steady_status``, the steady state at that speed as
+    ``steady`` gives it (``x1_m`` ... ``force_mean_n``, ``force_min_n``,
+    ``force_max_n``, ``ripple``, ``residual_norm``, ``iterations`` of the
+    steady solve), ``omega_solve_iterations`` and the cycle
+    (``cycle_shape``, ``stability``, ``return_map_slope``,
+    ``x1_rel_error_est``, phases); ``omega_static_push_rad_s`` where the
+    push ends static; NaN where not ok. Elements with the same
     (k, b) next to each other share one speed scan. NaN/inf as ``steady``.
 
     Example::
@@ -372,8 +377,10 @@ def simulate(params=None, k=None, b=None, omega=None, *, target="wall", gap=0.0,
     ``force_mean_n``, ``force_min_n``, ``force_max_n`` over the last
     ``tail_cycles`` (N), ``contact_losses``, ``cycles``, ``events``,
     ``tail_cycles``, ``contacts_made``, ``impacts_per_s``,
-    ``drift_per_cycle_m``, ``separations``, ``tail_separations``; NaN and
-    None where not ok) and, with ``trace``, ``trace``: a dict of arrays,
+    ``drift_per_cycle_m``, ``speed_m_s``, ``separations``,
+    ``tail_separations``, ``force_peak_n`` and ``t_peak_s`` (the largest
+    force of the whole run and when), ``t_end_s``; NaN and None where not
+    ok; and the run's ``target``, ``gap_m``, ``samples_per_cycle``) and, with ``trace``, ``trace``: a dict of arrays,
     one row per mode switch and ``samples_per_cycle`` uniform samples per
     cycle, with the columns of ``--out`` (``t_s``, ``theta_rad``,
     ``x_platform_m``, ``v_platform_m_s``, ``x_object_m``,

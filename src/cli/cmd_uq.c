@@ -23,41 +23,6 @@
 #include "sweep_run.h"
 #include "uq_opts.h"
 
-static const char help[] =
-    "Usage: vibroforce uq --k K --b B --omega W [UNCERTAIN]... [OPTION]...\n"
-    "The steady push at one design point under uncertain model parameters: the\n"
-    "probability that it is certified and stays attached (95 % Wilson interval),\n"
-    "quantiles of F_mean, ripple, F_min and k/k_c, and the count of every status.\n\n"
-    "  UNCERTAIN: a model flag with a distribution instead of a number,\n"
-    "      --mu uniform:0.45:0.55, --m normal:2.1e-4:1.05e-5, --r truncnormal:MEAN:SD:LO:HI,\n"
-    "      --M lognormal:MEDIAN:GSD, --mu-kinetic triangular:LO:MODE:HI (any of --M --m\n"
-    "      --r --g --k --b --omega and the friction flags; the same in a study file's\n"
-    "      [uncertain] section: mu = uniform:0.45:0.55)\n"
-    "      --covariance FILE  the jointly normal parameters of `vibroforce fit --out FILE`\n"
-    "                         (its ';@fit' value and covariance lines)\n\n"
-    "      --design FILE.json the design point from `vibroforce design --json`\n"
-    "      --study FILE.ini   [study] name, [uq] samples sampling seed, [uncertain],\n"
-    "                         and the model sections; flags override it\n"
-    "      --samples N        samples (default 4096; a power of 2 keeps Sobol' points\n"
-    "                         a net); with --sobol the base N of Saltelli's design\n"
-    "                         (N (d + 2) solves), with --morris the trajectories\n"
-    "      --sampling S       sobol (Owen-scrambled Sobol' points, the default) or mc\n"
-    "      --seed S           the scramble or the random numbers (default 1)\n"
-    "      --no-kc            skip k_c (and the k/k_c quantiles): 10-35x faster\n"
-    "      --sobol            first-order and total Sobol' indices of F_mean and ripple\n"
-    "      --bootstrap N      resamples for their intervals (default 500)\n"
-    "      --morris           Morris elementary effects (mu, mu*, sigma) instead\n"
-    "      --out FILE.csv     every sample as a row of a sweep file (header, resume,\n"
-    "                         shards and merge as for `sweep`); the summary is read\n"
-    "                         back from it\n"
-    "      --resume, --shard I/N, --quiet   as for `sweep`\n"
-    "      --threads N        worker threads (default: all cores); the result is\n"
-    "                         byte-identical for every N\n"
-    "      --json             one JSON object: status, samples, p_attached,\n"
-    "                         p_attached_ci, quantiles, status_counts, ...\n"
-    "      --params FILE, --M, --m, --r, --g, --mu and the friction flags: the model\n"
-    "      --help             show this help\n";
-
 enum {
     OPT_STUDY = OPT_COMMAND_FIRST,
     OPT_DESIGN,
@@ -75,6 +40,110 @@ enum {
     OPT_THREADS,
     OPT_COVARIANCE
 };
+
+static const cli_command uq_cmd = {
+    .name = "uq",
+    .usage =
+        "Usage: vibroforce uq --k K --b B --omega W [UNCERTAIN]... [OPTION]...\n"
+        "The steady push at one design point under uncertain model parameters: the\n"
+        "probability that it is certified and stays attached (95 % Wilson interval),\n"
+        "quantiles of F_mean, ripple, F_min and k/k_c, and the count of every status.\n"
+        "UNCERTAIN: a model flag with a distribution instead of a number (plain SI\n"
+        "numbers): --mu uniform:0.45:0.55, --m normal:2.1e-4:1.05e-5,\n"
+        "--r truncnormal:MEAN:SD:LO:HI, --M lognormal:MEDIAN:GSD,\n"
+        "--mu-kinetic triangular:LO:MODE:HI; any of --M --m --r --g --k --b --omega\n"
+        "and the platform's friction flags, or the same in a study file's [uncertain]\n"
+        "section (mu = uniform:0.45:0.55), or --covariance FILE.\n",
+    .flags = (const cli_flag[]){
+        {"covariance", OPT_COVARIANCE, "FILE", NULL,
+         "the jointly normal parameters of `vibroforce fit --out FILE` (its ';@fit' value "
+         "and covariance lines)"},
+        {"design", OPT_DESIGN, "FILE.json", NULL,
+         "the design point (k, b, omega) from `vibroforce design --json`"},
+        {"study", OPT_STUDY, "FILE.ini", NULL,
+         "[study] name, [uq] samples sampling seed, [uncertain], and the model sections; "
+         "flags override it"},
+        {"samples", OPT_SAMPLES, "N", NULL,
+         "samples (default 4096; a power of 2 keeps Sobol' points a net); with --sobol the "
+         "base N of Saltelli's design (N (d + 2) solves), with --morris the trajectories"},
+        {"sampling", OPT_SAMPLING, "S", NULL,
+         "sobol (Owen-scrambled Sobol' points, the default) or mc"},
+        {"seed", OPT_SEED, "S", NULL, "the scramble or the random numbers (default 1)"},
+        {"no-kc", OPT_NO_KC, NULL, NULL, "skip k_c (and the k/k_c quantiles): 10-35x faster"},
+        {"sobol", OPT_SOBOL, NULL, NULL,
+         "first-order and total Sobol' indices of F_mean and ripple"},
+        {"bootstrap", OPT_BOOTSTRAP, "N", NULL, "resamples for their intervals (default 500)"},
+        {"morris", OPT_MORRIS, NULL, NULL,
+         "Morris elementary effects (mu, mu*, sigma) instead"},
+        {"out", OPT_OUT, "FILE.csv", NULL,
+         "every sample as a row of a sweep file (header, resume, shards and merge as for "
+         "`sweep`); the summary is read back from it"},
+        {"resume", OPT_RESUME, NULL, NULL, "continue FILE.csv.partial after an interruption"},
+        {"shard", OPT_SHARD, "I/N", NULL,
+         "compute the I-th of N disjoint parts (join them with vibroforce merge)"},
+        {"quiet", OPT_QUIET, NULL, NULL, "no progress on stderr"},
+        {"threads", OPT_THREADS, "N", NULL,
+         "worker threads (default: all cores); the result is byte-identical for every N"},
+        {0}},
+    .params = VF_PARAM_ALL,
+    .required = VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA),
+    .notes = (const cli_param_note[]){
+        {VF_PARAM_k, "required, unless --design or --study gives it"},
+        {VF_PARAM_b, "required, unless --design or --study gives it"},
+        {VF_PARAM_OMEGA, "required, unless --design or --study gives it"},
+        {VF_PARAM_NONE, NULL}},
+    .params_file = 1,
+    .json = 1,
+    .model_text = 1,
+    .epilog = "With --json: one JSON object with status, samples, p_attached, p_attached_ci,\n"
+              "quantiles, status_counts, ... (--sobol: sobol; --morris: morris).\n",
+};
+
+typedef struct {
+    uq_inputs *u;
+    const char *study_path, *design_path, *samples_t, *sampling_t, *seed_t;
+    long nboot, threads;
+    int sobol, morris, kc;
+    sweep_run_options ro;
+} uq_args;
+
+static int uq_flag(void *user, int code, const char *arg, double v)
+{
+    uq_args *a = user;
+    (void)v;
+    if (code >= CLI_CODE_TEXT)
+        return uq_inputs_flag(a->u, cli_model_flag_name(code - CLI_CODE_TEXT), arg);
+    switch (code) {
+    case OPT_STUDY: a->study_path = arg; return 0;
+    case OPT_DESIGN: a->design_path = arg; return 0;
+    case OPT_SAMPLES: a->samples_t = arg; return 0;
+    case OPT_SAMPLING: a->sampling_t = arg; return 0;
+    case OPT_SEED: a->seed_t = arg; return 0;
+    case OPT_NO_KC: a->kc = 0; return 0;
+    case OPT_SOBOL: a->sobol = 1; return 0;
+    case OPT_MORRIS: a->morris = 1; return 0;
+    case OPT_BOOTSTRAP: return cli_flag_long("bootstrap", arg, 0, 100000, &a->nboot);
+    case OPT_OUT: a->ro.out = arg; return 0;
+    case OPT_RESUME: a->ro.resume = 1; return 0;
+    case OPT_QUIET: a->ro.quiet = 1; return 0;
+    case OPT_COVARIANCE: a->u->cov_path = arg; return 0;
+    case OPT_THREADS: return cli_flag_long("threads", arg, 1, 4096, &a->threads);
+    case OPT_SHARD: {
+        char *e1, *e2 = NULL;
+        const long i = strtol(arg, &e1, 10);
+        const long nsh = (*e1 == '/') ? strtol(e1 + 1, &e2, 10) : 0;
+        if (*e1 != '/' || e2 == e1 + 1 || *e2 != '\0' || nsh < 1 || i < 1 || i > nsh) {
+            cli_error("--shard: '%s' is not I/N with 1 <= I <= N", arg);
+            return -1;
+        }
+        a->ro.shard_i = i;
+        a->ro.shard_n = nsh;
+        return 0;
+    }
+    default:
+        return -1;
+    }
+}
 
 enum { MODE_UQ = 0, MODE_SOBOL, MODE_MORRIS };
 
@@ -474,24 +543,6 @@ static void print_counts(const char *title, char names[][32], const long *count,
 
 int cmd_uq(int argc, char **argv)
 {
-    static const struct option base[] = {
-        CLI_PARAM_OPTIONS,
-        {"study", required_argument, 0, OPT_STUDY},
-        {"design", required_argument, 0, OPT_DESIGN},
-        {"samples", required_argument, 0, OPT_SAMPLES},
-        {"sampling", required_argument, 0, OPT_SAMPLING},
-        {"seed", required_argument, 0, OPT_SEED},
-        {"no-kc", no_argument, 0, OPT_NO_KC},
-        {"sobol", no_argument, 0, OPT_SOBOL},
-        {"bootstrap", required_argument, 0, OPT_BOOTSTRAP},
-        {"morris", no_argument, 0, OPT_MORRIS},
-        {"out", required_argument, 0, OPT_OUT},
-        {"resume", no_argument, 0, OPT_RESUME},
-        {"shard", required_argument, 0, OPT_SHARD},
-        {"quiet", no_argument, 0, OPT_QUIET},
-        {"threads", required_argument, 0, OPT_THREADS},
-        {"covariance", required_argument, 0, OPT_COVARIANCE},
-        {0, 0, 0, 0}};
     cli_params cp;
     cli_params_init(&cp);
     uq_inputs *u = calloc(1, sizeof *u);
@@ -499,7 +550,7 @@ int cmd_uq(int argc, char **argv)
     uq_load *L = calloc(1, sizeof *L);
     rows_t R;
     memset(&R, 0, sizeof R);
-    int rc = EXIT_BAD_INPUT, json = 0, mode = MODE_UQ, kc = 1;
+    int rc = EXIT_BAD_INPUT, json = 0, mode = MODE_UQ;
     if (!u || !s || !L) {
         cli_error_io("uq: out of memory");
         rc = EXIT_RUNTIME;
@@ -511,86 +562,24 @@ int cmd_uq(int argc, char **argv)
     L->cp = &cp;
     L->u = u;
     snprintf(L->name, sizeof L->name, "uq");
-    const char *study_path = NULL, *design_path = NULL, *samples_t = NULL, *sampling_t = NULL,
-               *seed_t = NULL;
-    long samples = 4096, nboot = 500, threads = 0;
+    uq_args A = {.u = u, .nboot = 500, .threads = 0, .kc = 1, .ro = {NULL, 0, 0, 0, 1, 1}};
+    const int pr = cli_parse(&uq_cmd, argc, argv, &cp, &json, uq_flag, &A);
+    if (pr != CLI_PARSE_OK) {
+        rc = pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+        goto done;
+    }
+    const char *study_path = A.study_path, *design_path = A.design_path,
+               *samples_t = A.samples_t, *sampling_t = A.sampling_t, *seed_t = A.seed_t;
+    long samples = 4096, nboot = A.nboot, threads = A.threads;
+    const int kc = A.kc;
     unsigned long long seed = 1;
     vf_sampling how = VF_SAMPLING_SOBOL;
-    sweep_run_options ro = {NULL, 0, 0, 0, 1, 1};
-    int c;
-    while ((c = cli_getopt(argc, argv, base, "uq")) != -1) {
-        if (c == '?')
-            goto done;
-        if (c == OPT_HELP) {
-            fputs(help, stdout);
-            rc = 0;
-            goto done;
-        }
-        if (c == OPT_JSON) {
-            json = 1;
-            continue;
-        }
-        const int ax = uq_axis_of_option(c);
-        if (ax >= 0 && uq_is_distribution(optarg)) {
-            char origin[64];
-            snprintf(origin, sizeof origin, "--%s", vf_study_axis_name(ax));
-            if (uq_inputs_add(u, ax, optarg, origin) != 0)
-                goto done;
-            continue;
-        }
-        const int h = cli_params_option(&cp, c, optarg);
-        if (h < 0)
-            goto done;
-        if (h > 0)
-            continue;
-        long v;
-        switch (c) {
-        case OPT_STUDY: study_path = optarg; break;
-        case OPT_DESIGN: design_path = optarg; break;
-        case OPT_SAMPLES: samples_t = optarg; break;
-        case OPT_SAMPLING: sampling_t = optarg; break;
-        case OPT_SEED: seed_t = optarg; break;
-        case OPT_NO_KC: kc = 0; break;
-        case OPT_SOBOL: mode = MODE_SOBOL; break;
-        case OPT_MORRIS: mode = MODE_MORRIS; break;
-        case OPT_BOOTSTRAP:
-            if (cli_flag_long("bootstrap", optarg, 0, 100000, &nboot) != 0)
-                goto done;
-            break;
-        case OPT_OUT: ro.out = optarg; break;
-        case OPT_RESUME: ro.resume = 1; break;
-        case OPT_QUIET: ro.quiet = 1; break;
-        case OPT_COVARIANCE: u->cov_path = optarg; break;
-        case OPT_THREADS:
-            if (cli_flag_long("threads", optarg, 1, 4096, &threads) != 0)
-                goto done;
-            break;
-        case OPT_SHARD: {
-            char *e1, *e2 = NULL;
-            const long i = strtol(optarg, &e1, 10);
-            const long nsh = (*e1 == '/') ? strtol(e1 + 1, &e2, 10) : 0;
-            if (*e1 != '/' || e2 == e1 + 1 || *e2 != '\0' || nsh < 1 || i < 1 || i > nsh) {
-                cli_error("--shard: '%s' is not I/N with 1 <= I <= N", optarg);
-                goto done;
-            }
-            ro.shard_i = i;
-            ro.shard_n = nsh;
-            break;
-        }
-        default:
-            goto done;
-        }
-        (void)v;
-    }
-    if (cli_no_positionals(argc, argv, "uq") != 0)
+    sweep_run_options ro = A.ro;
+    if (A.sobol && A.morris) {
+        cli_error("uq: --sobol and --morris are two different studies: give one");
         goto done;
-    if (mode == MODE_SOBOL && argc > 0) {
-        for (int i = 1; i < argc; ++i)
-            if (strcmp(argv[i], "--morris") == 0) {
-                cli_error("uq: --sobol and --morris are two different studies: give one");
-                goto done;
-            }
     }
+    mode = A.sobol ? MODE_SOBOL : A.morris ? MODE_MORRIS : MODE_UQ;
     if (design_path && (rc = read_design(design_path, &cp)) != 0)
         goto done;
     rc = EXIT_BAD_INPUT;

@@ -1,6 +1,7 @@
 cli_sources = files(
   'main.c',
   'cli_common.c',
+  'cli_opts.c',
   'ini_file.c',
   'cmd_onset.c',
   'cmd_locomotion.c',
@@ -27,11 +28,29 @@ vibroforce_exe = executable('vibroforce', cli_sources, files('../../solvers/vers
   dependencies: [vibroforce_shared_dep, ceres_dep, inih_dep, nlopt_dep, thread_dep],
   install: true)
 
+# the man page, made by help2man from the command's own --help (every
+# command's help a section of it), and bash completion from the same help;
+# not in a subproject (the pip build of the Python package ships neither)
+help2man = find_program('help2man', required: false)
+if help2man.found() and not meson.is_subproject()
+  custom_target('vibroforce.1',
+    output: 'vibroforce.1',
+    command: [find_program('../../share/make-man.sh'), vibroforce_exe, '@OUTPUT@'],
+    depends: vibroforce_exe,
+    build_by_default: true,
+    install: true,
+    install_dir: get_option('mandir') / 'man1')
+endif
+if not meson.is_subproject()
+  install_data('../../share/vibroforce.bash', rename: 'vibroforce',
+    install_dir: get_option('datadir') / 'bash-completion' / 'completions')
+endif
+
 # libFuzzer targets, one per parser (fuzz/; run by .ci/fuzz.sh): only in a
 # clang build, and only built when asked for by name
 if cc.get_id() == 'clang'
   fuzz_flags = ['-fsanitize=fuzzer']
-  fuzz_cli = files('cli_common.c', 'ini_file.c', 'out_file.c', 'design_opts.c', 'sweep_file.c')
+  fuzz_cli = files('cli_common.c', 'cli_opts.c', 'ini_file.c', 'out_file.c', 'design_opts.c', 'sweep_file.c')
   fuzz_targets = {
     'fuzz_ini': [],
     'fuzz_grid': [],
@@ -50,7 +69,7 @@ endif
 # (python/vibroforce/meson.build): it reads params files and studies with
 # them, and runs a study through cmd_sweep() with its own sweep_run().
 vf_cli_core = static_library('vfcli',
-  files('cli_common.c', 'ini_file.c', 'out_file.c', 'design_opts.c', 'sweep_file.c',
-        'cmd_sweep.c'),
+  files('cli_common.c', 'cli_opts.c', 'ini_file.c', 'out_file.c', 'design_opts.c',
+        'sweep_file.c', 'cmd_sweep.c'),
   dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
   pic: true, build_by_default: false, install: false)

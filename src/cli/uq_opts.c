@@ -33,13 +33,10 @@ int uq_is_distribution(const char *arg)
     return arg && isalpha((unsigned char)arg[0]) && strchr(arg, ':') != NULL;
 }
 
-int uq_axis_of_option(int opt)
+int uq_axis_of_flag(const char *name)
 {
-    if (opt >= OPT_PARAM_FIRST && opt <= OPT_PARAM_LAST)
-        return opt - OPT_PARAM_FIRST;
-    if (opt >= OPT_ALIAS_FIRST && opt <= OPT_ALIAS_LAST)
-        return VF_AX_ALIAS + (opt - OPT_ALIAS_FIRST);
-    return -1;
+    const int a = name ? vf_study_axis_from_name(name) : -1;
+    return a >= 0 && a < VF_AX_FORCE ? a : -1;
 }
 
 static unsigned axis_fields(int a, int *level)
@@ -88,6 +85,16 @@ int uq_inputs_add(uq_inputs *u, int axis, const char *spec, const char *origin)
         return -1;
     }
     return 0;
+}
+
+int uq_inputs_flag(uq_inputs *u, const char *name, const char *arg)
+{
+    const int ax = uq_axis_of_flag(name);
+    if (ax < 0 || !uq_is_distribution(arg))
+        return 1;
+    char origin[64];
+    snprintf(origin, sizeof origin, "--%s", name);
+    return uq_inputs_add(u, ax, arg, origin) == 0 ? 0 : -1;
 }
 
 int uq_inputs_ini_key(void *user, const char *section, const char *key, const char *value,

@@ -27,8 +27,13 @@ typedef struct uq_inputs {
 void uq_inputs_init(uq_inputs *u, unsigned allowed, const char *why_not);
 /* 1 if arg of a model flag is a distribution (starts with a letter) */
 int uq_is_distribution(const char *arg);
-/* The study axis of a model flag's option code (cli.h), -1 if none. */
-int uq_axis_of_option(int opt);
+/* The study axis of a model flag (its name without "--": "mu-forward"),
+ * -1 if it names no model parameter. */
+int uq_axis_of_flag(const char *name);
+/* A model flag's text in the option loop (cli.h, cli_command.model_text):
+ * a distribution is added to u (returns 0, or -1 with the error printed),
+ * anything else is left to the loop as a number (returns 1). */
+int uq_inputs_flag(uq_inputs *u, const char *name, const char *arg);
 /* Adds `spec` for axis (a field or a shorthand); prints the error naming
  * origin and returns -1 on failure. */
 int uq_inputs_add(uq_inputs *u, int axis, const char *spec, const char *origin);

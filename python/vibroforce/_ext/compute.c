@@ -46,14 +46,6 @@ static void ws_free(workspaces *W)
     W->n = 0;
 }
 
-/* the spring force at which the drive just breaks forward static friction
- * (as src/cli/cmd_steady.c reports it for a static push) */
-static double static_limit_n(const vf_params *p)
-{
-    const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p), mu = p->mu_static_forward;
-    return A * sqrt(1.0 + mu * mu) - mu * W;
-}
-
 /* arguments shared by the array calls: (values, arrays..., threads) */
 static int get_inputs(PyObject *args, int narr, vf_params *p, const double **in, npy_intp *n,
                       int *threads, PyObject **extra)
@@ -118,7 +110,7 @@ static void steady_kernel(void *vctx, int tid, long i)
     col_s(&x->C, x->status, i, vf_status_str(st));
     col_f(&x->C, x->onset, i, vf_steady_onset_rad_s(x->W.ws[tid], &p));
     if (st == VF_ERR_STATIC_PUSH)
-        col_f(&x->C, x->slimit, i, static_limit_n(&p));
+        col_f(&x->C, x->slimit, i, vf_static_push_force_n(&p));
     steady_cols_fill(&x->C, &x->S, i, &s, 1, 1);
 }
 
@@ -164,7 +156,7 @@ typedef struct {
     workspaces W;
     vf_steady_options o;
     columns C;
-    int status, kc, beyond, onset, x1, fmean, shape;
+    int status, kc, beyond, onset, x1, fmean, fmin, fmax, shape;
 } kc_ctx;
 
 static void kc_kernel(void *vctx, int tid, long i)
@@ -186,6 +178,8 @@ static void kc_kernel(void *vctx, int tid, long i)
     col_f(&x->C, x->kc, i, kc.k_c_n_per_m);
     col_f(&x->C, x->x1, i, kc.at_kc.x1_m);
     col_f(&x->C, x->fmean, i, kc.at_kc.force_mean_n);
+    col_f(&x->C, x->fmin, i, kc.at_kc.force_min_n);
+    col_f(&x->C, x->fmax, i, kc.at_kc.force_max_n);
     col_s(&x->C, x->shape, i, kc.at_kc.cycle_shape);
 }
 
@@ -211,6 +205,8 @@ PyObject *vf_py_kc(PyObject *self, PyObject *args)
         (x->onset = cols_add(&x->C, n, "omega_onset_rad_s", COL_F64, 1)) < 0 ||
         (x->x1 = cols_add(&x->C, n, "x1_at_k_c_m", COL_F64, 1)) < 0 ||
         (x->fmean = cols_add(&x->C, n, "force_mean_at_k_c_n", COL_F64, 1)) < 0 ||
+        (x->fmin = cols_add(&x->C, n, "force_min_at_k_c_n", COL_F64, 1)) < 0 ||
+        (x->fmax = cols_add(&x->C, n, "force_max_at_k_c_n", COL_F64, 1)) < 0 ||
         (x->shape = cols_add(&x->C, n, "cycle_shape_at_k_c", COL_STR, 1)) < 0)
         goto done;
     if (ws_new(&x->W, threads < n ? threads : (n > 0 ? (int)n : 1)) != 0)
@@ -233,7 +229,7 @@ typedef struct {
     vf_steady_options o;
     columns C;
     steady_cols S;
-    int status, omega, fmax, fmean, ripple, x1, iters;
+    int status, omega, fmax, sstatus, solve_iters, static_omega;
     /* per thread: the last speed scan and the (k, b) it is for; a scan is
      * a function of them alone, so reusing it changes nothing */
     vf_omega_scan *scan[256];
@@ -271,14 +267,16 @@ static void omega_kernel(void *vctx, int tid, long i)
     }
     col_s(&x->C, x->status, i, vf_status_str(st));
     col_s(&x->C, x->S.stab, i, "unknown");
+    /* as the CLI: the steady state's status at the speed found, or the
+     * failure; at a static push the speed from which it is static */
+    col_s(&x->C, x->sstatus, i, vf_status_str(st == VF_OK ? r.state.status : st));
+    if (st == VF_ERR_STATIC_PUSH)
+        col_f(&x->C, x->static_omega, i, vf_static_push_omega_rad_s(&p, F));
     if (st != VF_OK)
         return;
     col_f(&x->C, x->omega, i, r.omega_rad_s);
-    col_f(&x->C, x->fmean, i, r.state.force_mean_n);
-    col_f(&x->C, x->ripple, i, r.state.ripple);
-    col_f(&x->C, x->x1, i, r.state.x1_m);
-    col_i(&x->C, x->iters, i, r.iterations);
-    steady_cols_fill(&x->C, &x->S, i, &r.state, 0, 1);
+    col_i(&x->C, x->solve_iters, i, r.iterations);
+    steady_cols_fill(&x->C, &x->S, i, &r.state, 1, 1);
 }
 
 /* omega_for_force(values, force, k, b, threads) */
@@ -301,11 +299,10 @@ PyObject *vf_py_omega_for_force(PyObject *self, PyObject *args)
     if ((x->status = cols_add_str(&x->C, n, "status", STATUS_WIDTH)) < 0 ||
         (x->omega = cols_add(&x->C, n, "omega_rad_s", COL_F64, 1)) < 0 ||
         (x->fmax = cols_add(&x->C, n, "force_max_certified_n", COL_F64, 1)) < 0 ||
-        (x->fmean = cols_add(&x->C, n, "force_mean_n", COL_F64, 1)) < 0 ||
-        (x->ripple = cols_add(&x->C, n, "ripple", COL_F64, 1)) < 0 ||
-        (x->x1 = cols_add(&x->C, n, "x1_m", COL_F64, 1)) < 0 ||
-        (x->iters = cols_add(&x->C, n, "iterations", COL_I64, 1)) < 0 ||
-        steady_cols_add(&x->C, n, &x->S, 0, 1) != 0)
+        (x->sstatus = cols_add_str(&x->C, n, "steady_status", STATUS_WIDTH)) < 0 ||
+        (x->solve_iters = cols_add(&x->C, n, "omega_solve_iterations", COL_I64, 1)) < 0 ||
+        (x->static_omega = cols_add(&x->C, n, "omega_static_push_rad_s", COL_F64, 1)) < 0 ||
+        steady_cols_add(&x->C, n, &x->S, 1, 1) != 0)
         goto done;
     if (ws_new(&x->W, threads < n ? threads : (n > 0 ? (int)n : 1)) != 0)
         goto done;

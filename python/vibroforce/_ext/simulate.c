@@ -187,10 +187,29 @@ PyObject *vf_py_simulate(PyObject *self, PyObject *args)
     INT("contacts_made", s.contacts_made);
     NUM("impacts_per_s", s.impacts_per_s);
     NUM("drift_per_cycle_m", s.drift_per_cycle_m);
+    NUM("speed_m_s", s.speed_m_s);
     INT("separations", s.separations);
     INT("tail_separations", s.tail_separations);
     INT("tail_contacts_made", s.tail_contacts_made);
     NUM("x_platform_end_m", s.x_platform_end_m);
+    NUM("force_peak_n", s.force_peak_n);
+    NUM("t_peak_s", s.t_peak_s);
+    NUM("t_end_s", s.t_end_s);
+    /* the run's settings, as the CLI's JSON records them */
+    {
+        const char *tn = o.target == VF_TARGET_WALL ? "wall"
+                         : o.target == VF_TARGET_OBJECT ? "object" : "none";
+        PyObject *t_ = PyUnicode_FromString(tn), *g_ = PyFloat_FromDouble(o.gap_m),
+                 *n_ = PyLong_FromLong((long)o.samples_per_cycle);
+        const int bad = !t_ || !g_ || !n_ || PyDict_SetItemString(sum, "target", t_) != 0 ||
+                        PyDict_SetItemString(sum, "gap_m", g_) != 0 ||
+                        PyDict_SetItemString(sum, "samples_per_cycle", n_) != 0;
+        Py_XDECREF(t_);
+        Py_XDECREF(g_);
+        Py_XDECREF(n_);
+        if (bad)
+            goto fail;
+    }
 #undef NUM
 #undef INT
     if (want_trace) {
