@@ -145,6 +145,15 @@ expect 2 "omega-range: LO 'x' " -- kc --omega-range x:1100 --b 0.01 "${KO[@]}"
 expect 2 "omega-range: HI 'nan' " -- kc --omega-range 1000:nan --b 0.01 "${KO[@]}"
 expect 2 "b-range: LO must be >= 0" -- kc --b-range -1:1 --omega 1050 "${KO[@]}"
 expect 2 "only one of --omega-range and --b-range" -- kc --omega-range 1000:1100 --b-range 0:1 "${KO[@]}"
+# a curve with no point (past the damping at which k_c falls to 0) writes
+# nothing to stdout, not a header without rows; the strong damping says
+# no_permissible_k at a single speed too, not not_converged
+expect 3 "no k_c curve over 12:20: .*no_permissible_k" -- kc --b-range 12:20 --omega 1100
+[ -s "$T/stdout" ] && { echo "FAIL: kc with no curve wrote to stdout"; fail=1; }
+n=$((n + 1))
+"$V" kc --omega 1100 --b 12 >"$T/stdout" 2>&1
+[ $? = 3 ] && grep -q "no_permissible_k" "$T/stdout" ||
+    { echo "FAIL: kc --omega 1100 --b 12 is not no_permissible_k (exit 3)"; fail=1; }
 expect 2 "omega-range: HI 950 rad/s is at or below the locomotion onset" -- kc --omega-range 900:950 --b 0.01 "${KO[@]}"
 expect 2 "--out: only with --omega-range or --b-range" -- kc --omega 1050 --b 0.01 "${KO[@]}"
 expect 2 "missing required flag --b" -- kc --omega-range 1000:1100 "${KO[@]}"

@@ -20,9 +20,11 @@ static const cli_command onset_cmd = {
         "                 platform's forward slip ends on the threshold of reverse slip\n"
         "                 there, so the two merge; below it the net displacement per\n"
         "                 cycle is zero. With any other friction law net locomotion\n"
-        "                 begins at the first breakaway, forward or backward; the\n"
-        "                 forward onset is then a breakaway speed or, where it has no\n"
-        "                 closed form, the lowest speed at which the free platform's\n"
+        "                 begins at the first breakaway, forward or backward (or,\n"
+        "                 where both break together and the slips still mirror each\n"
+        "                 other, where the free platform first drifts); the forward\n"
+        "                 onset is then a breakaway speed or, where it has no closed\n"
+        "                 form, the lowest speed at which the free platform's\n"
         "                 periodic motion drifts forward\n"
         "  omega_liftoff  A = W: above it the platform hops\n",
     .params = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OBJECT_MASS) | VF_PARAM_OBJECT_FRICTION,

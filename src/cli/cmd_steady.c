@@ -217,6 +217,8 @@ typedef struct {
     vf_kc_point first, last;
     long nfold;
     double fold_x[4], fold_k[4]; /* the first folds, for the summary */
+    char header[2048];           /* written before the first point: a curve
+                                    with no point writes nothing */
 } curve_out;
 
 static const char *event_name(const curve_out *co, vf_kc_event e)
@@ -227,8 +229,10 @@ static const char *event_name(const curve_out *co, vf_kc_event e)
 static int curve_row(void *user, const vf_kc_point *pt)
 {
     curve_out *co = user;
-    if (co->n == 0)
+    if (co->n == 0) {
         co->first = *pt;
+        fputs(co->header, co->f);
+    }
     co->last = *pt;
     co->n++;
     if (pt->event == VF_KC_EV_FOLD && co->nfold < 4) {
@@ -302,7 +306,9 @@ static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char 
             out_path = NULL; /* --out -: the summary goes to stderr */
     }
     const int to_file = af.f != NULL;
-    fprintf(f,
+    curve_out co;
+    memset(&co, 0, sizeof co);
+    snprintf(co.header, sizeof co.header,
             "# vibroforce %s kc: k_c(%s) at %s = %.17g, traced by pseudo-arclength "
             "continuation from %.17g to %.17g%s\n"
             "# omega_onset_rad_s=%.17g omega_liftoff_rad_s=%.17g M_kg=%.17g m_kg=%.17g r_m=%.17g "
@@ -322,8 +328,6 @@ static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char 
             p->mu_kinetic_backward, p->g_m_s2);
     vf_steady_options o;
     vf_steady_options_default(&o);
-    curve_out co;
-    memset(&co, 0, sizeof co);
     co.f = f;
     co.hi_liftoff = r->hi_liftoff;
     co.along_omega = along_omega;
