@@ -1115,6 +1115,8 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
         }
         nmeas += R->ndata;
         rr[i].status = rr[i].start_status = VF_OK;
+        for (int q = 0; q < VF_FIT_NQ; ++q)
+            rr[i].predicted[q] = rr[i].residual[q] = NAN; /* until fitted */
     }
     out->measurements = nmeas;
     out->dof = nmeas - P;
@@ -1147,6 +1149,9 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
                    "%ld run%s without a certified state at the start parameters:", nbad,
                    nbad == 1 ? "" : "s");
             list_runs(out->message, sizeof out->message, rr, F.fr, F.nfr, 1);
+            /* no fit: each run's status is its start's */
+            for (long b = 0; b < F.nfr; ++b)
+                rr[F.fr[b].index].status = F.fr[b].start_status;
             status = VF_ERR_FIT_START;
             goto done;
         }

@@ -67,6 +67,12 @@ awk -F, -v OFS=, 'NR == 5 { $9 = "" } { print }' "$T/runs.csv" >"$T/mixsd.csv"
 expect 2 "sd for every measured value or for none.*mixsd.csv:5" -- "${FIT[@]}" --data "$T/mixsd.csv"
 awk -F, -v OFS=, 'NR == 6 { $5 = "0.00001" } { print }' "$T/runs.csv" >"$T/detached.csv"
 expect 2 "detached.csv:6: the measured minimum force 1e-05 N is indistinguishable from 0.*refused" -- "${FIT[@]}" --data "$T/detached.csv"
+# min above max by far more than the noise: not one push's forces
+awk -F, -v OFS=, 'NR == 7 { $5 = 1.2 * $6 } { print }' "$T/runs.csv" >"$T/order.csv"
+expect 2 "order.csv:7: force_min_n .* N is above force_mean_n .* by more than 3 combined sd" -- "${FIT[@]}" --data "$T/order.csv"
+# a run above lift-off, with nothing fitted that moves lift-off: bad input
+awk -F, -v OFS=, 'NR == 4 { $1 = 1300 } { print }' "$T/runs.csv" >"$T/lift.csv"
+expect 2 "lift.csv:4: omega_rad_s 1300 is at or above lift-off" -- fit --fit mu-forward,mu-backward --data "$T/lift.csv"
 awk -F, -v OFS=, 'NR == 3 { NF = 5 } { print }' "$T/runs.csv" >"$T/short.csv"
 expect 2 "short.csv:3: 5 cells, the header has 9" -- "${FIT[@]}" --data "$T/short.csv"
 head -3 "$T/runs.csv" >"$T/two.csv"

@@ -288,6 +288,28 @@ static int read_data(const char *path, run_list *l)
                 goto done;
             }
         }
+        /* min <= mean <= max, up to the noise: 3 combined sd, or 1 % of
+         * the mean where a value has no sd (independent estimates of a
+         * push of small ripple may cross within their noise) */
+        static const int lo_q[3] = {VF_FIT_MIN, VF_FIT_MEAN, VF_FIT_MIN};
+        static const int hi_q[3] = {VF_FIT_MEAN, VF_FIT_MAX, VF_FIT_MAX};
+        for (int pr = 0; has_f && pr < 3; ++pr) {
+            const int a = lo_q[pr], b = hi_q[pr];
+            if (isnan(r->value[a]) || isnan(r->value[b]))
+                continue;
+            const double tol = !isnan(r->sd[a]) && !isnan(r->sd[b])
+                                   ? 3.0 * hypot(r->sd[a], r->sd[b])
+                                   : 0.01 * r->value[VF_FIT_MEAN];
+            if (r->value[a] - r->value[b] > tol) {
+                cli_error("%s:%ld: %s %g N is above %s %g N by more than %s: not one push's "
+                          "forces",
+                          path, ln, data_cols[C_VAL + a], r->value[a], data_cols[C_VAL + b],
+                          r->value[b],
+                          !isnan(r->sd[a]) && !isnan(r->sd[b]) ? "3 combined sd"
+                                                               : "1 % of the mean");
+                goto done;
+            }
+        }
         if (vf_fit_run_detached(r)) {
             cli_error("%s:%ld: the measured minimum force %g N is indistinguishable from 0 (%s): "
                       "the manipulator lets go or pushes in impacts, which no steady push "
@@ -1129,6 +1151,23 @@ int cmd_fit(int argc, char **argv)
             goto done;
         }
         cli_target_free(&t);
+    }
+    /* a run at or above lift-off is bad input when no fitted parameter
+     * moves lift-off (M, m, r, g): name its row */
+    {
+        const unsigned moves = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
+                               VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_g);
+        unsigned fitted = 0;
+        for (int j = 0; j < np; ++j)
+            fitted |= q[j].fields;
+        const double lift = vf_omega_liftoff_rad_s(&cp.p);
+        for (long i = 0; !(fitted & moves) && i < l.n; ++i)
+            if (!(l.run[i].omega_rad_s < lift)) {
+                cli_error("%s: omega_rad_s %.10g is at or above lift-off (omega_liftoff = %.10g "
+                          "rad/s): the platform would hop, and no fitted parameter moves it",
+                          l.origin[i], l.run[i].omega_rad_s, lift);
+                goto done;
+            }
     }
     vf_fit_result res;
     const vf_status st = vf_fit_solve(&cp.p, l.run, l.n, q, np, &fo, &res, rr);
