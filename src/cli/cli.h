@@ -52,6 +52,8 @@ int cli_parse_long(const char *text, long lo, long hi, long *out, char *why,
 /* Parses the argument of flag `flag`; on failure prints the error. */
 int cli_flag_double(const char *flag, const char *text, double *out);
 int cli_flag_long(const char *flag, const char *text, long lo, long hi, long *out);
+/* --shard I/N with 1 <= I <= N; on failure prints the error */
+int cli_flag_shard(const char *text, long *i, long *n);
 
 /* Where settings come from, lowest precedence first: the --params file,
  * a study file's model sections, the flags. Within one layer the most

@@ -166,6 +166,20 @@ int cli_flag_long(const char *flag, const char *text, long lo, long hi, long *ou
     return 0;
 }
 
+int cli_flag_shard(const char *text, long *i, long *n)
+{
+    char *e1, *e2 = NULL;
+    const long a = strtol(text, &e1, 10);
+    const long b = (*e1 == '/') ? strtol(e1 + 1, &e2, 10) : 0;
+    if (*e1 != '/' || e2 == e1 + 1 || *e2 != '\0' || b < 1 || a < 1 || a > b) {
+        cli_error("--shard: '%s' is not I/N with 1 <= I <= N", text);
+        return -1;
+    }
+    *i = a;
+    *n = b;
+    return 0;
+}
+
 void cli_params_init(cli_params *cp)
 {
     memset(cp, 0, sizeof *cp);

@@ -128,18 +128,7 @@ static int uq_flag(void *user, int code, const char *arg, double v)
     case OPT_QUIET: a->ro.quiet = 1; return 0;
     case OPT_COVARIANCE: a->u->cov_path = arg; return 0;
     case OPT_THREADS: return cli_flag_long("threads", arg, 1, 4096, &a->threads);
-    case OPT_SHARD: {
-        char *e1, *e2 = NULL;
-        const long i = strtol(arg, &e1, 10);
-        const long nsh = (*e1 == '/') ? strtol(e1 + 1, &e2, 10) : 0;
-        if (*e1 != '/' || e2 == e1 + 1 || *e2 != '\0' || nsh < 1 || i < 1 || i > nsh) {
-            cli_error("--shard: '%s' is not I/N with 1 <= I <= N", arg);
-            return -1;
-        }
-        a->ro.shard_i = i;
-        a->ro.shard_n = nsh;
-        return 0;
-    }
+    case OPT_SHARD: return cli_flag_shard(arg, &a->ro.shard_i, &a->ro.shard_n);
     default:
         return -1;
     }
