@@ -285,7 +285,9 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
     if (n == 3 && c->mode[0] == 1 && c->mode[1] == -1 && c->mode[2] == 0)
         out->force_mean_eq30_n = 0.5 * (Iphase[0] / len[0] + Iphase[1] / len[1]);
 
-    if (!(out->residual_norm <= o->residual_tol))
+    vf_cycle_layout lay;
+    vf_cycle_layout_general(n, &lay);
+    if (!(out->residual_norm <= vf_cycle_residual_tol(p, c, &lay, o)))
         return out->status = VF_ERR_NOT_CONVERGED;
     if (!ordered)
         return out->status = VF_ERR_PHASE_ORDER;
@@ -417,6 +419,17 @@ void vf_cycle_residual_floor(const vf_params *p, const vf_cycle *c, const vf_cyc
         floor_r[l->row[i][0]] = 4.0 * DBL_EPSILON * (mag / L + 1.0);
         floor_r[l->row[i][1]] = 4.0 * DBL_EPSILON * (mag * rate / (L * w) + 1.0);
     }
+}
+
+double vf_cycle_residual_tol(const vf_params *p, const vf_cycle *c, const vf_cycle_layout *l,
+                             const vf_steady_options *o)
+{
+    double fl[VF_TINYN_MAX] = {0}, n2 = 0.0;
+    vf_cycle_residual_floor(p, c, l, fl);
+    for (int i = 0; i < l->size && i < VF_TINYN_MAX; ++i)
+        n2 += fl[i] * fl[i];
+    const double t = 2.0 * sqrt(n2), cap = 1e3 * o->residual_tol;
+    return !(t > o->residual_tol) ? o->residual_tol : (t < cap ? t : cap);
 }
 
 /* 2 x 2 helpers, row-major; C may alias A or B */
@@ -639,6 +652,7 @@ int vf_cycle_discover(const vf_params *p, double theta0, double x0, long cycles,
         d.watch_from = cycles - VF_WATCH_CYCLES;
         o.samples_per_cycle = 1; /* a row at the start of each cycle */
         o.tail_cycles = VF_WATCH_CYCLES;
+        watch->run = o;
     }
     const vf_status rc = vf_simulate(p, &o, discover_cb, &d, watch ? &watch->sum : NULL);
     if (watch && d.watch && rc == VF_OK)

@@ -79,6 +79,14 @@ void vf_cycle_layout_paper(vf_cycle_layout *l);
 void vf_cycle_residual_floor(const vf_params *p, const vf_cycle *c, const vf_cycle_layout *l,
                              double *floor_r);
 
+/* The residual norm a root is certified to: o->residual_tol, or twice the
+ * norm of the rounding floor above where the terms are so large against
+ * the slips (a soft spring pressed in metres, slipping micrometres) that
+ * rounding alone exceeds residual_tol, but never more than 1000 times
+ * residual_tol (docs/model.md section 5). */
+double vf_cycle_residual_tol(const vf_params *p, const vf_cycle *c, const vf_cycle_layout *l,
+                             const vf_steady_options *o);
+
 /* From the Jacobian J and residual r of a solved system with layout l:
  * the return map's largest Floquet multiplier (chaining the phases' 2 x 2
  * maps d(theta, x)_end / d(theta, x)_start = -E^-1 S), the stability, and

@@ -209,7 +209,9 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
         }
     }
 
-    if (!(out->residual_norm <= o->residual_tol))
+    vf_cycle_layout lay;
+    vf_cycle_layout_paper(&lay);
+    if (!(out->residual_norm <= vf_cycle_residual_tol(p, &paper, &lay, o)))
         return out->status = VF_ERR_NOT_CONVERGED;
     if (!(th2 - th1 > o->min_phase_rad && th3 - th2 > o->min_phase_rad))
         return out->status = VF_ERR_PHASE_ORDER;

@@ -12,11 +12,13 @@
  * The longest discovery run of the simulator (cycle.c, 2400 cycles, exact
  * between events) logs the state at the start of each of its last 840
  * cycles (deformation, velocity, mode). This file decides from that log:
- * if the section repeats with a period n in 2..8 to 1e-9 of its own scale
- * over all of them, the contact held, and no shorter period fits, the
- * push is subharmonic with period n; its mean, min and max force are the
- * simulator's over those cycles (a whole number of periods: 840 is a
- * multiple of every n tried).
+ * if the section repeats with a period n in 2..40 to 1e-9 of its own
+ * scale over all of them, the contact held, and no shorter period fits,
+ * the push is subharmonic with period n; its mean, min and max force are
+ * the simulator's over a whole number of periods: those 840 cycles where
+ * n divides 840 (every n up to 8, and 10, 12, 14, 15, 20, ...), else the
+ * same run again (the simulator is deterministic) with its last 840 - r
+ * cycles as the tail, r = 840 mod n.
  */
 #include "subharmonic.h"
 
@@ -56,12 +58,23 @@ int vf_subharmonic_classify(const vf_params *p, const vf_section_watch *w, vf_st
             period = (int)n;
     if (period < 2)
         return 0;
+    vf_sim_summary sum = w->sum;
+    const long r = VF_WATCH_CYCLES % period;
+    if (r) {
+        vf_sim_options o = w->run;
+        o.cycles -= r;
+        o.tail_cycles = VF_WATCH_CYCLES - r;
+        o.samples_per_cycle = 0;
+        if (vf_simulate(p, &o, NULL, NULL, &sum) != VF_OK || sum.tail_contacts_made != 0 ||
+            !(sum.force_min_n > 0.0))
+            return 0;
+    }
     vf_steady_clear(out, p->omega_rad_s);
     out->status = VF_ERR_SUBHARMONIC;
     out->period_cycles = period;
-    out->force_mean_n = w->sum.force_mean_n;
-    out->force_min_n = w->sum.force_min_n;
-    out->force_max_n = w->sum.force_max_n;
-    out->ripple = (w->sum.force_max_n - w->sum.force_min_n) / w->sum.force_mean_n;
+    out->force_mean_n = sum.force_mean_n;
+    out->force_min_n = sum.force_min_n;
+    out->force_max_n = sum.force_max_n;
+    out->ripple = (sum.force_max_n - sum.force_min_n) / sum.force_mean_n;
     return period;
 }

@@ -4,6 +4,7 @@
  * into from rest, CVODE's integration of the same model, finite
  * differences of the residuals, and roots of (22)-(27) that are not the
  * physical cycle. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "../solvers/lsq.h"
@@ -495,6 +496,55 @@ static void test_subharmonic(void **st)
     assert_close(sum.force_mean_n, s.force_mean_n, 1e-9, 0);
     assert_close(sum.force_min_n, s.force_min_n, 1e-9, 0);
     assert_close(sum.force_max_n, s.force_max_n, 1e-9, 0);
+    /* a period that does not divide the 840 cycles watched (13 at
+     * 855 rad/s): its forces are over whole periods all the same, checked
+     * on 65 periods of a run from rest */
+    p.omega_rad_s = 855.0;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_ERR_SUBHARMONIC);
+    assert_int_equal(s.period_cycles, 13);
+    o.tail_cycles = 845;
+    o.samples_per_cycle = 0;
+    assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &sum), VF_OK);
+    assert_close(sum.force_mean_n, s.force_mean_n, 1e-9, 0);
+    assert_close(sum.force_min_n, s.force_min_n, 1e-9, 0);
+    assert_close(sum.force_max_n, s.force_max_n, 1e-9, 0);
+}
+
+/* A soft spring (k = 0.01 N/m at 1100 rad/s): pressed in 4.4 m, it slips
+ * 4.6 um a cycle, so rounding alone puts the residual of (22)-(27) near
+ * 1e-9, above residual_tol. The certification holds it to twice its
+ * rounding floor instead; the error estimate says how well x1 is known.
+ * Independently, the simulator started at rest at (theta1, x1) repeats
+ * the cycle: its mean, min and max force agree to 1e-6. And the speed for
+ * 30 mN at that stiffness exists (omega said detaches before). */
+static void test_soft_spring(void **st)
+{
+    (void)st;
+    vf_params p = pt(0.01, 0.01, 1100.0, 0.5);
+    vf_steady s;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+    assert_true(s.residual_norm > opt.residual_tol);
+    assert_true(s.x1_rel_error_est < 1e-5);
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    o.cycles = 200;
+    o.tail_cycles = 100;
+    o.samples_per_cycle = 0;
+    o.start_theta_rad = s.theta1_rad - 1e-9;
+    o.start_deformation_m = s.x1_m;
+    vf_sim_summary sum;
+    assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &sum), VF_OK);
+    assert_int_equal(sum.tail_contacts_made, 0);
+    assert_close(sum.force_mean_n, s.force_mean_n, 1e-6, 0);
+    assert_close(sum.force_min_n, s.force_min_n, 1e-6, 0);
+    assert_close(sum.force_max_n, s.force_max_n, 1e-6, 0);
+    vf_omega_scan *scan = malloc(sizeof *scan);
+    assert_non_null(scan);
+    assert_int_equal(vf_omega_scan_compute(ws, &p, &opt, scan), VF_OK);
+    vf_omega_result r;
+    assert_int_equal(vf_omega_for_force(ws, scan, &opt, 0.03, &r), VF_OK);
+    assert_close(r.state.force_mean_n, 0.03, 1e-9, 0);
+    free(scan);
 }
 
 /* ---- speed for a target force (eq 31) --------------------------------------- */
@@ -612,6 +662,7 @@ int main(void)
         cmocka_unit_test(test_kc),
         cmocka_unit_test(test_kc_none_with_strong_damping),
         cmocka_unit_test(test_subharmonic),
+        cmocka_unit_test(test_soft_spring),
         cmocka_unit_test(test_omega_for_force),
         cmocka_unit_test(test_omega_up_to_kc),
         cmocka_unit_test(test_flexure),

@@ -44,7 +44,7 @@ typedef enum vf_status {
                                      forward, ratchets the manipulator up to its forward
                                      breakaway limit and then stays stuck (no slipping cycle) */
     VF_ERR_SUBHARMONIC = -29,     /* no one-cycle push found, and the simulator settles into an
-                                     attached push that repeats every n = 2..8 cycles
+                                     attached push that repeats every n = 2..40 cycles
                                      (period_cycles; its forces are the simulator's) */
 
     /* inverse questions */

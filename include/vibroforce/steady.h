@@ -99,7 +99,7 @@ typedef struct vf_steady {
      * solution and the rounding level of the residuals: large where the
      * slope is close to 1 (near the onset) */
     double x1_rel_error_est;
-    /* actuation cycles per repeat of the push: 1, or n = 2..8 with status
+    /* actuation cycles per repeat of the push: 1, or n = 2..40 with status
      * VF_ERR_SUBHARMONIC (then only the forces and ripple are filled) */
     int period_cycles;
 } vf_steady;
