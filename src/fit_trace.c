@@ -302,6 +302,49 @@ vf_status vf_trace_analyze(const double *t, const double *f, long n, double omeg
     out->sampling_max_n = bin_offset(sum, cnt, B, imax, out->wave_max_se_n);
     out->wave_min_se_n = hypot(out->wave_min_se_n, out->sampling_min_n);
     out->wave_max_se_n = hypot(out->wave_max_se_n, out->sampling_max_n);
+    /* Settled? The least-squares trend of the per-cycle means over the
+     * cycles used: where it is significant (5 standard errors) and carries
+     * the mean further than 3 of its own standard errors across them, the
+     * push is still building up. Its last stretch (an exponential approach
+     * leaves the mean within the drift of its limit once the cycles used
+     * outlast its time constant) enters every standard error; a drift of
+     * more than 1 % of the mean is no steady push, and the trace is
+     * refused. (A truncation that keeps at least half the trace cannot see
+     * that the whole trace is a transient.) */
+    {
+        const double *m = cmean + start;
+        const double nc = (double)used, jbar = 0.5 * (nc - 1.0);
+        double sxy = 0.0, sxx = 0.0;
+        for (long j = 0; j < used; ++j) {
+            sxy += ((double)j - jbar) * (m[j] - out->cycle_mean_n);
+            sxx += ((double)j - jbar) * ((double)j - jbar);
+        }
+        const double slope = sxy / sxx;
+        double ss = 0.0;
+        for (long j = 0; j < used; ++j) {
+            const double e = m[j] - out->cycle_mean_n - slope * ((double)j - jbar);
+            ss += e * e;
+        }
+        const double se_slope = sqrt(ss / (nc - 2.0) / sxx);
+        const double drift = slope * (nc - 1.0);
+        out->drift_n = 0.0;
+        if (fabs(slope) > 5.0 * se_slope && fabs(drift) > 3.0 * out->mean_se_n) {
+            out->drift_n = drift;
+            if (fabs(drift) > 0.01 * fabs(out->mean_n)) {
+                vf_msg(msg, mn,
+                       "not settled: the per-cycle mean force still drifts by %.3g N (%.2g %% "
+                       "of the mean) over the %ld cycles used (from t = %.6g s); record longer, "
+                       "or from later",
+                       drift, 100.0 * fabs(drift / out->mean_n), used, out->t_steady_s);
+                free(w);
+                free(cm);
+                return VF_ERR_INVALID_INPUT;
+            }
+            out->mean_se_n = hypot(out->mean_se_n, drift);
+            out->wave_min_se_n = hypot(out->wave_min_se_n, drift);
+            out->wave_max_se_n = hypot(out->wave_max_se_n, drift);
+        }
+    }
     free(w);
     free(cm);
     return VF_OK;

@@ -437,6 +437,66 @@ static void test_trace(void **state)
     free(fine.f);
 }
 
+/* A log that has not settled: from rest, the push builds up over
+ * hundreds of cycles (k = 150 N/m, 1050 rad/s). After 400 cycles the
+ * per-cycle mean still rises by 14 % across the half kept: refused. After
+ * 1000 its drift (0.2 %) is in the standard error, and the mean is within
+ * 3 of them of the steady push's (vf_steady_solve); without it the error
+ * was 36 standard errors. */
+static void trace_of(long cycles, trace_buf *b)
+{
+    vf_params p;
+    vf_params_default(&p); /* Table I, mu 0.5 */
+    p.k_n_per_m = 150.0;
+    p.b_n_s_per_m = 0.01;
+    p.omega_rad_s = 1050.0;
+    vf_sim_options o;
+    vf_sim_options_default(&o);
+    o.cycles = cycles;
+    o.samples_per_cycle = 50;
+    b->n = 0;
+    b->cap = cycles * 50 + 16;
+    b->t = malloc(sizeof(double) * (size_t)b->cap);
+    b->f = malloc(sizeof(double) * (size_t)b->cap);
+    assert_non_null(b->t);
+    assert_non_null(b->f);
+    vf_sim_summary s;
+    assert_int_equal(vf_simulate(&p, &o, keep_samples, b, &s), VF_OK);
+}
+
+static void test_trace_not_settled(void **state)
+{
+    (void)state;
+    vf_trace_options to;
+    vf_trace_options_default(&to);
+    vf_trace_stats ts;
+    char msg[256];
+    trace_buf b;
+    trace_of(400, &b);
+    assert_int_equal(vf_trace_analyze(b.t, b.f, b.n, 1050.0, &to, &ts, msg, sizeof msg),
+                     VF_ERR_INVALID_INPUT);
+    assert_non_null(strstr(msg, "not settled"));
+    free(b.t);
+    free(b.f);
+    trace_of(1000, &b);
+    assert_int_equal(vf_trace_analyze(b.t, b.f, b.n, 1050.0, &to, &ts, msg, sizeof msg), VF_OK);
+    free(b.t);
+    free(b.f);
+    assert_true(ts.drift_n != 0.0);
+    vf_params p;
+    vf_params_default(&p); /* Table I, mu 0.5 */
+    p.k_n_per_m = 150.0;
+    p.b_n_s_per_m = 0.01;
+    p.omega_rad_s = 1050.0;
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    vf_steady_options so;
+    vf_steady_options_default(&so);
+    vf_steady s;
+    assert_int_equal(vf_steady_solve(ws, &p, &so, &s), VF_OK);
+    vf_steady_workspace_free(ws);
+    assert_true(fabs(ts.mean_n - s.force_mean_n) <= 3.0 * ts.mean_se_n);
+}
+
 /* ---- refused inputs -------------------------------------------------------- */
 
 static void expect_invalid(const vf_fit_run *runs, int nruns, vf_fit_param *q, int np,
@@ -514,6 +574,7 @@ int main(void)
         cmocka_unit_test(test_linear_solvers_agree),
         cmocka_unit_test(test_kc_observation),
         cmocka_unit_test(test_trace),
+        cmocka_unit_test(test_trace_not_settled),
         cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_start_not_certified),
     };

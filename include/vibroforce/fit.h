@@ -201,6 +201,11 @@ typedef struct vf_trace_stats {
      * min and max, half the larger step from the extreme bin to a
      * neighbour (a bin's offset from a smooth extreme or a slip's kink) */
     double sampling_mean_n, sampling_min_n, sampling_max_n;
+    /* the least-squares trend of the per-cycle means across the cycles
+     * used (N) where it is significant and beyond 3 standard errors of the
+     * mean (else 0): then it is in every standard error above, and beyond
+     * 1 % of the mean the trace is refused as not settled */
+    double drift_n;
 } vf_trace_stats;
 
 /* t strictly increasing and finite, force finite. VF_ERR_INVALID_INPUT with
