@@ -653,6 +653,24 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
         r->violated = (best >= 0) ? "margin" : cons_names[worst];
         if (best < 0 && d->st.status != VF_OK && d->c[worst] >= PENALTY)
             r->violated = "steady_state";
+        /* every constraint the closest design misses, worst first */
+        snprintf(r->violated_all, sizeof r->violated_all, "%s", r->violated);
+        int done[VF_DESIGN_NCONS] = {0};
+        done[worst] = 1;
+        for (;;) {
+            int next = -1;
+            for (int i = 0; i < VF_DESIGN_NCONS; ++i)
+                if (!done[i] && d->c[i] > FEAS_TOL && (next < 0 || d->c[i] > d->c[next]))
+                    next = i;
+            if (next < 0)
+                break;
+            done[next] = 1;
+            if (strstr(r->violated_all, cons_names[next]))
+                continue; /* the two force bounds share a name */
+            const size_t len = strlen(r->violated_all);
+            snprintf(r->violated_all + len, sizeof r->violated_all - len, ", %s",
+                     cons_names[next]);
+        }
     }
     free(res);
     free(sums);

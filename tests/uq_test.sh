@@ -176,6 +176,11 @@ check "grep -q 'jointly normal (mu r)' '$T/jc' && grep -q '\"status\": \"ok\"' '
 check "grep -q '\"sobol\": {\"force_mean_n\": {\"rows_used\"' '$T/js' && grep -q '\"r\": {\"first\"' '$T/js'" "uq --sobol JSON"
 "$V" uq "${A[@]}" --samples 8 --morris --json >"$T/jm" 2>&1
 check "grep -q '\"mu_star\"' '$T/jm'" "uq --morris JSON"
+# a distribution stands for the number: --k uniform alone is enough, and
+# the header says k is uncertain instead of printing its default
+"$V" uq --k uniform:100:200 --b 0.01 --omega 1071.85 --samples 8 --no-kc >"$T/ku" 2>&1
+rc=$?
+check "[ $rc = 0 ] && grep -q 'uq at k = uncertain' '$T/ku'" "uq --k uniform:... alone"
 echo "$n checks"
 [ $fail = 0 ] && echo "$n passed, 0 failed"
 exit $fail

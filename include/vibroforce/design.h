@@ -100,6 +100,7 @@ typedef struct vf_design_result {
     double constraint[VF_DESIGN_NCONS]; /* values at the design (<= 0 met) */
     char active[256];          /* constraints and bounds at their limit */
     const char *violated;      /* when infeasible: the constraint that could not be met */
+    char violated_all[160];    /* when infeasible: every constraint not met, worst first */
     int nlopt_result;
     const char *nlopt_result_str;
     long evaluations;

@@ -418,6 +418,7 @@ int cmd_design(int argc, char **argv)
         cli_json_num(&j, "deflection_m", r.deflection_m);
         cli_json_str(&j, "active_constraints", r.active);
         cli_json_str(&j, "violated_constraint", r.violated);
+        cli_json_str(&j, "violated_constraints", r.violated_all);
         cli_json_str(&j, "nlopt_result", r.nlopt_result_str);
         cli_json_int(&j, "evaluations", r.evaluations);
         cli_json_str(&j, "cycle_shape", r.state.cycle_shape);
@@ -453,7 +454,7 @@ int cmd_design(int argc, char **argv)
         printf("design for %.6g N +- %.3g N (minimize %s): %s%s%s\n", force, p.force_tol_n,
                vf_objective_str(p.objective), vf_status_str(st),
                st == VF_OK ? "" : " - no design meets every constraint; closest found, failing: ",
-               st == VF_OK ? "" : r.violated);
+               st == VF_OK ? "" : r.violated_all);
         printf("  manipulator     k = %.6g N/m (from the flexure), b = %.6g N s/m\n", r.k_n_per_m,
                r.b_n_s_per_m);
         printf("  motor speed     omega = %.8g rad/s (%.6g rpm)\n", r.omega_rad_s,

@@ -203,6 +203,14 @@ int cmd_simulate(int argc, char **argv)
     }
     if (st != VF_OK) {
         cli_error("simulate: %s (%s)", vf_status_message(st), vf_status_str(st));
+        if (json) { /* a script gets an object whatever the status */
+            cli_json j;
+            cli_json_begin(&j, stdout);
+            cli_json_str(&j, "status", vf_status_str(st));
+            cli_json_str(&j, "message", vf_status_message(st));
+            cli_json_model(&j, &cp.p);
+            cli_json_end(&j);
+        }
         return cli_exit_for(st);
     }
     if (json) {

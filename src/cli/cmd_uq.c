@@ -88,9 +88,9 @@ static const cli_command uq_cmd = {
     .params = VF_PARAM_ALL,
     .required = VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA),
     .notes = (const cli_param_note[]){
-        {VF_PARAM_k, "required, unless --design or --study gives it"},
-        {VF_PARAM_b, "required, unless --design or --study gives it"},
-        {VF_PARAM_OMEGA, "required, unless --design or --study gives it"},
+        {VF_PARAM_k, "required, unless uncertain or given by --design or --study"},
+        {VF_PARAM_b, "required, unless uncertain or given by --design or --study"},
+        {VF_PARAM_OMEGA, "required, unless uncertain or given by --design or --study"},
         {VF_PARAM_NONE, NULL}},
     .params_file = 1,
     .json = 1,
@@ -627,10 +627,16 @@ int cmd_uq(int argc, char **argv)
     }
     if (cli_params_load(&cp) != 0)
         goto done;
-    if (cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
-                                    VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0) {
-        goto done;
+    /* k, b and omega are needed, as numbers or as distributions */
+    unsigned need = VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
+                    VF_PARAM_BIT(VF_PARAM_OMEGA);
+    for (int i = 0; i < u->n; ++i) {
+        const vf_param_field f = vf_param_from_name(vf_study_axis_name(u->axis[i]));
+        if (f != VF_PARAM_NONE)
+            need &= ~VF_PARAM_BIT(f);
     }
+    if (cli_params_require(&cp, need) != 0)
+        goto done;
     if (cli_params_check(&cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0)
         goto done;
     if ((rc = uq_inputs_finish(u)) != 0)
@@ -823,9 +829,22 @@ int cmd_uq(int argc, char **argv)
             cli_json_model(&j, p);
             cli_json_end(&j);
         } else {
-            printf("uq at k = %.9g N/m, b = %.9g N s/m, omega = %.10g rad/s: %ld samples (%s, "
-                   "seed %llu)\n",
-                   p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s, R.rows, kind, seed);
+            /* the nominal k, b, omega, or "uncertain" where they are */
+            char kbw[3][40];
+            const vf_param_field kf[3] = {VF_PARAM_k, VF_PARAM_b, VF_PARAM_OMEGA};
+            const double kv[3] = {p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s};
+            for (int i = 0; i < 3; ++i) {
+                int unc = 0;
+                for (int a = 0; a < u->n; ++a)
+                    unc |= vf_param_from_name(vf_study_axis_name(u->axis[a])) == kf[i];
+                if (unc)
+                    snprintf(kbw[i], sizeof kbw[i], "uncertain");
+                else
+                    snprintf(kbw[i], sizeof kbw[i], "%.9g %s", kv[i],
+                             i == 0 ? "N/m" : (i == 1 ? "N s/m" : "rad/s"));
+            }
+            printf("uq at k = %s, b = %s, omega = %s: %ld samples (%s, seed %llu)\n", kbw[0],
+                   kbw[1], kbw[2], R.rows, kind, seed);
             printf("  uncertain       %s\n", shown);
             printf("  p_attached      %.6g, 95 %% Wilson interval [%.6g, %.6g]: certified and "
                    "attached in %ld of %ld\n",
