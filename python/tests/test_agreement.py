@@ -22,6 +22,7 @@ POINTS = [
     (80, 0.3, 1010, {}), (2500, 1.0, 1250, {}), (20, 0.0001, 990, {}),
     (150, 0.01, 1071.85, {"mu_forward": 0.5, "mu_backward": 0.505}),
     (800, 0.02, 1130, {"mu_static_forward": 0.45, "mu_kinetic_forward": 0.4}),
+    (1000, 0.01, 850, {"mu": 0.3, "mu_static_backward": 0.6}),  # a push of 3 cycles
 ]
 
 
@@ -37,7 +38,12 @@ def compare(cli_obj, py, skip=()):
     for key, value in cli_obj.items():
         # the record of the inputs and of the build, not results; the
         # diagnostics of a point that is not ok
-        if key in ("model", "version", "rejected", "subharmonic") or key in skip:
+        if key in ("model", "version", "rejected") or key in skip:
+            continue
+        if key == "subharmonic":  # the CLI nests what Python keeps flat
+            for sk in ("force_mean_n", "force_min_n", "force_max_n", "ripple"):
+                if not same(value[sk], py["subharmonic_" + sk]):
+                    bad.append((key + "." + sk, value[sk], py["subharmonic_" + sk]))
             continue
         if key == "phases":
             n = int(py["nphases"]) if len(value) else 0

@@ -69,7 +69,10 @@ def steady(params=None, k=None, b=None, omega=None, *, threads=None):
     ``force_mean_eq30_n`` ``force_min_n`` ``force_max_n`` (N), ``ripple``
     (dimensionless), ``residual_norm``, ``iterations``, ``period_cycles``
     (1, or n for status ``subharmonic``: a push that repeats every n
-    cycles, whose forces ``vibroforce steady`` gives), ``k_n_per_m``
+    cycles, whose forces are ``subharmonic_force_mean_n``,
+    ``subharmonic_force_min_n``, ``subharmonic_force_max_n`` and
+    ``subharmonic_ripple``, NaN elsewhere; the CLI's JSON nests them under
+    ``subharmonic``), ``k_n_per_m``
     ``b_n_s_per_m`` ``omega_rad_s`` (the inputs), ``damping``,
     ``omega_onset_rad_s``, ``cycle_shape``, ``stability``,
     ``return_map_slope``, ``x1_rel_error_est``, ``force_static_limit_n``

@@ -88,7 +88,11 @@ int steady_cols_add(columns *C, npy_intp n, steady_cols *S, int values, int cycl
             (S->ripple = cols_add(C, n, "ripple", COL_F64, 1)) < 0 ||
             (S->res = cols_add(C, n, "residual_norm", COL_F64, 1)) < 0 ||
             (S->iters = cols_add(C, n, "iterations", COL_I64, 1)) < 0 ||
-            (S->period = cols_add(C, n, "period_cycles", COL_I64, 1)) < 0)
+            (S->period = cols_add(C, n, "period_cycles", COL_I64, 1)) < 0 ||
+            (S->sub_mean = cols_add(C, n, "subharmonic_force_mean_n", COL_F64, 1)) < 0 ||
+            (S->sub_min = cols_add(C, n, "subharmonic_force_min_n", COL_F64, 1)) < 0 ||
+            (S->sub_max = cols_add(C, n, "subharmonic_force_max_n", COL_F64, 1)) < 0 ||
+            (S->sub_ripple = cols_add(C, n, "subharmonic_ripple", COL_F64, 1)) < 0)
             return -1;
     }
     if (cycle) {
@@ -126,6 +130,12 @@ void steady_cols_fill(const columns *C, const steady_cols *S, long i, const vf_s
         }
         col_i(C, S->iters, i, s->iterations);
         col_i(C, S->period, i, s->period_cycles);
+        if (s->status == VF_ERR_SUBHARMONIC) {
+            col_f(C, S->sub_mean, i, s->force_mean_n);
+            col_f(C, S->sub_min, i, s->force_min_n);
+            col_f(C, S->sub_max, i, s->force_max_n);
+            col_f(C, S->sub_ripple, i, s->ripple);
+        }
     }
     if (cycle) {
         col_s(C, S->stab, i, ok ? vf_stability_str(s->stability) : "unknown");

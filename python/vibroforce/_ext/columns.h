@@ -49,6 +49,7 @@ void col_s(const columns *C, int j, long i, const char *s);
  * used) */
 typedef struct {
     int x1, x2, x3, t1, t2, t3, fmean, feq30, fmin, fmax, ripple, res, iters, period;
+    int sub_mean, sub_min, sub_max, sub_ripple; /* a subharmonic push's forces */
     int shape, stab, slope, x1err, nph, ph_mode, ph_theta, ph_x;
 } steady_cols;
 int steady_cols_add(columns *C, npy_intp n, steady_cols *S, int values, int cycle);
