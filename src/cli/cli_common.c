@@ -103,6 +103,11 @@ int cli_parse_double(const char *text, double *out, char *why, size_t n)
         snprintf(why, n, "an empty value is not a number");
         return -1;
     }
+    /* decimal only: strtod would read 0x400 as 1024 */
+    if (strpbrk(text, "xX")) {
+        snprintf(why, n, "'%s' is not a decimal number", text);
+        return -1;
+    }
     char *end;
     errno = 0;
     const double v = strtod(text, &end);

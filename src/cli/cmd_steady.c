@@ -187,7 +187,7 @@ static int parse_range(const char *flag, const char *text, kc_range *r)
         r->lo = NAN;
     } else if (cli_parse_quantity(lo_s, is_omega ? "rad/s" : "N s/m", &r->lo, why,
                                   sizeof why) != 0) {
-        cli_error("--%s: LO '%s' %s", flag, lo_s, why);
+        cli_error("--%s: LO: %s", flag, why);
         return -1;
     }
     if (is_omega && strcmp(hi_s, "liftoff") == 0) {
@@ -195,7 +195,7 @@ static int parse_range(const char *flag, const char *text, kc_range *r)
         r->hi = NAN;
     } else if (cli_parse_quantity(hi_s, is_omega ? "rad/s" : "N s/m", &r->hi, why,
                                   sizeof why) != 0) {
-        cli_error("--%s: HI '%s' %s", flag, hi_s, why);
+        cli_error("--%s: HI: %s", flag, why);
         return -1;
     }
     if (!r->lo_onset && !r->hi_liftoff && !(r->lo < r->hi)) {
