@@ -55,6 +55,12 @@ lib_sources = files(
   'src/design.c',
   'src/fit.c',
   'src/fit_trace.c',
+  'src/planar.c',
+  'src/planar_model.c',
+  'src/planar_limit.c',
+  'src/planar_radau.c',
+  'src/planar_pivot.c',
+  'src/planar_sim.c',
 )
 
 solver_sources = files(

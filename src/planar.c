@@ -1,0 +1,214 @@
+/* planar.c - the planar platform's inputs (planar.h; docs/model.md section
+ * 12.1): defaults, validation, the normal reactions of the statics of
+ * section 12.2 with their exact range over the motion (lift-off of a
+ * contact point), and the speed at which the first contact point lifts off.
+ */
+#include "vibroforce/planar.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+#include "planar_model.h"
+
+const char *vf_sense_str(vf_sense s)
+{
+    return s == VF_SENSE_SAME ? "same" : (s == VF_SENSE_OPPOSITE ? "opposite" : "?");
+}
+
+int vf_sense_parse(const char *text, vf_sense *s)
+{
+    if (strcmp(text, "same") == 0) {
+        *s = VF_SENSE_SAME;
+        return 0;
+    }
+    if (strcmp(text, "opposite") == 0) {
+        *s = VF_SENSE_OPPOSITE;
+        return 0;
+    }
+    return -1;
+}
+
+void vf_planar_default(vf_planar *pl)
+{
+    pl->l_m = 0.05;
+    pl->h0_m = 0.004;
+    pl->motor_x_m = 0.0;
+    pl->motor_y_m = 0.05 / 4.0;
+    pl->inertia_kg_m2 = 0.0;
+    pl->omega_d_rad_s = 900.0;
+    pl->omega_e_rad_s = 900.0;
+    pl->sense = VF_SENSE_OPPOSITE;
+    pl->phase_rad = 0.0;
+}
+
+const char *vf_planar_field_name(vf_planar_field f)
+{
+    static const char *const names[] = {"l",       "h0",      "motor-x", "motor-y", "inertia",
+                                        "omega-d", "omega-e", "sense",   "phase"};
+    return (f >= VF_PLANAR_L && f <= VF_PLANAR_PHASE) ? names[f] : "";
+}
+
+double vf_planar_inertia_kg_m2(const vf_params *p, const vf_planar *pl)
+{
+    return pl->inertia_kg_m2 > 0.0 ? pl->inertia_kg_m2 : p->M_kg * pl->l_m * pl->l_m / 12.0;
+}
+
+static const char *const contact_name[3] = {"A", "B", "C"};
+
+/* the amplitude of N_i over the motion: one cycle at the fixed phase for
+ * equal speeds, every combination of the two angles otherwise */
+static void normal_extremes(const pl_model *m, const vf_planar *pl, double mn[3], double mx[3])
+{
+    double n0[3], aD[3], bD[3], aE[3], bE[3];
+    pl_normal_coeffs(m, n0, aD, bD, aE, bE);
+    const int equal = pl->omega_d_rad_s == pl->omega_e_rad_s;
+    /* theta_D = sd (theta + P) at equal speeds */
+    const double P = pl->phase_rad, cp = cos(P), sp = sin(P), s = m->sd;
+    for (int i = 0; i < 3; ++i) {
+        double amp;
+        if (equal) {
+            /* aD cos(th + P) + bD s sin(th + P) + aE cos th + bE sin th */
+            const double C = aD[i] * cp + bD[i] * s * sp + aE[i];
+            const double D = -aD[i] * sp + bD[i] * s * cp + bE[i];
+            amp = hypot(C, D);
+        } else {
+            amp = hypot(aD[i], bD[i]) + hypot(aE[i], bE[i]);
+        }
+        mn[i] = n0[i] - amp;
+        mx[i] = n0[i] + amp;
+    }
+}
+
+void vf_planar_normals(const vf_params *p, const vf_planar *pl, double thd, double the,
+                       double N[3])
+{
+    pl_model m;
+    pl_model_init(&m, p, pl);
+    pl_drive d;
+    pl_drive_at(&m, thd, the, &d);
+    memcpy(N, d.N, sizeof d.N);
+}
+
+void vf_planar_normal_range(const vf_params *p, const vf_planar *pl, double mn[3], double mx[3])
+{
+    pl_model m;
+    pl_model_init(&m, p, pl);
+    normal_extremes(&m, pl, mn, mx);
+}
+
+static double min_normal_at(const vf_params *p, const vf_planar *pl, double w)
+{
+    vf_planar q = *pl;
+    q.omega_d_rad_s = q.omega_e_rad_s = w;
+    double mn[3], mx[3];
+    vf_planar_normal_range(p, &q, mn, mx);
+    return fmin(mn[0], fmin(mn[1], mn[2]));
+}
+
+double vf_planar_liftoff_omega_rad_s(const vf_params *p, const vf_planar *pl)
+{
+    /* the smallest normal reaction falls with the speed (the amplitudes grow
+     * as omega^2); bisection between 0 and twice the 1-D lift-off speed */
+    double lo = 0.0, hi = 2.0 * vf_omega_liftoff_rad_s(p);
+    if (min_normal_at(p, pl, hi) > 0.0)
+        return INFINITY;
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if (min_normal_at(p, pl, mid) > 0.0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+static vf_status bad(vf_planar_field f, vf_planar_field *field, char *msg, size_t n,
+                     const char *text, double v)
+{
+    if (field)
+        *field = f;
+    vf_msg(msg, n, text, v);
+    return VF_ERR_INVALID_INPUT;
+}
+
+vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_field *field,
+                             vf_param_field *pf, char *msg, size_t n)
+{
+    if (field)
+        *field = VF_PLANAR_NONE;
+    if (pf)
+        *pf = VF_PARAM_NONE;
+    vf_param_field f;
+    char m2[300];
+    vf_status rc = vf_params_validate(p, VF_PARAM_PLATFORM, &f, m2, sizeof m2);
+    if (rc != VF_OK) {
+        if (field)
+            *field = VF_PLANAR_PLATFORM;
+        if (pf)
+            *pf = f;
+        vf_msg(msg, n, "%s", m2);
+        return VF_ERR_INVALID_INPUT;
+    }
+    if (!(p->mu_static_forward > 0.0) && !(p->mu_static_backward > 0.0)) {
+        if (field)
+            *field = VF_PLANAR_PLATFORM;
+        if (pf)
+            *pf = VF_PARAM_MU_SF;
+        vf_msg(msg, n, "the planar model needs friction: a static coefficient > 0");
+        return VF_ERR_INVALID_INPUT;
+    }
+    if (!(pl->l_m > 0.0) || !isfinite(pl->l_m))
+        return bad(VF_PLANAR_L, field, msg, n, "must be > 0 m, got %.17g", pl->l_m);
+    if (!(pl->h0_m >= 0.0) || !isfinite(pl->h0_m))
+        return bad(VF_PLANAR_H0, field, msg, n, "must be >= 0 m, got %.17g", pl->h0_m);
+    if (!isfinite(pl->motor_x_m))
+        return bad(VF_PLANAR_MOTOR_X, field, msg, n, "must be finite, got %.17g",
+                   pl->motor_x_m);
+    if (!(pl->motor_y_m > 0.0) || !isfinite(pl->motor_y_m))
+        return bad(VF_PLANAR_MOTOR_Y, field, msg, n,
+                   "must be > 0 m (the motors sit at +-motor-y), got %.17g", pl->motor_y_m);
+    if (!(pl->inertia_kg_m2 >= 0.0) || !isfinite(pl->inertia_kg_m2))
+        return bad(VF_PLANAR_INERTIA, field, msg, n,
+                   "must be >= 0 kg m^2 (0: a uniform plate, M l^2 / 12), got %.17g",
+                   pl->inertia_kg_m2);
+    if (!(pl->omega_d_rad_s > 0.0) || !isfinite(pl->omega_d_rad_s))
+        return bad(VF_PLANAR_OMEGA_D, field, msg, n, "must be > 0 rad/s, got %.17g",
+                   pl->omega_d_rad_s);
+    if (!(pl->omega_e_rad_s > 0.0) || !isfinite(pl->omega_e_rad_s))
+        return bad(VF_PLANAR_OMEGA_E, field, msg, n, "must be > 0 rad/s, got %.17g",
+                   pl->omega_e_rad_s);
+    if (pl->sense != VF_SENSE_SAME && pl->sense != VF_SENSE_OPPOSITE) {
+        if (field)
+            *field = VF_PLANAR_SENSE;
+        vf_msg(msg, n, "must be same or opposite");
+        return VF_ERR_INVALID_INPUT;
+    }
+    if (!(pl->phase_rad >= 0.0 && pl->phase_rad < VF_TWO_PI))
+        return bad(VF_PLANAR_PHASE, field, msg, n,
+                   "must be in [0, 2 pi) rad (it is not wrapped), got %.17g", pl->phase_rad);
+    double mn[3], mx[3];
+    vf_planar_normal_range(p, pl, mn, mx);
+    int worst = 0;
+    for (int i = 1; i < 3; ++i)
+        if (mn[i] < mn[worst])
+            worst = i;
+    if (!(mn[worst] > 0.0)) {
+        const vf_planar_field fast =
+            pl->omega_d_rad_s >= pl->omega_e_rad_s ? VF_PLANAR_OMEGA_D : VF_PLANAR_OMEGA_E;
+        if (field)
+            *field = fast;
+        const double wl = vf_planar_liftoff_omega_rad_s(p, pl);
+        vf_msg(msg, n,
+               "contact point %s lifts off: its normal reaction falls to %.6g N (every contact "
+               "point must stay loaded; with this sense and phase both motors at one speed "
+               "must stay below %.10g rad/s%s)",
+               contact_name[worst], mn[worst], wl,
+               pl->omega_d_rad_s == pl->omega_e_rad_s
+                   ? ""
+                   : "; at different speeds the two motors' angles drift through every "
+                     "combination, so the bound is the sum of their amplitudes");
+        return VF_ERR_LIFTOFF;
+    }
+    return VF_OK;
+}
