@@ -9,13 +9,17 @@ ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
 test_deps = [vibroforce_dep, cmocka_dep, m_dep]
 test_env = ['CMOCKA_MESSAGE_OUTPUT=stdout']
 
-foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit']
+foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit', 'uq']
   exe = executable('test_' + t, 'test_' + t + '.c',
     include_directories: [inc, include_directories('.')],
     link_with: ref_lib,
     dependencies: test_deps + [cvode_dep, nvec_dep])
   test(t, exe, env: test_env, timeout: 300)
 endforeach
+
+# our Sobol' points against Boost.Random's generator
+test('sobol_boost', executable('test_sobol_boost', 'test_sobol_boost.cc',
+    dependencies: [vibroforce_dep, boost_dep]))
 
 executable('vibroforce-bench', 'bench/bench.c',
   c_args: ['-DVF_CLI_PATH="' + vibroforce_exe.full_path() + '"'],
@@ -54,3 +58,20 @@ test('files', find_program('bash'),
 test('fit_cli', find_program('bash'),
   args: [files('fit_cli_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 300)
+
+# vibroforce uq, sweep --points, design --robust from the command line
+test('uq_cli', find_program('bash'),
+  args: [files('uq_test.sh'), vibroforce_exe.full_path()],
+  depends: vibroforce_exe, timeout: 300)
+
+# the C packaging: only the public API exported, and a plain C program
+# built from the installed headers, library and pkg-config file alone
+test('exports', find_program('bash'),
+  args: [files('exports_test.sh'), libvibroforce.full_path(), files('exports.txt'),
+         meson.project_source_root() / 'include', meson.project_build_root() / 'include'],
+  depends: libvibroforce, timeout: 60)
+
+test('pkgconfig', find_program('bash'),
+  args: [files('pkgconfig_test.sh'), meson.project_build_root(), files('pkgconfig/embed.c'),
+         vibroforce_exe.full_path(), cc.cmd_array()[0], get_option('b_sanitize')],
+  depends: [libvibroforce, vibroforce_exe], timeout: 120, is_parallel: false)

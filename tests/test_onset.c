@@ -6,6 +6,7 @@
 
 #include "reference/hybrid_ref.h"
 #include "testutil.h"
+#include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
 
 #define PI 3.14159265358979323846
@@ -116,6 +117,32 @@ static void test_liftoff_and_heavy_object(void **st)
     assert_int_equal(vf_onset_compute(&p, 0.0, &on), VF_ERR_INVALID_INPUT);
 }
 
+/* Equal platform coefficients, an object with less friction: both
+ * breakaways are at omega_c_min, but the slips mirror each other there and
+ * the first drift comes far above. omega_locomotion is that drift's start
+ * (checked by the free platform's periodic motion on either side), not the
+ * breakaway with "no direction". */
+static void test_locomotion_above_breakaway(void **st)
+{
+    (void)st;
+    vf_params p = table1();
+    p.object_mu_static = p.object_mu_kinetic = 0.2;
+    const double MO = 0.01;
+    vf_onset on;
+    assert_int_equal(vf_onset_compute(&p, MO, &on), VF_OK);
+    assert_true(on.omega_c_min_rad_s == on.omega_c_min_backward_rad_s);
+    assert_int_equal(on.locomotion_direction, 1);
+    assert_true(on.omega_locomotion_rad_s > 1.1 * on.omega_c_min_rad_s);
+    assert_close(on.omega_onset_rad_s, on.omega_locomotion_rad_s, 1e-12, 0);
+    vf_locomotion l;
+    p.omega_rad_s = on.omega_locomotion_rad_s * 0.999;
+    assert_int_equal(vf_locomotion_compute(&p, MO, &l), VF_OK);
+    assert_int_equal(l.direction, 0);
+    p.omega_rad_s = on.omega_locomotion_rad_s * 1.001;
+    assert_int_equal(vf_locomotion_compute(&p, MO, &l), VF_OK);
+    assert_int_equal(l.direction, 1);
+}
+
 static void test_params_validation(void **st)
 {
     (void)st;
@@ -146,6 +173,31 @@ static void test_params_validation(void **st)
                          VF_ERR_INVALID_INPUT);
         assert_int_equal(f, cases[i].expect);
     }
+    /* each field valid, their products not doubles: the lift-off speed
+     * overflows, W = (M + 2 m) g overflows, 2 m r underflows; the field
+     * named is the one furthest from Table I */
+    struct {
+        double M, m, r, g;
+        vf_param_field expect;
+        const char *says;
+    } derived[] = {
+        {0.4, 0.0115, 5e-4, 1e308, VF_PARAM_g, "lift-off"},
+        {1e308, 0.0115, 5e-4, 9.81, VF_PARAM_M, "weight"},
+        {0.4, 1e-320, 5e-4, 9.81, VF_PARAM_m, "2 m r"},
+        {0.4, 0.0115, 1e-310, 9.81, VF_PARAM_r, "2 m r"},
+        {1e300, 0.0115, 1e-300, 9.81, VF_PARAM_M, "lift-off"},
+    };
+    for (size_t i = 0; i < sizeof derived / sizeof derived[0]; ++i) {
+        vf_params_default(&p);
+        p.M_kg = derived[i].M;
+        p.m_kg = derived[i].m;
+        p.r_m = derived[i].r;
+        p.g_m_s2 = derived[i].g;
+        assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg),
+                         VF_ERR_INVALID_INPUT);
+        assert_int_equal(f, derived[i].expect);
+        assert_non_null(strstr(msg, derived[i].says));
+    }
     vf_params_default(&p);
     const double lift = vf_omega_liftoff_rad_s(&p);
     p.omega_rad_s = lift;
@@ -167,6 +219,7 @@ int main(void)
         cmocka_unit_test(test_onset_vs_cvode),
         cmocka_unit_test(test_onset_scaling),
         cmocka_unit_test(test_liftoff_and_heavy_object),
+        cmocka_unit_test(test_locomotion_above_breakaway),
         cmocka_unit_test(test_params_validation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -17,10 +17,14 @@ cli_sources = files(
   'sweep_file.c',
   'cmd_verify.c',
   'cmd_fit.c',
+  'cmd_uq.c',
+  'uq_opts.c',
 )
 
-vibroforce_exe = executable('vibroforce', cli_sources,
-  dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
+# the shared library exports the public API only: --version's Ceres and
+# SuiteSparse report (solvers/version.cc, internal) is compiled in
+vibroforce_exe = executable('vibroforce', cli_sources, files('../../solvers/version.cc'),
+  dependencies: [vibroforce_shared_dep, ceres_dep, inih_dep, nlopt_dep, thread_dep],
   install: true)
 
 # libFuzzer targets, one per parser (fuzz/; run by .ci/fuzz.sh): only in a
@@ -41,3 +45,12 @@ if cc.get_id() == 'clang'
       build_by_default: false)
   endforeach
 endif
+
+# The CLI's readers and checks as a library, for the Python extension
+# (python/vibroforce/meson.build): it reads params files and studies with
+# them, and runs a study through cmd_sweep() with its own sweep_run().
+vf_cli_core = static_library('vfcli',
+  files('cli_common.c', 'ini_file.c', 'out_file.c', 'design_opts.c', 'sweep_file.c',
+        'cmd_sweep.c'),
+  dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
+  pic: true, build_by_default: false, install: false)
