@@ -33,6 +33,11 @@ nlopt_dep = dependency('nlopt')
 # only the Joe-Kuo table of Boost.Random (solvers/sobol_table.cc); header-only
 boost_dep = dependency('boost')
 inih_dep = dependency('inih')
+# SUNDIALS CVODE (BDF with root finding): the slips of the planar
+# platform (src/planar_sim.c); the tests' reference integrations use it too
+cvode_dep = cc.find_library('sundials_cvode')
+nvec_dep = cc.find_library('sundials_nvecserial')
+sundials_deps = [cvode_dep, nvec_dep]
 
 inc = include_directories('include')
 subdir('include/vibroforce')
@@ -62,8 +67,7 @@ lib_sources = files(
   'src/planar.c',
   'src/planar_model.c',
   'src/planar_limit.c',
-  'src/planar_radau.c',
-  'src/planar_pivot.c',
+    'src/planar_pivot.c',
   'src/planar_sim.c',
   'src/uq.c',
 )
@@ -85,7 +89,7 @@ vf_map = meson.current_source_dir() / 'src' / 'vibroforce.map'
 libvibroforce = library('vibroforce',
   lib_sources, solver_sources, vf_version_h,
   include_directories: inc,
-  dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep, nlopt_dep, boost_dep] + suitesparse_deps,
+  dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep, nlopt_dep, boost_dep] + suitesparse_deps + sundials_deps,
   gnu_symbol_visibility: 'hidden',
   link_args: cc.get_linker_id().startswith('ld.') ? ['-Wl,--version-script=' + vf_map] : [],
   link_depends: vf_map,
@@ -97,7 +101,7 @@ libvibroforce = library('vibroforce',
 # and the Python extension (whose wheel then needs no libvibroforce.so).
 libvibroforce_static = static_library('vibroforce_static',
   objects: libvibroforce.extract_all_objects(recursive: true),
-  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps,
+  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps + sundials_deps,
   pic: true,
   install: false)
 
@@ -113,7 +117,7 @@ vibroforce_dep = declare_dependency(
   link_with: libvibroforce_static,
   sources: vf_version_h,
   include_directories: inc,
-  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps)
+  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps + sundials_deps)
 
 if not meson.is_subproject()
   install_subdir('include/vibroforce', install_dir: get_option('includedir'),

@@ -17,22 +17,29 @@
  *    moving body that comes to rest pivots if its static set holds, else
  *    slides on in the direction of maximum dissipation.
  *  - Slipping on all three points: the six states (v_x, v_y, rho, X, Y,
- *    yaw) are integrated by Radau IIA (order 5, L-stable: the friction's
- *    relaxation across the sliding direction is fast at low speed). The
- *    body coming to rest, and a point coming to rest, are roots of their
- *    speeds approached by Newton's method (section 12.5). A slip starts
- *    from rest along the slow manifold (section 12.5).
+ *    yaw) are integrated by SUNDIALS CVODE (BDF, dense Newton with the
+ *    exact Jacobian: the friction's relaxation across the sliding
+ *    direction is fast at low speed, so the slip is stiff near a stop).
+ *    The body coming to rest, and a point coming to rest, are located by
+ *    CVODE's root finding on speed - v_stop (v_stop = 1e-8 of the
+ *    velocity scale); the last stretch to rest, where the speed falls
+ *    linearly, is the first-order Taylor step from there (its error is of
+ *    the order v_stop^2 / acceleration, ~1e-20 m) (section 12.5). A slip
+ *    starts from rest along the slow manifold (section 12.5).
  *  - Cycle boundaries of motor E end a step, so per-cycle bookkeeping is
  *    exact; trace samples come from the dense output or the closed form.
  */
+#include <cvode/cvode.h>
 #include <math.h>
+#include <nvector/nvector_serial.h>
 #include <string.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
 #include "internal.h"
 #include "planar_limit.h"
 #include "planar_model.h"
 #include "planar_pivot.h"
-#include "planar_radau.h"
 #include "root1d.h"
 #include "vibroforce/planar.h"
 
@@ -45,7 +52,7 @@
 
 void vf_planar_options_default(vf_planar_options *o)
 {
-    o->rtol = 1e-10;
+    o->rtol = 1e-12;
     o->max_cycles = 2000;
     o->max_period_cycles = 400;
     o->samples_per_cycle = 32;
@@ -71,7 +78,8 @@ enum { SLIP_END = 0, SLIP_STOP, SLIP_POINT };
 
 #define GRAZE 1e-8      /* after a grazing breakaway, search on from this far on (cycles) */
 #define PROBE 1e-6      /* a breakaway is decided this far after it (cycles) */
-#define STOP_REL 1e-13  /* a speed below this fraction of the velocity scale is a stop */
+#define STOP_REL 1e-8   /* a speed below this fraction of the velocity scale is a stop */
+#define POINT_REL 1e-6  /* a point at rest while the body moves faster than this (of v_scale) pivots */
 
 typedef struct sim {
     pl_model m;
@@ -92,9 +100,14 @@ typedef struct sim {
     long work;            /* steps and searches this cycle */
     long slips;           /* motions begun from rest */
     int next_sample;
-    double h;             /* the next slip step */
-    pl_radau rk;
     double atol[6], rtol[6];
+    /* CVODE, made once per simulation and re-initialised at each slip */
+    SUNContext sun;
+    void *cv;
+    N_Vector y, av;
+    SUNMatrix J;
+    SUNLinearSolver LS;
+    double v_stop;        /* STOP_REL of the velocity scale */
 } sim;
 
 static void angles(const sim *s, double tau, double *thd, double *the)
@@ -181,9 +194,9 @@ static int emit(sim *s, vf_planar_event ev, double tau, const double *y)
     return s->cb(s->user, &r);
 }
 
-/* uniform samples with tau < tau1: from the dense output of the last step
- * (slipping), the closed form (pivot) or the state (at rest) */
-static vf_status samples(sim *s, double tau1, int from_rk)
+/* uniform samples with tau < tau1: from CVODE's interpolant over its last
+ * step (slipping), the closed form (pivot) or the state (at rest) */
+static vf_status samples(sim *s, double tau1, int from_cvode)
 {
     const int n = s->o->samples_per_cycle;
     if (!s->cb || n <= 0)
@@ -194,10 +207,17 @@ static vf_status samples(sim *s, double tau1, int from_rk)
             break;
         double y[6];
         const double *yp = NULL;
-        if (from_rk) {
-            double th = (ts - s->rk.t0) / s->rk.h;
-            th = th < 0.0 ? 0.0 : (th > 1.0 ? 1.0 : th);
-            pl_radau_dense(&s->rk, th, y);
+        if (from_cvode) {
+            sunrealtype tcur = 0.0, hu = 0.0;
+            CVodeGetCurrentTime(s->cv, &tcur);
+            CVodeGetLastStep(s->cv, &hu);
+            const double tq = fmax(ts, tcur - hu);
+            N_Vector yv = N_VMake_Serial(6, y, s->sun);
+            const int flag = yv ? CVodeGetDky(s->cv, fmin(tq, tcur), 0, yv) : -1;
+            if (yv)
+                N_VDestroy(yv);
+            if (flag != CV_SUCCESS)
+                return VF_ERR_NOT_CONVERGED;
             yp = y;
         }
         if (emit(s, VF_PEV_SAMPLE, ts, yp))
@@ -501,7 +521,7 @@ static vf_status start_slide(sim *s, int point, double tau_end, int *mode_out, i
 {
     *mode_out = MODE_SLIDE;
     const double room = tau_end - s->tau, dmax = fmin(1e-3 * s->T, 0.5 * room);
-    const double target = 1e3 * s->atol[0];
+    const double target = 1e2 * s->v_stop;
     const double xi0[3] = {s->xi[0], s->xi[1], s->xi[2]};
     double a0[3], ah[3], a1[3];
     int p0, ph, p1;
@@ -557,7 +577,6 @@ static vf_status start_slide(sim *s, int point, double tau_end, int *mode_out, i
     s->psi += dx[2] / s->m.ell;
     s->tau += delta;
     s->mode = MODE_SLIDE;
-    s->h = delta;
     return VF_OK;
 }
 
@@ -624,9 +643,8 @@ static vf_status point_at_rest(sim *s, int i, int from_pivot)
 /* ---- slide --------------------------------------------------------------- */
 
 /* the slip's right side and Jacobian; y = (v_x, v_y, rho, X, Y, yaw) */
-static void rhs(void *ctx, double tau, const double *y, double *dy, double *jac)
+static void rhs6(const sim *s, double tau, const double *y, double *dy, double *jac)
 {
-    sim *s = ctx;
     pl_drive d;
     drive(s, tau, &d);
     double j3[9];
@@ -650,100 +668,173 @@ static void rhs(void *ctx, double tau, const double *y, double *dy, double *jac)
     jac[6 * 5 + 2] = 1.0 / s->m.ell;
 }
 
+static int cv_rhs(sunrealtype t, N_Vector yv, N_Vector dv, void *ud)
+{
+    rhs6(ud, t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv), NULL);
+    return 0;
+}
+
+static int cv_jac(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix Jm, void *ud,
+                  N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)fy;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    double dy[6], jac[36];
+    rhs6(ud, t, N_VGetArrayPointer(yv), dy, jac);
+    for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 6; ++c)
+            SM_ELEMENT_D(Jm, r, c) = jac[6 * r + c];
+    return 0;
+}
+
+/* g_0: the body's speed, g_1..3: each point's, all minus v_stop (falling) */
+static int cv_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *ud)
+{
+    (void)t;
+    const sim *s = ud;
+    const double *y = N_VGetArrayPointer(yv);
+    g[0] = speed(s, y) - s->v_stop;
+    for (int i = 0; i < 3; ++i) {
+        double u[2];
+        point_velocity(s, y, i, u);
+        g[1 + i] = hypot(u[0], u[1]) - s->v_stop;
+    }
+    return 0;
+}
+
+static vf_status cv_make(sim *s)
+{
+    if (SUNContext_Create(NULL, &s->sun) != 0)
+        return VF_ERR_NO_MEMORY;
+    s->y = N_VNew_Serial(6, s->sun);
+    s->av = N_VNew_Serial(6, s->sun);
+    s->J = SUNDenseMatrix(6, 6, s->sun);
+    s->cv = CVodeCreate(CV_BDF, s->sun);
+    if (!s->y || !s->av || !s->J || !s->cv)
+        return VF_ERR_NO_MEMORY;
+    N_VConst(0.0, s->y);
+    s->LS = SUNLinSol_Dense(s->y, s->J, s->sun);
+    if (!s->LS || CVodeInit(s->cv, cv_rhs, 0.0, s->y) != CV_SUCCESS ||
+        CVodeSetLinearSolver(s->cv, s->LS, s->J) != CV_SUCCESS ||
+        CVodeSetJacFn(s->cv, cv_jac) != CV_SUCCESS ||
+        CVodeSetUserData(s->cv, s) != CV_SUCCESS ||
+        CVodeRootInit(s->cv, 4, cv_roots) != CV_SUCCESS)
+        return VF_ERR_NO_MEMORY;
+    const int dirs[4] = {-1, -1, -1, -1};
+    CVodeSetRootDirection(s->cv, (int *)dirs);
+    CVodeSetNoInactiveRootWarn(s->cv);
+    CVodeSetMaxNumSteps(s->cv, 1000000);
+    CVodeSetErrHandlerFn(s->cv, NULL, NULL);
+    return VF_OK;
+}
+
+static void cv_free(sim *s)
+{
+    if (s->cv)
+        CVodeFree(&s->cv);
+    if (s->LS)
+        SUNLinSolFree(s->LS);
+    if (s->J)
+        SUNMatDestroy(s->J);
+    if (s->y)
+        N_VDestroy(s->y);
+    if (s->av)
+        N_VDestroy(s->av);
+    if (s->sun)
+        SUNContext_Free(&s->sun);
+    s->cv = s->LS = NULL;
+    s->J = NULL;
+    s->y = s->av = NULL;
+}
+
 /* Integrates the slide from s->tau to tau_end or to an event: the body at
- * rest (SLIP_STOP) or point *point at rest (SLIP_POINT). Both are roots of
- * a speed (the body's, the point's), found by Newton's method from before:
- * each step ends at most 0.9 of the way to the predicted root
- * speed / |d speed / dt|, and once the speed is below 1e-13 of the velocity
- * scale the last Newton step gives the root (error of the order of the
- * speed squared). */
+ * rest (SLIP_STOP) or point *point at rest while the body still moves at
+ * more than POINT_REL of the velocity scale (SLIP_POINT). Both are CVODE
+ * roots of speed - v_stop; from there the speed falls linearly to 0 (at
+ * d speed / dt of the right side), and the state is carried there by the
+ * Taylor step of first order in the velocity (second in the position). */
 static vf_status slide(sim *s, double tau_end, int *why, int *point)
 {
     *why = SLIP_END;
-    double y[6] = {s->xi[0], s->xi[1], s->xi[2], s->X, s->Y, s->psi};
-    const double v_stop = STOP_REL * s->m.v_scale;
-    while (s->tau < tau_end) {
+    double *y = N_VGetArrayPointer(s->y);
+    y[0] = s->xi[0];
+    y[1] = s->xi[1];
+    y[2] = s->xi[2];
+    y[3] = s->X;
+    y[4] = s->Y;
+    y[5] = s->psi;
+    if (CVodeReInit(s->cv, s->tau, s->y) != CV_SUCCESS ||
+        CVodeSVtolerances(s->cv, s->o->rtol, s->av) != CV_SUCCESS ||
+        CVodeSetStopTime(s->cv, tau_end) != CV_SUCCESS ||
+        CVodeSetMaxStep(s->cv, s->Tmin / 8.0) != CV_SUCCESS)
+        return VF_ERR_NOT_CONVERGED;
+    const double v_point = POINT_REL * s->m.v_scale;
+    for (;;) {
         if (++s->work > s->o->max_steps_per_cycle)
             return VF_ERR_BUDGET;
-        double f0[6], j0[36];
-        rhs(s, s->tau, y, f0, j0);
-        const double sp = speed(s, y);
-        const double sd = sp > 0.0 ? dotM(s, y, f0) / (s->m.M * sp) : 0.0;
-        double h = s->h;
-        if (h > tau_end - s->tau)
-            h = tau_end - s->tau;
-        int ev = -1;        /* -1 none, 3 the body, i a point: its root is next */
-        double ev_dt = 0.0;
-        if (sd < 0.0) {
-            if (sp <= v_stop || sp / -sd <= 1e-15 * s->T) {
-                ev = 3;
-                ev_dt = sp / -sd;
-            } else if (h > 0.9 * sp / -sd) {
-                h = 0.9 * sp / -sd;
-            }
-        }
-        for (int i = 0; i < 3 && ev < 0; ++i) {
-            double u[2], du[2];
-            point_velocity(s, y, i, u);
-            point_velocity(s, f0, i, du);
-            const double un = hypot(u[0], u[1]);
-            const double ur = un > 0.0 ? (u[0] * du[0] + u[1] * du[1]) / un : 0.0;
-            if (!(ur < 0.0))
-                continue;
-            if (un <= v_stop && sp > 1e3 * v_stop) {
-                ev = i;
-                ev_dt = un / -ur;
-            } else if (h > 0.9 * un / -ur) {
-                h = 0.9 * un / -ur;
-            }
-        }
-        if (ev >= 0) {
-            const double dt = fmin(ev_dt, tau_end - s->tau);
-            memcpy(s->xi, y, 3 * sizeof(double));
-            s->X = y[3];
-            s->Y = y[4];
-            s->psi = y[5];
-            vf_status rc = samples(s, s->tau + dt, 0);
-            if (rc != VF_OK)
-                return rc;
-            const double c = cos(y[5]), sn = sin(y[5]);
-            s->X = y[3] + dt * (c * (y[0] + 0.5 * dt * f0[0]) - sn * (y[1] + 0.5 * dt * f0[1]));
-            s->Y = y[4] + dt * (sn * (y[0] + 0.5 * dt * f0[0]) + c * (y[1] + 0.5 * dt * f0[1]));
-            s->psi = y[5] + dt * (y[2] + 0.5 * dt * f0[2]) / s->m.ell;
-            s->tau += dt;
-            if (ev == 3) {
-                s->xi[0] = s->xi[1] = s->xi[2] = 0.0;
-                *why = SLIP_STOP;
-            } else {
-                for (int j = 0; j < 3; ++j)
-                    s->xi[j] = y[j] + dt * f0[j];
-                *why = SLIP_POINT;
-                *point = ev;
-            }
-            return VF_OK;
-        }
-        if (!(h > 1e-16 * s->T))
-            return VF_ERR_PRECISION;
-        const double err = pl_radau_step(&s->rk, 6, rhs, s, s->tau, y, f0, j0, h, s->atol, s->rtol);
-        DBG("  step tau %.15g h %.3e err %.3e xi %.3e %.3e %.3e it %d\n", s->tau, h, err,
-            s->rk.y1[0], s->rk.y1[1], s->rk.y1[2], s->rk.newton_iterations);
-        if (!(err <= 1.0)) {
-            s->h = isfinite(err) ? pl_radau_next_h(h, err) : 0.25 * h;
-            continue;
-        }
-        vf_status rc = samples(s, s->tau + h, 1);
+        sunrealtype t = s->tau;
+        const int flag = CVode(s->cv, tau_end, s->y, &t, CV_ONE_STEP);
+        if (flag < 0)
+            return flag == CV_TOO_MUCH_WORK ? VF_ERR_BUDGET : VF_ERR_NOT_CONVERGED;
+        y = N_VGetArrayPointer(s->y);
+        vf_status rc = samples(s, t, 1);
         if (rc != VF_OK)
             return rc;
-        s->tau += h;
-        memcpy(y, s->rk.y1, sizeof y);
-        const double hn = pl_radau_next_h(h, err);
-        s->h = hn > s->h || h == s->h ? hn : s->h; /* a step cut short keeps the size */
+        s->tau = t;
+        int ev = -1; /* 3 the body, i a point */
+        if (flag == CV_ROOT_RETURN) {
+            int found[4];
+            CVodeGetRootInfo(s->cv, found);
+            if (found[0])
+                ev = 3;
+            else
+                for (int i = 0; i < 3 && ev < 0; ++i)
+                    if (found[1 + i] && speed(s, y) > v_point)
+                        ev = i;
+            /* a point slower than v_stop on a body slower than v_point:
+             * the body's own stop is a few 1e-16 s away; go on to it */
+        }
+        if (ev < 0 && !(flag == CV_TSTOP_RETURN || t >= tau_end))
+            continue;
+        memcpy(s->xi, y, 3 * sizeof(double));
+        s->X = y[3];
+        s->Y = y[4];
+        s->psi = y[5];
+        if (ev < 0)
+            return VF_OK; /* the cycle's end */
+        double f0[6];
+        rhs6(s, t, y, f0, NULL);
+        double dt;
+        if (ev == 3) {
+            const double sp = speed(s, y), sd = dotM(s, y, f0) / (s->m.M * sp);
+            dt = sd < 0.0 ? sp / -sd : 0.0;
+        } else {
+            double u[2], du[2];
+            point_velocity(s, y, ev, u);
+            point_velocity(s, f0, ev, du);
+            const double un = hypot(u[0], u[1]);
+            const double ur = (u[0] * du[0] + u[1] * du[1]) / un;
+            dt = ur < 0.0 ? un / -ur : 0.0;
+        }
+        dt = fmin(dt, tau_end - s->tau);
+        const double c = cos(y[5]), sn = sin(y[5]);
+        s->X = y[3] + dt * (c * (y[0] + 0.5 * dt * f0[0]) - sn * (y[1] + 0.5 * dt * f0[1]));
+        s->Y = y[4] + dt * (sn * (y[0] + 0.5 * dt * f0[0]) + c * (y[1] + 0.5 * dt * f0[1]));
+        s->psi = y[5] + dt * (y[2] + 0.5 * dt * f0[2]) / s->m.ell;
+        s->tau += dt;
+        if (ev == 3) {
+            s->xi[0] = s->xi[1] = s->xi[2] = 0.0;
+            *why = SLIP_STOP;
+        } else {
+            for (int j = 0; j < 3; ++j)
+                s->xi[j] = y[j] + dt * f0[j];
+            *why = SLIP_POINT;
+            *point = ev;
+        }
+        return VF_OK;
     }
-    memcpy(s->xi, y, 3 * sizeof(double));
-    s->X = y[3];
-    s->Y = y[4];
-    s->psi = y[5];
-    return VF_OK;
 }
 
 /* ---- one cycle of motor E ------------------------------------------------ */
@@ -870,8 +961,14 @@ static void sim_set_speeds(sim *s, const vf_params *p, const vf_planar *pl)
         s->rtol[3 + i] = 0.0;
     }
     s->atol[5] = rt * xs / s->m.ell;
-    if (!(s->h > 0.0))
-        s->h = 1e-3 * s->T;
+    /* the velocities to a thousandth of the stop speed, so that the
+     * stop's root is resolved */
+    s->v_stop = STOP_REL * vs;
+    for (int i = 0; i < 3; ++i)
+        s->atol[i] = fmin(s->atol[i], 1e-3 * s->v_stop);
+    if (s->av)
+        for (int i = 0; i < 6; ++i)
+            NV_Ith_S(s->av, i) = s->atol[i];
 }
 
 static vf_status check_options(const vf_planar_options *o)
@@ -901,6 +998,54 @@ static void result_nan(vf_planar_result *out)
     out->rotation_per_cycle_rad = out->speed_mm_s = out->turn_rate_deg_s = NAN;
 }
 
+/* the cycles until the state at the start of a drive period (q motor-E
+ * cycles) repeats that of the period before: the result from that period */
+static vf_status periodic(sim *s, long q, vf_planar_result *out)
+{
+    vf_status rc;
+    if (emit(s, VF_PEV_START, 0.0, NULL))
+        return VF_ERR_INTERRUPTED;
+    int have = 0;
+    double X0 = 0, Y0 = 0, psi0 = 0, xi0[3] = {0, 0, 0};
+    int mode0 = 0;
+    long slips0 = 0;
+    const double vtol = 1e-12 * s->m.v_scale;
+    for (;;) {
+        if (s->cycle % q == 0) {
+            if (have && s->mode == mode0 && fabs(s->xi[0] - xi0[0]) <= vtol &&
+                fabs(s->xi[1] - xi0[1]) <= vtol && fabs(s->xi[2] - xi0[2]) <= vtol) {
+                const double dX = s->X - X0, dY = s->Y - Y0;
+                const double c = cos(psi0), sn = sin(psi0);
+                const double bx = c * dX + sn * dY, by = -sn * dX + c * dY;
+                out->drift_x_per_cycle_m = bx / q;
+                out->drift_y_per_cycle_m = by / q;
+                out->rotation_per_cycle_rad = (s->psi - psi0) / q;
+                out->speed_mm_s = 1e3 * hypot(bx, by) / (q * s->T);
+                out->turn_rate_deg_s = (s->psi - psi0) / (q * s->T) * (180.0 / VF_PI);
+                out->cycles_to_settle = s->cycle;
+                out->slips_per_period = s->slips - slips0;
+                return VF_OK;
+            }
+            have = 1;
+            X0 = s->X;
+            Y0 = s->Y;
+            psi0 = s->psi;
+            memcpy(xi0, s->xi, sizeof xi0);
+            mode0 = s->mode;
+            slips0 = s->slips;
+        }
+        if (s->cycle >= s->o->max_cycles) {
+            out->cycles_to_settle = s->cycle;
+            return VF_ERR_NOT_PERIODIC;
+        }
+        rc = run_cycle(s);
+        if (rc != VF_OK) {
+            out->cycles_to_settle = s->cycle;
+            return rc;
+        }
+    }
+}
+
 vf_status vf_planar_compute(const vf_params *p, const vf_planar *pl, const vf_planar_options *o,
                             vf_planar_callback cb, void *user, vf_planar_result *out)
 {
@@ -923,48 +1068,13 @@ vf_status vf_planar_compute(const vf_params *p, const vf_planar *pl, const vf_pl
     out->period_cycles = q;
     sim s;
     sim_init(&s, p, pl, o, cb, user);
-    sim_set_speeds(&s, p, pl);
-    if (emit(&s, VF_PEV_START, 0.0, NULL))
-        return out->status = VF_ERR_INTERRUPTED;
-    int have = 0;
-    double X0 = 0, Y0 = 0, psi0 = 0, xi0[3] = {0, 0, 0};
-    int mode0 = 0;
-    long slips0 = 0;
-    const double vtol = 1e-12 * s.m.v_scale;
-    for (;;) {
-        if (s.cycle % q == 0) {
-            if (have && s.mode == mode0 && fabs(s.xi[0] - xi0[0]) <= vtol &&
-                fabs(s.xi[1] - xi0[1]) <= vtol && fabs(s.xi[2] - xi0[2]) <= vtol) {
-                const double dX = s.X - X0, dY = s.Y - Y0;
-                const double c = cos(psi0), sn = sin(psi0);
-                const double bx = c * dX + sn * dY, by = -sn * dX + c * dY;
-                out->drift_x_per_cycle_m = bx / q;
-                out->drift_y_per_cycle_m = by / q;
-                out->rotation_per_cycle_rad = (s.psi - psi0) / q;
-                out->speed_mm_s = 1e3 * hypot(bx, by) / (q * s.T);
-                out->turn_rate_deg_s = (s.psi - psi0) / (q * s.T) * (180.0 / VF_PI);
-                out->cycles_to_settle = s.cycle;
-                out->slips_per_period = s.slips - slips0;
-                return out->status = VF_OK;
-            }
-            have = 1;
-            X0 = s.X;
-            Y0 = s.Y;
-            psi0 = s.psi;
-            memcpy(xi0, s.xi, sizeof xi0);
-            mode0 = s.mode;
-            slips0 = s.slips;
-        }
-        if (s.cycle >= o->max_cycles) {
-            out->cycles_to_settle = s.cycle;
-            return out->status = VF_ERR_NOT_PERIODIC;
-        }
-        rc = run_cycle(&s);
-        if (rc != VF_OK) {
-            out->cycles_to_settle = s.cycle;
-            return out->status = rc;
-        }
+    rc = cv_make(&s);
+    if (rc == VF_OK) {
+        sim_set_speeds(&s, p, pl);
+        rc = periodic(&s, q, out);
     }
+    cv_free(&s);
+    return out->status = rc;
 }
 
 vf_status vf_planar_manoeuvre(const vf_params *p, const vf_planar *pl, const vf_planar_leg *legs,
@@ -1000,22 +1110,23 @@ vf_status vf_planar_manoeuvre(const vf_params *p, const vf_planar *pl, const vf_
     q0.omega_e_rad_s = legs[0].omega_e_rad_s;
     q0.sense = legs[0].sense;
     sim_init(&s, p, &q0, o, cb, user);
-    if (emit(&s, VF_PEV_START, 0.0, NULL))
-        return VF_ERR_INTERRUPTED;
-    for (int k = 0; k < nlegs; ++k) {
+    vf_status rc = cv_make(&s);
+    if (rc == VF_OK && emit(&s, VF_PEV_START, 0.0, NULL))
+        rc = VF_ERR_INTERRUPTED;
+    for (int k = 0; k < nlegs && rc == VF_OK; ++k) {
         vf_planar q = q0;
         q.omega_d_rad_s = legs[k].omega_d_rad_s;
         q.omega_e_rad_s = legs[k].omega_e_rad_s;
         q.sense = legs[k].sense;
         sim_set_speeds(&s, p, &q);
         if (k > 0 && emit(&s, VF_PEV_SEGMENT, 0.0, NULL))
-            return VF_ERR_INTERRUPTED;
-        for (long c = 0; c < legs[k].cycles; ++c) {
-            const vf_status rc = run_cycle(&s);
-            if (rc != VF_OK)
-                return rc;
-        }
+            rc = VF_ERR_INTERRUPTED;
+        for (long c = 0; c < legs[k].cycles && rc == VF_OK; ++c)
+            rc = run_cycle(&s);
     }
+    cv_free(&s);
+    if (rc != VF_OK)
+        return rc;
     if (end_row) {
         vf_planar_callback keep = s.cb;
         s.cb = NULL;

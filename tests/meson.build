@@ -1,6 +1,4 @@
 cmocka_dep = dependency('cmocka')
-cvode_dep = cc.find_library('sundials_cvode')
-nvec_dep = cc.find_library('sundials_nvecserial')
 
 ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
   include_directories: inc,

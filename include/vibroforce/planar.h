@@ -14,7 +14,7 @@
  *    dissipation (section 12.4).
  *  - The simulator is event-driven: a stick ends where the drive leaves the
  *    limit of the three points (located by root finding on the gauge of
- *    that limit), a slip is integrated (Dormand-Prince 5(4), error
+ *    that limit), a slip is integrated (SUNDIALS CVODE, BDF, error
  *    controlled, dense output) until the body comes to rest (located by
  *    root finding on the dense output) (section 12.5).
  *
@@ -28,6 +28,7 @@
 
 #include <stddef.h>
 
+#include "vibroforce/export.h"
 #include "vibroforce/params.h"
 
 #ifdef __cplusplus
@@ -41,9 +42,9 @@ extern "C" {
  * gives the moment A motor_y sin(theta) about z and no net force. */
 typedef enum vf_sense { VF_SENSE_OPPOSITE = -1, VF_SENSE_SAME = 1 } vf_sense;
 
-const char *vf_sense_str(vf_sense s); /* "opposite", "same" */
+VF_API const char *vf_sense_str(vf_sense s); /* "opposite", "same" */
 /* 0 and *s set for "same" or "opposite", -1 otherwise */
-int vf_sense_parse(const char *text, vf_sense *s);
+VF_API int vf_sense_parse(const char *text, vf_sense *s);
 
 /* The platform's geometry and drive beyond vf_params (which gives M, m, r,
  * g and the friction law; its omega, k, b and object are not used). */
@@ -61,7 +62,7 @@ typedef struct vf_planar {
 } vf_planar;
 
 /* Table I geometry, motors at (0, +-l/4), both at 900 rad/s, opposite, phase 0. */
-void vf_planar_default(vf_planar *pl);
+VF_API void vf_planar_default(vf_planar *pl);
 
 /* What a validation failure is about. */
 typedef enum vf_planar_field {
@@ -80,10 +81,10 @@ typedef enum vf_planar_field {
 
 /* Its flag name: "l", "h0", "motor-x", "motor-y", "inertia", "omega-d",
  * "omega-e", "sense", "phase" ("" for VF_PLANAR_PLATFORM / NONE). */
-const char *vf_planar_field_name(vf_planar_field f);
+VF_API const char *vf_planar_field_name(vf_planar_field f);
 
 /* The inertia used: inertia_kg_m2, or M l^2 / 12 when that is 0. */
-double vf_planar_inertia_kg_m2(const vf_params *p, const vf_planar *pl);
+VF_API double vf_planar_inertia_kg_m2(const vf_params *p, const vf_planar *pl);
 
 /* Checks M, m, r, g and the friction law (as vf_params_validate, at least
  * one static coefficient > 0), l > 0, h0 >= 0, the motors inside the base
@@ -96,26 +97,26 @@ double vf_planar_inertia_kg_m2(const vf_params *p, const vf_planar *pl);
  * field is the faster motor's speed) with the field in *field, the
  * vf_params field in *param_field where that applies (either may be NULL)
  * and a message in msg. */
-vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_field *field,
+VF_API vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_field *field,
                              vf_param_field *param_field, char *msg, size_t msg_size);
 
 /* The three normal reactions (A, B, C) at motor angles theta_D, theta_E:
  * section 12.2 (statics). */
-void vf_planar_normals(const vf_params *p, const vf_planar *pl, double theta_d_rad,
+VF_API void vf_planar_normals(const vf_params *p, const vf_planar *pl, double theta_d_rad,
                        double theta_e_rad, double normal_n[3]);
 
 /* The smallest and largest value of each normal reaction over the motion
  * (as in vf_planar_validate), exact. */
-void vf_planar_normal_range(const vf_params *p, const vf_planar *pl, double min_n[3],
+VF_API void vf_planar_normal_range(const vf_params *p, const vf_planar *pl, double min_n[3],
                             double max_n[3]);
 
 /* The largest common speed omega (both motors at omega, pl's sense and
  * phase) below which every contact point stays loaded; the 1-D lift-off
  * speed sqrt((M + 2m) g / (2 m r)) is the limit of the total. */
-double vf_planar_liftoff_omega_rad_s(const vf_params *p, const vf_planar *pl);
+VF_API double vf_planar_liftoff_omega_rad_s(const vf_params *p, const vf_planar *pl);
 
 typedef struct vf_planar_options {
-    double rtol;              /* relative tolerance of the slip integration (1e-10) */
+    double rtol;              /* relative tolerance of the slip integration (1e-12) */
     long max_cycles;          /* motor-E cycles allowed before the motion must be
                                  periodic (2000) */
     long max_period_cycles;   /* longest common period of the two motors, in
@@ -124,7 +125,7 @@ typedef struct vf_planar_options {
     long max_steps_per_cycle; /* integration steps and stick searches per cycle (200000) */
 } vf_planar_options;
 
-void vf_planar_options_default(vf_planar_options *o);
+VF_API void vf_planar_options_default(vf_planar_options *o);
 
 typedef enum vf_planar_event {
     VF_PEV_SAMPLE = 0, /* not an event: a uniform trace sample */
@@ -136,7 +137,7 @@ typedef enum vf_planar_event {
     VF_PEV_SEGMENT     /* a manoeuvre changed the motor commands */
 } vf_planar_event;
 
-const char *vf_planar_event_str(vf_planar_event e);
+VF_API const char *vf_planar_event_str(vf_planar_event e);
 
 /* One trace row: the state just after an event, or a sample. */
 typedef struct vf_planar_row {
@@ -182,7 +183,7 @@ typedef struct vf_planar_result {
  * VF_ERR_NOT_CONVERGED (a friction-limit problem was not solved to
  * tolerance); VF_ERR_BUDGET; VF_ERR_INTERRUPTED. On failure the
  * result fields are NaN (status and normal ranges set). */
-vf_status vf_planar_compute(const vf_params *p, const vf_planar *pl,
+VF_API vf_status vf_planar_compute(const vf_params *p, const vf_planar *pl,
                             const vf_planar_options *o, vf_planar_callback row_cb, void *user,
                             vf_planar_result *out);
 
@@ -200,7 +201,7 @@ typedef struct vf_planar_leg {
  * by each leg's). Every leg is validated first (lift-off with any phase
  * relation, as for different speeds). *end_row, if not NULL, gets the
  * final state. Statuses as vf_planar_compute, without NOT_PERIODIC. */
-vf_status vf_planar_manoeuvre(const vf_params *p, const vf_planar *pl,
+VF_API vf_status vf_planar_manoeuvre(const vf_params *p, const vf_planar *pl,
                               const vf_planar_leg *legs, int nlegs,
                               const vf_planar_options *o, vf_planar_callback row_cb,
                               void *user, vf_planar_row *end_row);

@@ -15,6 +15,7 @@
 #include "vibroforce/phase.h"
 #include "vibroforce/onset.h"
 #include "vibroforce/locomotion.h"
+#include "vibroforce/planar.h"
 #include "vibroforce/sim.h"
 #include "vibroforce/steady.h"
 #include "vibroforce/inverse.h"
