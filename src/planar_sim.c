@@ -79,6 +79,7 @@ enum { SLIP_END = 0, SLIP_STOP, SLIP_POINT };
 #define GRAZE 1e-8      /* after a grazing breakaway, search on from this far on (cycles) */
 #define PROBE 1e-6      /* a breakaway is decided this far after it (cycles) */
 #define STOP_REL 1e-8   /* a speed below this fraction of the velocity scale is a stop */
+#define SLOW_REL 1e-4   /* a point this slow (of v_scale) where CVODE gives up has come to rest */
 #define POINT_REL 1e-6  /* a point at rest while the body moves faster than this (of v_scale) pivots */
 
 typedef struct sim {
@@ -552,10 +553,14 @@ static vf_status start_slide(sim *s, int point, double tau_end, int *mode_out, i
         rc = start_accel(s, point, xi0, s->tau + delta, a1, &p1);
     if (rc != VF_OK)
         return rc;
-    const int pv = p0 >= 0 ? p0 : (ph >= 0 ? ph : p1);
+    /* a point that comes to rest or whose pivot gives way is decided at
+     * the end of the start (at tau itself the static limit is met with
+     * equality, and the two tests of it, pl_pivot_margin and
+     * pl_breakaway, can disagree by rounding) */
+    const int pv = point >= 0 ? p1 : (p0 >= 0 ? p0 : (ph >= 0 ? ph : p1));
     if (pv >= 0) {
         /* a rotation about a point at rest: its sense from the acceleration */
-        const double *aa = p0 >= 0 ? a0 : (ph >= 0 ? ah : a1);
+        const double *aa = point >= 0 ? a1 : (p0 >= 0 ? a0 : (ph >= 0 ? ah : a1));
         *mode_out = MODE_PIVOT;
         *pivot = pv;
         *sigma = aa[2] > 0.0 ? 1.0 : (aa[2] < 0.0 ? -1.0 : (xi0[2] >= 0.0 ? 1.0 : -1.0));
@@ -689,19 +694,40 @@ static int cv_jac(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix Jm, void *u
     return 0;
 }
 
-/* g_0: the body's speed, g_1..3: each point's, all minus v_stop (falling) */
+/* g_0: the body's speed, g_1..3: each point's, all minus v_stop (falling);
+ * g_4..6: u_i . du_i / dt, rising through 0 where a point's speed has a
+ * minimum (a point that passes close to rest without stopping: there its
+ * friction turns through up to 180 degrees within |u_i| / |du_i / dt|,
+ * so the integration restarts from that minimum) */
+#define NROOTS 7
 static int cv_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *ud)
 {
-    (void)t;
     const sim *s = ud;
     const double *y = N_VGetArrayPointer(yv);
+    double f[6];
+    rhs6(s, t, y, f, NULL);
     g[0] = speed(s, y) - s->v_stop;
     for (int i = 0; i < 3; ++i) {
-        double u[2];
+        double u[2], du[2];
         point_velocity(s, y, i, u);
+        point_velocity(s, f, i, du);
         g[1 + i] = hypot(u[0], u[1]) - s->v_stop;
+        g[4 + i] = u[0] * du[0] + u[1] * du[1];
     }
     return 0;
+}
+
+/* CVODE's failures come back as statuses; nothing is printed */
+static void cv_quiet(int code, const char *module, const char *fn, char *msg, void *ud)
+{
+    (void)code;
+    (void)module;
+    (void)fn;
+    (void)msg;
+    (void)ud;
+#ifdef PL_DEBUG
+    fprintf(stderr, "cvode %d %s: %s\n", code, fn, msg);
+#endif
 }
 
 static vf_status cv_make(sim *s)
@@ -720,13 +746,13 @@ static vf_status cv_make(sim *s)
         CVodeSetLinearSolver(s->cv, s->LS, s->J) != CV_SUCCESS ||
         CVodeSetJacFn(s->cv, cv_jac) != CV_SUCCESS ||
         CVodeSetUserData(s->cv, s) != CV_SUCCESS ||
-        CVodeRootInit(s->cv, 4, cv_roots) != CV_SUCCESS)
+        CVodeRootInit(s->cv, NROOTS, cv_roots) != CV_SUCCESS)
         return VF_ERR_NO_MEMORY;
-    const int dirs[4] = {-1, -1, -1, -1};
+    const int dirs[NROOTS] = {-1, -1, -1, -1, 1, 1, 1};
     CVodeSetRootDirection(s->cv, (int *)dirs);
     CVodeSetNoInactiveRootWarn(s->cv);
     CVodeSetMaxNumSteps(s->cv, 1000000);
-    CVodeSetErrHandlerFn(s->cv, NULL, NULL);
+    CVodeSetErrHandlerFn(s->cv, cv_quiet, NULL);
     return VF_OK;
 }
 
@@ -776,25 +802,61 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
             return VF_ERR_BUDGET;
         sunrealtype t = s->tau;
         const int flag = CVode(s->cv, tau_end, s->y, &t, CV_ONE_STEP);
-        if (flag < 0)
-            return flag == CV_TOO_MUCH_WORK ? VF_ERR_BUDGET : VF_ERR_NOT_CONVERGED;
         y = N_VGetArrayPointer(s->y);
+        int slow = -1; /* a point all but at rest where CVODE gave up */
+        if (flag < 0) {
+            DBG("cvode flag %d at tau %.15g y %g %g %g\n", flag, t, y[0], y[1], y[2]);
+            if (flag != CV_ERR_FAILURE && flag != CV_CONV_FAILURE)
+                return flag == CV_TOO_MUCH_WORK ? VF_ERR_BUDGET : VF_ERR_NOT_CONVERGED;
+            /* CVODE stops at the last step it took; where a point's
+             * velocity is within SLOW_REL of 0 there, its friction's
+             * direction turns faster than any step resolves (the point has
+             * in effect come to rest): that point's event */
+            double umin = INFINITY;
+            for (int i = 0; i < 3; ++i) {
+                double u[2];
+                point_velocity(s, y, i, u);
+                const double un = hypot(u[0], u[1]);
+                if (un < umin) {
+                    umin = un;
+                    slow = i;
+                }
+            }
+            if (!(umin <= SLOW_REL * s->m.v_scale) || !(speed(s, y) > v_point))
+                return VF_ERR_NOT_CONVERGED;
+            CVodeGetCurrentTime(s->cv, &t);
+        }
         vf_status rc = samples(s, t, 1);
         if (rc != VF_OK)
             return rc;
         s->tau = t;
-        int ev = -1; /* 3 the body, i a point */
+        int ev = slow; /* 3 the body, i a point */
         if (flag == CV_ROOT_RETURN) {
-            int found[4];
+            int found[NROOTS];
             CVodeGetRootInfo(s->cv, found);
+            int restart = 0;
             if (found[0])
                 ev = 3;
             else
-                for (int i = 0; i < 3 && ev < 0; ++i)
+                for (int i = 0; i < 3 && ev < 0; ++i) {
+                    double u[2];
+                    point_velocity(s, y, i, u);
+                    const double un = hypot(u[0], u[1]);
                     if (found[1 + i] && speed(s, y) > v_point)
                         ev = i;
+                    else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale &&
+                             speed(s, y) > v_point)
+                        ev = i, slow = i;
+                    else if (found[4 + i])
+                        restart = 1;
+                }
             /* a point slower than v_stop on a body slower than v_point:
              * the body's own stop is a few 1e-16 s away; go on to it */
+            if (ev < 0 && restart && t < tau_end) {
+                if (CVodeReInit(s->cv, t, s->y) != CV_SUCCESS)
+                    return VF_ERR_NOT_CONVERGED;
+                continue;
+            }
         }
         if (ev < 0 && !(flag == CV_TSTOP_RETURN || t >= tau_end))
             continue;
@@ -816,7 +878,7 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
             point_velocity(s, f0, ev, du);
             const double un = hypot(u[0], u[1]);
             const double ur = (u[0] * du[0] + u[1] * du[1]) / un;
-            dt = ur < 0.0 ? un / -ur : 0.0;
+            dt = ur < 0.0 && slow < 0 ? un / -ur : 0.0;
         }
         dt = fmin(dt, tau_end - s->tau);
         const double c = cos(y[5]), sn = sin(y[5]);
