@@ -1,13 +1,13 @@
 cmocka_dep = dependency('cmocka')
 
-ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
+ref_lib = static_library('vfref', 'reference/hybrid_ref.c', 'reference/planar_ref.c',
   include_directories: inc,
   dependencies: [cvode_dep, nvec_dep, m_dep])
 
 test_deps = [vibroforce_dep, cmocka_dep, m_dep]
 test_env = ['CMOCKA_MESSAGE_OUTPUT=stdout']
 
-foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit', 'uq']
+foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit', 'uq', 'planar']
   exe = executable('test_' + t, 'test_' + t + '.c',
     include_directories: [inc, include_directories('.')],
     link_with: ref_lib,
