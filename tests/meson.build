@@ -73,3 +73,7 @@ test('pkgconfig', find_program('bash'),
   args: [files('pkgconfig_test.sh'), meson.project_build_root(), files('pkgconfig/embed.c'),
          vibroforce_exe.full_path(), cc.cmd_array()[0], get_option('b_sanitize')],
   depends: [libvibroforce, vibroforce_exe], timeout: 120, is_parallel: false)
+
+test('planar_cli', find_program('bash'),
+  args: [files('planar_test.sh'), vibroforce_exe.full_path()],
+  depends: vibroforce_exe, timeout: 300)

@@ -1,6 +1,6 @@
 /* main.c - the vibroforce command: dispatches to one subcommand per design
  * question (simulate, onset, steady, kc, omega, flexure, sweep, merge,
- * design, verify, fit). Library calls never print; the commands decide what to
+ * design, verify, fit, uq, planar). Library calls never print; the commands decide what to
  * print and which exit code to use (0 ok, 2 bad input, 3 a computed non-ok
  * status, 1 an I/O failure); cli_finish makes the code of an I/O failure 1
  * wherever it was found and gives --json its error object. */
@@ -20,6 +20,7 @@ static const command commands[] = {
     {"simulate", cmd_simulate, "event-driven simulation of the hybrid model; trace to CSV"},
     {"onset", cmd_onset, "omega_c_min (eq 7), the locomotion onset and lift-off"},
     {"locomotion", cmd_locomotion, "the free platform's steady cycle, drift and speed"},
+    {"planar", cmd_planar, "the planar platform (eqs 3-4): speed and turning rate of two motors"},
     {"steady", cmd_steady, "certified steady state against a wall (eqs 22-27, 29-30)"},
     {"kc", cmd_kc, "critical stiffness k_c: the permissible range 0 < k < k_c"},
     {"omega", cmd_omega, "motor speed for a target mean force (eq 31)"},

@@ -18,6 +18,7 @@ cli_sources = files(
   'cmd_verify.c',
   'cmd_fit.c',
   'cmd_uq.c',
+  'cmd_planar.c',
   'uq_opts.c',
 )
 

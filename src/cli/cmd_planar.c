@@ -1,0 +1,285 @@
+/* cmd_planar.c - `vibroforce planar`: the planar platform of eqs 3-4
+ * (planar.h; docs/model.md section 12) from rest until its motion is
+ * periodic: drift and rotation per cycle, speed and turning rate, and with
+ * --out the trace (pose, the three normal reactions, each contact's mode). */
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "out_file.h"
+#include "vibroforce/planar.h"
+
+static const char help[] =
+    "Usage: vibroforce planar --omega-d W1 --omega-e W2 [OPTION]...\n"
+    "The triangular base on its three contact points A (front), B (left) and C\n"
+    "(right), moving in the plane, driven by motors D (left) and E (right) at\n"
+    "their own speeds: from rest until the motion repeats, the drift and rotation\n"
+    "per cycle of motor E, the speed and the turning rate. Opposite senses walk\n"
+    "along the body x axis, the same sense turns the base.\n\n"
+    "      --omega-d W1          speed of motor D, rad/s (required)\n"
+    "      --omega-e W2          speed of motor E, rad/s (required)\n"
+    "      --sense S             same or opposite (default opposite)\n"
+    "      --phase P             angle of motor D at t = 0, rad, in [0, 2 pi) (default 0)\n"
+    "      --l L                 side of the triangular base, m (default 0.05, Table I)\n"
+    "      --h0 H                height of the motor axes, m (default 0.004, Table I)\n"
+    "      --motor-x X           motors at (X, +-Y) in the body frame, m (default 0)\n"
+    "      --motor-y Y           (default l / 4)\n"
+    "      --inertia I           about the vertical axis, kg m^2 (default M l^2 / 12)\n"
+    "      --max-cycles N        motor-E cycles allowed to become periodic (default 2000)\n"
+    "      --samples-per-cycle N uniform trace rows per motor-E cycle (default 32)\n"
+    "      --out FILE.csv        write the trace; - for stdout (the summary then goes\n"
+    "                            to stderr)\n\n";
+
+enum {
+    OPT_WD = OPT_COMMAND_FIRST,
+    OPT_WE,
+    OPT_SENSE,
+    OPT_PHASE,
+    OPT_L,
+    OPT_H0,
+    OPT_MX,
+    OPT_MY,
+    OPT_INERTIA,
+    OPT_MAXC,
+    OPT_SPC,
+    OPT_OUT
+};
+
+typedef struct {
+    FILE *f;
+    int err;
+} trace_out;
+
+static int write_row(void *user, const vf_planar_row *r)
+{
+    trace_out *t = user;
+    fprintf(t->f, "%.17g,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%d,%d,%s\n",
+            r->t_s, r->cycle, r->theta_d_rad, r->theta_e_rad, r->x_m, r->y_m, r->yaw_rad,
+            r->vx_m_s, r->vy_m_s, r->yaw_rate_rad_s, r->normal_n[0], r->normal_n[1],
+            r->normal_n[2], r->contact_slipping[0], r->contact_slipping[1],
+            r->contact_slipping[2], r->pivot, vf_planar_event_str(r->event));
+    if (!ferror(t->f))
+        return 0;
+    t->err = errno ? errno : -1;
+    return 1;
+}
+
+/* a planar field's value from its flag */
+static int flag_value(const char *flag, const char *arg, double *v)
+{
+    return cli_flag_double(flag, arg, v);
+}
+
+int cmd_planar(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        CLI_PLATFORM_OPTIONS,
+        {"json", no_argument, 0, OPT_JSON},
+        {"help", no_argument, 0, OPT_HELP},
+        {"omega-d", required_argument, 0, OPT_WD},
+        {"omega-e", required_argument, 0, OPT_WE},
+        {"sense", required_argument, 0, OPT_SENSE},
+        {"phase", required_argument, 0, OPT_PHASE},
+        {"l", required_argument, 0, OPT_L},
+        {"h0", required_argument, 0, OPT_H0},
+        {"motor-x", required_argument, 0, OPT_MX},
+        {"motor-y", required_argument, 0, OPT_MY},
+        {"inertia", required_argument, 0, OPT_INERTIA},
+        {"max-cycles", required_argument, 0, OPT_MAXC},
+        {"samples-per-cycle", required_argument, 0, OPT_SPC},
+        {"out", required_argument, 0, OPT_OUT},
+        {0, 0, 0, 0}};
+    cli_params cp;
+    cli_params_init(&cp);
+    vf_planar pl;
+    vf_planar_default(&pl);
+    vf_planar_options o;
+    vf_planar_options_default(&o);
+    const char *out_path = NULL;
+    int json = 0, c, have_d = 0, have_e = 0, have_my = 0;
+    long v;
+    while ((c = cli_getopt(argc, argv, opts, "planar")) != -1) {
+        const int h = cli_common_option(&cp, c, optarg, &json, help);
+        if (h == CLI_EXIT_HELP)
+            return 0;
+        if (h == CLI_EXIT_BAD)
+            return EXIT_BAD_INPUT;
+        if (h == CLI_HANDLED)
+            continue;
+        int bad = 0;
+        switch (c) {
+        case OPT_WD:
+            bad = flag_value("omega-d", optarg, &pl.omega_d_rad_s);
+            have_d = 1;
+            break;
+        case OPT_WE:
+            bad = flag_value("omega-e", optarg, &pl.omega_e_rad_s);
+            have_e = 1;
+            break;
+        case OPT_SENSE:
+            if (vf_sense_parse(optarg, &pl.sense) != 0) {
+                cli_error("planar: --sense: '%s' is not one of same, opposite", optarg);
+                bad = 1;
+            }
+            break;
+        case OPT_PHASE:
+            bad = flag_value("phase", optarg, &pl.phase_rad);
+            break;
+        case OPT_L:
+            bad = flag_value("l", optarg, &pl.l_m);
+            break;
+        case OPT_H0:
+            bad = flag_value("h0", optarg, &pl.h0_m);
+            break;
+        case OPT_MX:
+            bad = flag_value("motor-x", optarg, &pl.motor_x_m);
+            break;
+        case OPT_MY:
+            bad = flag_value("motor-y", optarg, &pl.motor_y_m);
+            have_my = 1;
+            break;
+        case OPT_INERTIA:
+            bad = flag_value("inertia", optarg, &pl.inertia_kg_m2);
+            break;
+        case OPT_MAXC:
+            bad = cli_flag_long("max-cycles", optarg, 1, 10000000, &v) != 0;
+            o.max_cycles = v;
+            break;
+        case OPT_SPC:
+            bad = cli_flag_long("samples-per-cycle", optarg, 0, 100000, &v) != 0;
+            o.samples_per_cycle = (int)v;
+            break;
+        case OPT_OUT:
+            out_path = optarg;
+            break;
+        default:
+            bad = 1;
+        }
+        if (bad)
+            return EXIT_BAD_INPUT;
+    }
+    if (cli_no_positionals(argc, argv, "planar") != 0)
+        return EXIT_BAD_INPUT;
+    if (!have_d || !have_e) {
+        cli_error("planar: --%s is required", have_d ? "omega-e" : "omega-d");
+        return EXIT_BAD_INPUT;
+    }
+    if (!have_my)
+        pl.motor_y_m = pl.l_m / 4.0;
+    if (cli_params_finish(&cp, VF_PARAM_PLATFORM) != 0)
+        return EXIT_BAD_INPUT;
+    vf_planar_field f;
+    vf_param_field pf;
+    char msg[600];
+    const vf_status vs = vf_planar_validate(&cp.p, &pl, &f, &pf, msg, sizeof msg);
+    if (vs != VF_OK) {
+        /* lift-off included: a speed no contact point can carry is bad input */
+        if (f == VF_PLANAR_PLATFORM && pf != VF_PARAM_NONE)
+            cli_param_error(&cp, pf, msg);
+        else
+            cli_error("planar: --%s: %s", vf_planar_field_name(f), msg);
+        return EXIT_BAD_INPUT;
+    }
+    cli_out af;
+    char err[PATH_MAX + 200];
+    if (out_path) {
+        const int orc = cli_out_open(&af, out_path, err, sizeof err);
+        if (orc != 0) {
+            if (orc == EXIT_RUNTIME)
+                cli_error_io("planar: --out: %s", err);
+            else
+                cli_error("planar: --out: %s", err);
+            return orc;
+        }
+        if (af.t.kind == CLI_TARGET_STDOUT) {
+            fflush(stdout);
+            dup2(2, 1);
+        }
+        const vf_params *p = &cp.p;
+        fprintf(af.f,
+                "# vibroforce %s planar: omega_d_rad_s=%.17g omega_e_rad_s=%.17g sense=%s "
+                "phase_rad=%.17g l_m=%.17g h0_m=%.17g motor_x_m=%.17g motor_y_m=%.17g "
+                "inertia_kg_m2=%.17g\n"
+                "# M_kg=%.17g m_kg=%.17g r_m=%.17g mu_static_forward=%.17g "
+                "mu_kinetic_forward=%.17g mu_static_backward=%.17g mu_kinetic_backward=%.17g "
+                "g_m_s2=%.17g\n"
+                "# pose of the body frame (centre of mass) in the world frame (the body frame "
+                "at t = 0); velocities in body axes; normal reactions of A (front), B (left), "
+                "C (right); mode_*: 0 at rest, 1 sliding; pivot: the contact the body turns "
+                "about (0 A, 1 B, 2 C), -1 none. Rows at every event and at uniform samples.\n"
+                "t_s,cycle,theta_d_rad,theta_e_rad,x_m,y_m,yaw_rad,vx_m_s,vy_m_s,"
+                "yaw_rate_rad_s,normal_a_n,normal_b_n,normal_c_n,mode_a,mode_b,"
+                "mode_c,pivot,event\n",
+                VF_VERSION, pl.omega_d_rad_s, pl.omega_e_rad_s, vf_sense_str(pl.sense),
+                pl.phase_rad, pl.l_m, pl.h0_m, pl.motor_x_m, pl.motor_y_m,
+                vf_planar_inertia_kg_m2(p, &pl), p->M_kg, p->m_kg, p->r_m,
+                p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
+                p->mu_kinetic_backward, p->g_m_s2);
+    }
+    trace_out to = {out_path ? af.f : NULL, 0};
+    vf_planar_result R;
+    const vf_status st =
+        vf_planar_compute(&cp.p, &pl, &o, out_path ? write_row : NULL, &to, &R);
+    if (out_path && to.err) {
+        cli_error_io("planar: writing '%s' failed: %s", out_path,
+                     to.err > 0 ? strerror(to.err) : "write error");
+        cli_out_abort(&af);
+        return EXIT_RUNTIME;
+    }
+    if (out_path) {
+        if (st != VF_OK) {
+            cli_out_abort(&af);
+        } else if (cli_out_commit(&af, err, sizeof err) != 0) {
+            cli_error_io("planar: %s", err);
+            return EXIT_RUNTIME;
+        }
+    }
+    if (json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", vf_status_str(st));
+        cli_json_num(&j, "drift_x_per_cycle_m", R.drift_x_per_cycle_m);
+        cli_json_num(&j, "drift_y_per_cycle_m", R.drift_y_per_cycle_m);
+        cli_json_num(&j, "rotation_per_cycle_rad", R.rotation_per_cycle_rad);
+        cli_json_num(&j, "speed_mm_s", R.speed_mm_s);
+        cli_json_num(&j, "turn_rate_deg_s", R.turn_rate_deg_s);
+        cli_json_int(&j, "period_cycles", R.period_cycles);
+        cli_json_int(&j, "cycles_to_settle", R.cycles_to_settle);
+        cli_json_int(&j, "slips_per_period", R.slips_per_period);
+        cli_json_num(&j, "omega_d_rad_s", pl.omega_d_rad_s);
+        cli_json_num(&j, "omega_e_rad_s", pl.omega_e_rad_s);
+        cli_json_str(&j, "sense", vf_sense_str(pl.sense));
+        cli_json_num(&j, "phase_rad", pl.phase_rad);
+        cli_json_num(&j, "l_m", pl.l_m);
+        cli_json_num(&j, "h0_m", pl.h0_m);
+        static const char *const nmin[3] = {"normal_a_min_n", "normal_b_min_n", "normal_c_min_n"};
+        for (int i = 0; i < 3; ++i)
+            cli_json_num(&j, nmin[i], R.normal_min_n[i]);
+        if (st != VF_OK)
+            cli_json_str(&j, "message", vf_status_message(st));
+        cli_json_model(&j, &cp.p);
+        cli_json_end(&j);
+    } else if (st == VF_OK) {
+        printf("planar platform, motor D %g rad/s, motor E %g rad/s, %s senses, phase %g rad:\n"
+               "periodic after %ld cycles of motor E (period %ld cycle%s, %ld slip%s in it)\n",
+               pl.omega_d_rad_s, pl.omega_e_rad_s, vf_sense_str(pl.sense), pl.phase_rad,
+               R.cycles_to_settle, R.period_cycles, R.period_cycles == 1 ? "" : "s",
+               R.slips_per_period, R.slips_per_period == 1 ? "" : "s");
+        printf("  drift            %.10g m along x, %.10g m along y per cycle (body frame)\n",
+               R.drift_x_per_cycle_m, R.drift_y_per_cycle_m);
+        printf("  rotation         %.10g rad per cycle\n", R.rotation_per_cycle_rad);
+        printf("  speed            %.6g mm/s\n", R.speed_mm_s);
+        printf("  turning rate     %.6g deg/s\n", R.turn_rate_deg_s);
+        printf("  normal reactions A %.4g..%.4g N, B %.4g..%.4g N, C %.4g..%.4g N\n",
+               R.normal_min_n[0], R.normal_max_n[0], R.normal_min_n[1], R.normal_max_n[1],
+               R.normal_min_n[2], R.normal_max_n[2]);
+    } else {
+        printf("no periodic motion of the planar platform: %s (%s)\n", vf_status_message(st),
+               vf_status_str(st));
+    }
+    return cli_exit_for(st);
+}

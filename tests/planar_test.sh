@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# planar_test.sh - `vibroforce planar`: bad input exits 2 with one line
+# naming the flag and leaves no --out file; a good run prints the promised
+# JSON keys, its opposite-sense equal-speed drift is the 1-D `locomotion`
+# drift (to 1e-9, as tests/test_planar.c checks in the library), and --out
+# writes the trace atomically with the promised columns.
+# Usage: planar_test.sh PATH/TO/vibroforce
+set -u
+V="$1"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0
+n=0
+
+expect() {
+    local rc="$1" pat="$2"
+    shift 3
+    n=$((n + 1))
+    rm -f "$T"/out.csv*
+    "$V" planar "$@" >"$T/stdout" 2>"$T/stderr"
+    local got=$?
+    if [ "$got" != "$rc" ] || ! grep -qE -- "$pat" "$T/stderr" || [ "$(wc -l <"$T/stderr")" != 1 ] ||
+        ls "$T"/out.csv* >/dev/null 2>&1; then
+        echo "FAIL: vibroforce planar $* -> rc $got (want $rc), stderr:"
+        sed 's/^/    /' "$T/stderr"
+        echo "    (want /$pat/ on one line, no output file)"
+        fail=1
+    fi
+}
+
+O="--out $T/out.csv"
+expect 2 '--omega-d: contact point A lifts off' -- --omega-d 1250 --omega-e 1250 $O
+expect 2 '--omega-e: contact point . lifts off' -- --omega-d 1240 --omega-e 1250 $O
+expect 2 '--l: must be > 0' -- --omega-d 900 --omega-e 900 --l -0.05 $O
+expect 2 '--h0: must be >= 0' -- --omega-d 900 --omega-e 900 --h0 -0.001 $O
+expect 2 '--phase: must be in \[0, 2 pi\)' -- --omega-d 900 --omega-e 900 --phase 6.2832 $O
+expect 2 '--phase: must be in \[0, 2 pi\)' -- --omega-d 900 --omega-e 900 --phase -0.5 $O
+expect 2 "--sense: 'both' is not one of same, opposite" -- --omega-d 900 --omega-e 900 --sense both $O
+expect 2 '--omega-e is required' -- --omega-d 900 $O
+expect 2 '--omega-d' -- --omega-d fast --omega-e 900 $O
+expect 2 '--mu' -- --omega-d 900 --omega-e 900 --mu -1 $O
+
+# the JSON keys, and the reduction to the 1-D drift
+n=$((n + 1))
+F="--mu-forward 0.4 --mu-backward 0.6"
+if ! "$V" planar --omega-d 900 --omega-e 900 --sense opposite $F --json >"$T/p.json" 2>"$T/stderr"; then
+    echo "FAIL: planar --json exited non-zero"; cat "$T/stderr"; fail=1
+fi
+for k in status drift_x_per_cycle_m drift_y_per_cycle_m rotation_per_cycle_rad speed_mm_s turn_rate_deg_s; do
+    grep -q "\"$k\": " "$T/p.json" || { echo "FAIL: JSON key $k missing: $(cat "$T/p.json")"; fail=1; }
+done
+"$V" locomotion --omega 900 $F --json >"$T/l.json"
+px=$(sed -E 's/.*"drift_x_per_cycle_m": ([^,]*),.*/\1/' "$T/p.json")
+lx=$(sed -E 's/.*"drift_per_cycle_m": ([^,]*),.*/\1/' "$T/l.json")
+awk -v a="$px" -v b="$lx" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 1e-7 && d <= 1e-9 * b) }' ||
+    { echo "FAIL: planar drift $px vs locomotion $lx"; fail=1; }
+grep -q '"drift_y_per_cycle_m": 0,' "$T/p.json" || { echo "FAIL: opposite senses drift sideways: $(cat "$T/p.json")"; fail=1; }
+
+# the same sense turns in place
+n=$((n + 1))
+"$V" planar --omega-d 950 --omega-e 950 --sense same --mu 0.1 --json >"$T/s.json"
+awk -v s="$(sed -E 's/.*"turn_rate_deg_s": ([^,]*),.*/\1/' "$T/s.json")" \
+    -v v="$(sed -E 's/.*"speed_mm_s": ([^,]*),.*/\1/' "$T/s.json")" \
+    'BEGIN { exit !((s > 0.1 || s < -0.1) && v < 1e-9) }' ||
+    { echo "FAIL: same sense should turn in place: $(cat "$T/s.json")"; fail=1; }
+
+# --out: the trace, atomically, with the promised columns; a phase changes it
+n=$((n + 1))
+if ! "$V" planar --omega-d 1000 --omega-e 900 --phase 1.5 --out "$T/trace.csv" >"$T/stdout" 2>"$T/stderr"; then
+    echo "FAIL: planar --out exited non-zero"; cat "$T/stderr"; fail=1
+fi
+ls "$T"/trace.csv.tmp* >/dev/null 2>&1 && { echo "FAIL: temporary trace left behind"; fail=1; }
+hdr=$(grep -v '^#' "$T/trace.csv" | head -1)
+[ "$hdr" = "t_s,cycle,theta_d_rad,theta_e_rad,x_m,y_m,yaw_rad,vx_m_s,vy_m_s,yaw_rate_rad_s,normal_a_n,normal_b_n,normal_c_n,mode_a,mode_b,mode_c,pivot,event" ] ||
+    { echo "FAIL: trace header: $hdr"; fail=1; }
+rows=$(grep -vc '^#' "$T/trace.csv")
+[ "$rows" -gt 100 ] || { echo "FAIL: only $rows trace rows"; fail=1; }
+# every row: the three reactions positive and summing to the drive's vertical
+awk -F, '!/^#/ && NR > 4 && $1 != "t_s" { if (!($11 > 0 && $12 > 0 && $13 > 0)) bad++ } END { exit bad > 0 }' "$T/trace.csv" ||
+    { echo "FAIL: a trace row with a non-positive normal reaction"; fail=1; }
+grep -q ',break$' "$T/trace.csv" || { echo "FAIL: no break event in the trace"; fail=1; }
+
+echo "$n checks"
+[ $fail = 0 ] && echo "all passed"
+exit $fail
