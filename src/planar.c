@@ -1,6 +1,6 @@
 /* planar.c - the planar platform's inputs (planar.h; docs/model.md section
  * 12.1): defaults, validation, the normal reactions of the statics of
- * section 12.2 with their exact range over the motion (lift-off of a
+ * section 13.2 with their exact range over the motion (lift-off of a
  * contact point), and the speed at which the first contact point lifts off.
  */
 #include "vibroforce/planar.h"

@@ -1,5 +1,5 @@
 /* planar_limit.c - the friction limit of three contact points together
- * (planar_limit.h; docs/model.md section 12.4): its gauge, which decides
+ * (planar_limit.h; docs/model.md section 13.4): its gauge, which decides
  * stick, and the breakaway acceleration of maximum dissipation, which
  * decides how a body at rest starts to slip. Both are small convex
  * problems whose only non-smooth points are the pivot twists; those are
@@ -390,8 +390,15 @@ vf_status pl_breakaway(const pl_model *m, const double N[3], const double b[3],
             continue;
         }
         const double mg[3] = {-g[0], -g[1], -g[2]};
-        if (chol3_solve(H, mg, d) != 0)
-            return VF_ERR_NOT_CONVERGED;
+        if (chol3_solve(H, mg, d) != 0) {
+            /* H = M + sum W_i p p' / |u_i| is positive definite, but with
+             * a point almost at rest its huge rank-one term can cancel M
+             * in rounding: then a step along -M^-1 g (a descent direction,
+             * the line search below sizes it) */
+            d[0] = mg[0] / m->M;
+            d[1] = mg[1] / m->M;
+            d[2] = mg[2] / m->Is;
+        }
         const double slope = g[0] * d[0] + g[1] * d[1] + g[2] * d[2];
         if (!(slope < 0.0)) {
             done = 1;

@@ -1,5 +1,5 @@
 /* planar_limit.h - the friction limit of the three contact points together
- * (docs/model.md section 12.4); not installed.
+ * (docs/model.md section 13.4); not installed.
  *
  * With unit coefficient the friction wrenches the three points can give
  * form K(N) = sum_i N_i G_i B (B the unit disk of each point), a convex set

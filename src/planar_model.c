@@ -1,7 +1,7 @@
 /* planar_model.c - the planar platform's drive (eq 3), statics of the
  * vertical and tilt equations (eq 4 with no vertical or tilting motion),
  * friction law in the plane and equations of motion of a slip (eq 4a, and
- * 4b about the vertical axis); docs/model.md sections 12.1-12.5. */
+ * 4b about the vertical axis); docs/model.md sections 13.1-13.5. */
 #include "planar_model.h"
 
 #include <math.h>

@@ -1,5 +1,5 @@
 /* planar_model.h - the planar platform's equations in the form the solver
- * uses (docs/model.md section 12); not installed.
+ * uses (docs/model.md section 13); not installed.
  *
  * Lengths in the plane are scaled by ell = l / sqrt(3), the distance of
  * each contact point from the centre of mass, so that the contact points
@@ -25,7 +25,7 @@ typedef struct pl_model {
     double wd2, we2;
     int sd;            /* d theta_D / dt = sd omega_D: -1 opposite, +1 same */
     double h0, xm, ym, l;
-    /* the friction law as a disk in the plane of each point (section 12.3):
+    /* the friction law as a disk in the plane of each point (section 13.3):
      * static set N (c_s x + R_s B), kinetic N (c_k x + R_k B) */
     double Rs, cs, Rk, ck;
     double v_scale;    /* A / (M omega) of the faster motor: the velocity scale */
@@ -46,7 +46,7 @@ void pl_model_init(pl_model *m, const vf_params *p, const vf_planar *pl);
 void pl_angles(const pl_model *m, double thd0, double the0, double dt, double *thd,
                double *the);
 
-/* Statics and drive at the motor angles (section 12.2). */
+/* Statics and drive at the motor angles (section 13.2). */
 void pl_drive_at(const pl_model *m, double thd, double the, pl_drive *d);
 
 /* Time derivatives of N and of the drive wrench (Fx, 0, wz). */
@@ -58,13 +58,13 @@ void pl_normal_coeffs(const pl_model *m, double n0[3], double aD[3], double bD[3
                       double aE[3], double bE[3]);
 
 /* The wrench friction must supply for the body to stay stuck, minus the
- * static offset: q = -w - o_s; stuck while q is in R_s K(N) (section 12.4). */
+ * static offset: q = -w - o_s; stuck while q is in R_s K(N) (section 13.4). */
 void pl_hold_wrench(const pl_model *m, const pl_drive *d, double q[3]);
 /* The drive plus the kinetic offset, b = w + o_k: the breakaway acceleration
  * minimises 1/2 a'Ma - b'a + R_k sum N_i |G_i' a|. */
 void pl_break_wrench(const pl_model *m, const pl_drive *d, double b[3]);
 
-/* d xi / dt of a slipping body (section 12.5): the drive, kinetic friction
+/* d xi / dt of a slipping body (section 13.5): the drive, kinetic friction
  * against each point's sliding direction and the rotating-frame terms;
  * jac (may be NULL) gets d(dxi)/d(xi), row-major 3 x 3. A point exactly at
  * rest contributes its offset force only (the caller stops at a pivot). */

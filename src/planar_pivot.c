@@ -1,5 +1,5 @@
 /* planar_pivot.c - the body turning about one contact point at rest
- * (planar_pivot.h; docs/model.md section 12.6): the moment equation about
+ * (planar_pivot.h; docs/model.md section 13.6): the moment equation about
  * the pivot in closed form and the force the pivot must hold. */
 #include "planar_pivot.h"
 

@@ -1,5 +1,5 @@
 /* planar_pivot.h - the body turning about one contact point at rest
- * (docs/model.md section 12.6); not installed.
+ * (docs/model.md section 13.6); not installed.
  *
  * About contact i the twist is xi = rho k_i, k_i = (yh_i, -xh_i, 1); the
  * other two points slide with fixed directions (sign of rho), so the

@@ -1,17 +1,17 @@
 /* planar_sim.c - the event-driven simulator of the planar platform
- * (planar.h; docs/model.md sections 12.4-12.7): the body stuck, slipping
+ * (planar.h; docs/model.md sections 13.4-13.7): the body stuck, slipping
  * on all three points, or turning about one point at rest; every switch
  * located by root finding.
  *
  *  - Stuck: the body holds while the wrench friction must supply lies in
  *    the static limit of the three points, gauge gamma <= R_s (section
  *    12.4). Turning about a pivot: while rho keeps its sign and the force
- *    the pivot needs stays in its static set (section 12.6). These event
+ *    the pivot needs stays in its static set (section 13.6). These event
  *    functions are sampled (at most 1/32 of the shorter motor period apart,
  *    closer where their slope says they are falling to 0; a sample pair
  *    whose cubic Hermite interpolant dips below 0 is split) and their first
  *    sign change refined by Brent's method.
- *  - Leaving rest (section 12.4): maximum dissipation, a point at rest
+ *  - Leaving rest (section 13.4): maximum dissipation, a point at rest
  *    keeping its static set: a pivot if one holds, else all three points
  *    slide with the acceleration of maximum dissipation. A point of a
  *    moving body that comes to rest pivots if its static set holds, else
@@ -24,8 +24,8 @@
  *    CVODE's root finding on speed - v_stop (v_stop = 1e-8 of the
  *    velocity scale); the last stretch to rest, where the speed falls
  *    linearly, is the first-order Taylor step from there (its error is of
- *    the order v_stop^2 / acceleration, ~1e-20 m) (section 12.5). A slip
- *    starts from rest along the slow manifold (section 12.5).
+ *    the order v_stop^2 / acceleration, ~1e-20 m) (section 13.5). A slip
+ *    starts from rest along the slow manifold (section 13.5).
  *  - Cycle boundaries of motor E end a step, so per-cycle bookkeeping is
  *    exact; trace samples come from the dense output or the closed form.
  */

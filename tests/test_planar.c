@@ -1,4 +1,4 @@
-/* test_planar.c - the planar platform (planar.h, docs/model.md section 12)
+/* test_planar.c - the planar platform (planar.h, docs/model.md section 13)
  * against independent evidence:
  *  - the 1-D reduction: opposite senses and equal speeds drive the body
  *    straight along x, and its drift per cycle is the 1-D free platform's
@@ -100,7 +100,7 @@ static void test_same_sense_turns_in_place(void **state)
     const double arc = ell * fabs(R.rotation_per_cycle_rad);
     assert_true(hypot(R.drift_x_per_cycle_m, R.drift_y_per_cycle_m) < 1e-9 * arc);
     /* and at the paper's friction the body cannot turn at all: the moment
-     * A y_m is below mu W ell for every A < W (section 12.7) */
+     * A y_m is below mu W ell for every A < W (section 13.7) */
     vf_params q = friction(0.5, 0.5, 0.5, 0.5);
     assert_int_equal(vf_planar_compute(&q, &pl, NULL, NULL, NULL, &R), VF_OK);
     assert_true(R.rotation_per_cycle_rad == 0.0);

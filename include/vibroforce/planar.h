@@ -1,4 +1,4 @@
-/* planar.h - the planar platform of eqs 3-4 (docs/model.md section 12): the
+/* planar.h - the planar platform of eqs 3-4 (docs/model.md section 13): the
  * triangular base on its three contact points A, B, C moving in the plane
  * (x, y, yaw), driven by the two motors D and E of eq 3 (phi = +90 and
  * -90 degrees), each with its own speed; their senses the same (the
@@ -6,17 +6,17 @@
  *
  *  - The vertical and tilt equations are statics: the three normal
  *    reactions follow from force and moment balance of the weight and the
- *    drive, with the drive's forces acting at height h0 (section 12.2).
+ *    drive, with the drive's forces acting at height h0 (section 13.2).
  *  - Each contact point has the friction law of section 2 with the
- *    direction in the plane (section 12.3); stick and slip are decided for
+ *    direction in the plane (section 13.3); stick and slip are decided for
  *    the rigid body as a whole, from the friction limit of the three points
  *    together, and a breakaway moves the body the way of maximum
- *    dissipation (section 12.4).
+ *    dissipation (section 13.4).
  *  - The simulator is event-driven: a stick ends where the drive leaves the
  *    limit of the three points (located by root finding on the gauge of
  *    that limit), a slip is integrated (SUNDIALS CVODE, BDF, error
  *    controlled, dense output) until the body comes to rest (located by
- *    root finding on the dense output) (section 12.5).
+ *    root finding on the dense output) (section 13.5).
  *
  * Angles in radians, SI units throughout; the body frame has its origin on
  * the floor below the centre of mass, x forward (the push direction of the
@@ -101,7 +101,7 @@ VF_API vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_
                              vf_param_field *param_field, char *msg, size_t msg_size);
 
 /* The three normal reactions (A, B, C) at motor angles theta_D, theta_E:
- * section 12.2 (statics). */
+ * section 13.2 (statics). */
 VF_API void vf_planar_normals(const vf_params *p, const vf_planar *pl, double theta_d_rad,
                        double theta_e_rad, double normal_n[3]);
 

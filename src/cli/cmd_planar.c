@@ -1,5 +1,5 @@
 /* cmd_planar.c - `vibroforce planar`: the planar platform of eqs 3-4
- * (planar.h; docs/model.md section 12) from rest until its motion is
+ * (planar.h; docs/model.md section 13) from rest until its motion is
  * periodic: drift and rotation per cycle, speed and turning rate, and with
  * --out the trace (pose, the three normal reactions, each contact's mode). */
 #include <errno.h>

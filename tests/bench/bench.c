@@ -5,6 +5,11 @@
  *
  *   sim_cycles_per_s       needle k = 150 N/m, b = 0.01 N s/m, omega = 1050, wall, no trace
  *   sim_pin_cycles_per_s   stiff pin k = 2.5e6 N/m, b = 200 N s/m, omega = 1050, wall
+ *   planar_cycles_per_s    the planar platform (vf_planar_manoeuvre, no trace),
+ *                          opposite senses at 900 rad/s, mu forward 0.4 and
+ *                          backward 0.6: a stick and a CVODE slip each cycle
+ *   planar_steer_cycles_per_s  the same base steered: motor D 1000, E 900
+ *                          rad/s, mu 0.5 (slips, pivots about a point, sticks)
  *   steady_cold_points_per_s   certified steady states per second, independent
  *                          points (k 10..2000 N/m, b 1e-3..0.1 N s/m, omega
  *                          1000..1250 rad/s, pseudo-random), default guesses
@@ -75,6 +80,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "vibroforce/planar.h"
 #include "vibroforce/sim.h"
 #include "vibroforce/steady.h"
 #include "vibroforce/design.h"
@@ -527,6 +533,30 @@ static void bench_fit(int quick)
     report("fit_sparse_vs_dense_speedup", dense_per_it / sparse_per_it);
     free(runs);
 }
+static double planar_rate(double wd, double we, double mu_f, double mu_b, long cycles)
+{
+    vf_params p;
+    vf_params_default(&p);
+    p.mu_static_forward = p.mu_kinetic_forward = mu_f;
+    p.mu_static_backward = p.mu_kinetic_backward = mu_b;
+    vf_planar pl;
+    vf_planar_default(&pl);
+    vf_planar_options o;
+    vf_planar_options_default(&o);
+    o.samples_per_cycle = 0;
+    const vf_planar_leg leg = {wd, we, VF_SENSE_OPPOSITE, cycles};
+    const double t0 = now_s();
+    if (vf_planar_manoeuvre(&p, &pl, &leg, 1, &o, NULL, NULL, NULL) != VF_OK)
+        return -1.0;
+    return cycles / (now_s() - t0);
+}
+
+static void bench_planar(int quick)
+{
+    const long n = quick ? 500 : 10000;
+    report("planar_cycles_per_s", planar_rate(900.0, 900.0, 0.4, 0.6, n));
+    report("planar_steer_cycles_per_s", planar_rate(1000.0, 900.0, 0.5, 0.5, n / 2));
+}
 
 typedef struct {
     const char *name;
@@ -535,6 +565,7 @@ typedef struct {
 
 static const bench benches[] = {
     {"sim", bench_sim},
+    {"planar", bench_planar},
     {"steady", bench_steady},
     {"edge", bench_edge},
     {"kc", bench_kc},

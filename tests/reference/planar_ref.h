@@ -1,5 +1,5 @@
 /* planar_ref.h - TEST-ONLY reference for the planar platform (docs/model.md
- * section 12): the same equations integrated in a different form, and with
+ * section 13): the same equations integrated in a different form, and with
  * no events at all, by SUNDIALS CVODE (BDF, CVODE's own difference-quotient
  * Jacobian). It shares no code with src/planar*.c:
  *  - the state is the world-frame pose and velocity (X, Y, psi, V_X, V_Y,
