@@ -133,6 +133,8 @@ vf_status pl_gauge_compute(const pl_model *m, const double N[3], const double q[
     const double zscale = 1.0 / qn; /* |eta0| */
     /* the pivot twists: k_i / (q'k_i) in the plane; optimal if the other
      * two terms' gradient is within N_i C_i^T B */
+    double zpiv[3][2];
+    int has_piv[3] = {0, 0, 0};
     for (int i = 0; i < 3; ++i) {
         const double k[3] = {m->yh[i], -m->xh[i], 1.0};
         const double qk = q[0] * k[0] + q[1] * k[1] + q[2] * k[2];
@@ -140,6 +142,9 @@ vf_status pl_gauge_compute(const pl_model *m, const double N[3], const double q[
             continue;
         const double z[2] = {(k[0] * e1[0] + k[1] * e1[1] + k[2] * e1[2]) / qk,
                              (k[0] * e2[0] + k[1] * e2[1] + k[2] * e2[2]) / qk};
+        zpiv[i][0] = z[0];
+        zpiv[i][1] = z[1];
+        has_piv[i] = 1;
         double g[2], H[3], nmin;
         snm_grad(&s, z, i, g, H, &nmin);
         /* C_i^T sigma = -g / N_i */
@@ -218,6 +223,27 @@ vf_status pl_gauge_compute(const pl_model *m, const double N[3], const double q[
             done = 1;
     }
     out->iterations = it;
+    if (!done) {
+        /* Newton creeping into a pivot twist whose subgradient test failed
+         * by rounding (the minimum on the kink itself): the function is
+         * convex, so a pivot twist no higher than the iterate is the
+         * minimum to the iterate's accuracy */
+        for (int i = 0; i < 3; ++i) {
+            if (!has_piv[i])
+                continue;
+            const double fp = snm_value(&s, zpiv[i]);
+            if (fp <= f * (1.0 + 1e-12)) {
+                const double k[3] = {m->yh[i], -m->xh[i], 1.0};
+                const double qk = q[0] * k[0] + q[1] * k[1] + q[2] * k[2];
+                out->gamma = 1.0 / fp;
+                out->h = fp;
+                out->pivot = i;
+                for (int j = 0; j < 3; ++j)
+                    out->eta[j] = k[j] / qk;
+                return VF_OK;
+            }
+        }
+    }
 #ifdef PL_DEBUG
     if (!done || !(f > 0.0) || !isfinite(f))
         fprintf(stderr, "gauge fail: it %d done %d f %g q %g %g %g N %g %g %g\n", it, done, f, q[0], q[1], q[2], N[0], N[1], N[2]);
