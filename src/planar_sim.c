@@ -847,6 +847,8 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
                     else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale &&
                              speed(s, y) > v_point)
                         ev = i, slow = i;
+                    else if (found[4 + i] && un <= s->v_stop && speed(s, y) > 10.0 * s->v_stop)
+                        ev = i, slow = i; /* a slow turn about a point at rest */
                     else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale)
                         ev = 3; /* the whole body within POINT_REL of rest */
                     else if (found[4 + i])

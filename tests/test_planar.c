@@ -126,12 +126,19 @@ static void test_mirrored_speeds_mirror_the_turn(void **state)
         print_message("%g/%g: %.6g mm/s %.6g deg/s; swapped: %.6g mm/s %.6g deg/s\n", w[k][0],
                       w[k][1], Ra.speed_mm_s, Ra.turn_rate_deg_s, Rb.speed_mm_s,
                       Rb.turn_rate_deg_s);
-        assert_true(fabs(Ra.turn_rate_deg_s) > 1e-4);
         /* per second (the two runs' periods are counted in different motor-E
-         * cycles); to 1e-6, the slips' integration tolerance accumulated
-         * over a period of up to 20 cycles */
-        assert_close(Rb.turn_rate_deg_s, -Ra.turn_rate_deg_s, 1e-6, 0);
-        assert_close(Rb.speed_mm_s, Ra.speed_mm_s, 1e-6, 0);
+         * cycles). The net motion is a small difference of the slips (here
+         * 1e-7 of the velocity scale v = 2 m r omega / M), and the mirrored
+         * runs meet their stop thresholds (1e-8 v) and tolerances
+         * separately: they agree to 1e-8 v in speed and in the turning
+         * speed of a contact point, ell times the rate (measured 1.6e-10 v,
+         * 3e-6 of the net speed) */
+        const double v = 2.0 * p.m_kg * p.r_m * fmax(w[k][0], w[k][1]) / p.M_kg;
+        const double ell = a.l_m / sqrt(3.0), deg = 3.14159265358979323846 / 180.0;
+        assert_close(1e-3 * Rb.speed_mm_s, 1e-3 * Ra.speed_mm_s, 1e-8, v);
+        assert_close(ell * deg * Rb.turn_rate_deg_s, -ell * deg * Ra.turn_rate_deg_s, 1e-8, v);
+        /* and the sign and size of the turn: well above that agreement */
+        assert_true(ell * deg * fabs(Ra.turn_rate_deg_s) > 1e-6 * v);
     }
 }
 
