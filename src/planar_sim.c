@@ -80,6 +80,7 @@ enum { SLIP_END = 0, SLIP_STOP, SLIP_POINT };
 #define PROBE 1e-6      /* a breakaway is decided this far after it (cycles) */
 #define STOP_REL 1e-8   /* a speed below this fraction of the velocity scale is a stop */
 #define SLOW_REL 1e-4   /* a point this slow (of v_scale) where CVODE gives up has come to rest */
+#define MIN_REST 100.0  /* a point's speed minimum below this many v_stop is a rest */
 #define POINT_REL 1e-6  /* a point at rest while the body moves faster than this (of v_scale) pivots */
 
 typedef struct sim {
@@ -844,12 +845,12 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
                     const double un = hypot(u[0], u[1]);
                     if (found[1 + i] && speed(s, y) > v_point)
                         ev = i;
-                    else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale &&
+                    else if (found[4 + i] && un <= MIN_REST * s->v_stop &&
                              speed(s, y) > v_point)
                         ev = i, slow = i;
                     else if (found[4 + i] && un <= s->v_stop && speed(s, y) > 10.0 * s->v_stop)
                         ev = i, slow = i; /* a slow turn about a point at rest */
-                    else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale)
+                    else if (found[4 + i] && un <= MIN_REST * s->v_stop)
                         ev = 3; /* the whole body within POINT_REL of rest */
                     else if (found[4 + i])
                         restart = 1;

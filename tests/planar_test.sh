@@ -39,6 +39,9 @@ expect 2 "--sense: 'both' is not one of same, opposite" -- --omega-d 900 --omega
 expect 2 '--omega-e is required' -- --omega-d 900 $O
 expect 2 '--omega-d' -- --omega-d fast --omega-e 900 $O
 expect 2 '--mu' -- --omega-d 900 --omega-e 900 --mu -1 $O
+expect 2 "--leg: sense 'left' is not one of same, opposite" -- --leg 900:900:left:10 $O
+expect 2 "--leg: '900:900:same' is not W1:W2:SENSE:CYCLES" -- --leg 900:900:same $O
+expect 2 '--leg 2: contact point . lifts off' -- --leg 900:900:opposite:5 --leg 1240:1250:opposite:5 $O
 
 # the JSON keys, and the reduction to the 1-D drift
 n=$((n + 1))
@@ -79,6 +82,16 @@ rows=$(grep -vc '^#' "$T/trace.csv")
 awk -F, '!/^#/ && NR > 4 && $1 != "t_s" { if (!($11 > 0 && $12 > 0 && $13 > 0)) bad++ } END { exit bad > 0 }' "$T/trace.csv" ||
     { echo "FAIL: a trace row with a non-positive normal reaction"; fail=1; }
 grep -q ',break$' "$T/trace.csv" || { echo "FAIL: no break event in the trace"; fail=1; }
+
+# a manoeuvre: straight, then steered (motor D faster turns it clockwise,
+# yaw < 0, as the map's turning rate says), with its trace
+n=$((n + 1))
+if ! "$V" planar $F --leg 1000:1000:opposite:50 --leg 1100:900:opposite:100 --json --out "$T/path.csv" >"$T/m.json" 2>"$T/stderr"; then
+    echo "FAIL: planar --leg exited non-zero"; cat "$T/stderr"; fail=1
+fi
+awk -v x="$(sed -E 's/.*"x_m": ([^,]*),.*/\1/' "$T/m.json")" -v w="$(sed -E 's/.*"yaw_rad": ([^,]*),.*/\1/' "$T/m.json")" \
+    'BEGIN { exit !(x > 1e-5 && w < 0) }' || { echo "FAIL: the manoeuvre: $(cat "$T/m.json")"; fail=1; }
+[ "$(grep -c ',leg$' "$T/path.csv")" = 1 ] || { echo "FAIL: the trace should mark the second leg once"; fail=1; }
 
 echo "$n checks"
 [ $fail = 0 ] && echo "all passed"

@@ -32,7 +32,11 @@ static const char help[] =
     "      --max-cycles N        motor-E cycles allowed to become periodic (default 2000)\n"
     "      --samples-per-cycle N uniform trace rows per motor-E cycle (default 32)\n"
     "      --out FILE.csv        write the trace; - for stdout (the summary then goes\n"
-    "                            to stderr)\n\n";
+    "                            to stderr)\n"
+    "      --leg W1:W2:S:N       a manoeuvre instead: motor D at W1, E at W2 rad/s, senses\n"
+    "                            S (same or opposite) for N cycles of motor E; repeat the\n"
+    "                            flag for each leg (up to 64). The motors' angles carry\n"
+    "                            over; prints the final pose (--omega-d/-e not needed)\n\n";
 
 enum {
     OPT_WD = OPT_COMMAND_FIRST,
@@ -46,8 +50,11 @@ enum {
     OPT_INERTIA,
     OPT_MAXC,
     OPT_SPC,
-    OPT_OUT
+    OPT_OUT,
+    OPT_LEG
 };
+
+#define MAX_LEGS 64
 
 typedef struct {
     FILE *f;
@@ -66,6 +73,37 @@ static int write_row(void *user, const vf_planar_row *r)
         return 0;
     t->err = errno ? errno : -1;
     return 1;
+}
+
+/* W1:W2:SENSE:CYCLES */
+static int parse_leg(const char *arg, vf_planar_leg *leg)
+{
+    char buf[256], *save = NULL;
+    if (strlen(arg) >= sizeof buf) {
+        cli_error("planar: --leg: '%.40s...' is too long", arg);
+        return -1;
+    }
+    strcpy(buf, arg);
+    char *f[4];
+    int n = 0;
+    for (char *t = strtok_r(buf, ":", &save); t && n < 5; t = strtok_r(NULL, ":", &save))
+        f[n < 4 ? n : 3] = t, n++;
+    long cycles;
+    if (n != 4) {
+        cli_error("planar: --leg: '%s' is not W1:W2:SENSE:CYCLES", arg);
+        return -1;
+    }
+    if (cli_flag_double("leg", f[0], &leg->omega_d_rad_s) != 0 ||
+        cli_flag_double("leg", f[1], &leg->omega_e_rad_s) != 0)
+        return -1;
+    if (vf_sense_parse(f[2], &leg->sense) != 0) {
+        cli_error("planar: --leg: sense '%s' is not one of same, opposite", f[2]);
+        return -1;
+    }
+    if (cli_flag_long("leg", f[3], 1, 10000000, &cycles) != 0)
+        return -1;
+    leg->cycles = cycles;
+    return 0;
 }
 
 /* a planar field's value from its flag */
@@ -92,6 +130,7 @@ int cmd_planar(int argc, char **argv)
         {"max-cycles", required_argument, 0, OPT_MAXC},
         {"samples-per-cycle", required_argument, 0, OPT_SPC},
         {"out", required_argument, 0, OPT_OUT},
+        {"leg", required_argument, 0, OPT_LEG},
         {0, 0, 0, 0}};
     cli_params cp;
     cli_params_init(&cp);
@@ -100,7 +139,8 @@ int cmd_planar(int argc, char **argv)
     vf_planar_options o;
     vf_planar_options_default(&o);
     const char *out_path = NULL;
-    int json = 0, c, have_d = 0, have_e = 0, have_my = 0;
+    int json = 0, c, have_d = 0, have_e = 0, have_my = 0, nlegs = 0;
+    vf_planar_leg legs[MAX_LEGS];
     long v;
     while ((c = cli_getopt(argc, argv, opts, "planar")) != -1) {
         const int h = cli_common_option(&cp, c, optarg, &json, help);
@@ -156,6 +196,16 @@ int cmd_planar(int argc, char **argv)
         case OPT_OUT:
             out_path = optarg;
             break;
+        case OPT_LEG:
+            if (nlegs == MAX_LEGS) {
+                cli_error("planar: --leg: at most %d legs", MAX_LEGS);
+                bad = 1;
+            } else if (parse_leg(optarg, &legs[nlegs]) != 0) {
+                bad = 1;
+            } else {
+                nlegs++;
+            }
+            break;
         default:
             bad = 1;
         }
@@ -164,6 +214,13 @@ int cmd_planar(int argc, char **argv)
     }
     if (cli_no_positionals(argc, argv, "planar") != 0)
         return EXIT_BAD_INPUT;
+    if (nlegs > 0) {
+        /* the first leg's speeds and sense for the checks of the geometry */
+        pl.omega_d_rad_s = legs[0].omega_d_rad_s;
+        pl.omega_e_rad_s = legs[0].omega_e_rad_s;
+        pl.sense = legs[0].sense;
+        have_d = have_e = 1;
+    }
     if (!have_d || !have_e) {
         cli_error("planar: --%s is required", have_d ? "omega-e" : "omega-d");
         return EXIT_BAD_INPUT;
@@ -222,8 +279,29 @@ int cmd_planar(int argc, char **argv)
     }
     trace_out to = {out_path ? af.f : NULL, 0};
     vf_planar_result R;
-    const vf_status st =
-        vf_planar_compute(&cp.p, &pl, &o, out_path ? write_row : NULL, &to, &R);
+    vf_planar_row end;
+    vf_status st;
+    if (nlegs > 0) {
+        /* every leg validated as a whole, lift-off with every phase relation */
+        for (int k = 0; k < nlegs; ++k) {
+            vf_planar q = pl;
+            q.omega_d_rad_s = legs[k].omega_d_rad_s;
+            q.omega_e_rad_s = legs[k].omega_e_rad_s;
+            q.sense = legs[k].sense;
+            if (k > 0 && q.omega_d_rad_s == q.omega_e_rad_s)
+                q.omega_d_rad_s = nextafter(q.omega_d_rad_s, INFINITY);
+            if (vf_planar_validate(&cp.p, &q, &f, &pf, msg, sizeof msg) != VF_OK) {
+                if (out_path)
+                    cli_out_abort(&af);
+                cli_error("planar: --leg %d: %s", k + 1, msg);
+                return EXIT_BAD_INPUT;
+            }
+        }
+        st = vf_planar_manoeuvre(&cp.p, &pl, legs, nlegs, &o, out_path ? write_row : NULL, &to,
+                                 &end);
+    } else {
+        st = vf_planar_compute(&cp.p, &pl, &o, out_path ? write_row : NULL, &to, &R);
+    }
     if (out_path && to.err) {
         cli_error_io("planar: writing '%s' failed: %s", out_path,
                      to.err > 0 ? strerror(to.err) : "write error");
@@ -237,6 +315,34 @@ int cmd_planar(int argc, char **argv)
             cli_error_io("planar: %s", err);
             return EXIT_RUNTIME;
         }
+    }
+    if (nlegs > 0) {
+        long total = 0;
+        for (int k = 0; k < nlegs; ++k)
+            total += legs[k].cycles;
+        if (json) {
+            cli_json j;
+            cli_json_begin(&j, stdout);
+            cli_json_str(&j, "status", vf_status_str(st));
+            cli_json_int(&j, "legs", nlegs);
+            cli_json_int(&j, "cycles", total);
+            cli_json_num(&j, "x_m", st == VF_OK ? end.x_m : NAN);
+            cli_json_num(&j, "y_m", st == VF_OK ? end.y_m : NAN);
+            cli_json_num(&j, "yaw_rad", st == VF_OK ? end.yaw_rad : NAN);
+            cli_json_num(&j, "t_s", st == VF_OK ? end.t_s : NAN);
+            if (st != VF_OK)
+                cli_json_str(&j, "message", vf_status_message(st));
+            cli_json_model(&j, &cp.p);
+            cli_json_end(&j);
+        } else if (st == VF_OK) {
+            printf("manoeuvre of %d leg%s, %ld cycles of motor E (%.6g s): final pose x %.6g m, "
+                   "y %.6g m, yaw %.6g rad (%.4g deg)\n",
+                   nlegs, nlegs == 1 ? "" : "s", total, end.t_s, end.x_m, end.y_m, end.yaw_rad,
+                   end.yaw_rad * 180.0 / 3.14159265358979323846);
+        } else {
+            printf("the manoeuvre stopped: %s (%s)\n", vf_status_message(st), vf_status_str(st));
+        }
+        return cli_exit_for(st);
     }
     if (json) {
         cli_json j;
