@@ -79,8 +79,8 @@ enum { SLIP_END = 0, SLIP_STOP, SLIP_POINT };
 #define GRAZE 1e-8      /* after a grazing breakaway, search on from this far on (cycles) */
 #define PROBE 1e-6      /* a breakaway is decided this far after it (cycles) */
 #define STOP_REL 1e-8   /* a speed below this fraction of the velocity scale is a stop */
-#define SLOW_REL 1e-4   /* a point this slow (of v_scale) where CVODE gives up has come to rest */
-#define MIN_REST 100.0  /* a point's speed minimum below this many v_stop is a rest */
+#define SLOW_REL 1e-4   /* a point this slow (of v_scale) at a speed minimum, or where CVODE
+                           gives up, has come to rest (100 v_stop ran into restarts without end) */
 #define POINT_REL 1e-6  /* a point at rest while the body moves faster than this (of v_scale) pivots */
 
 typedef struct sim {
@@ -845,16 +845,27 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
                     const double un = hypot(u[0], u[1]);
                     if (found[1 + i] && speed(s, y) > v_point)
                         ev = i;
-                    else if (found[4 + i] && un <= MIN_REST * s->v_stop &&
+                    else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale &&
                              speed(s, y) > v_point)
                         ev = i, slow = i;
                     else if (found[4 + i] && un <= s->v_stop && speed(s, y) > 10.0 * s->v_stop)
                         ev = i, slow = i; /* a slow turn about a point at rest */
-                    else if (found[4 + i] && un <= MIN_REST * s->v_stop)
+                    else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale)
                         ev = 3; /* the whole body within POINT_REL of rest */
                     else if (found[4 + i])
                         restart = 1;
                 }
+            /* a restart while another point sits at rest (below v_stop)
+             * on a moving body: that point's event, so that its pivot is
+             * decided (sliding on with a point at rest, its friction's
+             * direction is rounding, and the others' speed minima come
+             * back at every step) */
+            for (int i = 0; i < 3 && ev < 0 && restart; ++i) {
+                double u[2];
+                point_velocity(s, y, i, u);
+                if (hypot(u[0], u[1]) <= s->v_stop && speed(s, y) > 10.0 * s->v_stop)
+                    ev = i, slow = i;
+            }
             /* a point slower than v_stop on a body slower than v_point:
              * the body's own stop is a few 1e-16 s away; go on to it */
             if (ev < 0 && restart && t < tau_end) {
