@@ -13,6 +13,7 @@ set ylabel "{/Symbol w}_E (rad/s)"
 set xrange [837.5:1162.5]
 set yrange [837.5:1162.5]
 okv(c) = strcol("status") eq "ok" ? column(c) : NaN
+unset key
 set palette defined (0 "#f7fbff", 1 "#08306b")
 set cbrange [*:*]
 do for [s in "opposite same"] {
@@ -21,8 +22,13 @@ do for [s in "opposite same"] {
     set palette defined (0 "#f7fbff", 1 "#08306b")
     plot f using 1:2:(okv("speed_mm_s")) with image notitle
     set title "turning rate (deg/s), ".s." senses"
+    # white at 0: a range symmetric about it
+    stats [*:*][*:*] f using 1:(abs(okv("turn_rate_deg_s"))) nooutput
+    tmax = STATS_max_y > 0 ? STATS_max_y : 1
+    set cbrange [-tmax:tmax]
     set palette defined (-1 "#b2182b", 0 "#f7f7f7", 1 "#2166ac")
     plot f using 1:2:(okv("turn_rate_deg_s")) with image notitle
+    set cbrange [*:*]
 }
 unset multiplot
 set terminal svg size 1400,1100 font ",11"
