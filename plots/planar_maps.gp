@@ -18,7 +18,7 @@ set palette defined (0 "#f7fbff", 1 "#08306b")
 set cbrange [*:*]
 do for [s in "opposite same"] {
     f = dir.'/planar_map_'.s.'.csv'
-    set title "speed (mm/s), ".s." senses"
+    set title "speed (mm/s), ".s." senses (blank: status not ok)"
     set palette defined (0 "#f7fbff", 1 "#08306b")
     plot f using 1:2:(okv("speed_mm_s")) with image notitle
     set title "turning rate (deg/s), ".s." senses"

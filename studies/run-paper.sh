@@ -103,15 +103,10 @@ echo "== the planar platform: speed and turning rate over the two motor speeds (
 # at these speeds); motor D and E over 850..1150 rad/s, both senses
 PF=(--mu-forward 0.4 --mu-backward 0.6)
 for sense in opposite same; do
+    "$V" sweep --quantity planar --omega-d lin:850:1150:13 --omega-e lin:850:1150:13 \
+        --sense "$sense" "${PF[@]}" --quiet --out "$OUT/planar_map_$sense.csv"
     f="$OUT/planar_map_$sense.csv"
-    echo "omega_d_rad_s,omega_e_rad_s,status,speed_mm_s,turn_rate_deg_s,drift_x_per_cycle_m,drift_y_per_cycle_m" >"$f"
-    for wd in $(seq 850 25 1150); do
-        for we in $(seq 850 25 1150); do
-            j=$("$V" planar --omega-d "$wd" --omega-e "$we" --sense "$sense" "${PF[@]}" --json || true)
-            echo "$wd,$we,$(echo "$j" | jstr status),$(echo "$j" | jnum speed_mm_s),$(echo "$j" | jnum turn_rate_deg_s),$(echo "$j" | jnum drift_x_per_cycle_m),$(echo "$j" | jnum drift_y_per_cycle_m)" >>"$f"
-        done
-    done
-    printf "  %-24s %7d points, %d ok\n" "planar_map_$sense" "$(($(wc -l <"$f") - 1))" "$(grep -c ',ok,' "$f")"
+    printf "  %-24s %7d points, %d ok\n" "planar_map_$sense" "$(($(grep -vc '^#' "$f") - 1))" "$(grep -c ",$sense,ok," "$f")"
 done
 # a steering manoeuvre: straight, a turn with motor D faster, straight
 "$V" planar "${PF[@]}" --leg 1000:1000:opposite:300 --leg 1100:900:opposite:900 \

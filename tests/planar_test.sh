@@ -93,6 +93,24 @@ awk -v x="$(sed -E 's/.*"x_m": ([^,]*),.*/\1/' "$T/m.json")" -v w="$(sed -E 's/.
     'BEGIN { exit !(x > 1e-5 && w < 0) }' || { echo "FAIL: the manoeuvre: $(cat "$T/m.json")"; fail=1; }
 [ "$(grep -c ',leg$' "$T/path.csv")" = 1 ] || { echo "FAIL: the trace should mark the second leg once"; fail=1; }
 
+# sweep --quantity planar: one row per point and sense, each the planar
+# command's own result; a lift-off point is a row; bad geometry exits 2
+n=$((n + 1))
+if ! "$V" sweep --quantity planar --omega-d lin:900:1000:3 --omega-e 900,1000 --sense both $F \
+    --quiet --out "$T/sweep.csv" 2>"$T/stderr"; then
+    echo "FAIL: sweep --quantity planar exited non-zero"; cat "$T/stderr"; fail=1
+fi
+[ "$(grep -vc '^#' "$T/sweep.csv")" = 13 ] || { echo "FAIL: sweep rows: $(grep -vc '^#' "$T/sweep.csv")"; fail=1; }
+row=$(grep '^1000,900,same,' "$T/sweep.csv" | cut -d, -f8)
+one=$("$V" planar --omega-d 1000 --omega-e 900 --sense same $F --json | sed -E 's/.*"speed_mm_s": ([^,]*),.*/\1/')
+[ -n "$row" ] && [ "$row" = "$one" ] || { echo "FAIL: sweep speed $row, planar $one"; fail=1; }
+"$V" sweep --quantity planar --omega-d 900 --omega-e 1300 --quiet --out "$T/lift.csv"
+grep -q '^900,1300,opposite,liftoff,' "$T/lift.csv" || { echo "FAIL: no liftoff row: $(tail -1 "$T/lift.csv")"; fail=1; }
+rm -f "$T"/out.csv*
+"$V" sweep --quantity planar --omega-d 900 --omega-e 900 --l -1 --out "$T/out.csv" 2>"$T/stderr"
+[ $? = 2 ] && grep -q -- '--l: must be > 0' "$T/stderr" && ! ls "$T"/out.csv* >/dev/null 2>&1 ||
+    { echo "FAIL: sweep --quantity planar --l -1: $(cat "$T/stderr")"; fail=1; }
+
 echo "$n checks"
 [ $fail = 0 ] && echo "all passed"
 exit $fail

@@ -22,7 +22,9 @@ static const char help[] =
     "      --quantity Q       steady (k x omega x b), kc (omega x b), omega\n"
     "                         (force x k x b), onset (object-mass), design (margin x\n"
     "                         force; settings in the file's [design]) or locomotion\n"
-    "                         (omega: the free platform's drift and speed)\n"
+    "                         (omega: the free platform's drift and speed); planar\n"
+    "                         (--omega-d x --omega-e, the planar platform: sweep\n"
+    "                         --quantity planar --help)\n"
     "      --k, --omega, --b, --object-mass, --force, --margin GRID\n"
     "      --M, --m, --r, --g, --mu, --mu-forward, --mu-backward, --mu-static,\n"
     "      --mu-kinetic, --mu-static-forward, --mu-kinetic-forward,\n"
@@ -291,6 +293,12 @@ extern const cli_ini_section cli_param_sections[3];
 
 int cmd_sweep(int argc, char **argv)
 {
+    /* the planar platform has its own axes and path (sweep_planar.c) */
+    for (int i = 1; i < argc; ++i)
+        if ((strcmp(argv[i], "--quantity") == 0 && i + 1 < argc &&
+             strcmp(argv[i + 1], "planar") == 0) ||
+            strcmp(argv[i], "--quantity=planar") == 0)
+            return cmd_sweep_planar(argc, argv);
     /* every axis is a flag (a single value is the model's value) */
     static const struct option fixed[] = {
         {"params", required_argument, 0, OPT_PARAMS},
@@ -427,7 +435,7 @@ int cmd_sweep(int argc, char **argv)
     }
     if (quantity_text) {
         if (vf_quantity_parse(quantity_text, &s->quantity) != 0) {
-            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design, locomotion",
+            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design, locomotion, planar",
                       quantity_text);
             goto done;
         }
