@@ -75,6 +75,16 @@ static int write_row(void *user, const vf_planar_row *r)
     return 1;
 }
 
+/* the status's message; work_limit's own speaks of the closed forms of
+ * the 1-D model */
+static const char *planar_message(vf_status st)
+{
+    if (st == VF_ERR_BUDGET)
+        return "a cycle of motor E needed more than its step budget (200000 integration "
+               "steps and searches: a contact point coming to rest again and again)";
+    return vf_status_message(st);
+}
+
 /* W1:W2:SENSE:CYCLES */
 static int parse_leg(const char *arg, vf_planar_leg *leg)
 {
@@ -331,7 +341,7 @@ int cmd_planar(int argc, char **argv)
             cli_json_num(&j, "yaw_rad", st == VF_OK ? end.yaw_rad : NAN);
             cli_json_num(&j, "t_s", st == VF_OK ? end.t_s : NAN);
             if (st != VF_OK)
-                cli_json_str(&j, "message", vf_status_message(st));
+                cli_json_str(&j, "message", planar_message(st));
             cli_json_model(&j, &cp.p);
             cli_json_end(&j);
         } else if (st == VF_OK) {
@@ -340,7 +350,7 @@ int cmd_planar(int argc, char **argv)
                    nlegs, nlegs == 1 ? "" : "s", total, end.t_s, end.x_m, end.y_m, end.yaw_rad,
                    end.yaw_rad * 180.0 / 3.14159265358979323846);
         } else {
-            printf("the manoeuvre stopped: %s (%s)\n", vf_status_message(st), vf_status_str(st));
+            printf("the manoeuvre stopped: %s (%s)\n", planar_message(st), vf_status_str(st));
         }
         return cli_exit_for(st);
     }
@@ -366,7 +376,7 @@ int cmd_planar(int argc, char **argv)
         for (int i = 0; i < 3; ++i)
             cli_json_num(&j, nmin[i], R.normal_min_n[i]);
         if (st != VF_OK)
-            cli_json_str(&j, "message", vf_status_message(st));
+            cli_json_str(&j, "message", planar_message(st));
         cli_json_model(&j, &cp.p);
         cli_json_end(&j);
     } else if (st == VF_OK) {
@@ -384,7 +394,7 @@ int cmd_planar(int argc, char **argv)
                R.normal_min_n[0], R.normal_max_n[0], R.normal_min_n[1], R.normal_max_n[1],
                R.normal_min_n[2], R.normal_max_n[2]);
     } else {
-        printf("no periodic motion of the planar platform: %s (%s)\n", vf_status_message(st),
+        printf("no periodic motion of the planar platform: %s (%s)\n", planar_message(st),
                vf_status_str(st));
     }
     return cli_exit_for(st);
