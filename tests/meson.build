@@ -1,15 +1,13 @@
 cmocka_dep = dependency('cmocka')
-cvode_dep = cc.find_library('sundials_cvode')
-nvec_dep = cc.find_library('sundials_nvecserial')
 
-ref_lib = static_library('vfref', 'reference/hybrid_ref.c',
+ref_lib = static_library('vfref', 'reference/hybrid_ref.c', 'reference/planar_ref.c',
   include_directories: inc,
   dependencies: [cvode_dep, nvec_dep, m_dep])
 
 test_deps = [vibroforce_dep, cmocka_dep, m_dep]
 test_env = ['CMOCKA_MESSAGE_OUTPUT=stdout']
 
-foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit', 'uq']
+foreach t : ['signal', 'sim', 'onset', 'steady', 'cycle', 'kc_curve', 'grid', 'design', 'fit', 'uq', 'planar']
   exe = executable('test_' + t, 'test_' + t + '.c',
     include_directories: [inc, include_directories('.')],
     link_with: ref_lib,
@@ -80,4 +78,8 @@ test('pkgconfig', find_program('bash'),
 # studies, plots and docs land where they belong
 test('install', find_program('install_test.sh'),
   args: [meson.project_build_root()],
+  depends: vibroforce_exe, timeout: 300)
+
+test('planar_cli', find_program('bash'),
+  args: [files('planar_test.sh'), vibroforce_exe.full_path()],
   depends: vibroforce_exe, timeout: 300)

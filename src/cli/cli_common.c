@@ -104,7 +104,8 @@ int cli_parse_double(const char *text, double *out, char *why, size_t n)
         return -1;
     }
     /* decimal only: strtod would read 0x400 as 1024 */
-    if (strpbrk(text, "xX")) {
+    const char *digits = text + (text[0] == '+' || text[0] == '-');
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
         snprintf(why, n, "'%s' is not a decimal number", text);
         return -1;
     }

@@ -342,6 +342,12 @@ static int sweep_flag(void *user, int code, const char *arg, double v)
 
 int cmd_sweep(int argc, char **argv)
 {
+    /* the planar platform has its own axes and path (sweep_planar.c) */
+    for (int i = 1; i < argc; ++i)
+        if ((strcmp(argv[i], "--quantity") == 0 && i + 1 < argc &&
+             strcmp(argv[i + 1], "planar") == 0) ||
+            strcmp(argv[i], "--quantity=planar") == 0)
+            return cmd_sweep_planar(argc, argv);
     build_flags();
     cli_params cp;
     cli_params_init(&cp);
@@ -416,7 +422,7 @@ int cmd_sweep(int argc, char **argv)
     }
     if (quantity_text) {
         if (vf_quantity_parse(quantity_text, &s->quantity) != 0) {
-            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design, locomotion",
+            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design, locomotion, planar",
                       quantity_text);
             goto done;
         }
