@@ -226,18 +226,9 @@ int cmd_planar(int argc, char **argv)
     cli_out af;
     char err[PATH_MAX + 200];
     if (out_path) {
-        const int orc = cli_out_open(&af, out_path, err, sizeof err);
-        if (orc != 0) {
-            if (orc == EXIT_RUNTIME)
-                cli_error_io("planar: --out: %s", err);
-            else
-                cli_error("planar: --out: %s", err);
+        const int orc = cli_out_open_trace(&af, "planar", out_path);
+        if (orc != 0)
             return orc;
-        }
-        if (af.t.kind == CLI_TARGET_STDOUT) {
-            fflush(stdout);
-            dup2(2, 1);
-        }
         const vf_params *p = &cp.p;
         fprintf(af.f,
                 "# vibroforce %s planar: omega_d_rad_s=%.17g omega_e_rad_s=%.17g sense=%s "

@@ -154,18 +154,9 @@ int cmd_simulate(int argc, char **argv)
     char err[PATH_MAX + 200];
     if (out_path) {
         /* checked and opened before the run, so that a bad --out costs nothing */
-        const int orc = cli_out_open(&af, out_path, err, sizeof err);
-        if (orc != 0) {
-            if (orc == EXIT_RUNTIME)
-                cli_error_io("simulate: --out: %s", err);
-            else
-                cli_error("simulate: --out: %s", err);
+        const int orc = cli_out_open_trace(&af, "simulate", out_path);
+        if (orc != 0)
             return orc;
-        }
-        if (af.t.kind == CLI_TARGET_STDOUT) {
-            fflush(stdout);
-            dup2(2, 1); /* the trace has stdout: the summary goes to stderr */
-        }
         const vf_params *p = &cp.p;
         fprintf(af.f,
                 "# vibroforce %s simulate: target=%s gap_m=%.17g cycles=%ld samples_per_cycle=%d\n"

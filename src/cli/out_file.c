@@ -207,6 +207,24 @@ void cli_out_cleanup_on_signal(const char *tmp)
     }
 }
 
+int cli_out_open_trace(cli_out *o, const char *cmd, const char *path)
+{
+    char err[PATH_MAX + 200];
+    const int rc = cli_out_open(o, path, err, sizeof err);
+    if (rc != 0) {
+        if (rc == EXIT_RUNTIME)
+            cli_error_io("%s: --out: %s", cmd, err);
+        else
+            cli_error("%s: --out: %s", cmd, err);
+        return rc;
+    }
+    if (o->t.kind == CLI_TARGET_STDOUT) {
+        fflush(stdout);
+        dup2(2, 1); /* the trace has stdout: the summary goes to stderr */
+    }
+    return 0;
+}
+
 int cli_out_open(cli_out *o, const char *path, char *err, size_t n)
 {
     memset(o, 0, sizeof *o);

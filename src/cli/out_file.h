@@ -55,6 +55,11 @@ typedef struct cli_out {
 /* Resolves and opens `path` (a temporary file for a regular file). 0 or
  * the exit code with a message in err. */
 int cli_out_open(cli_out *o, const char *path, char *err, size_t n);
+/* cli_out_open for a command's --out FILE written as it runs (a trace):
+ * the error reported as "CMD: --out: ..." and the exit code returned, or
+ * 0; with --out - the trace has stdout and the command's own output moves
+ * to stderr. */
+int cli_out_open_trace(cli_out *o, const char *cmd, const char *path);
 /* Flushes, syncs and closes; a file is renamed over its target. 0, or 1
  * with the message in err (the temporary file is removed). */
 int cli_out_commit(cli_out *o, char *err, size_t n);
