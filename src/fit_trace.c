@@ -53,6 +53,109 @@ static double interp(const double *t, const double *f, long i, double tt)
     return f[i] + a * (f[i + 1] - f[i]);
 }
 
+/* each cycle [t0 + j T, t0 + (j + 1) T], j < ncyc: the trapezoid mean
+ * of the force, its min and max */
+static void cycle_stats(const double *t, const double *f, long n, double t0, double T,
+                        long ncyc, double *cmean, double *cmin, double *cmax)
+{
+    long i = 0;
+    for (long j = 0; j < ncyc; ++j) {
+        const double a = t0 + (double)j * T, b = a + T;
+        while (i + 1 < n && t[i + 1] <= a)
+            ++i;
+        double ta = a, fa = interp(t, f, i, a), integral = 0.0, lo = fa, hi = fa;
+        long k = i + 1;
+        for (; k < n && t[k] < b; ++k) {
+            integral += 0.5 * (fa + f[k]) * (t[k] - ta);
+            ta = t[k];
+            fa = f[k];
+            lo = fmin(lo, fa);
+            hi = fmax(hi, fa);
+        }
+        const double fb = k < n ? interp(t, f, k - 1, b) : f[n - 1];
+        integral += 0.5 * (fa + fb) * (b - ta);
+        lo = fmin(lo, fb);
+        hi = fmax(hi, fb);
+        cmean[j] = integral / T;
+        cmin[j] = lo;
+        cmax[j] = hi;
+    }
+}
+
+/* The steady part: the truncation d <= dmax that minimises the standard
+ * error of the mean of the cycles after it, MSER(d) = sum_{j >= d}
+ * (m_j - mean_d)^2 / (ncyc - d)^2 (White's marginal standard error rule):
+ * a transient left in would add its spread, one cut too late only loses
+ * cycles. */
+static long mser_start(const double *cmean, long ncyc, long dmax)
+{
+    long start = 0;
+    double s1 = 0.0, s2 = 0.0, best = INFINITY;
+    /* suffix sums, from the end */
+    for (long j = ncyc - 1; j >= 0; --j) {
+        s1 += cmean[j];
+        s2 += cmean[j] * cmean[j];
+        const double m = (double)(ncyc - j);
+        if (j > dmax || m < 2.0)
+            continue;
+        const double ss = fmax(0.0, s2 - s1 * s1 / m);
+        const double mser = ss / (m * m);
+        if (mser <= best) {
+            best = mser;
+            start = j;
+        }
+    }
+    return start;
+}
+
+/* |the trapezoid mean of the force over [a, b] from every sample - the
+ * same from every other sample|, and in *ns the samples inside */
+static double trapezoid_gap(const double *t, const double *f, long n, double a, double b,
+                            long *ns)
+{
+    long k0 = 0;
+    while (k0 < n && t[k0] <= a)
+        ++k0;
+    double full = 0.0, half = 0.0, ta = a, fa = k0 ? interp(t, f, k0 - 1, a) : f[0];
+    double th = ta, fh = fa;
+    long k = k0;
+    for (; k < n && t[k] < b; ++k) {
+        full += 0.5 * (fa + f[k]) * (t[k] - ta);
+        ta = t[k];
+        fa = f[k];
+        if ((k - k0) % 2 == 1) {
+            half += 0.5 * (fh + f[k]) * (t[k] - th);
+            th = t[k];
+            fh = f[k];
+        }
+    }
+    const double fb = k < n && k > 0 ? interp(t, f, k - 1, b) : f[n - 1];
+    full += 0.5 * (fa + fb) * (b - ta);
+    half += 0.5 * (fh + fb) * (b - th);
+    *ns = k - k0;
+    return fabs(full - half) / (b - a);
+}
+
+/* The least-squares slope of m[0..n) (about its mean `mean`) per index,
+ * and its standard error in *se */
+static double trend(const double *m, long n, double mean, double *se)
+{
+    const double nc = (double)n, jbar = 0.5 * (nc - 1.0);
+    double sxy = 0.0, sxx = 0.0;
+    for (long j = 0; j < n; ++j) {
+        sxy += ((double)j - jbar) * (m[j] - mean);
+        sxx += ((double)j - jbar) * ((double)j - jbar);
+    }
+    const double slope = sxy / sxx;
+    double ss = 0.0;
+    for (long j = 0; j < n; ++j) {
+        const double e = m[j] - mean - slope * ((double)j - jbar);
+        ss += e * e;
+    }
+    *se = sqrt(ss / (nc - 2.0) / sxx);
+    return slope;
+}
+
 /* How far bin b's mean may sit from the waveform's extreme: half the
  * larger step to a neighbouring bin (the bins wrap round the cycle; a
  * neighbour with fewer than 2 samples is skipped over). Where the force
@@ -138,34 +241,7 @@ vf_status vf_trace_analyze(const double *t, const double *f, long n, double omeg
         return VF_ERR_INVALID_INPUT;
     }
     double *cmean = cm, *cmin = cm + ncyc + 1, *cmax = cm + 2 * (ncyc + 1);
-    /* each cycle [t0 + j T, t0 + (j + 1) T]: trapezoid mean, min, max */
-    long i = 0;
-    for (long j = 0; j < ncyc; ++j) {
-        const double a = t0 + (double)j * T, b = a + T;
-        while (i + 1 < n && t[i + 1] <= a)
-            ++i;
-        double ta = a, fa = interp(t, f, i, a), integral = 0.0, lo = fa, hi = fa;
-        long k = i + 1;
-        for (; k < n && t[k] < b; ++k) {
-            integral += 0.5 * (fa + f[k]) * (t[k] - ta);
-            ta = t[k];
-            fa = f[k];
-            lo = fmin(lo, fa);
-            hi = fmax(hi, fa);
-        }
-        const double fb = k < n ? interp(t, f, k - 1, b) : f[n - 1];
-        integral += 0.5 * (fa + fb) * (b - ta);
-        lo = fmin(lo, fb);
-        hi = fmax(hi, fb);
-        cmean[j] = integral / T;
-        cmin[j] = lo;
-        cmax[j] = hi;
-    }
-    /* the steady part: the truncation d <= max_truncation ncyc that
-     * minimises the standard error of the mean of the cycles after it,
-     * MSER(d) = sum_{j >= d} (m_j - mean_d)^2 / (ncyc - d)^2 (White's
-     * marginal standard error rule): a transient left in would add its
-     * spread, one cut too late only loses cycles */
+    cycle_stats(t, f, n, t0, T, ncyc, cmean, cmin, cmax);
     if (ncyc < 2) {
         vf_msg(msg, mn, "%ld whole actuation cycle%s in the trace: at least %ld are needed", ncyc,
                ncyc == 1 ? "" : "s", o->min_cycles);
@@ -173,25 +249,8 @@ vf_status vf_trace_analyze(const double *t, const double *f, long n, double omeg
         free(cm);
         return VF_ERR_INVALID_INPUT;
     }
-    long start = 0;
-    {
-        const long dmax = (long)(o->max_truncation * (double)ncyc);
-        double s1 = 0.0, s2 = 0.0, best = INFINITY;
-        /* suffix sums, from the end */
-        for (long j = ncyc - 1; j >= 0; --j) {
-            s1 += cmean[j];
-            s2 += cmean[j] * cmean[j];
-            const double m = (double)(ncyc - j);
-            if (j > dmax || m < 2.0)
-                continue;
-            const double ss = fmax(0.0, s2 - s1 * s1 / m);
-            const double mser = ss / (m * m);
-            if (mser <= best) {
-                best = mser;
-                start = j;
-            }
-        }
-    }
+    /* the steady part (MSER), at most max_truncation of the cycles cut */
+    const long start = mser_start(cmean, ncyc, (long)(o->max_truncation * (double)ncyc));
     const long used = ncyc - start;
     out->cycles_used = used;
     out->t_steady_s = t0 + (double)start * T;
@@ -211,32 +270,8 @@ vf_status vf_trace_analyze(const double *t, const double *f, long n, double omeg
     /* the trapezoid rule's error over the steady part: the same integral
      * from every other sample differs by about it (3 times it where the
      * force is smooth, less where the grid straddles a slip's kink) */
-    double rich;
     long rich_n;
-    {
-        const double a = out->t_steady_s, b = t0 + (double)ncyc * T;
-        long k0 = 0;
-        while (k0 < n && t[k0] <= a)
-            ++k0;
-        double full = 0.0, half = 0.0, ta = a, fa = k0 ? interp(t, f, k0 - 1, a) : f[0];
-        double th = ta, fh = fa;
-        long k = k0;
-        for (; k < n && t[k] < b; ++k) {
-            full += 0.5 * (fa + f[k]) * (t[k] - ta);
-            ta = t[k];
-            fa = f[k];
-            if ((k - k0) % 2 == 1) {
-                half += 0.5 * (fh + f[k]) * (t[k] - th);
-                th = t[k];
-                fh = f[k];
-            }
-        }
-        const double fb = k < n && k > 0 ? interp(t, f, k - 1, b) : f[n - 1];
-        full += 0.5 * (fa + fb) * (b - ta);
-        half += 0.5 * (fh + fb) * (b - th);
-        rich = fabs(full - half) / (b - a);
-        rich_n = k - k0;
-    }
+    const double rich = trapezoid_gap(t, f, n, out->t_steady_s, t0 + (double)ncyc * T, &rich_n);
     /* the waveform: the steady samples folded on the motor angle */
     int B = (int)floor(spc);
     B = B < 8 ? 8 : (B > 512 ? 512 : B);
@@ -312,21 +347,9 @@ vf_status vf_trace_analyze(const double *t, const double *f, long n, double omeg
      * refused. (A truncation that keeps at least half the trace cannot see
      * that the whole trace is a transient.) */
     {
-        const double *m = cmean + start;
-        const double nc = (double)used, jbar = 0.5 * (nc - 1.0);
-        double sxy = 0.0, sxx = 0.0;
-        for (long j = 0; j < used; ++j) {
-            sxy += ((double)j - jbar) * (m[j] - out->cycle_mean_n);
-            sxx += ((double)j - jbar) * ((double)j - jbar);
-        }
-        const double slope = sxy / sxx;
-        double ss = 0.0;
-        for (long j = 0; j < used; ++j) {
-            const double e = m[j] - out->cycle_mean_n - slope * ((double)j - jbar);
-            ss += e * e;
-        }
-        const double se_slope = sqrt(ss / (nc - 2.0) / sxx);
-        const double drift = slope * (nc - 1.0);
+        double se_slope;
+        const double slope = trend(cmean + start, used, out->cycle_mean_n, &se_slope);
+        const double drift = slope * ((double)used - 1.0);
         out->drift_n = 0.0;
         if (fabs(slope) > 5.0 * se_slope && fabs(drift) > 3.0 * out->mean_se_n) {
             out->drift_n = drift;
