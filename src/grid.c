@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "decimal.h"
 #include "internal.h"
 
 static int parse_num(const char *s, const char *end, double *v)
@@ -19,7 +20,7 @@ static int parse_num(const char *s, const char *end, double *v)
     buf[len] = '\0';
     char *e;
     errno = 0;
-    *v = strtod(buf, &e);
+    *v = vf_strtod_dec(buf, &e);
     return (e == buf || *e != '\0' || errno == ERANGE || !isfinite(*v)) ? -1 : 0;
 }
 

@@ -42,7 +42,6 @@ static const status_row rows[] = {
     {VF_ERR_EVENT_LIMIT, "event_limit", "too many mode switches in one cycle (chattering)"},
     {VF_ERR_INTERRUPTED, "interrupted", "stopped by the caller"},
     {VF_ERR_NOT_PERIODIC, "not_periodic", "the motion did not repeat within the cycle budget (or the two motor speeds have no common period within it)"},
-    {VF_ERR_PIVOT, "pivot", "a contact point came to rest while the platform turned about it: pivoting on one point is outside the planar model"},
 };
 
 static const status_row *find(vf_status s)

@@ -10,6 +10,7 @@
  * has a discontinuity; there the RMSE is O(N^-1/2 - 1/(2d)) (He and Wang
  * 2015). tests/test_uq.c measures the first and the last on test functions.
  */
+#include "decimal.h"
 #include "vibroforce/uq.h"
 
 #include <math.h>
@@ -55,7 +56,7 @@ vf_status vf_dist_parse(const char *spec, vf_dist *d, char *msg, size_t n)
         }
         char *end;
         const char *s = p + 1;
-        v[got] = strtod(s, &end);
+        v[got] = vf_strtod_dec(s, &end);
         if (end == s || (*end != ':' && *end != '\0') || !isfinite(v[got])) {
             vf_msg(msg, n, "%s: field %d '%.*s' is not a finite number", dist_syntax[k], got + 1,
                    (int)(strcspn(s, ":") > 40 ? 40 : strcspn(s, ":")), s);

@@ -144,6 +144,8 @@ expect 2 "omega-range: '1000' is not LO:HI" -- kc --omega-range 1000 --b 0.01 "$
 expect 2 "omega-range: LO: 'x' " -- kc --omega-range x:1100 --b 0.01 "${KO[@]}"
 expect 2 "omega-range: HI: 'nan' " -- kc --omega-range 1000:nan --b 0.01 "${KO[@]}"
 expect 2 "omega: '0x400' is not a decimal number" -- steady --omega 0x400 --k 150 --b 0.01
+expect 2 "omega: ' 0x400' is not a" -- steady --omega " 0x400" --k 150 --b 0.01
+expect 2 "START and STOP must be finite numbers" -- sweep --quantity steady --k "lin: 0x384:1000:2" --omega 1000 --b 0.01 --out "$T/out.csv"
 expect 2 "b-range: LO must be >= 0" -- kc --b-range -1:1 --omega 1050 "${KO[@]}"
 expect 2 "only one of --omega-range and --b-range" -- kc --omega-range 1000:1100 --b-range 0:1 "${KO[@]}"
 # a curve with no point (past the damping at which k_c falls to 0) writes

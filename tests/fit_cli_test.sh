@@ -70,6 +70,9 @@ expect 2 "detached.csv:6: the measured minimum force 1e-05 N is indistinguishabl
 # min above max by far more than the noise: not one push's forces
 awk -F, -v OFS=, 'NR == 7 { $5 = 1.2 * $6 } { print }' "$T/runs.csv" >"$T/order.csv"
 expect 2 "order.csv:7: force_min_n .* N is above force_mean_n .* by more than 3 combined sd" -- "${FIT[@]}" --data "$T/order.csv"
+# a simulate trace says its speed: cut at another it is refused
+"$V" simulate --k 150 --b 0.01 --omega 1050 --cycles 100 --samples-per-cycle 16 --out "$T/sim.csv" >/dev/null
+expect 2 "sim.csv: its header says omega_rad_s=1050, not --omega 1100" -- fit --fit mu --trace "$T/sim.csv" --omega 1100 --k 150 --b 0.01
 # a run above lift-off, with nothing fitted that moves lift-off: bad input
 awk -F, -v OFS=, 'NR == 4 { $1 = 1300 } { print }' "$T/runs.csv" >"$T/lift.csv"
 expect 2 "lift.csv:4: omega_rad_s 1300 is at or above lift-off" -- fit --fit mu-forward,mu-backward --data "$T/lift.csv"

@@ -65,10 +65,8 @@ typedef enum vf_status {
     VF_ERR_INTERRUPTED = -31,     /* a caller-supplied callback asked to stop */
 
     /* the planar platform (docs/model.md section 13) */
-    VF_ERR_NOT_PERIODIC = -40,    /* the motion did not repeat within the cycle budget, or
+    VF_ERR_NOT_PERIODIC = -40     /* the motion did not repeat within the cycle budget, or
                                      the motor speeds have no common period within it */
-    VF_ERR_PIVOT = -41            /* a contact point came to rest while the body turned about
-                                     it: pivoting on one point is outside the model */
 } vf_status;
 
 /* Short machine token, e.g. "ok", "below_onset": used in CSV and JSON. */

@@ -1,6 +1,7 @@
 /* cli_common.c - shared CLI plumbing (cli.h): messages, strict numbers,
  * the parameter flags and the [platform] / [manipulator] / [object] INI
  * file of docs/model.md section 1, JSON output and exit codes. */
+#include "../decimal.h"
 #include "cli.h"
 
 #include <errno.h>
@@ -104,8 +105,7 @@ int cli_parse_double(const char *text, double *out, char *why, size_t n)
         return -1;
     }
     /* decimal only: strtod would read 0x400 as 1024 */
-    const char *digits = text + (text[0] == '+' || text[0] == '-');
-    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+    if (vf_hex_prefix(text)) {
         snprintf(why, n, "'%s' is not a decimal number", text);
         return -1;
     }

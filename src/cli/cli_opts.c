@@ -4,6 +4,7 @@
  * converted to SI here (cli_parse_quantity), and --help is generated from
  * the same table, so that it lists exactly the flags the command accepts,
  * with the defaults it really uses. */
+#include "../decimal.h"
 #include "cli.h"
 
 #include <math.h>
@@ -66,8 +67,12 @@ int cli_parse_quantity(const char *text, const char *si, double *out, char *why,
         snprintf(why, n, "an empty value is not a number");
         return -1;
     }
+    if (vf_hex_prefix(text)) {
+        snprintf(why, n, "'%s' is not a decimal number", text);
+        return -1;
+    }
     char *end;
-    (void)strtod(text, &end);
+    (void)vf_strtod_dec(text, &end);
     if (end == text) {
         snprintf(why, n, "'%s' is not a number (a number in %s, or with a unit: %s)", text, si,
                  units);

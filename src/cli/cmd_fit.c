@@ -341,12 +341,44 @@ typedef struct {
 } trace_spec;
 
 /* reads a force log and reduces it to one run; 0, -1 bad input, -2 I/O */
+/* The motor speed a vibroforce trace records in its '#' header lines
+ * (simulate writes omega_rad_s=...), NaN if none; the file is left where
+ * it was. */
+static double header_omega(FILE *f)
+{
+    const long pos = ftell(f);
+    double w = NAN;
+    char buf[2048];
+    while (pos >= 0 && fgets(buf, sizeof buf, f) && buf[0] == '#') {
+        const char *p = strstr(buf, " omega_rad_s=");
+        if (p) {
+            char *e;
+            const double v = strtod(p + strlen(" omega_rad_s="), &e);
+            if (e != p + strlen(" omega_rad_s=") && isfinite(v))
+                w = v;
+        }
+    }
+    if (pos >= 0)
+        fseek(f, pos, SEEK_SET);
+    return w;
+}
+
 static int read_trace(const trace_spec *ts, run_list *l, int *json)
 {
     (void)json;
     FILE *f = open_input("--trace", "force log", ts->path);
     if (!f)
         return -1;
+    /* a trace that says at which speed it was made must be cut at that one:
+     * at another the fold smears the waveform and the fit is wrong */
+    const double hw = header_omega(f);
+    if (isfinite(hw) && !(fabs(hw - ts->omega) <= 1e-9 * hw)) {
+        cli_error("%s: its header says omega_rad_s=%.17g, not --omega %.17g: the cycles would "
+                  "be cut at the wrong period",
+                  ts->path, hw, ts->omega);
+        fclose(f);
+        return -1;
+    }
     char line[1024];
     long ln = 0, n = 0, cap = 0;
     double *t = NULL, *F = NULL;

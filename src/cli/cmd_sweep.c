@@ -272,8 +272,10 @@ static void build_flags(void)
     sweep_flags[n++] = (cli_flag){"quantity", OPT_QUANTITY, "Q", NULL,
                                   "steady (k x omega x b), kc (omega x b), omega (force x k x b), "
                                   "onset (object-mass), design (margin x force; settings in the "
-                                  "file's [design]) or locomotion (omega: the free platform's "
-                                  "drift and speed)"};
+                                  "file's [design]), locomotion (omega: the free platform's "
+                                  "drift and speed) or planar (--omega-d x --omega-e, the "
+                                  "planar platform, with flags of its own and none of "
+                                  "--resume, --shard, --threads: sweep --quantity planar -h)"};
     for (int a = 0; a < VF_AX_COUNT; ++a)
         sweep_flags[n++] = (cli_flag){vf_study_axis_name(a), OPT_AXIS_FIRST + a,
                                       "GRID", NULL,

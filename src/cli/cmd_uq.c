@@ -16,6 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../decimal.h"
 #include "cli.h"
 #include "ini_file.h"
 #include "out_file.h"
@@ -213,7 +214,7 @@ static int read_design(const char *path, cli_params *cp)
     for (size_t i = 0; i < 3; ++i) {
         const char *p = strstr(buf, keys[i].key);
         char *e;
-        const double v = p ? strtod(p + strlen(keys[i].key), &e) : NAN;
+        const double v = p ? vf_strtod_dec(p + strlen(keys[i].key), &e) : NAN;
         if (!p || e == p + strlen(keys[i].key) || !isfinite(v)) {
             cli_error("--design: %s has no number %s", path, keys[i].key);
             return EXIT_BAD_INPUT;
@@ -291,7 +292,8 @@ static double field_num(const char *a, const char *z)
     const size_t l = (size_t)(z - a) < sizeof buf - 1 ? (size_t)(z - a) : sizeof buf - 1;
     memcpy(buf, a, l);
     buf[l] = '\0';
-    return strtod(buf, NULL); /* "nan" reads as NaN, "inf" as inf */
+    char *e;
+    return vf_strtod_dec(buf, &e); /* "nan" reads as NaN, "inf" as inf */
 }
 
 /* one row: index,k,b,omega,<point columns>,status,... */

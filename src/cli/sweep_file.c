@@ -2,6 +2,7 @@
  * checksums, a line reader that never trusts a length or a byte, the
  * header and row checks shared by --resume, merge and verify, the scan of
  * a partial file, and the study rebuilt from a header for verify. */
+#include "../decimal.h"
 #include "sweep_file.h"
 
 #include <errno.h>
@@ -563,7 +564,7 @@ static int tok_double(const char *a, const char *z, double *v)
     buf[l] = '\0';
     char *e;
     errno = 0;
-    *v = strtod(buf, &e);
+    *v = vf_strtod_dec(buf, &e);
     return (*e != '\0' || errno == ERANGE) ? -1 : 0;
 }
 
