@@ -111,7 +111,7 @@ int cli_parse_double(const char *text, double *out, char *why, size_t n)
     }
     char *end;
     errno = 0;
-    const double v = strtod(text, &end);
+    const double v = vf_strtod_dec(text, &end);
     while (*end == ' ' || *end == '\t')
         ++end;
     if (end == text || *end != '\0') {

@@ -15,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../decimal.h"
 #include "../../solvers/solvers.h"
 #include "cli.h"
 #include "out_file.h"
@@ -353,7 +354,7 @@ static double header_omega(FILE *f)
         const char *p = strstr(buf, " omega_rad_s=");
         if (p) {
             char *e;
-            const double v = strtod(p + strlen(" omega_rad_s="), &e);
+            const double v = vf_strtod_dec(p + strlen(" omega_rad_s="), &e);
             if (e != p + strlen(" omega_rad_s=") && isfinite(v))
                 w = v;
         }

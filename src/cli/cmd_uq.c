@@ -630,14 +630,9 @@ int cmd_uq(int argc, char **argv)
     if (cli_params_load(&cp) != 0)
         goto done;
     /* k, b and omega are needed, as numbers or as distributions */
-    unsigned need = VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
-                    VF_PARAM_BIT(VF_PARAM_OMEGA);
-    for (int i = 0; i < u->n; ++i) {
-        const vf_param_field f = vf_param_from_name(vf_study_axis_name(u->axis[i]));
-        if (f != VF_PARAM_NONE)
-            need &= ~VF_PARAM_BIT(f);
-    }
-    if (cli_params_require(&cp, need) != 0)
+    const unsigned need = VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
+                          VF_PARAM_BIT(VF_PARAM_OMEGA);
+    if (cli_params_require(&cp, need & ~uq_inputs_fields(u)) != 0)
         goto done;
     if (cli_params_check(&cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0)
         goto done;
@@ -835,11 +830,9 @@ int cmd_uq(int argc, char **argv)
             char kbw[3][40];
             const vf_param_field kf[3] = {VF_PARAM_k, VF_PARAM_b, VF_PARAM_OMEGA};
             const double kv[3] = {p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s};
+            const unsigned unc = uq_inputs_fields(u);
             for (int i = 0; i < 3; ++i) {
-                int unc = 0;
-                for (int a = 0; a < u->n; ++a)
-                    unc |= vf_param_from_name(vf_study_axis_name(u->axis[a])) == kf[i];
-                if (unc)
+                if (unc & VF_PARAM_BIT(kf[i]))
                     snprintf(kbw[i], sizeof kbw[i], "uncertain");
                 else
                     snprintf(kbw[i], sizeof kbw[i], "%.9g %s", kv[i],

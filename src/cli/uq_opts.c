@@ -87,6 +87,17 @@ int uq_inputs_add(uq_inputs *u, int axis, const char *spec, const char *origin)
     return 0;
 }
 
+unsigned uq_inputs_fields(const uq_inputs *u)
+{
+    unsigned m = 0;
+    for (int i = 0; i < u->n; ++i) {
+        const vf_param_field f = vf_param_from_name(vf_study_axis_name(u->axis[i]));
+        if (f != VF_PARAM_NONE)
+            m |= VF_PARAM_BIT(f);
+    }
+    return m;
+}
+
 int uq_inputs_flag(uq_inputs *u, const char *name, const char *arg)
 {
     const int ax = uq_axis_of_flag(name);

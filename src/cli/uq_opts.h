@@ -34,6 +34,8 @@ int uq_axis_of_flag(const char *name);
  * a distribution is added to u (returns 0, or -1 with the error printed),
  * anything else is left to the loop as a number (returns 1). */
 int uq_inputs_flag(uq_inputs *u, const char *name, const char *arg);
+/* VF_PARAM_BIT mask of the model fields given a distribution so far */
+unsigned uq_inputs_fields(const uq_inputs *u);
 /* Adds `spec` for axis (a field or a shorthand); prints the error naming
  * origin and returns -1 on failure. */
 int uq_inputs_add(uq_inputs *u, int axis, const char *spec, const char *origin);
