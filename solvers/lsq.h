@@ -50,6 +50,11 @@ void vf_tinyn_free(vf_tinyn *s); /* accepts NULL */
 void vf_tinyn_solve(vf_tinyn *s, int n, vf_lsq_fn f, void *user, double *x,
                     const vf_lsq_options *o, vf_lsq_summary *out);
 
+/* The workspace's own solver for the 8-unknown k_c boundary (steady.c,
+ * used by inverse.c) */
+struct vf_steady_workspace;
+vf_tinyn *vf_steady_workspace_kc_solver(struct vf_steady_workspace *ws);
+
 /* The full ceres::Solver (Levenberg-Marquardt, DENSE_QR) for an n x n
  * system, n <= 8: used for the 7-unknown augmented system of eq 31. */
 void vf_ceres_solve(int n, vf_lsq_fn f, void *user, double *x,

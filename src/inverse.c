@@ -15,6 +15,16 @@
  * where the minimum deformation x1 (or, with damping, the minimum of
  * k x + b v) falls to zero.
  *
+ * Where the cycle has the paper's shape, that boundary is solved directly
+ * (kc_boundary): (22)-(27) plus the tangency of the contact force to zero
+ * at its minimum, one square system in the state, k and the angle of the
+ * minimum with exact Jacobians (steady_eqs.c), from a neighbour's k_c (a
+ * sweep's last point, or the nominal point of an uncertainty study) or
+ * from the march once the margin has narrowed. Its root is accepted only
+ * as the search itself would end: certified at k_c (1 - 1e-10), and the
+ * same branch, continued, detaching at k_c (1 + 1e-10). Otherwise the
+ * search above decides.
+ *
  * omega for a force: the certified mean force is computed on a grid of
  * speeds between the onset and lift-off (continuation along the grid); the
  * first bracket of the target starts Ceres on the augmented system
@@ -30,6 +40,134 @@
 #include "../solvers/lsq.h"
 #include "root1d.h"
 #include "steady_eqs.h"
+#include "vibroforce/phase.h"
+
+/* ---- the boundary as one square system ------------------------------- */
+
+typedef struct {
+    const vf_params *p;
+    double k_ref, theta_pin;
+} boundary_ctx;
+
+static int boundary_cb(void *user, const double *z, double *r, double *J)
+{
+    const boundary_ctx *c = user;
+    return vf_kc_residuals8(c->p, c->k_ref, c->theta_pin, z, r, J);
+}
+
+/* 1 if g holds a state of the paper's shape (the only one the boundary
+ * system is written for) */
+static int paper_shape(const vf_steady *g)
+{
+    return g->nphases == 3 && strcmp(g->cycle_shape, "stick-fwd-rev") == 0 &&
+           isfinite(g->x1_m) && isfinite(g->x2_m) && isfinite(g->theta1_rad) &&
+           isfinite(g->theta2_rad) && isfinite(g->theta3_rad);
+}
+
+/* a warm start at z (the paper's shape) */
+static void seed_of(const vf_steady *g, const double z[8], double L, vf_steady *seed)
+{
+    *seed = *g;
+    seed->x1_m = z[0] * L;
+    seed->x2_m = z[1] * L;
+    seed->x3_m = z[2] * L;
+    seed->theta1_rad = z[3];
+    seed->theta2_rad = z[4];
+    seed->theta3_rad = z[5];
+}
+
+/* The motor angle of the minimum of the contact force k x + b v in the
+ * reverse slip of g (the paper's shape) at p: 1 if it lies inside the
+ * slip, where the boundary's tangency is written. */
+static int reverse_force_argmin(const vf_params *p, const vf_steady *g, double *theta)
+{
+    vf_signal xr, Fr;
+    const double tau3 = (g->theta3_rad - g->theta2_rad) / p->omega_rad_s;
+    double fmin, fmax, tmin, tmax;
+    if (!(tau3 > 0.0) || vf_phase_slip(p, -1, g->theta2_rad, g->x2_m, 0.0, &xr) != VF_OK)
+        return 0;
+    vf_phase_force_signal(p, &xr, &Fr);
+    if (vf_signal_range(&Fr, 0.0, tau3, &fmin, &fmax, &tmin, &tmax) != VF_SIGNAL_OK)
+        return 0;
+    /* too close to the end to be told from it: where the slip comes to
+     * rest, v ~ a (tau - tau3), dF/dt = k v + b a vanishes at tau3 - b/k */
+    if (!(tmin < tau3))
+        tmin = tau3 - p->b_n_s_per_m / p->k_n_per_m;
+    if (!(tmin > 0.0 && tmin < tau3))
+        return 0;
+    *theta = g->theta2_rad + p->omega_rad_s * tmin;
+    return 1;
+}
+
+/* k_c from the boundary system, started from g (a state of the paper's
+ * shape near the boundary, at p or at a neighbour's parameters) with k at
+ * k_guess. Returns 1 with *out filled (status ok) if the root is accepted:
+ * the minimum is interior to the reverse slip and a minimum, the branch is
+ * certified at k_c (1 - 1e-10) and detaches at k_c (1 + 1e-10), both by
+ * warm solves from the root. 0 leaves *out alone: the search decides. */
+static int kc_boundary(vf_steady_workspace *ws, const vf_params *p0,
+                       const vf_steady_options *o, const vf_steady *g, double k_guess,
+                       double theta_min, vf_kc *out)
+{
+    if (!paper_shape(g) || !(k_guess > 0.0) || !isfinite(k_guess))
+        return 0;
+    vf_params p = *p0;
+    p.k_n_per_m = k_guess;
+    const double L = vf_steady_length_scale(&p);
+    double z[8] = {g->x1_m / L, g->x2_m / L, g->x3_m / L, g->theta1_rad,
+                   g->theta2_rad, g->theta3_rad, 1.0, 0.0};
+    const int damped = p.b_n_s_per_m > 0.0;
+    if (damped) {
+        /* the minimum of the reverse slip's contact force: the neighbour's
+         * angle if it has one, else where g has it at p */
+        z[7] = theta_min;
+        if (!(z[7] > z[4] && z[7] < z[5]) && !reverse_force_argmin(&p, g, &z[7]))
+            return 0;
+    }
+    boundary_ctx ctx = {&p, k_guess, z[7]};
+    vf_lsq_options lo;
+    lo.max_iterations = 30;
+    lo.cost_threshold = 0.5 * 1e-26;
+    lo.parameter_tolerance = 1e-15;
+    lo.gradient_tolerance = 0.0;
+    lo.initial_trust_region_radius = 1e12; /* Gauss-Newton first, as steady.c */
+    vf_lsq_summary sum;
+    vf_tinyn_solve(vf_steady_workspace_kc_solver(ws), 8, boundary_cb, &ctx, z, &lo, &sum);
+    double r[8];
+    if (!vf_kc_residuals8(&p, k_guess, z[7], z, r, NULL))
+        return 0;
+    double n2 = 0.0;
+    for (int i = 0; i < 8; ++i)
+        n2 += r[i] * r[i];
+    const double kc = z[6] * k_guess;
+    if (!(n2 <= 1e-22) || !(kc > 0.0) || !(kc < 1e9))
+        return 0;
+    if (damped) {
+        /* an interior minimum: second derivative of F = k x + b v > 0 */
+        p.k_n_per_m = kc;
+        vf_phase_eval m;
+        if (!(z[7] > z[4] && z[7] < z[5]) ||
+            vf_phase_evaluate(&p, -1, z[4], L * z[1], z[7], 0, &m) != VF_OK ||
+            !(kc * m.a + p.b_n_s_per_m * m.j > 0.0))
+            return 0;
+    }
+    /* the search's own end: certified just below, the branch detaching
+     * just above */
+    vf_steady seed, below, above;
+    seed_of(g, z, L, &seed);
+    p.k_n_per_m = kc * (1.0 - 1e-10);
+    if (vf_steady_solve_branch(ws, &p, o, &seed, &below) != VF_OK)
+        return 0;
+    p.k_n_per_m = kc * (1.0 + 1e-10);
+    if (vf_steady_solve_branch(ws, &p, o, &seed, &above) != VF_ERR_DETACHES)
+        return 0;
+    out->status = VF_OK;
+    out->k_c_n_per_m = kc * (1.0 - 1e-10);
+    out->beyond = VF_ERR_DETACHES;
+    out->at_kc = below;
+    out->theta_force_min_rad = damped ? z[7] : NAN;
+    return 1;
+}
 
 /* One step of the k_c search: solve at k from the certified neighbour and
  * move the bracket [k_ok, k_bad] accordingly. Returns 1 if certified. The
@@ -43,6 +181,7 @@ typedef struct {
     vf_steady ok;
     double k_ok, k_bad, m_ok, m_bad;
     vf_status bad_status;
+    int direct_tries; /* boundary solves tried (kc_boundary), at most 2 */
 } kc_search;
 
 /* statuses that say the solver could not decide, not what the physics is */
@@ -97,6 +236,17 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
             const double d = (log(ks->k_ok) - log(k_prev)) * ks->m_ok / (m_prev - ks->m_ok);
             step = fmin(log(2.0), fmax(1.1 * d, 1e-6));
         }
+        /* a narrow margin: the boundary is near, solve for it directly
+         * from here, aimed where the margins extrapolate to zero */
+        if (ks->direct_tries == 0 && isfinite(ks->m_ok) && ks->m_ok < 0.5) {
+            ks->direct_tries++;
+            double aim = ks->k_ok;
+            if (isfinite(m_prev) && m_prev > ks->m_ok && ks->m_ok > 0.0)
+                aim *= exp(fmin((log(ks->k_ok) - log(k_prev)) * ks->m_ok / (m_prev - ks->m_ok),
+                                log(4.0)));
+            if (kc_boundary(ks->ws, &ks->p, ks->o, &ks->ok, aim, NAN, out))
+                return VF_OK;
+        }
         k_prev = ks->k_ok;
         m_prev = ks->m_ok;
         if (!kc_try(ks, ks->k_ok * exp(step)))
@@ -112,6 +262,14 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
      * twice in a row has its value halved; bisection where the margin is
      * not known on both sides */
     double fa = ks->m_ok, fb = ks->m_bad;
+    if (ks->direct_tries < 2 && isfinite(fa) && isfinite(fb) && fa > 0.0 && fb <= 0.0) {
+        /* the bracket's false-position estimate starts the boundary solve */
+        ks->direct_tries++;
+        const double a = log(ks->k_ok), b = log(ks->k_bad);
+        if (kc_boundary(ks->ws, &ks->p, ks->o, &ks->ok, exp(a + (b - a) * fa / (fa - fb)), NAN,
+                        out))
+            return VF_OK;
+    }
     int last = 0; /* +1: the last step moved the certified end, -1 the other */
     for (int it = 0; it < 200 && ks->k_bad / ks->k_ok - 1.0 > 1e-10; ++it) {
         const double a = log(ks->k_ok), b = log(ks->k_bad);
@@ -136,6 +294,11 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
     out->k_c_n_per_m = ks->k_ok;
     out->beyond = ks->bad_status;
     out->at_kc = ks->ok;
+    vf_params q = ks->p;
+    q.k_n_per_m = ks->k_ok;
+    if (!(q.b_n_s_per_m > 0.0) || !paper_shape(&ks->ok) ||
+        !reverse_force_argmin(&q, &ks->ok, &out->theta_force_min_rad))
+        out->theta_force_min_rad = NAN;
     /* just above the bracket the solver must have said why: a failure to
      * decide there is not a boundary */
     if (undecided(ks->bad_status)) {
@@ -150,24 +313,39 @@ vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p0,
 {
     memset(out, 0, sizeof *out);
     out->k_c_n_per_m = NAN;
+    out->theta_force_min_rad = NAN;
     out->beyond = VF_OK;
     vf_params p = *p0;
     p.k_n_per_m = 1.0;
     vf_status rc = vf_params_validate(&p, VF_PARAM_ALL, NULL, NULL, 0);
     if (rc != VF_OK)
         return out->status = rc;
+    kc_search ks = {ws, o, p, {0}, 1.0, NAN, NAN, NAN, VF_OK, 0};
+    const int have_near = near && near->status == VF_OK && isfinite(near->k_c_n_per_m) &&
+                          near->at_kc.status == VF_OK;
+    /* a neighbour's k_c (the next speed or damping of a sweep, or the
+     * nominal point of an uncertainty study): its boundary, continued to
+     * here. A certified push at k_c needs no onset test, as in
+     * vf_steady_solve: the onset only names why nothing certifies (and
+     * costs a root search per friction law, which an uncertainty study
+     * changes at every sample) */
+    if (have_near && kc_boundary(ws, &ks.p, o, &near->at_kc, near->k_c_n_per_m,
+                                 near->theta_force_min_rad, out))
+        return VF_OK;
     if (!(p.omega_rad_s > vf_steady_onset_rad_s(ws, &p)))
         return out->status = VF_ERR_BELOW_ONSET;
-    kc_search ks = {ws, o, p, {0}, 1.0, NAN, NAN, NAN, VF_OK};
-    /* a neighbour's k_c (the next speed or damping of a sweep): start
-     * just below it, from its state */
-    if (near && near->status == VF_OK && isfinite(near->k_c_n_per_m) &&
-        near->at_kc.status == VF_OK) {
-        ks.p.k_n_per_m = 0.8 * near->k_c_n_per_m;
-        if (vf_steady_solve_from(ws, &ks.p, o, &near->at_kc, &ks.ok) == VF_OK) {
-            ks.k_ok = ks.p.k_n_per_m;
-            ks.m_ok = margin_of(&ks.ok);
-            return kc_search_run(&ks, out);
+    if (have_near) {
+        /* else its state continued to a softer spring here (the k_c here
+         * may lie well below the neighbour's), and the search from there */
+        vf_steady_options warm = *o;
+        warm.guesses = VF_GUESS_WARM;
+        for (double f = 0.8; f > 0.05; f *= 0.5) {
+            ks.p.k_n_per_m = f * near->k_c_n_per_m;
+            if (vf_steady_solve_from(ws, &ks.p, &warm, &near->at_kc, &ks.ok) == VF_OK) {
+                ks.k_ok = ks.p.k_n_per_m;
+                ks.m_ok = margin_of(&ks.ok);
+                return kc_search_run(&ks, out);
+            }
         }
         ks.p.k_n_per_m = 1.0;
     }
@@ -213,10 +391,11 @@ vf_status vf_kc_from_state(vf_steady_workspace *ws, const vf_params *p,
 {
     memset(out, 0, sizeof *out);
     out->k_c_n_per_m = NAN;
+    out->theta_force_min_rad = NAN;
     out->beyond = VF_OK;
     if (ok->status != VF_OK)
         return out->status = VF_ERR_INVALID_INPUT;
-    kc_search ks = {ws, o, *p, *ok, p->k_n_per_m, NAN, margin_of(ok), NAN, VF_OK};
+    kc_search ks = {ws, o, *p, *ok, p->k_n_per_m, NAN, margin_of(ok), NAN, VF_OK, 0};
     return kc_search_run(&ks, out);
 }
 

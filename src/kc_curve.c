@@ -340,7 +340,7 @@ static vf_status stop_at(curve *c, double u, double v, const vf_steady *st, doub
  * 0 if no such u was found before hi (the caller goes on tracing). */
 static int dive_to_zero(curve *c, double u, double v, vf_status *rc)
 {
-    vf_kc near = {VF_OK, pow(10.0, DECADES * v), VF_OK, c->last}, k;
+    vf_kc near = {VF_OK, pow(10.0, DECADES * v), VF_OK, c->last, NAN}, k;
     double u_ok = u, u_none = NAN;
     vf_status none_why = VF_OK;
     for (double f = 1e-6; f <= 1.0; f *= 10.0) {
@@ -576,7 +576,7 @@ static vf_status trace(curve *c, double onset)
         }
         if (u1 >= 1.0) {
             /* the last point, at hi exactly */
-            vf_kc near = {VF_OK, pow(10.0, DECADES * v), VF_OK, keep};
+            vf_kc near = {VF_OK, pow(10.0, DECADES * v), VF_OK, keep, NAN};
             vf_kc kh;
             if (!kc_point(c, 1.0, &near, &kh)) {
                 c->last = keep;

@@ -69,6 +69,7 @@ typedef struct {
 struct vf_steady_workspace {
     vf_tiny6 *tiny;
     vf_tinyn *tinyn; /* the periodic orbits of other shapes (cycle.c) */
+    vf_tinyn *tiny_kc; /* the k_c boundary system (inverse.c) */
     double onset_key[4]; /* the friction law of the cached onset */
     double onset_ratio;  /* its drive ratio A / W (vf_steady_onset_rad_s) */
     soft_table soft;
@@ -81,9 +82,11 @@ vf_steady_workspace *vf_steady_workspace_new(void)
         return NULL;
     ws->tiny = vf_tiny6_new();
     ws->tinyn = vf_tinyn_new();
-    if (!ws->tiny || !ws->tinyn) {
+    ws->tiny_kc = vf_tinyn_new();
+    if (!ws->tiny || !ws->tinyn || !ws->tiny_kc) {
         vf_tiny6_free(ws->tiny);
         vf_tinyn_free(ws->tinyn);
+        vf_tinyn_free(ws->tiny_kc);
         free(ws);
         return NULL;
     }
@@ -97,7 +100,13 @@ void vf_steady_workspace_free(vf_steady_workspace *ws)
         return;
     vf_tiny6_free(ws->tiny);
     vf_tinyn_free(ws->tinyn);
+    vf_tinyn_free(ws->tiny_kc);
     free(ws);
+}
+
+vf_tinyn *vf_steady_workspace_kc_solver(vf_steady_workspace *ws)
+{
+    return ws->tiny_kc;
 }
 
 /* The onset depends on the platform only through the drive ratio
@@ -908,6 +917,18 @@ vf_status vf_steady_solve_from(vf_steady_workspace *ws, const vf_params *p,
         return out->status;
     solve_from(ws, p, o, g, out);
     return onset_verdict(ws, p, out, pending);
+}
+
+vf_status vf_steady_solve_branch(vf_steady_workspace *ws, const vf_params *p,
+                                 const vf_steady_options *o, const vf_steady *g,
+                                 vf_steady *out)
+{
+    int pending;
+    if (precheck(ws, p, out, &pending) != VF_OK)
+        return out->status;
+    vf_steady_options warm = *o;
+    warm.guesses = VF_GUESS_WARM;
+    return solve_from(ws, p, &warm, g, out);
 }
 
 static vf_status solve_from(vf_steady_workspace *ws, const vf_params *p,

@@ -90,10 +90,10 @@ vf_status vf_phase_evaluate(const vf_params *p, int dir, double tha, double xa,
     const double Pa = sg->P, Qa = sg->Q, p0 = sg->p0;
     const double Pc = Pa * ca - Qa * sa, Ps = Pa * sa + Qa * ca;
     const double C = sg->C, D = sg->D;
-    double h[3];
+    double h[4];
     {
         double Cn = C, Dn = D;
-        for (int i = 0; i < 3; ++i) {
+        for (int i = 0; i < 4; ++i) {
             h[i] = mval(&m, Cn, Dn);
             mder(&m, &Cn, &Dn);
         }
@@ -101,12 +101,34 @@ vf_status vf_phase_evaluate(const vf_params *p, int dir, double tha, double xa,
     o->x = p0 + Pc * ce + Ps * se + h[0];
     o->v = w * (-Pc * se + Ps * ce) + h[1];
     o->a = -w * w * (Pc * ce + Ps * se) + h[2];
+    o->j = w * w * w * (Pc * se - Ps * ce) + h[3];
     o->x_tha = o->v_tha = o->x_xa = o->v_xa = 0.0;
+    o->x_k = o->v_k = 0.0;
     o->I = o->I_tha = o->I_xa = o->I_the = 0.0;
     o->x_w = o->v_w = o->I_w = 0.0;
-    if (!(what & (VF_PE_SENS | VF_PE_INTEGRAL | VF_PE_OMEGA)))
+    if (!(what & (VF_PE_SENS | VF_PE_INTEGRAL | VF_PE_OMEGA | VF_PE_K)))
         return VF_OK;
     const double alpha = m.alpha;
+    if (what & VF_PE_K) {
+        /* d/dk. The particular part: p0 = F0 / k, and Y = Pc + i Ps solves
+         * (K - i Cw) Y = F with dK/dk = 1, so dY/dk = -Y / (K - i Cw). The
+         * mode: its coefficients move with the particular part at theta_a
+         * (C = x_a - x_p(th_a), D = alpha C - w Q_a), and its two
+         * functions with q = alpha^2 - k / M (dq/dk = -1/M) */
+        const double K = k - p->M_kg * w * w, Cw = b * w, den = K * K + Cw * Cw;
+        const double gr = -K / den, gi = -Cw / den;
+        const double dPc = Pc * gr - Ps * gi, dPs = Pc * gi + Ps * gr;
+        const double dp0 = -p0 / k;
+        const double dPa = dPc * ca + dPs * sa, dQa = -dPc * sa + dPs * ca;
+        const double dC = -dp0 - dPa, dD = alpha * dC - w * dQa, dq = -1.0 / p->M_kg;
+        double dec, des;
+        vf_signal_mode_basis_dq(sg, tau, &dec, &des);
+        const double C1 = D - alpha * C, D1 = m.q * C - alpha * D;
+        const double dC1 = dD - alpha * dC, dD1 = dq * C + m.q * dC - alpha * dD;
+        o->x_k = dp0 + dPc * ce + dPs * se + dC * m.ec + dD * m.es + dq * (C * dec + D * des);
+        o->v_k = w * (-dPc * se + dPs * ce) + dC1 * m.ec + dD1 * m.es +
+                 dq * (C1 * dec + D1 * des);
+    }
     /* d/d theta_a at fixed theta_e: the mode (-Q_a, w P_a - alpha Q_a),
      * minus h' / w for the moved origin of tau */
     const double Ct = -Qa, Dt = w * Pa - alpha * Qa;
@@ -220,6 +242,73 @@ int vf_steady_residuals6(const vf_params *p, const double z[6], double r[6], dou
     for (int i = 0; i < 6; ++i)
         if (!isfinite(r[i]))
             return 0;
+    return 1;
+}
+
+int vf_kc_residuals8(const vf_params *p0, double kref, double theta_pin, const double z[8],
+                     double r[8], double *J)
+{
+    vf_params p = *p0;
+    p.k_n_per_m = z[6] * kref;
+    if (!(p.k_n_per_m > 0.0))
+        return 0;
+    const int what = VF_PE_SENS | VF_PE_K;
+    eqs_state e;
+    if (!evaluate(&p, z, what, &e))
+        return 0;
+    fill6(&p, z, &e, r, J, 8);
+    const double k = p.k_n_per_m, b = p.b_n_s_per_m, w = p.omega_rad_s, M = p.M_kg;
+    const double L = e.L, A = e.A;
+    /* the reverse phase at theta_min; its acceleration's partials from the
+     * phase's ODE M a = f(theta) - b v - k x, whose forcing does not depend
+     * on the start: a_s = -(b v_s + k x_s) / M for s = theta_a, x_a, and
+     * a_k = -(x + b v_k + k x_k) / M */
+    vf_phase_eval m;
+    const int damped = b > 0.0;
+    if (damped) {
+        if (vf_phase_evaluate(&p, -1, z[4], L * z[1], z[7], what, &m) != VF_OK)
+            return 0;
+        r[6] = (k * m.x + b * m.v) / A;
+        r[7] = (k * m.v + b * m.a) / (w * A);
+    } else {
+        r[6] = z[0];
+        r[7] = z[7] - theta_pin;
+    }
+    for (int i = 0; i < 8; ++i)
+        if (!isfinite(r[i]))
+            return 0;
+    if (!J)
+        return 1;
+#define JJ(i, j) J[(i) + 8 * (j)]
+    /* column 6: d/d z6 = kref d/dk, rows 0..5 */
+    JJ(0, 6) = 0.0;
+    JJ(1, 6) = -kref * L * z[0] / A;
+    JJ(2, 6) = -kref * e.f.x_k / L;
+    JJ(3, 6) = kref * e.f.v_k / (L * w);
+    JJ(4, 6) = -kref * e.r.x_k / L;
+    JJ(5, 6) = kref * e.r.v_k / (L * w);
+    for (int i = 0; i < 6; ++i)
+        JJ(i, 7) = 0.0;
+    for (int j = 0; j < 8; ++j)
+        JJ(6, j) = JJ(7, j) = 0.0;
+    if (damped) {
+        const double a_tha = -(b * m.v_tha + k * m.x_tha) / M;
+        const double a_xa = -(b * m.v_xa + k * m.x_xa) / M;
+        const double a_k = -(m.x + b * m.v_k + k * m.x_k) / M;
+        /* theta2 = z4 (the phase's start), x2 = L z1, theta_min = z7, k */
+        JJ(6, 4) = (k * m.x_tha + b * m.v_tha) / A;
+        JJ(6, 1) = L * (k * m.x_xa + b * m.v_xa) / A;
+        JJ(6, 7) = (k * m.v + b * m.a) / (w * A);
+        JJ(6, 6) = kref * (m.x + k * m.x_k + b * m.v_k) / A;
+        JJ(7, 4) = (k * m.v_tha + b * a_tha) / (w * A);
+        JJ(7, 1) = L * (k * m.v_xa + b * a_xa) / (w * A);
+        JJ(7, 7) = (k * m.a + b * m.j) / (w * w * A);
+        JJ(7, 6) = kref * (m.v + k * m.v_k + b * a_k) / (w * A);
+    } else {
+        JJ(6, 0) = 1.0;
+        JJ(7, 7) = 1.0;
+    }
+#undef JJ
     return 1;
 }
 

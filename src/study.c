@@ -372,6 +372,8 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
                           : 1;
     memset(&s->nominal_kc, 0, sizeof s->nominal_kc);
     s->nominal_kc.status = VF_ERR_NOT_CONVERGED;
+    memset(&s->nominal_steady, 0, sizeof s->nominal_steady);
+    s->nominal_steady.status = VF_ERR_NOT_CONVERGED;
     if (s->quantity == VF_Q_UQ) {
         vf_steady_workspace *ws = vf_steady_workspace_new();
         if (!ws)
@@ -381,6 +383,7 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
         q.omega_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA], 0);
         q.b_n_s_per_m = vf_axis_value(&s->axis[VF_AX_B], 0);
         vf_kc_compute(ws, &q, &s->opts, &s->nominal_kc);
+        vf_steady_solve(ws, &q, &s->opts, &s->nominal_steady);
         vf_steady_workspace_free(ws);
     }
     s->points = (long)total;
@@ -761,6 +764,11 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
     steady_chain chain;
     memset(&chain, 0, sizeof chain);
     chain.k_prev = chain.k_detach = NAN;
+    /* an uncertainty study's samples start from the nominal point */
+    if (s->quantity == VF_Q_UQ && s->nominal_steady.status == VF_OK) {
+        chain.prev = s->nominal_steady;
+        chain.have = 1;
+    }
     vf_omega_scan *scan = NULL;
     double value[2 * VF_AX_COUNT];
     if (s->quantity == VF_Q_OMEGA) {

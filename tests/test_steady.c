@@ -49,27 +49,30 @@ static vf_params pt(double k, double b, double w, double mu)
 
 /* ---- exact Jacobians against central differences ----------------------- */
 
+/* n = 6: (22)-(27); 7: with (31); 8: the k_c boundary system */
+static int residuals_n(const vf_params *p, int n, const double *z, double *r, double *J)
+{
+    if (n == 6)
+        return vf_steady_residuals6(p, z, r, J);
+    if (n == 7)
+        return vf_steady_residuals7(p, 0.03, p->omega_rad_s, z, r, J);
+    return vf_kc_residuals8(p, 0.9 * p->k_n_per_m, 5.0, z, r, J);
+}
+
 static void check_jacobian(const vf_params *p, const double *z0, int n)
 {
-    double J[49], r0[7], rp[7], rm[7], z[7];
-    const double Ft = 0.03, wref = p->omega_rad_s;
-    if (n == 6)
-        assert_true(vf_steady_residuals6(p, z0, r0, J));
-    else
-        assert_true(vf_steady_residuals7(p, Ft, wref, z0, r0, J));
+    double J[64], r0[8], rp[8], rm[8], z[8];
+    assert_true(residuals_n(p, n, z0, r0, J));
     for (int j = 0; j < n; ++j) {
-        const double h = 1e-6 * fmax(fabs(z0[j]), 1.0);
+        /* the boundary's rows subtract x/L ~ 1e3 from z: a wider step keeps
+         * its difference quotient above their rounding (the quotients
+         * agree to 1e-9 from h = 1e-3 to 1e-5) */
+        const double h = (n == 8 ? 1e-4 : 1e-6) * fmax(fabs(z0[j]), 1.0);
         memcpy(z, z0, n * sizeof z[0]);
         z[j] = z0[j] + h;
-        if (n == 6)
-            vf_steady_residuals6(p, z, rp, NULL);
-        else
-            vf_steady_residuals7(p, Ft, wref, z, rp, NULL);
+        assert_true(residuals_n(p, n, z, rp, NULL));
         z[j] = z0[j] - h;
-        if (n == 6)
-            vf_steady_residuals6(p, z, rm, NULL);
-        else
-            vf_steady_residuals7(p, Ft, wref, z, rm, NULL);
+        assert_true(residuals_n(p, n, z, rm, NULL));
         double colnorm = 0.0;
         for (int i = 0; i < n; ++i)
             colnorm = fmax(colnorm, fabs(J[i + n * j]));
@@ -87,15 +90,23 @@ static void check_jacobian(const vf_params *p, const double *z0, int n)
 static void test_jacobians_exact(void **st)
 {
     (void)st;
+    /* under-, over- and near-critically damped (b^2 = 4 k M at the last
+     * but one: M = 0.0388 kg), and undamped for the boundary's x1 = 0 form */
     const double cases[][4] = {{300, 0.02, 1120, 0.5}, {150, 200, 1100, 0.5},
-                               {2000, 0.5, 1000, 0.3}, {49.0, 4.848, 1150, 0.8}};
-    for (int c = 0; c < 4; ++c) {
-        const vf_params p = pt(cases[c][0], cases[c][1], cases[c][2], cases[c][3]);
+                               {2000, 0.5, 1000, 0.3}, {49.0, 4.848, 1150, 0.8},
+                               {300, 0.0, 1080, 0.45}};
+    for (int c = 0; c < 5; ++c) {
+        vf_params p = pt(cases[c][0], cases[c][1], cases[c][2], cases[c][3]);
+        if (c == 3)
+            p.b_n_s_per_m = 2.0 * sqrt(p.k_n_per_m * p.M_kg) * (1.0 + 1e-7);
         const double L = vf_steady_length_scale(&p);
-        /* not at a root: the derivatives must hold everywhere */
-        const double z[7] = {1.8e-4 / L, 1.86e-4 / L, 1.79e-4 / L, 1.13, 3.9, 6.2, 1.01};
-        check_jacobian(&p, z, 6);
-        check_jacobian(&p, z, 7);
+        /* not at a root: the derivatives must hold everywhere; z6 (omega
+         * or k ratio) 1.01 and 1.11, theta_min 5.0 */
+        const double z7[7] = {1.8e-4 / L, 1.86e-4 / L, 1.79e-4 / L, 1.13, 3.9, 6.2, 1.01};
+        const double z8[8] = {1.8e-4 / L, 1.86e-4 / L, 1.79e-4 / L, 1.13, 3.9, 6.2, 1.11, 5.0};
+        check_jacobian(&p, z7, 6);
+        check_jacobian(&p, z7, 7);
+        check_jacobian(&p, z8, 8);
     }
 }
 
@@ -413,6 +424,76 @@ static void test_kc(void **st)
     assert_int_equal(vf_kc_compute(ws, &p, &opt, &kc), VF_ERR_BELOW_ONSET);
 }
 
+/* k_c as the boundary system solves it (inverse.c), from a neighbour's
+ * k_c and from scratch, against an independent definition: bisection in
+ * log k, to 1e-12, on whether the full steady solve (every guess, cold)
+ * certifies. Undamped (the x1 = 0 form), lightly and strongly damped, and
+ * a direction-dependent friction law. At the reported k_c the contact
+ * force of the reverse slip is 0 at theta_force_min_rad, to 1e-9 of the
+ * mean force. */
+static double kc_by_bisection(vf_params p, double lo, double hi)
+{
+    vf_steady s;
+    p.k_n_per_m = lo;
+    assert_int_equal(vf_steady_solve(ws, &p, &opt, &s), VF_OK);
+    p.k_n_per_m = hi;
+    assert_true(vf_steady_solve(ws, &p, &opt, &s) != VF_OK);
+    while (hi / lo - 1.0 > 1e-12) {
+        p.k_n_per_m = sqrt(lo * hi);
+        if (vf_steady_solve(ws, &p, &opt, &s) == VF_OK)
+            lo = p.k_n_per_m;
+        else
+            hi = p.k_n_per_m;
+    }
+    return lo;
+}
+
+static void test_kc_boundary(void **st)
+{
+    (void)st;
+    /* omega, b, mu_sf, mu_kf, mu_sb, mu_kb */
+    const double cases[][6] = {{1050, 0.01, 0.5, 0.5, 0.5, 0.5},
+                               {1150, 0.0, 0.5, 0.5, 0.5, 0.5},
+                               {1100, 1.0, 0.4, 0.4, 0.4, 0.4},
+                               {1180, 6.0, 0.5, 0.5, 0.5, 0.5},
+                               {1150, 0.05, 0.45, 0.4, 0.55, 0.5}};
+    for (int c = 0; c < 5; ++c) {
+        vf_params p = pt(0.0, cases[c][1], cases[c][0] - 7.0, 0.5);
+        p.mu_static_forward = cases[c][2];
+        p.mu_kinetic_forward = cases[c][3];
+        p.mu_static_backward = cases[c][4];
+        p.mu_kinetic_backward = cases[c][5];
+        vf_kc near, cold, cont;
+        assert_int_equal(vf_kc_compute(ws, &p, &opt, &near), VF_OK);
+        p.omega_rad_s = cases[c][0];
+        assert_int_equal(vf_kc_compute(ws, &p, &opt, &cold), VF_OK);
+        assert_int_equal(vf_kc_compute_from(ws, &p, &opt, &near, &cont), VF_OK);
+        const double ref = kc_by_bisection(p, 0.5 * cold.k_c_n_per_m, 2.0 * cold.k_c_n_per_m);
+        assert_close(cold.k_c_n_per_m, ref, 1e-9, 0);
+        assert_close(cont.k_c_n_per_m, ref, 1e-9, 0);
+        assert_int_equal(cont.beyond, VF_ERR_DETACHES);
+        assert_string_equal(cont.at_kc.cycle_shape, "stick-fwd-rev");
+        /* the tangency: F = k x + b v of the reverse slip is 0 at its
+         * minimum (with damping), or x1 = 0 (without) */
+        const vf_steady *a = &cont.at_kc;
+        if (p.b_n_s_per_m > 0.0) {
+            vf_params q = p;
+            q.k_n_per_m = cont.k_c_n_per_m;
+            vf_signal xr;
+            vf_kinematics kin;
+            assert_int_equal(vf_phase_slip(&q, -1, a->theta2_rad, a->x2_m, 0.0, &xr), VF_OK);
+            const double th = cont.theta_force_min_rad;
+            assert_true(th > a->theta2_rad && th < a->theta3_rad);
+            vf_phase_at(&xr, q.omega_rad_s, a->theta2_rad, th, &kin);
+            const double F = q.k_n_per_m * kin.x_m + q.b_n_s_per_m * kin.v_m_s;
+            assert_true(fabs(F) <= 1e-9 * a->force_mean_n);
+        } else {
+            assert_true(isnan(cont.theta_force_min_rad));
+            assert_true(fabs(a->x1_m) <= 1e-9 * (a->x2_m - a->x1_m));
+        }
+    }
+}
+
 /* Strong damping: past b = 11.575 N s/m at 1100 rad/s (Table I) the
  * ripple b v outgrows the mean force at every stiffness. The softest
  * tries (k < 1e-3 N/m) are ill-conditioned and undecided; the verdict of
@@ -660,6 +741,7 @@ int main(void)
         cmocka_unit_test(test_no_reverse_slip),
         cmocka_unit_test(test_warm_equals_cold),
         cmocka_unit_test(test_kc),
+        cmocka_unit_test(test_kc_boundary),
         cmocka_unit_test(test_kc_none_with_strong_damping),
         cmocka_unit_test(test_subharmonic),
         cmocka_unit_test(test_soft_spring),

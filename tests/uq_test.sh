@@ -157,10 +157,13 @@ rc=$?
 check "[ $rc = 130 ] || [ $rc = 0 ]" "an interrupted uq exited $rc"
 check "cmp -s '$T/r.csv' '$T/r2.csv'" "uq --resume differs from an uninterrupted run"
 check "cmp -s '$T/tr' '$T/tr2'" "the summary after --resume differs"
-# sweep --points of a uq file's own samples gives its rows' numbers
+# sweep --points of a uq file's own samples gives its rows' numbers: to
+# the solver's accuracy (1e-9 relative), since uq starts every sample
+# from the nominal state and a sweep from the row before
 awk -F, '/^index,/{for(i=1;i<=NF;i++) c[$i]=i; print "mu,m,r"; next} /^[0-9]/{print $c["mu"]","$c["m_kg"]","$c["r_m"]}' "$T/a.csv" >"$T/pts.csv"
 "$V" sweep --quantity steady --k 150 --b 0.01 --omega "$W" --points "$T/pts.csv" --out "$T/pp.csv" --quiet
-check "[ \"\$(awk -F, '/^[0-9]/{print \$15}' '$T/pp.csv' | md5sum)\" = \"\$(awk -F, '/^[0-9]/{print \$15}' '$T/a.csv' | md5sum)\" ]" \
+check "paste -d, <(awk -F, '/^[0-9]/{print \$15}' '$T/pp.csv') <(awk -F, '/^[0-9]/{print \$15}' '$T/a.csv') |
+       awk -F, '{n++; d = \$1 / \$2 - 1; if (d < 0) d = -d; if (!(d <= 1e-9)) bad++} END {exit !(n == 300 && bad == 0)}'" \
     "sweep --points of the uq samples gives other F_mean"
 # Sobol' points and Monte Carlo: the medians of F_mean within 3 % (both
 # estimates of one number; MC's standard error at 2000 samples is ~1 %)

@@ -17,6 +17,9 @@ typedef struct vf_kc {
     double k_c_n_per_m;      /* largest k with a certified steady state */
     vf_status beyond;        /* the check that fails just above k_c */
     vf_steady at_kc;         /* the certified state at k_c */
+    double theta_force_min_rad; /* where the contact force touches 0 at k_c: the
+                               motor angle of its minimum in the reverse slip
+                               (paper's shape with damping; NaN otherwise) */
 } vf_kc;
 
 /* k_c at p->omega_rad_s and p->b_n_s_per_m (p->k_n_per_m is ignored), to

@@ -94,9 +94,11 @@ typedef struct vf_study {
     int npcols, pcol[VF_AX_COUNT];
     double *pts;
     char psource[2048];
-    /* quantity uq: k_c at the study's own model, where every point's k_c
-     * search starts (filled by vf_study_check) */
+    /* quantity uq: k_c and the steady state at the study's own model,
+     * where every point's k_c search and steady solve start (filled by
+     * vf_study_check) */
     vf_kc nominal_kc;
+    vf_steady nominal_steady;
 } vf_study;
 
 /* Frees the points and sets npts to 0; safe on a study without any. */
