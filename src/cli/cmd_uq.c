@@ -70,7 +70,7 @@ static const cli_command uq_cmd = {
         {"sampling", OPT_SAMPLING, "S", NULL,
          "sobol (Owen-scrambled Sobol' points, the default) or mc"},
         {"seed", OPT_SEED, "S", NULL, "the scramble or the random numbers (default 1)"},
-        {"no-kc", OPT_NO_KC, NULL, NULL, "skip k_c (and the k/k_c quantiles): 10-35x faster"},
+        {"no-kc", OPT_NO_KC, NULL, NULL, "skip k_c (and the k/k_c quantiles): about 1.5x faster"},
         {"sobol", OPT_SOBOL, NULL, NULL,
          "first-order and total Sobol' indices of F_mean and ripple"},
         {"bootstrap", OPT_BOOTSTRAP, "N", NULL, "resamples for their intervals (default 500)"},
