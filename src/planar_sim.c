@@ -26,9 +26,17 @@
  *    linearly, is the first-order Taylor step from there (its error is of
  *    the order v_stop^2 / acceleration, ~1e-20 m) (section 13.5). A slip
  *    starts from rest along the slow manifold (section 13.5).
+ *    A straight slip (motors at equal speeds in opposite senses and
+ *    mirrored, theta_D = -theta_E, the body moving along its x axis
+ *    without turning) stays straight: the drive has no sideways force or
+ *    moment, B and C carry equal loads, and every point slides along x.
+ *    Its equation is then the 1-D free platform's, M dv/dt = F_x(t) +
+ *    (c_k - R_k sgn v) S(t), solved in closed form (signal.h) with its stop
+ *    located by the signal's root finder (section 13.5).
  *  - Cycle boundaries of motor E end a step, so per-cycle bookkeeping is
  *    exact; trace samples come from the dense output or the closed form.
  */
+#include "vibroforce/signal.h"
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -57,6 +65,7 @@ void vf_planar_options_default(vf_planar_options *o)
     o->max_period_cycles = 400;
     o->samples_per_cycle = 32;
     o->max_steps_per_cycle = 200000;
+    o->closed_form_straight = 1;
 }
 
 const char *vf_planar_event_str(vf_planar_event e)
@@ -776,6 +785,96 @@ static void cv_free(sim *s)
     s->y = s->av = NULL;
 }
 
+/* ---- a straight slip in closed form ---------------------------------------- */
+
+/* 1 if the slip from the current state stays on the straight manifold
+ * (see the file's head): equal speeds, opposite senses, mirrored motors
+ * (theta_D + theta_E = 0 mod 2 pi, to 1e-12 rad), moving along body x */
+static int straight(const sim *s)
+{
+    if (!s->o->closed_form_straight || s->m.sd != -1 || s->m.wd != s->m.we ||
+        s->xi[1] != 0.0 || s->xi[2] != 0.0 || !(s->xi[0] != 0.0))
+        return 0;
+    double thd, the;
+    angles(s, s->tau, &thd, &the);
+    return fabs(remainder(thd + the, VF_TWO_PI)) <= 1e-12;
+}
+
+/* the straight slip from s->tau: x(tau') (from 0) and its velocity; the
+ * drive F_x = m r w^2 (sin thE - sin thD) and the load S = W + m r w^2
+ * (cos thD + cos thE) written in cos and sin of w tau' from the angles at
+ * s->tau, friction (c_k - R_k sgn v) S along x */
+static vf_status straight_signal(const sim *s, vf_signal *x, vf_signal *v)
+{
+    const double w = s->m.we, v0 = s->xi[0], A = s->m.mr * w * w, sd = s->m.sd;
+    const double mue = s->m.ck - s->m.Rk * (v0 > 0.0 ? 1.0 : -1.0);
+    double thd, the;
+    angles(s, s->tau, &thd, &the);
+    const double cd = cos(thd), sn_d = sin(thd), ce = cos(the), se = sin(the);
+    const double F0 = mue * s->m.W;
+    const double Fc = A * (se - sn_d + mue * (cd + ce));
+    const double Fs = A * (ce - sd * cd - mue * (sd * sn_d + se));
+    const vf_status rc = vf_oscillator(s->m.M, 0.0, 0.0, F0, Fc, Fs, w, 0.0, v0, x);
+    if (rc == VF_OK)
+        vf_signal_deriv(x, v);
+    return rc;
+}
+
+/* the state tau' after s->tau on the straight slip */
+static void straight_state(const sim *s, const vf_signal *x, double tp, double y[6])
+{
+    double xv[2];
+    vf_signal_eval(x, tp, 1, xv);
+    y[0] = xv[1];
+    y[1] = y[2] = 0.0;
+    y[3] = s->X + cos(s->psi) * xv[0];
+    y[4] = s->Y + sin(s->psi) * xv[0];
+    y[5] = s->psi;
+}
+
+/* The straight slip to tau_end or to its stop (*why SLIP_STOP). Returns 0
+ * (nothing done) where the root finder cannot decide: CVODE then slides. */
+static int slide_straight(sim *s, double tau_end, int *why, vf_status *rc)
+{
+    vf_signal x, v;
+    if (straight_signal(s, &x, &v) != VF_OK)
+        return 0;
+    const double sg = s->xi[0] > 0.0 ? 1.0 : -1.0, room = tau_end - s->tau;
+    double root;
+    const vf_signal_result c = vf_signal_first_crossing(&v, sg, room, &root);
+    if (c != VF_SIGNAL_CROSSING && c != VF_SIGNAL_NO_CROSSING)
+        return 0;
+    const double tp = c == VF_SIGNAL_CROSSING ? root : room;
+    s->work++;
+    /* trace samples before the end */
+    const int n = s->o->samples_per_cycle;
+    while (s->cb && n > 0 && s->next_sample < n) {
+        const double ts = s->T * s->next_sample / n;
+        if (!(ts < s->tau + tp))
+            break;
+        double y[6];
+        straight_state(s, &x, ts - s->tau, y);
+        if (emit(s, VF_PEV_SAMPLE, ts, y)) {
+            *rc = VF_ERR_INTERRUPTED;
+            return 1;
+        }
+        s->next_sample++;
+    }
+    double y[6];
+    straight_state(s, &x, tp, y);
+    s->X = y[3];
+    s->Y = y[4];
+    s->tau = c == VF_SIGNAL_CROSSING ? s->tau + tp : tau_end;
+    if (c == VF_SIGNAL_CROSSING) {
+        s->xi[0] = 0.0;
+        *why = SLIP_STOP;
+    } else {
+        s->xi[0] = y[0];
+    }
+    *rc = VF_OK;
+    return 1;
+}
+
 /* Integrates the slide from s->tau to tau_end or to an event: the body at
  * rest (SLIP_STOP) or point *point at rest while the body still moves at
  * more than POINT_REL of the velocity scale (SLIP_POINT). Both are CVODE
@@ -785,6 +884,9 @@ static void cv_free(sim *s)
 static vf_status slide(sim *s, double tau_end, int *why, int *point)
 {
     *why = SLIP_END;
+    vf_status src;
+    if (straight(s) && slide_straight(s, tau_end, why, &src))
+        return src;
     double *y = N_VGetArrayPointer(s->y);
     y[0] = s->xi[0];
     y[1] = s->xi[1];

@@ -3,7 +3,8 @@
  *  - the 1-D reduction: opposite senses and equal speeds drive the body
  *    straight along x, and its drift per cycle is the 1-D free platform's
  *    (vf_locomotion_compute: closed-form phases, src/locomotion.c) to 1e-9
- *    relative, at several friction laws and with or without h0;
+ *    relative, at several friction laws and with or without h0, both with
+ *    the straight slips in closed form and with CVODE integrating them;
  *  - the symmetries of the base: same senses and equal speeds turn the body
  *    about its centre with no net translation; swapping the two motor speeds
  *    mirrors the motion in the body x axis;
@@ -48,16 +49,25 @@ static void reduction(vf_params p, double w, double h0, double *rel)
     assert_int_equal(vf_locomotion_compute(&p, 0.0, &L), VF_OK);
     vf_planar pl = drive(w, w, VF_SENSE_OPPOSITE);
     pl.h0_m = h0;
-    vf_planar_result R;
+    vf_planar_result R, Rc;
     assert_int_equal(vf_planar_compute(&p, &pl, NULL, NULL, NULL, &R), VF_OK);
     assert_true(fabs(L.drift_per_cycle_m) > 1e-8); /* a case where the platform walks */
+    /* the straight slips are in closed form (planar_sim.c); CVODE, on
+     * every slip, integrates the same equations at rtol 1e-12 */
+    vf_planar_options o;
+    vf_planar_options_default(&o);
+    o.closed_form_straight = 0;
+    assert_int_equal(vf_planar_compute(&p, &pl, &o, NULL, NULL, &Rc), VF_OK);
+    assert_close(Rc.drift_x_per_cycle_m, R.drift_x_per_cycle_m, 1e-9, 0);
+    assert_true(Rc.drift_y_per_cycle_m == 0.0 && Rc.rotation_per_cycle_rad == 0.0);
     /* straight along x: B and C carry equal loads bit for bit, so no yaw
      * moment and no lateral force arise (exactly 0, not rounding) */
     assert_true(R.drift_y_per_cycle_m == 0.0);
     assert_true(R.rotation_per_cycle_rad == 0.0);
     assert_int_equal(R.period_cycles, 1);
-    /* 1e-9 relative: the 1-D phases are closed forms (~1e-13); the planar
-     * slips are CVODE at rtol 1e-12, which measured 2.4e-10 here */
+    /* 1e-9 relative: the 1-D phases are closed forms (~1e-13), and so are
+     * the planar straight slips (1.5e-14 measured); CVODE's slips measured
+     * 2.4e-10 here */
     *rel = fabs(R.drift_x_per_cycle_m - L.drift_per_cycle_m) / fabs(L.drift_per_cycle_m);
     assert_close(R.drift_x_per_cycle_m, L.drift_per_cycle_m, 1e-9, 0);
     assert_close(R.speed_mm_s, 1e3 * fabs(L.speed_m_s), 1e-9, 0);
@@ -83,6 +93,51 @@ static void test_reduction_to_1d(void **state)
     reduction(friction(0.5, 0.4, 0.6, 0.5), 950.0, 0.004, &rel);
     worst = fmax(worst, rel);
     print_message("reduction to 1-D: worst relative difference %.3g\n", worst);
+}
+
+/* the trace of a straight walk: the closed-form slips' samples against
+ * CVODE's dense output at the same instants, to 1e-9 of the motion */
+typedef struct {
+    int n;
+    double t[256], x[256], vx[256];
+} trace_rows;
+
+static int keep_row(void *user, const vf_planar_row *r)
+{
+    trace_rows *T = user;
+    if (r->event == VF_PEV_SAMPLE && T->n < 256) {
+        T->t[T->n] = r->t_s;
+        T->x[T->n] = r->x_m;
+        T->vx[T->n] = r->vx_m_s;
+        T->n++;
+    }
+    return 0;
+}
+
+static void test_straight_trace_matches_cvode(void **state)
+{
+    (void)state;
+    vf_params p = friction(0.4, 0.4, 0.6, 0.6);
+    vf_planar pl = drive(900.0, 900.0, VF_SENSE_OPPOSITE);
+    vf_planar_options o;
+    vf_planar_options_default(&o);
+    static trace_rows a, b;
+    vf_planar_result R;
+    assert_int_equal(vf_planar_compute(&p, &pl, &o, keep_row, &a, &R), VF_OK);
+    o.closed_form_straight = 0;
+    assert_int_equal(vf_planar_compute(&p, &pl, &o, keep_row, &b, &R), VF_OK);
+    assert_true(a.n == b.n && a.n >= 32);
+    double xs = 0.0, vs = 0.0;
+    for (int i = 0; i < a.n; ++i) {
+        xs = fmax(xs, fabs(b.x[i] - b.x[0]));
+        vs = fmax(vs, fabs(b.vx[i]));
+    }
+    assert_true(xs > 0.0 && vs > 0.0);
+    for (int i = 0; i < a.n; ++i) {
+        assert_true(a.t[i] == b.t[i]);
+        assert_true(fabs(a.x[i] - b.x[i]) <= 1e-9 * xs);
+        assert_true(fabs(a.vx[i] - b.vx[i]) <= 1e-9 * vs);
+    }
 }
 
 static void test_same_sense_turns_in_place(void **state)
@@ -269,6 +324,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reduction_to_1d),
+        cmocka_unit_test(test_straight_trace_matches_cvode),
         cmocka_unit_test(test_same_sense_turns_in_place),
         cmocka_unit_test(test_mirrored_speeds_mirror_the_turn),
         cmocka_unit_test(test_statics_balance),

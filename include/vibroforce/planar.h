@@ -123,6 +123,10 @@ typedef struct vf_planar_options {
                                  motor-E cycles (400) */
     int samples_per_cycle;    /* uniform trace rows per motor-E cycle (32; 0: events only) */
     long max_steps_per_cycle; /* integration steps and stick searches per cycle (200000) */
+    int closed_form_straight; /* a straight slip (opposite senses, equal speeds, mirrored
+                                 motors, no sideways or turning motion) in closed
+                                 form, where the 1-D reduction is exact (1; 0: CVODE
+                                 for every slip, as a check) */
 } vf_planar_options;
 
 VF_API void vf_planar_options_default(vf_planar_options *o);
