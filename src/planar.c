@@ -189,9 +189,11 @@ vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_
                    "must be in [0, 2 pi) rad (it is not wrapped), got %.17g", pl->phase_rad);
     double mn[3], mx[3];
     vf_planar_normal_range(p, pl, mn, mx);
+    /* the least loaded point; a reaction that is not a number (a length
+     * so large that its moments overflow) is the worst of all */
     int worst = 0;
     for (int i = 1; i < 3; ++i)
-        if (mn[i] < mn[worst])
+        if (!isnan(mn[worst]) && (isnan(mn[i]) || mn[i] < mn[worst]))
             worst = i;
     if (!(mn[worst] > 0.0)) {
         const vf_planar_field fast =
@@ -199,6 +201,64 @@ vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_
         if (field)
             *field = fast;
         const double wl = vf_planar_liftoff_omega_rad_s(p, pl);
+        /* no speed keeps every point loaded: the geometry is at fault, and
+         * the first of its lengths that, at its default, would let the
+         * requested speeds stand is named */
+        char falls[64];
+        if (isnan(mn[worst]))
+            vf_msg(falls, sizeof falls, "overflows (the moments are not finite)");
+        else
+            vf_msg(falls, sizeof falls, "falls to %.6g N", mn[worst]);
+        if (isnan(mn[worst]) || !(wl > 1e-6 * fmax(pl->omega_d_rad_s, pl->omega_e_rad_s))) {
+            vf_planar def, q;
+            vf_planar_default(&def);
+            const vf_planar_field cand[] = {VF_PLANAR_H0, VF_PLANAR_MOTOR_X, VF_PLANAR_MOTOR_Y,
+                                            VF_PLANAR_L};
+            for (size_t c = 0; c < sizeof cand / sizeof cand[0]; ++c) {
+                q = *pl;
+                double *v = cand[c] == VF_PLANAR_H0 ? &q.h0_m
+                            : cand[c] == VF_PLANAR_MOTOR_X ? &q.motor_x_m
+                            : cand[c] == VF_PLANAR_MOTOR_Y ? &q.motor_y_m
+                                                           : &q.l_m;
+                const double given = *v;
+                *v = cand[c] == VF_PLANAR_H0 ? def.h0_m
+                     : cand[c] == VF_PLANAR_MOTOR_X ? def.motor_x_m
+                     : cand[c] == VF_PLANAR_MOTOR_Y ? def.motor_y_m
+                                                    : def.l_m;
+                double qn[3], qx[3];
+                vf_planar_normal_range(p, &q, qn, qx);
+                if (qn[0] > 0.0 && qn[1] > 0.0 && qn[2] > 0.0 && given != *v) {
+                    if (field)
+                        *field = cand[c];
+                    vf_msg(msg, n,
+                           "contact point %s lifts off at every speed: with %s = %.6g m its "
+                           "normal reaction %s (at the default %.6g m the speeds given keep "
+                           "every point loaded)",
+                           contact_name[worst], vf_planar_field_name(cand[c]), given, falls, *v);
+                    return VF_ERR_LIFTOFF;
+                }
+            }
+            /* more than one length at fault: the first that is not its default */
+            for (size_t c = 0; c < sizeof cand / sizeof cand[0]; ++c) {
+                const double given = cand[c] == VF_PLANAR_H0 ? pl->h0_m
+                                     : cand[c] == VF_PLANAR_MOTOR_X ? pl->motor_x_m
+                                     : cand[c] == VF_PLANAR_MOTOR_Y ? pl->motor_y_m
+                                                                    : pl->l_m;
+                const double d0 = cand[c] == VF_PLANAR_H0 ? def.h0_m
+                                  : cand[c] == VF_PLANAR_MOTOR_X ? def.motor_x_m
+                                  : cand[c] == VF_PLANAR_MOTOR_Y ? def.motor_y_m
+                                                                 : def.l_m;
+                if (given != d0) {
+                    if (field)
+                        *field = cand[c];
+                    vf_msg(msg, n,
+                           "contact point %s lifts off at every speed: its normal reaction %s "
+                           "with %s = %.6g m and the other lengths given",
+                           contact_name[worst], falls, vf_planar_field_name(cand[c]), given);
+                    return VF_ERR_LIFTOFF;
+                }
+            }
+        }
         vf_msg(msg, n,
                "contact point %s lifts off: its normal reaction falls to %.6g N (every contact "
                "point must stay loaded; with this sense and phase both motors at one speed "

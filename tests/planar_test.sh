@@ -33,6 +33,10 @@ expect 2 '--omega-d: contact point A lifts off' -- --omega-d 1250 --omega-e 1250
 expect 2 '--omega-e: contact point . lifts off' -- --omega-d 1240 --omega-e 1250 $O
 expect 2 '--l: must be > 0' -- --omega-d 900 --omega-e 900 --l -0.05 $O
 expect 2 '--h0: must be >= 0' -- --omega-d 900 --omega-e 900 --h0 -0.001 $O
+# a length so large that no speed keeps the points loaded: the length is named
+expect 2 '--h0: contact point A lifts off at every speed' -- --omega-d 900 --omega-e 900 --h0 1e308 $O
+expect 2 '--motor-x: contact point . lifts off at every speed' -- --omega-d 900 --omega-e 900 --motor-x 1e308 $O
+expect 2 '--motor-y: contact point . lifts off at every speed' -- --omega-d 900 --omega-e 900 --motor-y 1e308 $O
 expect 2 '--phase: must be in \[0, 2 pi\)' -- --omega-d 900 --omega-e 900 --phase 6.2832 $O
 expect 2 '--phase: must be in \[0, 2 pi\)' -- --omega-d 900 --omega-e 900 --phase -0.5 $O
 expect 2 "--sense: 'both' is not one of same, opposite" -- --omega-d 900 --omega-e 900 --sense both $O
@@ -42,6 +46,11 @@ expect 2 '--mu' -- --omega-d 900 --omega-e 900 --mu -1 $O
 expect 2 "--leg: sense 'left' is not one of same, opposite" -- --leg 900:900:left:10 $O
 expect 2 "--leg: '900:900:same' is not W1:W2:SENSE:CYCLES" -- --leg 900:900:same $O
 expect 2 '--leg 2: contact point . lifts off' -- --leg 900:900:opposite:5 --leg 1240:1250:opposite:5 $O
+expect 2 '--leg 1: contact point . lifts off' -- --leg 1250:1250:opposite:5 $O
+expect 2 "--leg: '9000rmp' has an unknown unit" -- --leg 9000rmp:9000rpm:opposite:5 $O
+n=$((n + 1))
+"$V" planar --leg 9000rpm:9000rpm:opposite:5 >"$T/rpm" 2>&1 && "$V" planar --leg 942.4777960769379:942.4777960769379:opposite:5 >"$T/rad" 2>&1 &&
+    cmp -s "$T/rpm" "$T/rad" || { echo "FAIL: --leg 9000rpm is not 942.478 rad/s"; fail=1; }
 
 # the JSON keys, and the reduction to the 1-D drift
 n=$((n + 1))

@@ -55,7 +55,7 @@ static const cli_command planar_cmd = {
         {"out", OPT_OUT, "FILE.csv", NULL,
          "write the trace; - for stdout (the summary then goes to stderr)"},
         {"leg", OPT_LEG, "W1:W2:S:N", NULL,
-         "a manoeuvre instead: motor D at W1, E at W2 rad/s, senses S (same or "
+         "a manoeuvre instead: motor D at W1, E at W2 rad/s (or rpm), senses S (same or "
          "opposite) for N cycles of motor E; repeat the flag for each leg (up to 64). "
          "The motors' angles carry over; prints the final pose (--omega-d/-e not "
          "needed)"},
@@ -114,8 +114,8 @@ static int parse_leg(const char *arg, vf_planar_leg *leg)
         cli_error("planar: --leg: '%s' is not W1:W2:SENSE:CYCLES", arg);
         return -1;
     }
-    if (cli_flag_double("leg", f[0], &leg->omega_d_rad_s) != 0 ||
-        cli_flag_double("leg", f[1], &leg->omega_e_rad_s) != 0)
+    if (cli_flag_quantity("leg", f[0], "rad/s", &leg->omega_d_rad_s) != 0 ||
+        cli_flag_quantity("leg", f[1], "rad/s", &leg->omega_e_rad_s) != 0)
         return -1;
     if (vf_sense_parse(f[2], &leg->sense) != 0) {
         cli_error("planar: --leg: sense '%s' is not one of same, opposite", f[2]);
@@ -219,6 +219,9 @@ int cmd_planar(int argc, char **argv)
         /* lift-off included: a speed no contact point can carry is bad input */
         if (f == VF_PLANAR_PLATFORM && pf != VF_PARAM_NONE)
             cli_param_error(&cp, pf, msg);
+        else if (nlegs > 0 && (f == VF_PLANAR_OMEGA_D || f == VF_PLANAR_OMEGA_E ||
+                               f == VF_PLANAR_SENSE))
+            cli_error("planar: --leg 1: %s", msg); /* its speeds came from the first leg */
         else
             cli_error("planar: --%s: %s", vf_planar_field_name(f), msg);
         return EXIT_BAD_INPUT;
