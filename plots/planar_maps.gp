@@ -20,14 +20,14 @@ do for [s in "opposite same"] {
     f = dir.'/planar_map_'.s.'.csv'
     set title "speed (mm/s), ".s." senses (blank: status not ok)"
     set palette defined (0 "#f7fbff", 1 "#08306b")
-    plot f using 1:2:(okv("speed_mm_s")) with image notitle
+    plot f using (column("omega_d_rad_s")):(column("omega_e_rad_s")):(okv("speed_mm_s")) with image notitle
     set title "turning rate (deg/s), ".s." senses"
     # white at 0: a range symmetric about it
-    stats [*:*][*:*] f using 1:(abs(okv("turn_rate_deg_s"))) nooutput
+    stats [*:*][*:*] f using (column("omega_d_rad_s")):(abs(okv("turn_rate_deg_s"))) nooutput
     tmax = STATS_max_y > 0 ? STATS_max_y : 1
     set cbrange [-tmax:tmax]
     set palette defined (-1 "#b2182b", 0 "#f7f7f7", 1 "#2166ac")
-    plot f using 1:2:(okv("turn_rate_deg_s")) with image notitle
+    plot f using (column("omega_d_rad_s")):(column("omega_e_rad_s")):(okv("turn_rate_deg_s")) with image notitle
     set cbrange [*:*]
 }
 unset multiplot

@@ -17,8 +17,13 @@
 #include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
 
-static const char *const quantity_names[VF_Q_COUNT] = {"steady", "kc",         "omega", "onset",
-                                                       "design", "locomotion", "uq"};
+static const char *const quantity_names[VF_Q_COUNT] = {
+    "steady", "kc", "omega", "onset", "design", "locomotion", "uq", "planar"};
+
+/* the axes that are not model fields */
+static const char *const extra_names[] = {"force", "margin", "omega-d", "omega-e", "sense"};
+static const char *const extra_columns[] = {"force_target_n", "margin", "omega_d_rad_s",
+                                            "omega_e_rad_s", "sense"};
 
 const char *vf_quantity_str(vf_quantity q)
 {
@@ -46,7 +51,7 @@ const char *vf_study_axis_name(int a)
         return vf_param_name((vf_param_field)a);
     if (a >= VF_AX_ALIAS && a < VF_AX_FORCE)
         return vf_param_aliases[a - VF_AX_ALIAS].name;
-    return a == VF_AX_FORCE ? "force" : (a == VF_AX_MARGIN ? "margin" : "?");
+    return a >= VF_AX_FORCE && a < VF_AX_COUNT ? extra_names[a - VF_AX_FORCE] : "?";
 }
 
 const char *vf_study_axis_column(int a)
@@ -55,7 +60,7 @@ const char *vf_study_axis_column(int a)
         return vf_param_column((vf_param_field)a);
     if (a >= VF_AX_ALIAS && a < VF_AX_FORCE)
         return alias_columns[a - VF_AX_ALIAS];
-    return a == VF_AX_FORCE ? "force_target_n" : (a == VF_AX_MARGIN ? "margin" : "?");
+    return a >= VF_AX_FORCE && a < VF_AX_COUNT ? extra_columns[a - VF_AX_FORCE] : "?";
 }
 
 int vf_study_axis_from_name(const char *name)
@@ -107,6 +112,10 @@ static int quantity_axes(vf_quantity q, int *order, unsigned *usable)
         order[0] = VF_AX_OMEGA;
         *usable = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OMEGA);
         return 1;
+    case VF_Q_PLANAR:
+        order[0] = VF_AX_OMEGA_D, order[1] = VF_AX_OMEGA_E, order[2] = VF_AX_SENSE;
+        *usable = VF_PARAM_PLATFORM;
+        return 3;
     default:
         order[0] = VF_AX_OBJECT_MASS;
         *usable = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OBJECT_MASS) |
@@ -249,6 +258,17 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
     }
     if (s->quantity == VF_Q_DESIGN && !s->axis_set[VF_AX_MARGIN])
         vf_axis_single(&s->axis[VF_AX_MARGIN], s->design.margin);
+    if (s->quantity == VF_Q_PLANAR) {
+        for (int a = VF_AX_OMEGA_D; a <= VF_AX_OMEGA_E; ++a)
+            if (!s->axis_set[a]) {
+                *bad = a;
+                vf_msg(err, n, "is required for quantity planar (the speeds of motor %s, rad/s)",
+                       a == VF_AX_OMEGA_D ? "D" : "E");
+                return VF_ERR_INVALID_INPUT;
+            }
+        if (!s->axis_set[VF_AX_SENSE])
+            vf_axis_single(&s->axis[VF_AX_SENSE], -1.0);
+    }
     /* the quantity's own axes; the others in the order of their ids, those
      * with a single value folded into the model (least specific first) */
     s->naxes = 0;
@@ -298,6 +318,20 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             vf_msg(err, n, "'%s': margins must be in [0, 1)", s->axis[a].spec);
             return VF_ERR_INVALID_INPUT;
         }
+        if ((a == VF_AX_OMEGA_D || a == VF_AX_OMEGA_E) && !(lo > 0.0)) {
+            *bad = a;
+            vf_msg(err, n, "'%s': the speeds must be > 0 rad/s", s->axis[a].spec);
+            return VF_ERR_INVALID_INPUT;
+        }
+        if (a == VF_AX_SENSE)
+            for (long j = 0; j < s->axis[a].n; ++j) {
+                const double v = vf_axis_value(&s->axis[a], j);
+                if (v != -1.0 && v != 1.0) {
+                    *bad = a;
+                    vf_msg(err, n, "'%s': a sense is same, opposite or both", s->axis[a].spec);
+                    return VF_ERR_INVALID_INPUT;
+                }
+            }
     }
     /* every model value in its domain at every corner of the grid: the
      * constraints (bounds, kinetic <= static) are linear in each value, so
@@ -353,6 +387,25 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
+    if (s->quantity == VF_Q_PLANAR) {
+        /* the geometry, phase and platform at the grid's first point;
+         * lift-off is a row's status, not an error */
+        vf_planar q = s->planar;
+        q.omega_d_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_D], 0);
+        q.omega_e_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_E], 0);
+        q.sense = vf_axis_value(&s->axis[VF_AX_SENSE], 0) > 0.0 ? VF_SENSE_SAME
+                                                                 : VF_SENSE_OPPOSITE;
+        vf_planar_field f;
+        vf_param_field pf;
+        char m3[600];
+        if (vf_planar_validate(&s->params, &q, &f, &pf, m3, sizeof m3) == VF_ERR_INVALID_INPUT) {
+            if (f == VF_PLANAR_PLATFORM)
+                vf_msg(err, n, "%s", m3);
+            else
+                vf_msg(err, n, "--%s: %s", vf_planar_field_name(f), m3);
+            return VF_ERR_INVALID_INPUT;
+        }
+    }
     if (s->quantity == VF_Q_DESIGN) {
         vf_design_problem d = s->design;
         d.params = s->params;
@@ -401,6 +454,7 @@ static const char *const own_inputs[VF_Q_COUNT] = {
     "index,margin,force_target_n",
     "index,omega_rad_s",
     "index,k_n_per_m,b_n_s_per_m,omega_rad_s",
+    "index,omega_d_rad_s,omega_e_rad_s,sense",
 };
 static const char *const outputs[VF_Q_COUNT] = {
     "status,x1_m,x2_m,x3_m,theta1_rad,theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n,"
@@ -417,6 +471,8 @@ static const char *const outputs[VF_Q_COUNT] = {
     "status,x1_m,x2_m,x3_m,theta1_rad,theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n,"
     "force_min_n,force_max_n,ripple,residual_norm,iterations,cycle_shape,stability,"
     "return_map_slope,x1_rel_error_est,k_c_status,k_c_n_per_m,k_over_k_c",
+    "status,drift_x_per_cycle_m,drift_y_per_cycle_m,rotation_per_cycle_rad,speed_mm_s,"
+    "turn_rate_deg_s,period_cycles,cycles_to_settle",
 };
 
 /* a point column that is one of the quantity's own axes is in its input
@@ -531,6 +587,11 @@ static void describe(const vf_study *s, sink *k)
     emitf(k, " (axes override these)\n# solver: residual_tol=%.17g max_iterations=%d "
              "min_phase_rad=%.17g guesses=%u\n",
           o->residual_tol, o->max_iterations, o->min_phase_rad, o->guesses);
+    if (s->quantity == VF_Q_PLANAR)
+        emitf(k, "# planar: l_m=%.17g h0_m=%.17g motor_x_m=%.17g motor_y_m=%.17g "
+                 "inertia_kg_m2=%.17g phase_rad=%.17g\n",
+              s->planar.l_m, s->planar.h0_m, s->planar.motor_x_m, s->planar.motor_y_m,
+              s->planar.inertia_kg_m2, s->planar.phase_rad);
     if (s->quantity == VF_Q_DESIGN) {
         char d[2048]; /* about 20 numbers of at most 24 characters and their keys */
         vf_design_describe(&s->design, d, sizeof d);
@@ -637,7 +698,7 @@ static void point_params(const vf_study *s, long index, vf_params *p, double *fo
             *force = value[i];
         } else if (a == VF_AX_MARGIN) {
             *margin = value[i];
-        } else {
+        } else if (a < VF_AX_FORCE) {
             axes[nm] = a;
             v[nm++] = value[i];
         }
@@ -815,6 +876,11 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         case VF_Q_LOCOMOTION:
             put_num(out, p.omega_rad_s, 0);
             break;
+        case VF_Q_PLANAR:
+            put_num(out, value[0], 0);
+            put_num(out, value[1], 0);
+            put_str(out, value[2] > 0.0 ? "same" : "opposite");
+            break;
         default:
             put_num(out, p.object_mass_kg, 0);
             break;
@@ -910,6 +976,25 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
             put_str(out, have ? r.violated : "");
             put_long(out, r.evaluations, 0);
             put_shape(out, &r.state, have && r.state.status == VF_OK);
+            break;
+        }
+        case VF_Q_PLANAR: {
+            vf_planar q = s->planar;
+            q.omega_d_rad_s = value[0];
+            q.omega_e_rad_s = value[1];
+            q.sense = value[2] > 0.0 ? VF_SENSE_SAME : VF_SENSE_OPPOSITE;
+            vf_planar_options po;
+            vf_planar_options_default(&po);
+            po.samples_per_cycle = 0;
+            vf_planar_result R;
+            const vf_status rc = vf_planar_compute(&p, &q, &po, NULL, NULL, &R);
+            put_str(out, vf_status_str(rc));
+            const double v[] = {R.drift_x_per_cycle_m, R.drift_y_per_cycle_m,
+                                R.rotation_per_cycle_rad, R.speed_mm_s, R.turn_rate_deg_s};
+            for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
+                put_num(out, v[i], 0);
+            put_long(out, R.period_cycles, 0);
+            put_long(out, R.cycles_to_settle, 0);
             break;
         }
         case VF_Q_LOCOMOTION: {

@@ -110,11 +110,42 @@ if ! "$V" sweep --quantity planar --omega-d lin:900:1000:3 --omega-e 900,1000 --
     echo "FAIL: sweep --quantity planar exited non-zero"; cat "$T/stderr"; fail=1
 fi
 [ "$(grep -vc '^#' "$T/sweep.csv")" = 13 ] || { echo "FAIL: sweep rows: $(grep -vc '^#' "$T/sweep.csv")"; fail=1; }
-row=$(grep '^1000,900,same,' "$T/sweep.csv" | cut -d, -f8)
+row=$(grep '^[0-9]*,1000,900,same,' "$T/sweep.csv" | cut -d, -f9)
 one=$("$V" planar --omega-d 1000 --omega-e 900 --sense same $F --json | sed -E 's/.*"speed_mm_s": ([^,]*),.*/\1/')
 [ -n "$row" ] && [ "$row" = "$one" ] || { echo "FAIL: sweep speed $row, planar $one"; fail=1; }
 "$V" sweep --quantity planar --omega-d 900 --omega-e 1300 --quiet --out "$T/lift.csv"
-grep -q '^900,1300,opposite,liftoff,' "$T/lift.csv" || { echo "FAIL: no liftoff row: $(tail -1 "$T/lift.csv")"; fail=1; }
+grep -q '^0,900,1300,opposite,liftoff,' "$T/lift.csv" || { echo "FAIL: no liftoff row: $(tail -2 "$T/lift.csv")"; fail=1; }
+# the study machinery: threads, shards merged, an interrupted run resumed
+# give the same bytes
+n=$((n + 1))
+G="--omega-d lin:900:1000:4 --omega-e 900,950,1000 --sense both $F --quiet"
+"$V" sweep --quantity planar $G --threads 1 --out "$T/s1.csv"
+"$V" sweep --quantity planar $G --threads 2 --out "$T/s2.csv"
+"$V" sweep --quantity planar $G --shard 1/2 --out "$T/h1.csv"
+"$V" sweep --quantity planar $G --shard 2/2 --out "$T/h2.csv"
+"$V" merge "$T/hm.csv" "$T/h1.csv" "$T/h2.csv" >/dev/null
+cmp -s "$T/s1.csv" "$T/s2.csv" && cmp -s "$T/s1.csv" "$T/hm.csv" ||
+    { echo "FAIL: planar sweep differs between threads or shards"; fail=1; }
+R="--omega-d lin:900:1000:6 --omega-e lin:900:1000:3 --sense both $F --quiet"
+timeout --preserve-status -s INT 0.3 "$V" sweep --quantity planar $R --threads 1 --out "$T/r.csv" 2>/dev/null
+irc=$?
+[ -f "$T/r.csv.partial" ] && [ ! -f "$T/r.csv" ] && [ $irc = 130 ] ||
+    { echo "FAIL: an interrupted planar sweep left no partial file (rc $irc)"; fail=1; }
+"$V" sweep --quantity planar $R --resume --out "$T/r.csv" 2>/dev/null
+"$V" sweep --quantity planar $R --threads 2 --out "$T/r2.csv"
+cmp -s "$T/r2.csv" "$T/r.csv" || { echo "FAIL: planar sweep --resume differs"; fail=1; }
+"$V" verify "$T/s1.csv" >/dev/null || { echo "FAIL: planar sweep does not verify"; fail=1; }
+# geometry belongs to quantity planar; a sense is a word
+rm -f "$T"/out.csv*
+"$V" sweep --quantity steady --k 100 --omega 1000 --h0 0.001 --out "$T/out.csv" 2>"$T/stderr"
+[ $? = 2 ] && grep -q -- '--h0: the planar geometry applies to quantity planar only' "$T/stderr" &&
+    ! ls "$T"/out.csv* >/dev/null 2>&1 || { echo "FAIL: sweep steady --h0: $(cat "$T/stderr")"; fail=1; }
+"$V" sweep --quantity planar --omega-d 900 --omega-e 900 --sense up --out "$T/out.csv" 2>"$T/stderr"
+[ $? = 2 ] && grep -q -- "--sense: 'up' is not one of same, opposite, both" "$T/stderr" &&
+    ! ls "$T"/out.csv* >/dev/null 2>&1 || { echo "FAIL: sweep --sense up: $(cat "$T/stderr")"; fail=1; }
+"$V" sweep --quantity planar --omega-d 900 --out "$T/out.csv" 2>"$T/stderr"
+[ $? = 2 ] && grep -q -- "omega-e: is required for quantity planar" "$T/stderr" ||
+    { echo "FAIL: sweep planar without --omega-e: $(cat "$T/stderr")"; fail=1; }
 rm -f "$T"/out.csv*
 "$V" sweep --quantity planar --omega-d 900 --omega-e 900 --l -1 --out "$T/out.csv" 2>"$T/stderr"
 [ $? = 2 ] && grep -q -- '--l: must be > 0' "$T/stderr" && ! ls "$T"/out.csv* >/dev/null 2>&1 ||

@@ -15,6 +15,9 @@
  *                                   own, its search started from the k_c
  *                                   of the study's model): what vibroforce
  *                                   uq evaluates at every sample
+ *   planar      omega-d x omega-e x sense   the planar platform (planar.h)
+ *                                   with the study's geometry (s->planar);
+ *                                   sense -1 opposite, +1 same
  * Every other model parameter the quantity uses can be an axis too: M, m,
  * r, g, the friction coefficients and their shorthands (params.h,
  * vf_param_alias: where two axes name one field the more specific wins),
@@ -43,6 +46,7 @@
 #include "vibroforce/grid.h"
 #include "vibroforce/design.h"
 #include "vibroforce/inverse.h"
+#include "vibroforce/planar.h"
 #include "vibroforce/steady.h"
 
 #ifdef __cplusplus
@@ -57,6 +61,7 @@ typedef enum vf_quantity {
     VF_Q_DESIGN,
     VF_Q_LOCOMOTION,
     VF_Q_UQ,
+    VF_Q_PLANAR,
     VF_Q_COUNT
 } vf_quantity;
 
@@ -70,6 +75,9 @@ enum {
     VF_AX_ALIAS = VF_PARAM_COUNT,
     VF_AX_FORCE = VF_AX_ALIAS + VF_PARAM_NALIASES,
     VF_AX_MARGIN,
+    VF_AX_OMEGA_D, /* planar: the motors' speeds, rad/s, and their senses */
+    VF_AX_OMEGA_E,
+    VF_AX_SENSE,   /* -1 opposite, +1 same */
     VF_AX_COUNT
 };
 
@@ -80,6 +88,8 @@ typedef struct vf_study {
     vf_steady_options opts;
     vf_design_problem design;  /* quantity design: all but margin and force;
                                   force_tol_n < 0 means 1 % of each force */
+    vf_planar planar;          /* quantity planar: the geometry and phase (the
+                                  speeds and sense are axes) */
     vf_axis axis[VF_AX_COUNT];
     int axis_set[VF_AX_COUNT]; /* given by the study (file or flags) */
     /* filled by vf_study_check */

@@ -237,8 +237,6 @@ int cmd_fit(int argc, char **argv);
 int cmd_statuses(int argc, char **argv);
 int cmd_uq(int argc, char **argv);
 int cmd_planar(int argc, char **argv);
-/* sweep --quantity planar (sweep_planar.c) */
-int cmd_sweep_planar(int argc, char **argv);
 
 /* the columns of a simulate --out trace (cmd_simulate.c writes them, fit
  * --trace reads t_s and force_n from such a file and ignores the others) */

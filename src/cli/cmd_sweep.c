@@ -24,7 +24,10 @@ enum {
     OPT_SHARD,
     OPT_NAME,
     OPT_QUIET,
-    OPT_POINTS
+    OPT_POINTS,
+    OPT_PHASE,
+    OPT_L,
+    OPT_H0
 };
 
 /* --points FILE.csv into s: 0, or the exit code (message printed, naming
@@ -179,10 +182,49 @@ typedef struct {
     char quantity_origin[600];
     int quantity_set;
     char design_where[600]; /* where a [design] key is, "" if none */
+    char planar_where[600]; /* where a [planar] key or flag is, "" if none */
+    int have_motor_y;
 } study_load;
 
 static const char *const study_keys[] = {"name", "quantity", "description", NULL};
 static const char *const solver_keys[] = {"residual_tol", "max_iterations", NULL};
+static const char *const planar_keys[] = {"l", "h0", "phase", "motor_x", "motor_y",
+                                          "inertia", NULL};
+
+/* A sense axis in words: same +1, opposite -1, both (opposite first) */
+static const char *sense_spec(const char *text)
+{
+    return strcmp(text, "same") == 0       ? "1"
+           : strcmp(text, "opposite") == 0 ? "-1"
+           : strcmp(text, "both") == 0     ? "-1,1"
+                                           : NULL;
+}
+
+/* a [planar] key or geometry flag into s->planar */
+static int planar_set(study_load *L, const char *key, double v, char *err, size_t n)
+{
+    vf_planar *pl = &L->s->planar;
+    if (strcmp(key, "l") == 0) {
+        pl->l_m = v;
+        if (!L->have_motor_y)
+            pl->motor_y_m = v / 4.0;
+    } else if (strcmp(key, "h0") == 0) {
+        pl->h0_m = v;
+    } else if (strcmp(key, "phase") == 0) {
+        pl->phase_rad = v;
+    } else if (strcmp(key, "motor_x") == 0) {
+        pl->motor_x_m = v;
+    } else if (strcmp(key, "motor_y") == 0) {
+        pl->motor_y_m = v;
+        L->have_motor_y = 1;
+    } else if (strcmp(key, "inertia") == 0) {
+        pl->inertia_kg_m2 = v;
+    } else {
+        snprintf(err, n, "unknown key");
+        return -1;
+    }
+    return 0;
+}
 
 static int study_key(void *user, const char *section, const char *key, const char *value,
                      const char *where, char *err, size_t n)
@@ -195,7 +237,8 @@ static int study_key(void *user, const char *section, const char *key, const cha
             snprintf(L->s->name, sizeof L->s->name, "%s", value);
         } else if (strcmp(key, "quantity") == 0) {
             if (vf_quantity_parse(value, &L->s->quantity) != 0) {
-                snprintf(err, n, "'%s' is not one of steady, kc, omega, onset, design, locomotion",
+                snprintf(err, n,
+                         "'%s' is not one of steady, kc, omega, onset, design, locomotion, planar",
                          value);
                 return -1;
             }
@@ -204,10 +247,19 @@ static int study_key(void *user, const char *section, const char *key, const cha
         }
         return 0; /* description: for people */
     }
+    if (strcmp(section, "planar") == 0) {
+        double v;
+        if (!L->planar_where[0])
+            snprintf(L->planar_where, sizeof L->planar_where, "%s: [planar] %s", where, key);
+        if (cli_parse_quantity(value, strcmp(key, "phase") == 0 ? "" : strcmp(key, "inertia") == 0 ? "" : "m", &v, err, n) != 0)
+            return -1;
+        return planar_set(L, key, v, err, n);
+    }
     if (strcmp(section, "grid") == 0) {
         const int a = vf_study_axis_from_name(key);
         if (a >= 0) {
-            if (vf_axis_parse(value, &L->s->axis[a], err, n) != VF_OK)
+            const char *spec = a == VF_AX_SENSE && sense_spec(value) ? sense_spec(value) : value;
+            if (vf_axis_parse(spec, &L->s->axis[a], err, n) != VF_OK)
                 return -1;
             L->s->axis_set[a] = 1;
             snprintf(L->axis_origin[a], sizeof L->axis_origin[a], "%s: [grid] %s", where, key);
@@ -247,7 +299,7 @@ static int study_key(void *user, const char *section, const char *key, const cha
 
 extern const cli_ini_section cli_param_sections[3];
 
-static cli_flag sweep_flags[12 + VF_AX_COUNT];
+static cli_flag sweep_flags[16 + VF_AX_COUNT];
 
 static const cli_command sweep_cmd = {
     .name = "sweep",
@@ -273,12 +325,15 @@ static void build_flags(void)
                                   "steady (k x omega x b), kc (omega x b), omega (force x k x b), "
                                   "onset (object-mass), design (margin x force; settings in the "
                                   "file's [design]), locomotion (omega: the free platform's "
-                                  "drift and speed) or planar (--omega-d x --omega-e, the "
-                                  "planar platform, with flags of its own and none of "
-                                  "--resume, --shard, --threads: sweep --quantity planar -h)"};
+                                  "drift and speed) or planar (omega-d x omega-e x sense: the "
+                                  "planar platform, its geometry from --l --h0 --phase or the "
+                                  "file's [planar] l h0 phase motor_x motor_y inertia)"};
     for (int a = 0; a < VF_AX_COUNT; ++a)
         sweep_flags[n++] = (cli_flag){vf_study_axis_name(a), OPT_AXIS_FIRST + a,
-                                      "GRID", NULL,
+                                      a == VF_AX_SENSE ? "S" : "GRID", NULL,
+                                      a == VF_AX_SENSE
+                                          ? "planar: same, opposite (default) or both "
+                                            "(opposite first)" :
                                       a == 0 ? "an axis: a value, a list a,b,c, lin:START:STOP:N or "
                                                "log:START:STOP:N (flags override the study file). "
                                                "Axes beyond the quantity's own are outer axes with a "
@@ -303,6 +358,10 @@ static void build_flags(void)
                                   "flags (mu,m,omega,...), then one row of plain SI numbers per "
                                   "point; '#' lines are comments. The other axes take one value "
                                   "each"};
+    sweep_flags[n++] = (cli_flag){"phase", OPT_PHASE, "P", "",
+                                  "planar: as for vibroforce planar"};
+    sweep_flags[n++] = (cli_flag){"l", OPT_L, "L", "m", "planar: as for vibroforce planar"};
+    sweep_flags[n++] = (cli_flag){"h0", OPT_H0, "H", "m", "planar: as for vibroforce planar"};
     sweep_flags[n++] = (cli_flag){"name", OPT_NAME, "NAME", NULL,
                                   "the study's name when there is no --study file"};
     sweep_flags[n++] = (cli_flag){"quiet", OPT_QUIET, NULL, NULL, "no progress on stderr"};
@@ -312,6 +371,8 @@ static void build_flags(void)
 typedef struct {
     const char *study_path, *axis_text[VF_AX_COUNT], *quantity_text, *name, *points_path;
     sweep_run_options ro;
+    double planar_v[3];  /* --phase, --l, --h0 */
+    int planar_set[3];
 } sweep_args;
 
 static int sweep_flag(void *user, int code, const char *arg, double v)
@@ -320,7 +381,18 @@ static int sweep_flag(void *user, int code, const char *arg, double v)
     long n;
     (void)v;
     if (code >= OPT_AXIS_FIRST && code <= OPT_AXIS_LAST) {
-        a->axis_text[code - OPT_AXIS_FIRST] = arg;
+        const int ax = code - OPT_AXIS_FIRST;
+        if (ax == VF_AX_SENSE && !sense_spec(arg)) {
+            cli_error("sweep: --sense: '%s' is not one of same, opposite, both", arg);
+            return -1;
+        }
+        a->axis_text[ax] = ax == VF_AX_SENSE ? sense_spec(arg) : arg;
+        return 0;
+    }
+    if (code == OPT_PHASE || code == OPT_L || code == OPT_H0) {
+        const int k = code - OPT_PHASE;
+        a->planar_v[k] = v;
+        a->planar_set[k] = 1;
         return 0;
     }
     switch (code) {
@@ -344,12 +416,6 @@ static int sweep_flag(void *user, int code, const char *arg, double v)
 
 int cmd_sweep(int argc, char **argv)
 {
-    /* the planar platform has its own axes and path (sweep_planar.c) */
-    for (int i = 1; i < argc; ++i)
-        if ((strcmp(argv[i], "--quantity") == 0 && i + 1 < argc &&
-             strcmp(argv[i + 1], "planar") == 0) ||
-            strcmp(argv[i], "--quantity=planar") == 0)
-            return cmd_sweep_planar(argc, argv);
     build_flags();
     cli_params cp;
     cli_params_init(&cp);
@@ -364,6 +430,7 @@ int cmd_sweep(int argc, char **argv)
     }
     vf_steady_options_default(&s->opts);
     vf_design_problem_default(&s->design);
+    vf_planar_default(&s->planar);
     s->design.force_tol_n = -1.0; /* 1 % of each force unless set */
     snprintf(s->name, sizeof s->name, "cli");
     sweep_args A = {.ro = {NULL, 0, 0, 0, 1, 1}};
@@ -402,10 +469,10 @@ int cmd_sweep(int argc, char **argv)
         const cli_ini_section secs[] = {
             {"study", study_keys},           {"grid", grid_keys},
             {"solver", solver_keys},         {"design", cli_design_keys},
-            cli_param_sections[0],           cli_param_sections[1],
-            cli_param_sections[2]};
+            {"planar", planar_keys},         cli_param_sections[0],
+            cli_param_sections[1],           cli_param_sections[2]};
         char err[1024];
-        const int r = cli_ini_load("study file", study_path, secs, 7, study_key, &L, err, sizeof err);
+        const int r = cli_ini_load("study file", study_path, secs, 8, study_key, &L, err, sizeof err);
         if (r != 0) {
             cli_ini_report(r, err);
             goto done;
@@ -433,6 +500,22 @@ int cmd_sweep(int argc, char **argv)
     }
     if (!L.quantity_set) {
         cli_error("sweep: missing --quantity (or [study] quantity in --study)");
+        goto done;
+    }
+    {
+        static const char *const keys[3] = {"phase", "l", "h0"};
+        for (int k = 0; k < 3; ++k)
+            if (A.planar_set[k]) {
+                char err[200];
+                if (!L.planar_where[0])
+                    snprintf(L.planar_where, sizeof L.planar_where, "--%s", keys[k]);
+                planar_set(&L, keys[k], A.planar_v[k], err, sizeof err);
+            }
+    }
+    if (L.planar_where[0] && s->quantity != VF_Q_PLANAR) {
+        cli_error("%s: the planar geometry applies to quantity planar only, and this study's is "
+                  "%s (%s)",
+                  L.planar_where, vf_quantity_str(s->quantity), L.quantity_origin);
         goto done;
     }
     if (L.design_where[0] && s->quantity != VF_Q_DESIGN) {

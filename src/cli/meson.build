@@ -20,7 +20,6 @@ cli_sources = files(
   'cmd_fit.c',
   'cmd_uq.c',
   'cmd_planar.c',
-  'sweep_planar.c',
   'uq_opts.c',
 )
 
@@ -57,7 +56,7 @@ if cc.get_id() == 'clang'
     'fuzz_ini': [],
     'fuzz_grid': [],
     'fuzz_csv': [],
-    'fuzz_study': files('cmd_sweep.c', 'sweep_planar.c', '../../fuzz/stub_sweep_run.c'),
+    'fuzz_study': files('cmd_sweep.c', '../../fuzz/stub_sweep_run.c'),
   }
   foreach name, extra : fuzz_targets
     executable(name, files('../../fuzz/' + name + '.c') + fuzz_cli + extra,
@@ -72,6 +71,6 @@ endif
 # them, and runs a study through cmd_sweep() with its own sweep_run().
 vf_cli_core = static_library('vfcli',
   files('cli_common.c', 'cli_opts.c', 'ini_file.c', 'out_file.c', 'design_opts.c',
-        'sweep_file.c', 'cmd_sweep.c', 'sweep_planar.c'),
+        'sweep_file.c', 'cmd_sweep.c'),
   dependencies: [vibroforce_dep, inih_dep, nlopt_dep, thread_dep],
   pic: true, build_by_default: false, install: false)

@@ -637,6 +637,20 @@ static int set_solver(vf_steady_options *o, const char *ka, const char *kz, cons
     return -1;
 }
 
+/* a "# planar:" pair (study.c's describe) */
+static int set_planar(vf_planar *pl, const char *ka, const char *kz, const char *va,
+                      const char *vz)
+{
+    double *f = key_is(ka, kz, "l_m")             ? &pl->l_m
+                : key_is(ka, kz, "h0_m")          ? &pl->h0_m
+                : key_is(ka, kz, "motor_x_m")     ? &pl->motor_x_m
+                : key_is(ka, kz, "motor_y_m")     ? &pl->motor_y_m
+                : key_is(ka, kz, "inertia_kg_m2") ? &pl->inertia_kg_m2
+                : key_is(ka, kz, "phase_rad")     ? &pl->phase_rad
+                                                  : NULL;
+    return f ? tok_double(va, vz, f) : -1;
+}
+
 static int set_design(vf_design_problem *d, const char *ka, const char *kz, const char *va,
                       const char *vz)
 {
@@ -847,6 +861,12 @@ static int parse_line(vf_study *s, const char *a, const char *z, int *have_q, ch
                 return -1;
         return 0;
     }
+    if (scan_lit(&p, z, "# planar:") == 0) {
+        while (p < z)
+            if (next_pair(&p, z, &ka, &kz, &va, &vz) || set_planar(&s->planar, ka, kz, va, vz))
+                return -1;
+        return 0;
+    }
     if (scan_lit(&p, z, "# design:") == 0) {
         while (p < z)
             if (next_pair(&p, z, &ka, &kz, &va, &vz) || set_design(&s->design, ka, kz, va, vz))
@@ -864,6 +884,7 @@ int sweep_header_study(const sweep_header *h, vf_study *s, char *why, size_t n)
     vf_params_default(&s->params);
     vf_steady_options_default(&s->opts);
     vf_design_problem_default(&s->design);
+    vf_planar_default(&s->planar);
     int have_q = 0, line = 0;
     for (const char *a = h->text; a < h->text + h->len;) {
         const char *z = memchr(a, '\n', (size_t)(h->text + h->len - a));
