@@ -73,13 +73,20 @@ lib_sources = files(
   'src/uq.c',
 )
 
+# The solvers the library itself links: Ceres' header-only TinySolver
+# (Eigen), NLopt and the Sobol' table. What needs the full ceres::Solver
+# (the calibration on SuiteSparse, eq 31's DENSE_QR system) is the plugin
+# below, which ceres_plugin.c loads on first use.
 solver_sources = files(
   'solvers/version.cc',
   'solvers/ceres_lsq.cc',
   'solvers/nlopt_opt.c',
-  'solvers/ceres_fit.cc',
   'solvers/sobol_table.cc',
 )
+plugin_sources = files('solvers/ceres_full.cc', 'solvers/ceres_fit.cc')
+# Ceres' headers without its libraries (TinySolver, version.h)
+ceres_headers_dep = ceres_dep.partial_dependency(compile_args: true, includes: true)
+dl_dep = cc.find_library('dl', required: false)
 
 # The shared library exports the VF_API declarations only (hidden
 # visibility, and a version script that keeps the C++ template instances
@@ -88,21 +95,38 @@ solver_sources = files(
 # nothing of it is installed: the extension links the static library.
 vf_map = meson.current_source_dir() / 'src' / 'vibroforce.map'
 libvibroforce = library('vibroforce',
-  lib_sources, solver_sources, vf_version_h,
+  lib_sources, solver_sources, 'solvers/ceres_plugin.c', vf_version_h,
   include_directories: inc,
-  dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep, nlopt_dep, boost_dep] + suitesparse_deps + sundials_deps,
+  c_args: ['-DVF_CERES_PLUGIN'],
+  dependencies: [m_dep, thread_dep, dl_dep, ceres_headers_dep, eigen_dep, nlopt_dep, boost_dep] + sundials_deps,
   gnu_symbol_visibility: 'hidden',
   link_args: cc.get_linker_id().startswith('ld.') ? ['-Wl,--version-script=' + vf_map] : [],
   link_depends: vf_map,
   version: meson.project_version(),
   install: not meson.is_subproject())
 
+# The plugin: the full Ceres with SuiteSparse, BLAS, LAPACK and glog behind
+# it, mapped only by a process that fits or solves eq 31. Beside
+# libvibroforce.so in the build tree, in libdir/vibroforce/ when installed
+# (solvers/ceres_plugin.c looks in both).
+libvibroforce_ceres = shared_module('vibroforce-ceres',
+  plugin_sources,
+  include_directories: inc,
+  name_prefix: 'lib',
+  dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep] + suitesparse_deps,
+  gnu_symbol_visibility: 'hidden',
+  install: not meson.is_subproject(),
+  install_dir: get_option('libdir') / 'vibroforce')
+
 # The same objects as a static library, for what is built here and may use
-# internal functions: the command, the tests, the benchmark, the fuzzers
-# and the Python extension (whose wheel then needs no libvibroforce.so).
+# internal functions: the tests, the benchmark, the fuzzers and the Python
+# extension (whose wheel then needs no libvibroforce.so). Its Ceres is
+# linked in: the plugin's table directly, no dlopen.
 libvibroforce_static = static_library('vibroforce_static',
-  objects: libvibroforce.extract_all_objects(recursive: true),
-  dependencies: [m_dep, thread_dep, ceres_dep, nlopt_dep] + suitesparse_deps + sundials_deps,
+  'solvers/ceres_plugin.c', plugin_sources, vf_version_h,
+  objects: libvibroforce.extract_objects(lib_sources, solver_sources),
+  include_directories: inc,
+  dependencies: [m_dep, thread_dep, ceres_dep, eigen_dep, nlopt_dep] + suitesparse_deps + sundials_deps,
   pic: true,
   install: false)
 

@@ -21,7 +21,7 @@
 #include <new>
 #include <vector>
 
-#include "fit_lsq.h"
+#include "ceres_plugin.h"
 
 namespace {
 
@@ -73,7 +73,7 @@ struct vf_arrow {
     std::vector<double *> blocks;
 };
 
-extern "C" vf_arrow *vf_arrow_new(const vf_arrow_problem *pb, char *err, int err_size)
+extern "C" vf_arrow *vf_ceres_arrow_new(const vf_arrow_problem *pb, char *err, int err_size)
 {
     try {
         std::unique_ptr<vf_arrow> a(new vf_arrow);
@@ -107,12 +107,12 @@ extern "C" vf_arrow *vf_arrow_new(const vf_arrow_problem *pb, char *err, int err
     return nullptr;
 }
 
-extern "C" void vf_arrow_free(vf_arrow *a)
+extern "C" void vf_ceres_arrow_free(vf_arrow *a)
 {
     delete a;
 }
 
-extern "C" void vf_arrow_solve(vf_arrow *a, const vf_arrow_options *o, vf_arrow_summary *out)
+extern "C" void vf_ceres_arrow_solve(vf_arrow *a, const vf_arrow_options *o, vf_arrow_summary *out)
 {
     std::memset(out, 0, sizeof *out);
     out->initial_cost = out->final_cost = -1.0;
@@ -184,7 +184,7 @@ extern "C" void vf_arrow_solve(vf_arrow *a, const vf_arrow_options *o, vf_arrow_
     }
 }
 
-extern "C" int vf_arrow_covariance(vf_arrow *a, int threads, double *cov, char *err, int err_size)
+extern "C" int vf_ceres_arrow_covariance(vf_arrow *a, int threads, double *cov, char *err, int err_size)
 {
     try {
         ceres::Covariance::Options co;

@@ -1,12 +1,7 @@
-// version.cc - which Ceres is linked, and whether its SuiteSparse backend is
-// there (the link quirk of docs/build.md would drop it silently).
-#include <ceres/ceres.h>
+// version.cc - which Ceres the build used (its headers' version; the
+// SuiteSparse check is the plugin's, ceres_plugin.c).
+#include <ceres/version.h>
 
 #include "solvers.h"
 
 extern "C" const char *vf_ceres_version(void) { return CERES_VERSION_STRING; }
-
-extern "C" int vf_ceres_has_suitesparse(void)
-{
-    return ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ? 1 : 0;
-}

@@ -23,6 +23,7 @@ want() {
 }
 want "bin/vibroforce"
 want "lib*/libvibroforce.so*"
+want "lib*/vibroforce/libvibroforce-ceres.so"
 want "include/vibroforce/steady.h"
 want "share/bash-completion/completions/vibroforce"
 want "share/vibroforce/studies/run-paper.sh"
@@ -67,5 +68,10 @@ lib=$(dirname "$(find "$R" -name 'libvibroforce.so*' | head -1)")
 n=$((n + 1))
 LD_LIBRARY_PATH="$lib" "$R/bin/vibroforce" onset --json | grep -q '"status": "ok"' ||
     { echo "FAIL: the installed vibroforce does not run"; fail=1; }
+# and finds its Ceres plugin there (eq 31's solver; SuiteSparse for fit)
+n=$((n + 1))
+LD_LIBRARY_PATH="$lib" "$R/bin/vibroforce" --version | grep -q 'SuiteSparse available' &&
+    LD_LIBRARY_PATH="$lib" "$R/bin/vibroforce" omega --force 0.03 --k 150 --b 0.01 --json |
+    grep -q '"status": "ok"' || { echo "FAIL: the installed vibroforce lacks its Ceres plugin"; fail=1; }
 [ $fail = 0 ] && echo "$n passed, 0 failed"
 exit $fail

@@ -6,12 +6,10 @@
 
 #include <errno.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../solvers/solvers.h"
 #include "ini_file.h"
 #include "vibroforce/version.h"
 
@@ -460,15 +458,11 @@ int cli_exit_for(vf_status s)
 
 void cli_print_version(FILE *f)
 {
-    int major, minor, bugfix;
-    nlopt_version(&major, &minor, &bugfix);
     fprintf(f,
             "vibroforce %s\n"
-            "Ceres %s (SuiteSparse %s), NLopt %d.%d.%d, inih\n"
+            "%s, inih\n"
             "Model: Vartholomeos and Papadopoulos, IEEE Trans. Robotics 24(3), 2008.\n"
             "This is free software: you are free to change and redistribute it.\n"
             "There is NO WARRANTY, to the extent permitted by law.\n",
-            vf_version(), vf_ceres_version(),
-            vf_ceres_has_suitesparse() ? "available" : "NOT available", major,
-            minor, bugfix);
+            vf_version(), vf_solvers_version());
 }

@@ -16,10 +16,10 @@
 #include <unistd.h>
 
 #include "../decimal.h"
-#include "../../solvers/solvers.h"
 #include "cli.h"
 #include "out_file.h"
 #include "vibroforce/fit.h"
+#include "vibroforce/version.h"
 
 enum {
     OPT_FIT = OPT_COMMAND_FIRST,
@@ -1141,8 +1141,9 @@ int cmd_fit(int argc, char **argv)
                       traces[i].path);
             goto done;
         }
-    if (!vf_ceres_has_suitesparse()) {
-        cli_error("fit: this Ceres has no SuiteSparse: the sparse solvers are missing");
+    if (!vf_fit_solver_available()) {
+        cli_error("fit: the sparse solver (Ceres with SuiteSparse, the plugin "
+                  "libvibroforce-ceres.so beside libvibroforce) is not available");
         rc = EXIT_RUNTIME;
         goto done;
     }

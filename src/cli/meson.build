@@ -23,10 +23,10 @@ cli_sources = files(
   'uq_opts.c',
 )
 
-# the shared library exports the public API only: --version's Ceres and
-# SuiteSparse report (solvers/version.cc, internal) is compiled in
-vibroforce_exe = executable('vibroforce', cli_sources, files('../../solvers/version.cc'),
-  dependencies: [vibroforce_shared_dep, ceres_dep, inih_dep, nlopt_dep, thread_dep],
+# the command links the shared library and inih only: Ceres' full solver
+# is the library's plugin, loaded when a fit or eq 31 needs it
+vibroforce_exe = executable('vibroforce', cli_sources,
+  dependencies: [vibroforce_shared_dep, inih_dep, thread_dep],
   install: true)
 
 # the man page, made by help2man from the command's own --help (every
