@@ -134,6 +134,8 @@ void cli_json_key(cli_json *j, const char *key);
  * parameter under its column name
  * (M_kg, mu_static_forward...), the inputs the result is for. */
 void cli_json_model(cli_json *j, const vf_params *p);
+/* the same with only the fields in mask (VF_PARAM_BIT): those the command uses */
+void cli_json_model_fields(cli_json *j, const vf_params *p, unsigned mask);
 
 /* ---- the one option table and loop (cli_opts.c) ---- */
 

@@ -434,15 +434,22 @@ void cli_json_end(cli_json *j)
     fputs("}\n", j->f);
 }
 
-void cli_json_model(cli_json *j, const vf_params *p)
+void cli_json_model_fields(cli_json *j, const vf_params *p, unsigned mask)
 {
     cli_json_str(j, "version", VF_VERSION);
     cli_json_key(j, "model");
     cli_json m;
     cli_json_begin(&m, j->f);
     for (int f = 0; f < VF_PARAM_COUNT; ++f)
-        cli_json_num(&m, vf_param_column((vf_param_field)f), vf_param_get(p, (vf_param_field)f));
+        if (mask & VF_PARAM_BIT(f))
+            cli_json_num(&m, vf_param_column((vf_param_field)f),
+                         vf_param_get(p, (vf_param_field)f));
     fputc('}', j->f);
+}
+
+void cli_json_model(cli_json *j, const vf_params *p)
+{
+    cli_json_model_fields(j, p, VF_PARAM_ALL);
 }
 
 int cli_exit_for(vf_status s)

@@ -73,7 +73,7 @@ int cmd_locomotion(int argc, char **argv)
         }
         fputc(']', stdout);
         cli_json_num(&j, "carried_object_mass_kg", MO);
-        cli_json_model(&j, &cp.p);
+        cli_json_model_fields(&j, &cp.p, VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OMEGA));
         cli_json_end(&j);
     } else if (st == VF_OK) {
         char carried[64] = "carrying nothing";

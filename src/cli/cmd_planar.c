@@ -308,7 +308,7 @@ int cmd_planar(int argc, char **argv)
             cli_json_num(&j, "t_s", st == VF_OK ? end.t_s : NAN);
             if (st != VF_OK)
                 cli_json_str(&j, "message", planar_message(st));
-            cli_json_model(&j, &cp.p);
+            cli_json_model_fields(&j, &cp.p, VF_PARAM_PLATFORM);
             cli_json_end(&j);
         } else if (st == VF_OK) {
             printf("manoeuvre of %d leg%s, %ld cycles of motor E (%.6g s): final pose x %.6g m, "
@@ -343,7 +343,7 @@ int cmd_planar(int argc, char **argv)
             cli_json_num(&j, nmin[i], R.normal_min_n[i]);
         if (st != VF_OK)
             cli_json_str(&j, "message", planar_message(st));
-        cli_json_model(&j, &cp.p);
+        cli_json_model_fields(&j, &cp.p, VF_PARAM_PLATFORM);
         cli_json_end(&j);
     } else if (st == VF_OK) {
         printf("planar platform, motor D %g rad/s, motor E %g rad/s, %s senses, phase %g rad:\n"
