@@ -444,36 +444,15 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
     return VF_OK;
 }
 
-/* the columns of a quantity: its inputs, then the extra axes, then its
- * outputs */
-static const char *const own_inputs[VF_Q_COUNT] = {
-    "index,k_n_per_m,b_n_s_per_m,omega_rad_s",
-    "index,omega_rad_s,b_n_s_per_m",
-    "index,k_n_per_m,b_n_s_per_m,force_target_n",
-    "index,object_mass_kg",
-    "index,margin,force_target_n",
-    "index,omega_rad_s",
-    "index,k_n_per_m,b_n_s_per_m,omega_rad_s",
-    "index,omega_d_rad_s,omega_e_rad_s,sense",
-};
-static const char *const outputs[VF_Q_COUNT] = {
-    "status,x1_m,x2_m,x3_m,theta1_rad,theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n,"
-    "force_min_n,force_max_n,ripple,residual_norm,iterations,cycle_shape,stability,"
-    "return_map_slope,x1_rel_error_est",
-    "status,k_c_n_per_m,beyond_k_c,x1_at_k_c_m,force_mean_at_k_c_n,cycle_shape_at_k_c",
-    "status,omega_rad_s,force_mean_n,ripple,x1_m,iterations,cycle_shape",
-    "status,omega_c_min_rad_s,omega_onset_rad_s,omega_liftoff_rad_s,"
-    "omega_c_min_backward_rad_s,omega_locomotion_rad_s,locomotion_direction,onset_method",
-    "status,k_n_per_m,b_n_s_per_m,omega_rad_s,thickness_m,length_m,width_m,force_mean_n,ripple,"
-    "x1_m,k_c_n_per_m,stress_pa,safety_factor,deflection_m,violated_constraint,evaluations,"
-    "cycle_shape",
-    "status,drift_per_cycle_m,speed_m_s,direction,cycle_shape,cycles_to_settle",
-    "status,x1_m,x2_m,x3_m,theta1_rad,theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n,"
-    "force_min_n,force_max_n,ripple,residual_norm,iterations,cycle_shape,stability,"
-    "return_map_slope,x1_rel_error_est,k_c_status,k_c_n_per_m,k_over_k_c",
-    "status,drift_x_per_cycle_m,drift_y_per_cycle_m,rotation_per_cycle_rad,speed_mm_s,"
-    "turn_rate_deg_s,period_cycles,cycles_to_settle",
-};
+/* Each quantity's columns beside its row writers (quantities[], after the
+ * writers below): its inputs, then the extra axes, then its outputs. */
+struct chain_ctx;
+typedef struct {
+    const char *inputs, *outputs; /* the column names, comma-separated */
+    void (*put_inputs)(struct chain_ctx *c, vf_text *out);
+    void (*put_outputs)(struct chain_ctx *c, vf_text *out);
+} quantity_def;
+static const quantity_def quantities[VF_Q_COUNT];
 
 /* a point column that is one of the quantity's own axes is in its input
  * columns already */
@@ -487,14 +466,14 @@ static int own_axis(const vf_study *s, int a)
 
 static size_t columns(const vf_study *s, char *buf, size_t n)
 {
-    size_t len = (size_t)snprintf(buf, n, "%s", own_inputs[s->quantity]);
+    size_t len = (size_t)snprintf(buf, n, "%s", quantities[s->quantity].inputs);
     for (int i = s->nown; i < s->naxes && len < n; ++i)
         len += (size_t)snprintf(buf + len, n - len, ",%s", vf_study_axis_column(s->order[i]));
     for (int c = 0; c < s->npcols && s->npts > 0 && len < n; ++c)
         if (!own_axis(s, s->pcol[c]))
             len += (size_t)snprintf(buf + len, n - len, ",%s", vf_study_axis_column(s->pcol[c]));
     if (len < n)
-        len += (size_t)snprintf(buf + len, n - len, ",%s", outputs[s->quantity]);
+        len += (size_t)snprintf(buf + len, n - len, ",%s", quantities[s->quantity].outputs);
     return len;
 }
 
@@ -816,219 +795,288 @@ void vf_study_free_points(vf_study *s)
     s->npts = 0;
 }
 
+/* What a chain carries from point to point, and the point being written */
+typedef struct chain_ctx {
+    const vf_study *s;
+    vf_steady_workspace *ws;
+    vf_params p;          /* the point's model */
+    double F, mg;         /* its target force and margin (omega, design) */
+    const double *value;  /* its axes' values, the quantity's own first */
+    long j;               /* its place in the chain */
+    steady_chain chain;   /* steady, uq: the continuation along k */
+    vf_kc chain_kc;       /* uq: the chain's k_c (it does not depend on k) */
+    vf_kc prev_kc;        /* kc: the last finite k_c, where the next starts */
+    int have_kc;
+    vf_omega_scan *scan;  /* omega: the chain's speed scan */
+} chain_ctx;
+
+static void in_k_b_omega(chain_ctx *c, vf_text *out)
+{
+    put_num(out, c->p.k_n_per_m, 0);
+    put_num(out, c->p.b_n_s_per_m, 0);
+    put_num(out, c->p.omega_rad_s, 0);
+}
+
+static void in_omega_b(chain_ctx *c, vf_text *out)
+{
+    put_num(out, c->p.omega_rad_s, 0);
+    put_num(out, c->p.b_n_s_per_m, 0);
+}
+
+static void in_k_b_force(chain_ctx *c, vf_text *out)
+{
+    put_num(out, c->p.k_n_per_m, 0);
+    put_num(out, c->p.b_n_s_per_m, 0);
+    put_num(out, c->F, 0);
+}
+
+static void in_object_mass(chain_ctx *c, vf_text *out)
+{
+    put_num(out, c->p.object_mass_kg, 0);
+}
+
+static void in_margin_force(chain_ctx *c, vf_text *out)
+{
+    put_num(out, c->mg, 0);
+    put_num(out, c->F, 0);
+}
+
+static void in_omega(chain_ctx *c, vf_text *out)
+{
+    put_num(out, c->p.omega_rad_s, 0);
+}
+
+static void in_planar(chain_ctx *c, vf_text *out)
+{
+    put_num(out, c->value[0], 0);
+    put_num(out, c->value[1], 0);
+    put_str(out, c->value[2] > 0.0 ? "same" : "opposite");
+}
+
+static void out_steady(chain_ctx *c, vf_text *out)
+{
+    vf_steady st;
+    steady_point(c->ws, &c->s->opts, &c->p, &c->chain, &st);
+    put_steady(out, &st);
+}
+
+static void out_uq(chain_ctx *c, vf_text *out)
+{
+    out_steady(c, out);
+    /* k_c does not depend on k: once per chain, from the nominal k_c */
+    if (c->j == 0)
+        vf_kc_compute_from(c->ws, &c->p, &c->s->opts, &c->s->nominal_kc, &c->chain_kc);
+    const vf_kc *kc = &c->chain_kc;
+    const int kok = kc->status == VF_OK;
+    put_str(out, vf_status_str(kc->status));
+    if (kok && isinf(kc->k_c_n_per_m))
+        put_str(out, "inf");
+    else
+        put_num(out, kok ? kc->k_c_n_per_m : NAN, 0);
+    put_num(out, kok ? c->p.k_n_per_m / kc->k_c_n_per_m : NAN, 0);
+}
+
+static void out_kc(chain_ctx *c, vf_text *out)
+{
+    vf_kc kc;
+    const vf_status rc =
+        vf_kc_compute_from(c->ws, &c->p, &c->s->opts, c->have_kc ? &c->prev_kc : NULL, &kc);
+    if (rc == VF_OK && isfinite(kc.k_c_n_per_m)) {
+        c->prev_kc = kc;
+        c->have_kc = 1;
+    }
+    put_str(out, vf_status_str(rc));
+    if (rc == VF_OK && isinf(kc.k_c_n_per_m))
+        put_str(out, "inf"); /* attached up to 1e9 N/m: no finite k_c */
+    else
+        put_num(out, kc.k_c_n_per_m, 0);
+    put_str(out, rc == VF_OK ? vf_status_str(kc.beyond) : "");
+    put_num(out, rc == VF_OK ? kc.at_kc.x1_m : NAN, 0);
+    put_num(out, rc == VF_OK ? kc.at_kc.force_mean_n : NAN, 0);
+    put_shape(out, &kc.at_kc, rc == VF_OK && isfinite(kc.k_c_n_per_m));
+}
+
+static void out_omega(chain_ctx *c, vf_text *out)
+{
+    vf_omega_result r;
+    const vf_status rc = c->scan->n ? vf_omega_for_force(c->ws, c->scan, &c->s->opts, c->F, &r)
+                                    : VF_ERR_NO_LOCOMOTION;
+    const int ok = rc == VF_OK;
+    put_str(out, vf_status_str(rc));
+    put_num(out, ok ? r.omega_rad_s : NAN, 0);
+    put_num(out, ok ? r.state.force_mean_n : NAN, 0);
+    put_num(out, ok ? r.state.ripple : NAN, 0);
+    put_num(out, ok ? r.state.x1_m : NAN, 0);
+    put_long(out, ok ? r.iterations : 0, 0);
+    put_shape(out, &r.state, ok);
+}
+
+static void out_design(chain_ctx *c, vf_text *out)
+{
+    vf_design_problem d = c->s->design;
+    d.params = c->p;
+    d.force_n = c->F;
+    d.margin = c->mg;
+    d.threads = 1; /* the sweep spreads the points over threads */
+    if (d.force_tol_n < 0.0)
+        d.force_tol_n = 0.01 * c->F;
+    vf_design_result r;
+    const vf_status rc = vf_design_solve(&d, &r);
+    const int have = rc == VF_OK || rc == VF_ERR_INFEASIBLE;
+    put_str(out, vf_status_str(rc));
+    const double v[] = {r.k_n_per_m, r.b_n_s_per_m, r.omega_rad_s, r.thickness_m,
+                        r.length_m, r.width_m, r.state.force_mean_n, r.state.ripple,
+                        r.state.x1_m, r.k_c_n_per_m, r.stress_pa, r.safety_factor,
+                        r.deflection_m};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
+        put_num(out, have ? v[i] : NAN, 0);
+    put_str(out, have ? r.violated : "");
+    put_long(out, r.evaluations, 0);
+    put_shape(out, &r.state, have && r.state.status == VF_OK);
+}
+
+static void out_planar(chain_ctx *c, vf_text *out)
+{
+    vf_planar q = c->s->planar;
+    q.omega_d_rad_s = c->value[0];
+    q.omega_e_rad_s = c->value[1];
+    q.sense = c->value[2] > 0.0 ? VF_SENSE_SAME : VF_SENSE_OPPOSITE;
+    vf_planar_options po;
+    vf_planar_options_default(&po);
+    po.samples_per_cycle = 0;
+    vf_planar_result R;
+    const vf_status rc = vf_planar_compute(&c->p, &q, &po, NULL, NULL, &R);
+    put_str(out, vf_status_str(rc));
+    const double v[] = {R.drift_x_per_cycle_m, R.drift_y_per_cycle_m, R.rotation_per_cycle_rad,
+                        R.speed_mm_s, R.turn_rate_deg_s};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
+        put_num(out, v[i], 0);
+    put_long(out, R.period_cycles, 0);
+    put_long(out, R.cycles_to_settle, 0);
+}
+
+static const char *direction_str(int d)
+{
+    return d > 0 ? "forward" : (d < 0 ? "backward" : "none");
+}
+
+static void out_locomotion(chain_ctx *c, vf_text *out)
+{
+    vf_locomotion l;
+    const vf_status rc = vf_locomotion_compute(&c->p, 0.0, &l);
+    const int ok = rc == VF_OK;
+    put_str(out, vf_status_str(rc));
+    put_num(out, ok ? l.drift_per_cycle_m : NAN, 0);
+    put_num(out, ok ? l.speed_m_s : NAN, 0);
+    put_str(out, ok ? direction_str(l.direction) : "");
+    put_str(out, ok ? l.cycle_shape : "");
+    put_long(out, l.cycles_to_settle, 0);
+}
+
+static void out_onset(chain_ctx *c, vf_text *out)
+{
+    vf_onset on;
+    const vf_status rc = vf_onset_compute(&c->p, c->p.object_mass_kg, &on);
+    const int ok = rc == VF_OK || rc == VF_ERR_NO_LOCOMOTION;
+    put_str(out, vf_status_str(rc));
+    put_num(out, ok ? on.omega_c_min_rad_s : NAN, 0);
+    put_num(out, ok ? on.omega_onset_rad_s : NAN, 0);
+    put_num(out, ok ? on.omega_liftoff_rad_s : NAN, 0);
+    put_num(out, ok ? on.omega_c_min_backward_rad_s : NAN, 0);
+    put_num(out, ok ? on.omega_locomotion_rad_s : NAN, 0);
+    put_str(out, ok ? direction_str(on.locomotion_direction) : "");
+    put_str(out, ok ? vf_onset_method_str(on.method) : "");
+}
+
+#define STEADY_OUTPUTS                                                                      \
+    "status,x1_m,x2_m,x3_m,theta1_rad,theta2_rad,theta3_rad,force_mean_n,force_mean_eq30_n," \
+    "force_min_n,force_max_n,ripple,residual_norm,iterations,cycle_shape,stability,"         \
+    "return_map_slope,x1_rel_error_est"
+
+static const quantity_def quantities[VF_Q_COUNT] = {
+    [VF_Q_STEADY] = {"index,k_n_per_m,b_n_s_per_m,omega_rad_s", STEADY_OUTPUTS, in_k_b_omega,
+                     out_steady},
+    [VF_Q_KC] = {"index,omega_rad_s,b_n_s_per_m",
+                 "status,k_c_n_per_m,beyond_k_c,x1_at_k_c_m,force_mean_at_k_c_n,"
+                 "cycle_shape_at_k_c",
+                 in_omega_b, out_kc},
+    [VF_Q_OMEGA] = {"index,k_n_per_m,b_n_s_per_m,force_target_n",
+                    "status,omega_rad_s,force_mean_n,ripple,x1_m,iterations,cycle_shape",
+                    in_k_b_force, out_omega},
+    [VF_Q_ONSET] = {"index,object_mass_kg",
+                    "status,omega_c_min_rad_s,omega_onset_rad_s,omega_liftoff_rad_s,"
+                    "omega_c_min_backward_rad_s,omega_locomotion_rad_s,locomotion_direction,"
+                    "onset_method",
+                    in_object_mass, out_onset},
+    [VF_Q_DESIGN] = {"index,margin,force_target_n",
+                     "status,k_n_per_m,b_n_s_per_m,omega_rad_s,thickness_m,length_m,width_m,"
+                     "force_mean_n,ripple,x1_m,k_c_n_per_m,stress_pa,safety_factor,"
+                     "deflection_m,violated_constraint,evaluations,cycle_shape",
+                     in_margin_force, out_design},
+    [VF_Q_LOCOMOTION] = {"index,omega_rad_s",
+                         "status,drift_per_cycle_m,speed_m_s,direction,cycle_shape,"
+                         "cycles_to_settle",
+                         in_omega, out_locomotion},
+    [VF_Q_UQ] = {"index,k_n_per_m,b_n_s_per_m,omega_rad_s",
+                 STEADY_OUTPUTS ",k_c_status,k_c_n_per_m,k_over_k_c", in_k_b_omega, out_uq},
+    [VF_Q_PLANAR] = {"index,omega_d_rad_s,omega_e_rad_s,sense",
+                     "status,drift_x_per_cycle_m,drift_y_per_cycle_m,rotation_per_cycle_rad,"
+                     "speed_mm_s,turn_rate_deg_s,period_cycles,cycles_to_settle",
+                     in_planar, out_planar},
+};
+
 vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws, vf_text *out)
 {
-    vf_kc chain_kc;
+    const quantity_def *q = &quantities[s->quantity];
     const long first = c * s->chain_length;
-    vf_kc prev_kc;
-    int have_kc = 0;
-    steady_chain chain;
-    memset(&chain, 0, sizeof chain);
-    chain.k_prev = chain.k_detach = NAN;
+    double value[2 * VF_AX_COUNT];
+    chain_ctx cx;
+    memset(&cx, 0, sizeof cx);
+    cx.s = s;
+    cx.ws = ws;
+    cx.value = value;
+    cx.chain.k_prev = cx.chain.k_detach = NAN;
     /* an uncertainty study's samples start from the nominal point */
     if (s->quantity == VF_Q_UQ && s->nominal_steady.status == VF_OK) {
-        chain.prev = s->nominal_steady;
-        chain.have = 1;
+        cx.chain.prev = s->nominal_steady;
+        cx.chain.have = 1;
     }
-    vf_omega_scan *scan = NULL;
-    double value[2 * VF_AX_COUNT];
     if (s->quantity == VF_Q_OMEGA) {
-        scan = malloc(sizeof *scan);
-        if (!scan)
+        cx.scan = malloc(sizeof *cx.scan);
+        if (!cx.scan)
             return VF_ERR_NO_MEMORY;
-        vf_params p;
-        double F, mg;
-        point_params(s, first, &p, &F, &mg, value);
-        if (vf_omega_scan_compute(ws, &p, &s->opts, scan) != VF_OK)
-            scan->n = 0;
+        point_params(s, first, &cx.p, &cx.F, &cx.mg, value);
+        if (vf_omega_scan_compute(ws, &cx.p, &s->opts, cx.scan) != VF_OK)
+            cx.scan->n = 0;
     }
     for (long j = 0; j < s->chain_length; ++j) {
         const long index = first + j;
-        vf_params p;
-        double F, mg;
-        point_params(s, index, &p, &F, &mg, value);
+        cx.j = j;
+        point_params(s, index, &cx.p, &cx.F, &cx.mg, value);
         if (reserve(out, ROW_MAX) != 0) {
-            free(scan);
+            free(cx.scan);
             return VF_ERR_NO_MEMORY;
         }
         put_long(out, index, 1);
         /* the quantity's inputs, then the extra axes */
-        switch (s->quantity) {
-        case VF_Q_STEADY:
-        case VF_Q_UQ:
-            put_num(out, p.k_n_per_m, 0);
-            put_num(out, p.b_n_s_per_m, 0);
-            put_num(out, p.omega_rad_s, 0);
-            break;
-        case VF_Q_KC:
-            put_num(out, p.omega_rad_s, 0);
-            put_num(out, p.b_n_s_per_m, 0);
-            break;
-        case VF_Q_OMEGA:
-            put_num(out, p.k_n_per_m, 0);
-            put_num(out, p.b_n_s_per_m, 0);
-            put_num(out, F, 0);
-            break;
-        case VF_Q_DESIGN:
-            put_num(out, mg, 0);
-            put_num(out, F, 0);
-            break;
-        case VF_Q_LOCOMOTION:
-            put_num(out, p.omega_rad_s, 0);
-            break;
-        case VF_Q_PLANAR:
-            put_num(out, value[0], 0);
-            put_num(out, value[1], 0);
-            put_str(out, value[2] > 0.0 ? "same" : "opposite");
-            break;
-        default:
-            put_num(out, p.object_mass_kg, 0);
-            break;
-        }
+        q->put_inputs(&cx, out);
         for (int i = s->nown; i < s->naxes; ++i)
             put_num(out, value[i], 0);
-        for (int c = 0; c < s->npcols && s->npts > 0; ++c)
-            if (!own_axis(s, s->pcol[c]))
-                put_num(out, value[s->naxes + c], 0);
+        for (int k = 0; k < s->npcols && s->npts > 0; ++k)
+            if (!own_axis(s, s->pcol[k]))
+                put_num(out, value[s->naxes + k], 0);
         /* a point of a list outside the model's domain: its status and
          * nothing else (a grid's points were all checked before) */
-        if (s->npts > 0 && vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA),
+        if (s->npts > 0 && vf_params_validate(&cx.p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA),
                                               NULL, NULL, 0) != VF_OK) {
             put_str(out, vf_status_str(VF_ERR_INVALID_INPUT));
-            for (int c = 1; c < count_fields(outputs[s->quantity]); ++c)
+            for (int k = 1; k < count_fields(q->outputs); ++k)
                 put_str(out, "");
-            end_row(out);
-            continue;
-        }
-        switch (s->quantity) {
-        case VF_Q_UQ: {
-            vf_steady st;
-            steady_point(ws, &s->opts, &p, &chain, &st);
-            put_steady(out, &st);
-            /* k_c does not depend on k: once per chain */
-            if (j == 0)
-                vf_kc_compute_from(ws, &p, &s->opts, &s->nominal_kc, &chain_kc);
-            const int kok = chain_kc.status == VF_OK;
-            put_str(out, vf_status_str(chain_kc.status));
-            if (kok && isinf(chain_kc.k_c_n_per_m))
-                put_str(out, "inf");
-            else
-                put_num(out, kok ? chain_kc.k_c_n_per_m : NAN, 0);
-            put_num(out, kok ? p.k_n_per_m / chain_kc.k_c_n_per_m : NAN, 0);
-            break;
-        }
-        case VF_Q_STEADY: {
-            vf_steady st;
-            steady_point(ws, &s->opts, &p, &chain, &st);
-            put_steady(out, &st);
-            break;
-        }
-        case VF_Q_KC: {
-            vf_kc kc;
-            const vf_status rc = vf_kc_compute_from(ws, &p, &s->opts, have_kc ? &prev_kc : NULL, &kc);
-            if (rc == VF_OK && isfinite(kc.k_c_n_per_m)) {
-                prev_kc = kc;
-                have_kc = 1;
-            }
-            put_str(out, vf_status_str(rc));
-            if (rc == VF_OK && isinf(kc.k_c_n_per_m))
-                put_str(out, "inf"); /* attached up to 1e9 N/m: no finite k_c */
-            else
-                put_num(out, kc.k_c_n_per_m, 0);
-            put_str(out, rc == VF_OK ? vf_status_str(kc.beyond) : "");
-            put_num(out, rc == VF_OK ? kc.at_kc.x1_m : NAN, 0);
-            put_num(out, rc == VF_OK ? kc.at_kc.force_mean_n : NAN, 0);
-            put_shape(out, &kc.at_kc, rc == VF_OK && isfinite(kc.k_c_n_per_m));
-            break;
-        }
-        case VF_Q_OMEGA: {
-            vf_omega_result r;
-            const vf_status rc = scan->n ? vf_omega_for_force(ws, scan, &s->opts, F, &r)
-                                         : VF_ERR_NO_LOCOMOTION;
-            const int ok = rc == VF_OK;
-            put_str(out, vf_status_str(rc));
-            put_num(out, ok ? r.omega_rad_s : NAN, 0);
-            put_num(out, ok ? r.state.force_mean_n : NAN, 0);
-            put_num(out, ok ? r.state.ripple : NAN, 0);
-            put_num(out, ok ? r.state.x1_m : NAN, 0);
-            put_long(out, ok ? r.iterations : 0, 0);
-            put_shape(out, &r.state, ok);
-            break;
-        }
-        case VF_Q_DESIGN: {
-            vf_design_problem d = s->design;
-            d.params = p;
-            d.force_n = F;
-            d.margin = mg;
-            d.threads = 1; /* the sweep spreads the points over threads */
-            if (d.force_tol_n < 0.0)
-                d.force_tol_n = 0.01 * F;
-            vf_design_result r;
-            const vf_status rc = vf_design_solve(&d, &r);
-            const int have = rc == VF_OK || rc == VF_ERR_INFEASIBLE;
-            put_str(out, vf_status_str(rc));
-            const double v[] = {r.k_n_per_m, r.b_n_s_per_m, r.omega_rad_s, r.thickness_m,
-                                r.length_m, r.width_m, r.state.force_mean_n, r.state.ripple,
-                                r.state.x1_m, r.k_c_n_per_m, r.stress_pa, r.safety_factor,
-                                r.deflection_m};
-            for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
-                put_num(out, have ? v[i] : NAN, 0);
-            put_str(out, have ? r.violated : "");
-            put_long(out, r.evaluations, 0);
-            put_shape(out, &r.state, have && r.state.status == VF_OK);
-            break;
-        }
-        case VF_Q_PLANAR: {
-            vf_planar q = s->planar;
-            q.omega_d_rad_s = value[0];
-            q.omega_e_rad_s = value[1];
-            q.sense = value[2] > 0.0 ? VF_SENSE_SAME : VF_SENSE_OPPOSITE;
-            vf_planar_options po;
-            vf_planar_options_default(&po);
-            po.samples_per_cycle = 0;
-            vf_planar_result R;
-            const vf_status rc = vf_planar_compute(&p, &q, &po, NULL, NULL, &R);
-            put_str(out, vf_status_str(rc));
-            const double v[] = {R.drift_x_per_cycle_m, R.drift_y_per_cycle_m,
-                                R.rotation_per_cycle_rad, R.speed_mm_s, R.turn_rate_deg_s};
-            for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
-                put_num(out, v[i], 0);
-            put_long(out, R.period_cycles, 0);
-            put_long(out, R.cycles_to_settle, 0);
-            break;
-        }
-        case VF_Q_LOCOMOTION: {
-            vf_locomotion l;
-            const vf_status rc = vf_locomotion_compute(&p, 0.0, &l);
-            const int ok = rc == VF_OK;
-            put_str(out, vf_status_str(rc));
-            put_num(out, ok ? l.drift_per_cycle_m : NAN, 0);
-            put_num(out, ok ? l.speed_m_s : NAN, 0);
-            put_str(out, !ok ? "" : l.direction > 0 ? "forward" : l.direction < 0 ? "backward"
-                                                                                  : "none");
-            put_str(out, ok ? l.cycle_shape : "");
-            put_long(out, l.cycles_to_settle, 0);
-            break;
-        }
-        default: {
-            vf_onset on;
-            const vf_status rc = vf_onset_compute(&p, p.object_mass_kg, &on);
-            const int ok = rc == VF_OK || rc == VF_ERR_NO_LOCOMOTION;
-            put_str(out, vf_status_str(rc));
-            put_num(out, ok ? on.omega_c_min_rad_s : NAN, 0);
-            put_num(out, ok ? on.omega_onset_rad_s : NAN, 0);
-            put_num(out, ok ? on.omega_liftoff_rad_s : NAN, 0);
-            put_num(out, ok ? on.omega_c_min_backward_rad_s : NAN, 0);
-            put_num(out, ok ? on.omega_locomotion_rad_s : NAN, 0);
-            put_str(out, !ok ? "" : on.locomotion_direction > 0   ? "forward"
-                                  : on.locomotion_direction < 0 ? "backward"
-                                                                : "none");
-            put_str(out, ok ? vf_onset_method_str(on.method) : "");
-            break;
-        }
+        } else {
+            q->put_outputs(&cx, out);
         }
         end_row(out);
     }
-    free(scan);
+    free(cx.scan);
     return VF_OK;
 }
