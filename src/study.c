@@ -156,27 +156,29 @@ static int axis_of_field(const int *axes, int n, int f)
     return best;
 }
 
-vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
-{
-    *bad = -1;
+/* ---- vf_study_check, in steps; each names the bad axis in *bad ---------- */
+
+/* the quantity's own axes and the model fields it uses */
+typedef struct {
+    int own[3], nown, is_own[VF_AX_COUNT], in_points[VF_AX_COUNT];
     unsigned usable;
-    int own[3];
-    const int nown = quantity_axes(s->quantity, own, &usable);
-    int is_own[VF_AX_COUNT] = {0};
-    for (int i = 0; i < nown; ++i)
-        is_own[own[i]] = 1;
-    /* every axis given must be one the quantity uses */
+} check_ctx;
+
+/* every axis given is one the quantity uses */
+static vf_status check_axes_used(const vf_study *s, const check_ctx *k, int *bad, char *err,
+                                 size_t n)
+{
     for (int a = 0; a < VF_AX_COUNT; ++a) {
-        if (!s->axis_set[a] || is_own[a])
+        if (!s->axis_set[a] || k->is_own[a])
             continue;
         int lv;
         const unsigned fields = axis_fields(a, &lv);
-        if (!(fields & usable)) {
+        if (!(fields & k->usable)) {
             *bad = a;
             char names[300] = "";
-            for (int i = 0; i < nown; ++i)
+            for (int i = 0; i < k->nown; ++i)
                 snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
-                         i ? ", " : "", vf_study_axis_name(own[i]));
+                         i ? ", " : "", vf_study_axis_name(k->own[i]));
             vf_msg(err, n,
                    "is not an axis of quantity '%s' (its axes: %s, and the model parameters "
                    "it uses)",
@@ -184,9 +186,14 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
-    /* points: their columns are axes the quantity uses, the grid's axes
-     * single values, a column at most once */
-    int in_points[VF_AX_COUNT] = {0};
+    return VF_OK;
+}
+
+/* points: their columns are axes the quantity uses, the grid's axes
+ * single values, a column at most once */
+static vf_status check_points(const vf_study *s, check_ctx *k, int *bad, char *err,
+                              size_t n)
+{
     if (s->npts > 0) {
         if (!s->pts || s->npcols < 1 || s->npcols > VF_AX_COUNT) {
             vf_msg(err, n, "a list of points without columns");
@@ -195,16 +202,17 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
         for (int c = 0; c < s->npcols; ++c) {
             const int a = s->pcol[c];
             int lv;
-            if (a < 0 || a >= VF_AX_FORCE || !(axis_fields(a, &lv) & usable) || in_points[a]) {
+            if (a < 0 || a >= VF_AX_FORCE || !(axis_fields(a, &lv) & k->usable) ||
+                k->in_points[a]) {
                 *bad = a >= 0 && a < VF_AX_COUNT ? a : -1;
                 vf_msg(err, n, "%s is %s", a >= 0 && a < VF_AX_COUNT ? vf_study_axis_name(a) : "?",
-                       a >= 0 && a < VF_AX_COUNT && in_points[a]
+                       a >= 0 && a < VF_AX_COUNT && k->in_points[a]
                            ? "a column of the points twice"
                            : "not a model parameter this quantity uses, so it cannot be a column "
                              "of the points");
                 return VF_ERR_INVALID_INPUT;
             }
-            in_points[a] = 1;
+            k->in_points[a] = 1;
         }
         for (int a = 0; a < VF_AX_COUNT; ++a) {
             int la, lb;
@@ -226,17 +234,23 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
                 return VF_ERR_INVALID_INPUT;
             }
     }
-    /* two axes of the same specificity naming one field (point columns
-     * included) */
+    return VF_OK;
+}
+
+/* two axes of the same specificity naming one field (point columns
+ * included) */
+static vf_status check_same_field(const vf_study *s, const check_ctx *k, int *bad, char *err,
+                                  size_t n)
+{
     for (int a = 0; a < VF_AX_COUNT; ++a) {
         int la;
         const unsigned fa = axis_fields(a, &la);
-        if (!(s->axis_set[a] || in_points[a]) || !fa)
+        if (!(s->axis_set[a] || k->in_points[a]) || !fa)
             continue;
         for (int b = a + 1; b < VF_AX_COUNT; ++b) {
             int lb;
             const unsigned fb = axis_fields(b, &lb);
-            if (!(s->axis_set[b] || in_points[b]) || lb != la || !(fa & fb))
+            if (!(s->axis_set[b] || k->in_points[b]) || lb != la || !(fa & fb))
                 continue;
             int f = 0;
             while (!((fa & fb) & VF_PARAM_BIT(f)))
@@ -250,6 +264,12 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
+    return VF_OK;
+}
+
+/* the axes a quantity needs, and the defaults of those it can do without */
+static vf_status check_required(vf_study *s, int *bad, char *err, size_t n)
+{
     if ((s->quantity == VF_Q_OMEGA || s->quantity == VF_Q_DESIGN) && !s->axis_set[VF_AX_FORCE]) {
         *bad = VF_AX_FORCE;
         vf_msg(err, n, "is required for quantity '%s' (the target mean forces, N)",
@@ -269,41 +289,52 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
         if (!s->axis_set[VF_AX_SENSE])
             vf_axis_single(&s->axis[VF_AX_SENSE], -1.0);
     }
-    /* the quantity's own axes; the others in the order of their ids, those
-     * with a single value folded into the model (least specific first) */
+    return VF_OK;
+}
+
+/* the quantity's own axes first, then the others in the order of their
+ * ids; those with a single value folded into the model; the point count */
+static vf_status fold_axes(vf_study *s, const check_ctx *k, double *total, char *err, size_t n)
+{
     s->naxes = 0;
-    for (int i = 0; i < nown; ++i) {
-        const int a = own[i];
+    for (int i = 0; i < k->nown; ++i) {
+        const int a = k->own[i];
         /* a model field the study does not give: the model's value (force is
          * required; the margin came from [design] above) */
         if (!s->axis_set[a] && a < VF_PARAM_COUNT)
             vf_axis_single(&s->axis[a], vf_param_get(&s->params, (vf_param_field)a));
         s->order[s->naxes++] = a;
     }
-    s->nown = nown;
+    s->nown = k->nown;
     for (int level = 0; level <= 2; ++level)
         for (int a = 0; a < VF_AX_FORCE; ++a) {
             int lv;
-            if (!s->axis_set[a] || is_own[a] || s->axis[a].n != 1 || !axis_fields(a, &lv) ||
+            if (!s->axis_set[a] || k->is_own[a] || s->axis[a].n != 1 || !axis_fields(a, &lv) ||
                 lv != level)
                 continue;
             const double v = vf_axis_value(&s->axis[a], 0);
             apply_axes(&s->params, &a, &v, 1);
         }
     for (int a = 0; a < VF_AX_FORCE; ++a)
-        if (s->axis_set[a] && !is_own[a] && s->axis[a].n > 1)
+        if (s->axis_set[a] && !k->is_own[a] && s->axis[a].n > 1)
             s->order[s->naxes++] = a;
-    double total = 1.0;
+    *total = 1.0;
     for (int i = 0; i < s->naxes; ++i)
-        total *= (double)s->axis[s->order[i]].n;
+        *total *= (double)s->axis[s->order[i]].n;
     if (s->npts > 0)
-        total = (double)s->npts;
-    if (total > (double)VF_GRID_MAX_POINTS) {
-        vf_msg(err, n, "the grid has %.0f points, more than the limit of %ld", total,
+        *total = (double)s->npts;
+    if (*total > (double)VF_GRID_MAX_POINTS) {
+        vf_msg(err, n, "the grid has %.0f points, more than the limit of %ld", *total,
                VF_GRID_MAX_POINTS);
         return VF_ERR_INVALID_INPUT;
     }
-    /* force and margin */
+    return VF_OK;
+}
+
+/* the values of the axes that are not model fields: forces, margins,
+ * the planar speeds and senses */
+static vf_status check_axis_values(const vf_study *s, int *bad, char *err, size_t n)
+{
     for (int i = 0; i < s->naxes; ++i) {
         const int a = s->order[i];
         double lo, hi;
@@ -333,15 +364,21 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
                 }
             }
     }
-    /* every model value in its domain at every corner of the grid: the
-     * constraints (bounds, kinetic <= static) are linear in each value, so
-     * the corners are the worst cases. Lift-off is not checked here: a
-     * point at or above it gets a row with status liftoff. */
+    return VF_OK;
+}
+
+/* every model value in its domain at every corner of the grid: the
+ * constraints (bounds, kinetic <= static) are linear in each value, so
+ * the corners are the worst cases. Lift-off is not checked here: a
+ * point at or above it gets a row with status liftoff. */
+static vf_status check_corners(const vf_study *s, const check_ctx *k, int *bad, char *err,
+                               size_t n)
+{
     int maxes[VF_AX_COUNT], nm = 0;
     for (int i = 0; i < s->naxes; ++i)
         if (s->order[i] < VF_AX_FORCE)
             maxes[nm++] = s->order[i];
-    unsigned mask = (usable | VF_PARAM_PLATFORM | VF_PARAM_OBJECT_FRICTION) &
+    unsigned mask = (k->usable | VF_PARAM_PLATFORM | VF_PARAM_OBJECT_FRICTION) &
                     ~VF_PARAM_BIT(VF_PARAM_OMEGA);
     if (s->quantity == VF_Q_ONSET)
         mask &= ~(VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b));
@@ -366,7 +403,7 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
         vf_param_field f;
         char m2[400];
         vf_status rc = vf_params_validate(&q, mask, &f, m2, sizeof m2);
-        if (rc == VF_OK && (usable & VF_PARAM_BIT(VF_PARAM_OMEGA)) &&
+        if (rc == VF_OK && (k->usable & VF_PARAM_BIT(VF_PARAM_OMEGA)) &&
             !(q.omega_rad_s > 0.0 && isfinite(q.omega_rad_s))) {
             rc = VF_ERR_INVALID_INPUT;
             f = VF_PARAM_OMEGA;
@@ -387,6 +424,13 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
+    return VF_OK;
+}
+
+/* what a quantity checks of its own settings: the planar geometry, the
+ * design problem */
+static vf_status check_quantity(const vf_study *s, char *err, size_t n)
+{
     if (s->quantity == VF_Q_PLANAR) {
         /* the geometry, phase and platform at the grid's first point;
          * lift-off is a row's status, not an error */
@@ -419,26 +463,57 @@ vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
             return VF_ERR_INVALID_INPUT;
         }
     }
-    s->chain_length = (s->npts == 0 && (s->quantity == VF_Q_STEADY || s->quantity == VF_Q_UQ ||
-                                         s->quantity == VF_Q_OMEGA || s->quantity == VF_Q_KC))
-                          ? s->axis[s->order[0]].n
-                          : 1;
+    return VF_OK;
+}
+
+/* quantity uq: the nominal point's k_c and steady state, where every
+ * sample's start */
+static vf_status uq_nominal(vf_study *s)
+{
     memset(&s->nominal_kc, 0, sizeof s->nominal_kc);
     s->nominal_kc.status = VF_ERR_NOT_CONVERGED;
     memset(&s->nominal_steady, 0, sizeof s->nominal_steady);
     s->nominal_steady.status = VF_ERR_NOT_CONVERGED;
-    if (s->quantity == VF_Q_UQ) {
-        vf_steady_workspace *ws = vf_steady_workspace_new();
-        if (!ws)
-            return VF_ERR_NO_MEMORY;
-        vf_params q = s->params;
-        q.k_n_per_m = vf_axis_value(&s->axis[VF_AX_K], 0);
-        q.omega_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA], 0);
-        q.b_n_s_per_m = vf_axis_value(&s->axis[VF_AX_B], 0);
-        vf_kc_compute(ws, &q, &s->opts, &s->nominal_kc);
-        vf_steady_solve(ws, &q, &s->opts, &s->nominal_steady);
-        vf_steady_workspace_free(ws);
-    }
+    if (s->quantity != VF_Q_UQ)
+        return VF_OK;
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    if (!ws)
+        return VF_ERR_NO_MEMORY;
+    vf_params q = s->params;
+    q.k_n_per_m = vf_axis_value(&s->axis[VF_AX_K], 0);
+    q.omega_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA], 0);
+    q.b_n_s_per_m = vf_axis_value(&s->axis[VF_AX_B], 0);
+    vf_kc_compute(ws, &q, &s->opts, &s->nominal_kc);
+    vf_steady_solve(ws, &q, &s->opts, &s->nominal_steady);
+    vf_steady_workspace_free(ws);
+    return VF_OK;
+}
+
+vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
+{
+    *bad = -1;
+    check_ctx k;
+    memset(&k, 0, sizeof k);
+    k.nown = quantity_axes(s->quantity, k.own, &k.usable);
+    for (int i = 0; i < k.nown; ++i)
+        k.is_own[k.own[i]] = 1;
+    double total;
+    vf_status rc;
+    if ((rc = check_axes_used(s, &k, bad, err, n)) != VF_OK ||
+        (rc = check_points(s, &k, bad, err, n)) != VF_OK ||
+        (rc = check_same_field(s, &k, bad, err, n)) != VF_OK ||
+        (rc = check_required(s, bad, err, n)) != VF_OK ||
+        (rc = fold_axes(s, &k, &total, err, n)) != VF_OK ||
+        (rc = check_axis_values(s, bad, err, n)) != VF_OK ||
+        (rc = check_corners(s, &k, bad, err, n)) != VF_OK ||
+        (rc = check_quantity(s, err, n)) != VF_OK)
+        return rc;
+    s->chain_length = (s->npts == 0 && (s->quantity == VF_Q_STEADY || s->quantity == VF_Q_UQ ||
+                                         s->quantity == VF_Q_OMEGA || s->quantity == VF_Q_KC))
+                          ? s->axis[s->order[0]].n
+                          : 1;
+    if ((rc = uq_nominal(s)) != VF_OK)
+        return rc;
     s->points = (long)total;
     s->chains = s->points / s->chain_length;
     return VF_OK;

@@ -64,7 +64,9 @@ check 'cmp -s "$T/int.csv" "$T/int_full.csv"' "SIGINT + --resume differs from an
 interrupt TERM 10 term
 check '[ $got = 143 ] && [ -f "$T/term.csv.partial" ]' "SIGTERM: exit 143 and a partial file (got $got)"
 "$V" sweep "${grid[@]}" --threads 2 --out "$T/term.csv" --resume
-check 'cmp -s "$T/term.csv" "$T/int_full.csv"' "SIGTERM + --resume differs from an uninterrupted run"
+# its own grid's uninterrupted run (the grid grows until the signal lands)
+"$V" sweep "${grid[@]}" --threads 2 --out "$T/term_full.csv"
+check 'cmp -s "$T/term.csv" "$T/term_full.csv"' "SIGTERM + --resume differs from an uninterrupted run"
 interrupt KILL 10 kill
 check '[ -f "$T/kill.csv.partial" ]' "SIGKILL leaves the partial file"
 "$V" sweep "${grid[@]}" --threads 2 --out "$T/kill.csv" --resume
