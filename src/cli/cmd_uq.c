@@ -532,6 +532,292 @@ static void print_counts(const char *title, char names[][32], const long *count,
     printf("%s\n", n ? "" : "none");
 }
 
+/* ---- the reports ---------------------------------------------------------- */
+
+/* what the reports need of the run */
+typedef struct {
+    const uq_inputs *u;
+    const vf_study *s;
+    rows_t *R; /* read only: non-const for the name tables' array type */
+    int json, want_kc, d, ok_id;
+    long samples, per, npts, nboot, nok;
+    unsigned long long seed;
+    vf_sampling how;
+    const char *desc, *shown; /* the uncertain inputs, for files and for people */
+} uq_run;
+
+static const char *sampling_kind(vf_sampling how)
+{
+    return how == VF_SAMPLING_SOBOL ? "scrambled Sobol'" : "Monte Carlo";
+}
+
+/* the distribution of the push: p_attached, quantiles, statuses */
+static int report_uq(const uq_run *r)
+{
+    rows_t *Rp = r->R;
+    const uq_inputs *u = r->u;
+    const vf_params *p = &r->s->params;
+    const unsigned long long seed = r->seed;
+    const vf_sampling how = r->how;
+    const int ok_id = r->ok_id;
+    const int json = r->json, want_kc = r->want_kc;
+    const long nok = r->nok;
+    const char *desc = r->desc, *shown = r->shown, *kind = sampling_kind(how);
+    double plo, phi;
+    vf_wilson_interval(nok, Rp->rows, 1.959963984540054, &plo, &phi);
+    const double pa = Rp->rows ? (double)nok / (double)Rp->rows : NAN;
+    const double *series[4] = {Rp->fmean, Rp->ripple, Rp->fmin, Rp->kover};
+    static const char *const names[4] = {"force_mean_n", "ripple", "force_min_n", "k_over_k_c"};
+    static const char *const labels[4] = {"F_mean (N)", "ripple", "F_min (N)", "k / k_c"};
+    double q[4][5];
+    long used[4];
+    for (int k = 0; k < 4; ++k)
+        used[k] = quantiles(Rp, series[k], ok_id, q[k]);
+    if (json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", "ok");
+        cli_json_int(&j, "samples", Rp->rows);
+        cli_json_str(&j, "sampling", how == VF_SAMPLING_SOBOL ? "sobol" : "mc");
+        cli_json_int(&j, "seed", (long)seed);
+        cli_json_str(&j, "uncertain", desc);
+        cli_json_num(&j, "p_attached", pa);
+        cli_json_key(&j, "p_attached_ci");
+        printf("[%.17g, %.17g]", plo, phi);
+        cli_json_str(&j, "p_attached_ci_method", "wilson_95");
+        cli_json_key(&j, "quantiles");
+        cli_json qo;
+        cli_json_begin(&qo, stdout);
+        for (int k = 0; k < 4; ++k) {
+            if (k == 3 && !want_kc)
+                continue;
+            cli_json_key(&qo, names[k]);
+            cli_json o;
+            cli_json_begin(&o, stdout);
+            for (int l = 0; l < 5; ++l)
+                cli_json_num(&o, level_keys[l], q[k][l]);
+            cli_json_int(&o, "n", used[k]);
+            fputc('}', stdout);
+        }
+        fputc('}', stdout);
+        json_counts(&j, "status_counts", Rp->status_name, Rp->status_count, Rp->nstatus, 1);
+        if (want_kc)
+            json_counts(&j, "k_c_status_counts", Rp->kc_name, Rp->kc_count, Rp->nkc, 0);
+        cli_json_model(&j, p);
+        cli_json_end(&j);
+    } else {
+        /* the nominal k, b, omega, or "uncertain" where they are */
+        char kbw[3][40];
+        const vf_param_field kf[3] = {VF_PARAM_k, VF_PARAM_b, VF_PARAM_OMEGA};
+        const double kv[3] = {p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s};
+        const unsigned unc = uq_inputs_fields(u);
+        for (int i = 0; i < 3; ++i) {
+            if (unc & VF_PARAM_BIT(kf[i]))
+                snprintf(kbw[i], sizeof kbw[i], "uncertain");
+            else
+                snprintf(kbw[i], sizeof kbw[i], "%.9g %s", kv[i],
+                         i == 0 ? "N/m" : (i == 1 ? "N s/m" : "rad/s"));
+        }
+        printf("uq at k = %s, b = %s, omega = %s: %ld samples (%s, seed %llu)\n", kbw[0],
+               kbw[1], kbw[2], Rp->rows, kind, seed);
+        printf("  uncertain       %s\n", shown);
+        printf("  p_attached      %.6g, 95 %% Wilson interval [%.6g, %.6g]: certified and "
+               "attached in %ld of %ld\n",
+               pa, plo, phi, nok, Rp->rows);
+        printf("  quantiles       %-14s%-14s%-14s%-14s%-14s(of the certified samples)\n",
+               "1 %", "5 %", "50 %", "95 %", "99 %");
+        for (int k = 0; k < 4; ++k) {
+            if (k == 3 && !want_kc)
+                continue;
+            printf("  %-15s", labels[k]);
+            for (int l = 0; l < 5; ++l)
+                printf(" %-13.6g", q[k][l]);
+            printf("\n");
+        }
+        print_counts("status", Rp->status_name, Rp->status_count, Rp->nstatus);
+        if (want_kc)
+            print_counts("k_c status", Rp->kc_name, Rp->kc_count, Rp->nkc);
+    }
+    return 0;
+}
+
+/* Sobol' indices of F_mean and ripple with bootstrap intervals */
+static int report_sobol(const uq_run *r)
+{
+    rows_t *Rp = r->R;
+    const uq_inputs *u = r->u;
+    const vf_params *p = &r->s->params;
+    const unsigned long long seed = r->seed;
+    const vf_sampling how = r->how;
+    const int ok_id = r->ok_id;
+    const int json = r->json, d = r->d;
+    const long samples = r->samples, per = r->per, nboot = r->nboot;
+    const char *desc = r->desc, *shown = r->shown, *kind = sampling_kind(how);
+    int rc = 0;
+    const long N = samples;
+    double *fA = malloc((size_t)N * sizeof *fA), *fB = malloc((size_t)N * sizeof *fB),
+           *fAB = malloc((size_t)N * (size_t)d * sizeof *fAB);
+    vf_sobol_result res[2];
+    const double *src[2] = {Rp->fmean, Rp->ripple};
+    static const char *const names[2] = {"force_mean_n", "ripple"};
+    vf_status st[2] = {VF_ERR_NO_MEMORY, VF_ERR_NO_MEMORY};
+    for (int o = 0; o < 2 && fA && fB && fAB; ++o) {
+        for (long j = 0; j < N; ++j) {
+            /* a sample that is not certified drops its row */
+            const long b = j * per;
+            fA[j] = (long)Rp->status[b] == ok_id ? src[o][b] : NAN;
+            fB[j] = (long)Rp->status[b + 1] == ok_id ? src[o][b + 1] : NAN;
+            for (int i = 0; i < d; ++i)
+                fAB[(long)i * N + j] = (long)Rp->status[b + 2 + i] == ok_id ? src[o][b + 2 + i] : NAN;
+        }
+        st[o] = vf_sobol_indices(d, N, fA, fB, fAB, (int)nboot, seed, 0.95, &res[o]);
+    }
+    free(fA);
+    free(fB);
+    free(fAB);
+    if (st[0] == VF_ERR_NO_MEMORY || st[1] == VF_ERR_NO_MEMORY) {
+        cli_error_io("uq --sobol: out of memory");
+        return EXIT_RUNTIME;
+    }
+    if (json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", st[0] == VF_OK ? "ok" : "invalid_input");
+        cli_json_int(&j, "samples", N);
+        cli_json_int(&j, "evaluations", Rp->rows);
+        cli_json_str(&j, "sampling", how == VF_SAMPLING_SOBOL ? "sobol" : "mc");
+        cli_json_int(&j, "seed", (long)seed);
+        cli_json_str(&j, "uncertain", desc);
+        cli_json_str(&j, "estimators", "saltelli2010_first_jansen_total");
+        cli_json_int(&j, "bootstrap", nboot);
+        cli_json_key(&j, "sobol");
+        cli_json so;
+        cli_json_begin(&so, stdout);
+        for (int o = 0; o < 2; ++o) {
+            cli_json_key(&so, names[o]);
+            cli_json oo;
+            cli_json_begin(&oo, stdout);
+            cli_json_int(&oo, "rows_used", res[o].rows_used);
+            cli_json_num(&oo, "mean", res[o].mean);
+            cli_json_num(&oo, "variance", res[o].variance);
+            for (int i = 0; i < d; ++i) {
+                const vf_sobol_index *x = &res[o].index[i];
+                cli_json_key(&oo, vf_study_axis_name(u->set.id[i]));
+                cli_json e;
+                cli_json_begin(&e, stdout);
+                cli_json_num(&e, "first", x->first);
+                cli_json_key(&e, "first_ci");
+                printf("[%.17g, %.17g]", x->first_lo, x->first_hi);
+                cli_json_num(&e, "total", x->total);
+                cli_json_key(&e, "total_ci");
+                printf("[%.17g, %.17g]", x->total_lo, x->total_hi);
+                fputc('}', stdout);
+            }
+            fputc('}', stdout);
+        }
+        fputc('}', stdout);
+        json_counts(&j, "status_counts", Rp->status_name, Rp->status_count, Rp->nstatus, 1);
+        cli_json_model(&j, p);
+        cli_json_end(&j);
+    } else {
+        printf("Sobol' indices at k = %.9g N/m, b = %.9g N s/m, omega = %.10g rad/s: N = %ld "
+               "(%ld solves, %s, seed %llu)\n",
+               p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s, N, Rp->rows, kind, seed);
+        printf("  uncertain       %s\n", shown);
+        for (int o = 0; o < 2; ++o) {
+            printf("  %s (%ld of %ld rows certified throughout)%s\n", names[o],
+                   res[o].rows_used, N, st[o] == VF_OK ? "" : ": no variance, no indices");
+            for (int i = 0; i < d && st[o] == VF_OK; ++i) {
+                const vf_sobol_index *x = &res[o].index[i];
+                printf("    %-20s first %8.4f [%7.4f, %7.4f]   total %8.4f [%7.4f, %7.4f]\n",
+                       vf_study_axis_name(u->set.id[i]), x->first, x->first_lo, x->first_hi,
+                       x->total, x->total_lo, x->total_hi);
+            }
+        }
+        printf("  (Saltelli 2010 first order, Jansen total; 95 %% percentile bootstrap of "
+               "%ld)\n",
+               nboot);
+        print_counts("status", Rp->status_name, Rp->status_count, Rp->nstatus);
+    }
+    if (st[0] != VF_OK)
+        rc = EXIT_NOT_OK;
+    return rc;
+}
+
+/* Morris elementary effects */
+static int report_morris(const uq_run *r)
+{
+    rows_t *Rp = r->R;
+    const uq_inputs *u = r->u;
+    const vf_params *p = &r->s->params;
+    const unsigned long long seed = r->seed;
+    const int ok_id = r->ok_id;
+    const int json = r->json, d = r->d;
+    const long samples = r->samples, npts = r->npts;
+    const char *desc = r->desc, *shown = r->shown;
+    vf_morris_index m[2][VF_UQ_MAX_DIM];
+    const double *src[2] = {Rp->fmean, Rp->ripple};
+    static const char *const names[2] = {"force_mean_n", "ripple"};
+    double *f = malloc((size_t)npts * sizeof *f);
+    if (!f) {
+        cli_error_io("uq --morris: out of memory");
+        return EXIT_RUNTIME;
+    }
+    for (int o = 0; o < 2; ++o) {
+        for (long i = 0; i < npts; ++i)
+            f[i] = (long)Rp->status[i] == ok_id ? src[o][i] : NAN;
+        vf_morris_effects(d, samples, seed, f, m[o]);
+    }
+    free(f);
+    if (json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "status", "ok");
+        cli_json_int(&j, "trajectories", samples);
+        cli_json_int(&j, "evaluations", Rp->rows);
+        cli_json_int(&j, "seed", (long)seed);
+        cli_json_str(&j, "uncertain", desc);
+        cli_json_key(&j, "morris");
+        cli_json so;
+        cli_json_begin(&so, stdout);
+        for (int o = 0; o < 2; ++o) {
+            cli_json_key(&so, names[o]);
+            cli_json oo;
+            cli_json_begin(&oo, stdout);
+            for (int i = 0; i < d; ++i) {
+                cli_json_key(&oo, vf_study_axis_name(u->set.id[i]));
+                cli_json e;
+                cli_json_begin(&e, stdout);
+                cli_json_num(&e, "mu", m[o][i].mu);
+                cli_json_num(&e, "mu_star", m[o][i].mu_star);
+                cli_json_num(&e, "sigma", m[o][i].sigma);
+                cli_json_int(&e, "effects", m[o][i].effects);
+                fputc('}', stdout);
+            }
+            fputc('}', stdout);
+        }
+        fputc('}', stdout);
+        json_counts(&j, "status_counts", Rp->status_name, Rp->status_count, Rp->nstatus, 1);
+        cli_json_model(&j, p);
+        cli_json_end(&j);
+    } else {
+        printf("Morris elementary effects at k = %.9g N/m, b = %.9g N s/m, omega = %.10g "
+               "rad/s: %ld trajectories (%ld solves, seed %llu)\n",
+               p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s, samples, Rp->rows, seed);
+        printf("  uncertain       %s\n", shown);
+        printf("  per unit of each input's quantile level (4 levels, step 1/2)\n");
+        for (int o = 0; o < 2; ++o) {
+            printf("  %s\n", names[o]);
+            for (int i = 0; i < d; ++i)
+                printf("    %-20s mu %12.5g   mu* %12.5g   sigma %12.5g   (%ld effects)\n",
+                       vf_study_axis_name(u->set.id[i]), m[o][i].mu, m[o][i].mu_star,
+                       m[o][i].sigma, m[o][i].effects);
+        }
+        print_counts("status", Rp->status_name, Rp->status_count, Rp->nstatus);
+    }
+    return 0;
+}
+
 int cmd_uq(int argc, char **argv)
 {
     cli_params cp;
@@ -780,236 +1066,10 @@ int cmd_uq(int argc, char **argv)
         if (strcmp(R.status_name[i], "ok") == 0)
             ok_id = i;
     const long nok = ok_id >= 0 ? R.status_count[ok_id] : 0;
-    const char *kind = how == VF_SAMPLING_SOBOL ? "scrambled Sobol'" : "Monte Carlo";
-    const vf_params *p = &s->params;
-    if (mode == MODE_UQ) {
-        double plo, phi;
-        vf_wilson_interval(nok, R.rows, 1.959963984540054, &plo, &phi);
-        const double pa = R.rows ? (double)nok / (double)R.rows : NAN;
-        const double *series[4] = {R.fmean, R.ripple, R.fmin, R.kover};
-        static const char *const names[4] = {"force_mean_n", "ripple", "force_min_n", "k_over_k_c"};
-        static const char *const labels[4] = {"F_mean (N)", "ripple", "F_min (N)", "k / k_c"};
-        double q[4][5];
-        long used[4];
-        for (int k = 0; k < 4; ++k)
-            used[k] = quantiles(&R, series[k], ok_id, q[k]);
-        if (json) {
-            cli_json j;
-            cli_json_begin(&j, stdout);
-            cli_json_str(&j, "status", "ok");
-            cli_json_int(&j, "samples", R.rows);
-            cli_json_str(&j, "sampling", how == VF_SAMPLING_SOBOL ? "sobol" : "mc");
-            cli_json_int(&j, "seed", (long)seed);
-            cli_json_str(&j, "uncertain", desc);
-            cli_json_num(&j, "p_attached", pa);
-            cli_json_key(&j, "p_attached_ci");
-            printf("[%.17g, %.17g]", plo, phi);
-            cli_json_str(&j, "p_attached_ci_method", "wilson_95");
-            cli_json_key(&j, "quantiles");
-            cli_json qo;
-            cli_json_begin(&qo, stdout);
-            for (int k = 0; k < 4; ++k) {
-                if (k == 3 && !want_kc)
-                    continue;
-                cli_json_key(&qo, names[k]);
-                cli_json o;
-                cli_json_begin(&o, stdout);
-                for (int l = 0; l < 5; ++l)
-                    cli_json_num(&o, level_keys[l], q[k][l]);
-                cli_json_int(&o, "n", used[k]);
-                fputc('}', stdout);
-            }
-            fputc('}', stdout);
-            json_counts(&j, "status_counts", R.status_name, R.status_count, R.nstatus, 1);
-            if (want_kc)
-                json_counts(&j, "k_c_status_counts", R.kc_name, R.kc_count, R.nkc, 0);
-            cli_json_model(&j, p);
-            cli_json_end(&j);
-        } else {
-            /* the nominal k, b, omega, or "uncertain" where they are */
-            char kbw[3][40];
-            const vf_param_field kf[3] = {VF_PARAM_k, VF_PARAM_b, VF_PARAM_OMEGA};
-            const double kv[3] = {p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s};
-            const unsigned unc = uq_inputs_fields(u);
-            for (int i = 0; i < 3; ++i) {
-                if (unc & VF_PARAM_BIT(kf[i]))
-                    snprintf(kbw[i], sizeof kbw[i], "uncertain");
-                else
-                    snprintf(kbw[i], sizeof kbw[i], "%.9g %s", kv[i],
-                             i == 0 ? "N/m" : (i == 1 ? "N s/m" : "rad/s"));
-            }
-            printf("uq at k = %s, b = %s, omega = %s: %ld samples (%s, seed %llu)\n", kbw[0],
-                   kbw[1], kbw[2], R.rows, kind, seed);
-            printf("  uncertain       %s\n", shown);
-            printf("  p_attached      %.6g, 95 %% Wilson interval [%.6g, %.6g]: certified and "
-                   "attached in %ld of %ld\n",
-                   pa, plo, phi, nok, R.rows);
-            printf("  quantiles       %-14s%-14s%-14s%-14s%-14s(of the certified samples)\n",
-                   "1 %", "5 %", "50 %", "95 %", "99 %");
-            for (int k = 0; k < 4; ++k) {
-                if (k == 3 && !want_kc)
-                    continue;
-                printf("  %-15s", labels[k]);
-                for (int l = 0; l < 5; ++l)
-                    printf(" %-13.6g", q[k][l]);
-                printf("\n");
-            }
-            print_counts("status", R.status_name, R.status_count, R.nstatus);
-            if (want_kc)
-                print_counts("k_c status", R.kc_name, R.kc_count, R.nkc);
-        }
-    } else if (mode == MODE_SOBOL) {
-        const long N = samples;
-        double *fA = malloc((size_t)N * sizeof *fA), *fB = malloc((size_t)N * sizeof *fB),
-               *fAB = malloc((size_t)N * (size_t)d * sizeof *fAB);
-        vf_sobol_result res[2];
-        const double *src[2] = {R.fmean, R.ripple};
-        static const char *const names[2] = {"force_mean_n", "ripple"};
-        vf_status st[2] = {VF_ERR_NO_MEMORY, VF_ERR_NO_MEMORY};
-        for (int o = 0; o < 2 && fA && fB && fAB; ++o) {
-            for (long j = 0; j < N; ++j) {
-                /* a sample that is not certified drops its row */
-                const long b = j * per;
-                fA[j] = (long)R.status[b] == ok_id ? src[o][b] : NAN;
-                fB[j] = (long)R.status[b + 1] == ok_id ? src[o][b + 1] : NAN;
-                for (int i = 0; i < d; ++i)
-                    fAB[(long)i * N + j] = (long)R.status[b + 2 + i] == ok_id ? src[o][b + 2 + i] : NAN;
-            }
-            st[o] = vf_sobol_indices(d, N, fA, fB, fAB, (int)nboot, seed, 0.95, &res[o]);
-        }
-        free(fA);
-        free(fB);
-        free(fAB);
-        if (st[0] == VF_ERR_NO_MEMORY || st[1] == VF_ERR_NO_MEMORY) {
-            cli_error_io("uq --sobol: out of memory");
-            rc = EXIT_RUNTIME;
-            goto done;
-        }
-        if (json) {
-            cli_json j;
-            cli_json_begin(&j, stdout);
-            cli_json_str(&j, "status", st[0] == VF_OK ? "ok" : "invalid_input");
-            cli_json_int(&j, "samples", N);
-            cli_json_int(&j, "evaluations", R.rows);
-            cli_json_str(&j, "sampling", how == VF_SAMPLING_SOBOL ? "sobol" : "mc");
-            cli_json_int(&j, "seed", (long)seed);
-            cli_json_str(&j, "uncertain", desc);
-            cli_json_str(&j, "estimators", "saltelli2010_first_jansen_total");
-            cli_json_int(&j, "bootstrap", nboot);
-            cli_json_key(&j, "sobol");
-            cli_json so;
-            cli_json_begin(&so, stdout);
-            for (int o = 0; o < 2; ++o) {
-                cli_json_key(&so, names[o]);
-                cli_json oo;
-                cli_json_begin(&oo, stdout);
-                cli_json_int(&oo, "rows_used", res[o].rows_used);
-                cli_json_num(&oo, "mean", res[o].mean);
-                cli_json_num(&oo, "variance", res[o].variance);
-                for (int i = 0; i < d; ++i) {
-                    const vf_sobol_index *x = &res[o].index[i];
-                    cli_json_key(&oo, vf_study_axis_name(u->set.id[i]));
-                    cli_json e;
-                    cli_json_begin(&e, stdout);
-                    cli_json_num(&e, "first", x->first);
-                    cli_json_key(&e, "first_ci");
-                    printf("[%.17g, %.17g]", x->first_lo, x->first_hi);
-                    cli_json_num(&e, "total", x->total);
-                    cli_json_key(&e, "total_ci");
-                    printf("[%.17g, %.17g]", x->total_lo, x->total_hi);
-                    fputc('}', stdout);
-                }
-                fputc('}', stdout);
-            }
-            fputc('}', stdout);
-            json_counts(&j, "status_counts", R.status_name, R.status_count, R.nstatus, 1);
-            cli_json_model(&j, p);
-            cli_json_end(&j);
-        } else {
-            printf("Sobol' indices at k = %.9g N/m, b = %.9g N s/m, omega = %.10g rad/s: N = %ld "
-                   "(%ld solves, %s, seed %llu)\n",
-                   p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s, N, R.rows, kind, seed);
-            printf("  uncertain       %s\n", shown);
-            for (int o = 0; o < 2; ++o) {
-                printf("  %s (%ld of %ld rows certified throughout)%s\n", names[o],
-                       res[o].rows_used, N, st[o] == VF_OK ? "" : ": no variance, no indices");
-                for (int i = 0; i < d && st[o] == VF_OK; ++i) {
-                    const vf_sobol_index *x = &res[o].index[i];
-                    printf("    %-20s first %8.4f [%7.4f, %7.4f]   total %8.4f [%7.4f, %7.4f]\n",
-                           vf_study_axis_name(u->set.id[i]), x->first, x->first_lo, x->first_hi,
-                           x->total, x->total_lo, x->total_hi);
-                }
-            }
-            printf("  (Saltelli 2010 first order, Jansen total; 95 %% percentile bootstrap of "
-                   "%ld)\n",
-                   nboot);
-            print_counts("status", R.status_name, R.status_count, R.nstatus);
-        }
-        if (st[0] != VF_OK)
-            rc = EXIT_NOT_OK;
-    } else {
-        vf_morris_index m[2][VF_UQ_MAX_DIM];
-        const double *src[2] = {R.fmean, R.ripple};
-        static const char *const names[2] = {"force_mean_n", "ripple"};
-        double *f = malloc((size_t)npts * sizeof *f);
-        if (!f) {
-            cli_error_io("uq --morris: out of memory");
-            rc = EXIT_RUNTIME;
-            goto done;
-        }
-        for (int o = 0; o < 2; ++o) {
-            for (long i = 0; i < npts; ++i)
-                f[i] = (long)R.status[i] == ok_id ? src[o][i] : NAN;
-            vf_morris_effects(d, samples, seed, f, m[o]);
-        }
-        free(f);
-        if (json) {
-            cli_json j;
-            cli_json_begin(&j, stdout);
-            cli_json_str(&j, "status", "ok");
-            cli_json_int(&j, "trajectories", samples);
-            cli_json_int(&j, "evaluations", R.rows);
-            cli_json_int(&j, "seed", (long)seed);
-            cli_json_str(&j, "uncertain", desc);
-            cli_json_key(&j, "morris");
-            cli_json so;
-            cli_json_begin(&so, stdout);
-            for (int o = 0; o < 2; ++o) {
-                cli_json_key(&so, names[o]);
-                cli_json oo;
-                cli_json_begin(&oo, stdout);
-                for (int i = 0; i < d; ++i) {
-                    cli_json_key(&oo, vf_study_axis_name(u->set.id[i]));
-                    cli_json e;
-                    cli_json_begin(&e, stdout);
-                    cli_json_num(&e, "mu", m[o][i].mu);
-                    cli_json_num(&e, "mu_star", m[o][i].mu_star);
-                    cli_json_num(&e, "sigma", m[o][i].sigma);
-                    cli_json_int(&e, "effects", m[o][i].effects);
-                    fputc('}', stdout);
-                }
-                fputc('}', stdout);
-            }
-            fputc('}', stdout);
-            json_counts(&j, "status_counts", R.status_name, R.status_count, R.nstatus, 1);
-            cli_json_model(&j, p);
-            cli_json_end(&j);
-        } else {
-            printf("Morris elementary effects at k = %.9g N/m, b = %.9g N s/m, omega = %.10g "
-                   "rad/s: %ld trajectories (%ld solves, seed %llu)\n",
-                   p->k_n_per_m, p->b_n_s_per_m, p->omega_rad_s, samples, R.rows, seed);
-            printf("  uncertain       %s\n", shown);
-            printf("  per unit of each input's quantile level (4 levels, step 1/2)\n");
-            for (int o = 0; o < 2; ++o) {
-                printf("  %s\n", names[o]);
-                for (int i = 0; i < d; ++i)
-                    printf("    %-20s mu %12.5g   mu* %12.5g   sigma %12.5g   (%ld effects)\n",
-                           vf_study_axis_name(u->set.id[i]), m[o][i].mu, m[o][i].mu_star,
-                           m[o][i].sigma, m[o][i].effects);
-            }
-            print_counts("status", R.status_name, R.status_count, R.nstatus);
-        }
-    }
+    const uq_run run = {u, s, &R, json, want_kc, d, ok_id, samples, per, npts, nboot,
+                        nok, seed, how, desc, shown};
+    rc = mode == MODE_UQ ? report_uq(&run) : mode == MODE_SOBOL ? report_sobol(&run)
+                                                                : report_morris(&run);
 done:
     rows_free(&R);
     if (s)
