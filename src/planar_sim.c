@@ -1107,8 +1107,12 @@ static vf_status run_cycle(sim *s)
     s->t_cycle += s->T;
     double thd, the;
     angles(s, s->T, &thd, &the);
-    s->thd0 = wrap(thd);
-    s->the0 = wrap(the);
+    /* reduced by fmod, which is exact and odd: motors that mirror each
+     * other (theta_D = -theta_E) stay mirrored bit for bit from cycle to
+     * cycle, so B and C keep equal loads and a straight walk stays
+     * straight (wrapping into [0, 2 pi) would round 2 pi - x) */
+    s->thd0 = fmod(thd, VF_TWO_PI);
+    s->the0 = fmod(the, VF_TWO_PI);
     s->cycle++;
     return VF_OK;
 }

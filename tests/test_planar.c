@@ -92,6 +92,11 @@ static void test_reduction_to_1d(void **state)
     /* static above kinetic, forward and backward different */
     reduction(friction(0.5, 0.4, 0.6, 0.5), 950.0, 0.004, &rel);
     worst = fmax(worst, rel);
+    /* near lift-off, over many cycles: the mirrored motors must stay
+     * mirrored bit for bit from cycle to cycle (a tester found 5e-9 here
+     * when the angles were wrapped into [0, 2 pi)) */
+    reduction(friction(0.6, 0.6, 0.4, 0.4), 1230.0, 0.0, &rel);
+    worst = fmax(worst, rel);
     print_message("reduction to 1-D: worst relative difference %.3g\n", worst);
 }
 
