@@ -54,7 +54,7 @@ vf_status vf_axis_parse(const char *text, vf_axis *ax, char *err, size_t n)
         }
         double start, stop;
         if (parse_num(a, f[0], &start) || parse_num(f[0] + 1, f[1], &stop)) {
-            vf_msg(err, n, "'%s': START and STOP must be finite numbers", text);
+            vf_msg(err, n, "'%s': START and STOP must be finite numbers (plain SI, without a unit)", text);
             return VF_ERR_INVALID_INPUT;
         }
         char *e;
@@ -90,7 +90,10 @@ vf_status vf_axis_parse(const char *text, vf_axis *ax, char *err, size_t n)
         const char *end = c ? c : p + strlen(p);
         double v;
         if (parse_num(p, end, &v)) {
-            vf_msg(err, n, "'%s': '%.*s' is not a finite number", text, (int)(end - p), p);
+            vf_msg(err, n,
+                   "'%s': '%.*s' is not a finite number (grid values are plain SI numbers, "
+                   "without a unit)",
+                   text, (int)(end - p), p);
             return VF_ERR_INVALID_INPUT;
         }
         if (ax->n >= VF_AXIS_MAX_LIST) {

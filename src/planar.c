@@ -172,6 +172,26 @@ vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_
         return bad(VF_PLANAR_INERTIA, field, msg, n,
                    "must be >= 0 kg m^2 (0: a uniform plate, M l^2 / 12), got %.17g",
                    pl->inertia_kg_m2);
+    {
+        /* the yaw inertia in units of M ell^2 (ell = l / sqrt 3, where the
+         * contact points sit): 1/4 for the default plate; far beyond 1 the
+         * body cannot turn in any time the simulation resolves */
+        const double ell = pl->l_m / sqrt(3.0), I = vf_planar_inertia_kg_m2(p, pl);
+        const double rel = I / (p->M_kg * ell * ell);
+        if (!isfinite(I) || !(rel <= 1e6)) {
+            if (field)
+                *field = pl->inertia_kg_m2 > 0.0 ? VF_PLANAR_INERTIA : VF_PLANAR_L;
+            if (pl->inertia_kg_m2 > 0.0)
+                vf_msg(msg, n,
+                       "must be at most 1e6 M (l / sqrt 3)^2 = %.6g kg m^2 for this platform "
+                       "(a body that stiff against turning is not resolved), got %.17g",
+                       1e6 * p->M_kg * ell * ell, pl->inertia_kg_m2);
+            else
+                vf_msg(msg, n, "the platform's inertia M l^2 / 12 overflows at l = %.17g m",
+                       pl->l_m);
+            return VF_ERR_INVALID_INPUT;
+        }
+    }
     if (!(pl->omega_d_rad_s > 0.0) || !isfinite(pl->omega_d_rad_s))
         return bad(VF_PLANAR_OMEGA_D, field, msg, n, "must be > 0 rad/s, got %.17g",
                    pl->omega_d_rad_s);
@@ -235,7 +255,7 @@ vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_
                            "normal reaction %s (at the default %.6g m the speeds given keep "
                            "every point loaded)",
                            contact_name[worst], vf_planar_field_name(cand[c]), given, falls, *v);
-                    return VF_ERR_LIFTOFF;
+                    return VF_ERR_INVALID_INPUT; /* no speed at all: the geometry */
                 }
             }
             /* more than one length at fault: the first that is not its default */
@@ -255,7 +275,7 @@ vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_
                            "contact point %s lifts off at every speed: its normal reaction %s "
                            "with %s = %.6g m and the other lengths given",
                            contact_name[worst], falls, vf_planar_field_name(cand[c]), given);
-                    return VF_ERR_LIFTOFF;
+                    return VF_ERR_INVALID_INPUT;
                 }
             }
         }

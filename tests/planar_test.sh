@@ -47,6 +47,10 @@ expect 2 "--leg: sense 'left' is not one of same, opposite" -- --leg 900:900:lef
 expect 2 "--leg: '900:900:same' is not W1:W2:SENSE:CYCLES" -- --leg 900:900:same $O
 expect 2 '--leg 2: contact point . lifts off' -- --leg 900:900:opposite:5 --leg 1240:1250:opposite:5 $O
 expect 2 '--leg 1: contact point . lifts off' -- --leg 1250:1250:opposite:5 $O
+expect 2 '--omega-d and --leg: a manoeuvre' -- --leg 1000:1000:opposite:10 --omega-d 900 --omega-e 900 $O
+expect 2 "--leg 2: CYCLES '0'" -- --leg 1000:1000:opposite:10 --leg 900:900:same:0 $O
+expect 2 '--l: the platform.s inertia M l\^2 / 12 overflows' -- --omega-d 900 --omega-e 900 --l 1e155 $O
+expect 2 '--inertia: must be at most 1e6 M' -- --omega-d 900 --omega-e 900 --inertia 1e308 $O
 expect 2 "--leg: '9000rmp' has an unknown unit" -- --leg 9000rmp:9000rpm:opposite:5 $O
 n=$((n + 1))
 "$V" planar --leg 9000rpm:9000rpm:opposite:5 >"$T/rpm" 2>&1 && "$V" planar --leg 942.4777960769379:942.4777960769379:opposite:5 >"$T/rad" 2>&1 &&
@@ -135,6 +139,20 @@ irc=$?
 "$V" sweep --quantity planar $R --threads 2 --out "$T/r2.csv"
 cmp -s "$T/r2.csv" "$T/r.csv" || { echo "FAIL: planar sweep --resume differs"; fail=1; }
 "$V" verify "$T/s1.csv" >/dev/null || { echo "FAIL: planar sweep does not verify"; fail=1; }
+# a geometry no speed can carry is bad input in a sweep too, blamed where
+# it was given: the flag, or the study file's line
+rm -f "$T"/out.csv*
+"$V" sweep --quantity planar --omega-d 900,1000 --omega-e 900 --h0 1e308 --out "$T/out.csv" 2>"$T/stderr"
+[ $? = 2 ] && grep -q -- '--h0: contact point A lifts off at every speed' "$T/stderr" &&
+    ! ls "$T"/out.csv* >/dev/null 2>&1 || { echo "FAIL: sweep planar --h0 1e308: $(cat "$T/stderr")"; fail=1; }
+printf '[study]\nquantity = planar\n[grid]\nomega-d = 900\nomega-e = 900\n[planar]\nmotor_y = -1\n' >"$T/g.ini"
+"$V" sweep --study "$T/g.ini" --out "$T/out.csv" 2>"$T/stderr"
+[ $? = 2 ] && grep -q -- 'g.ini:7: \[planar\] motor_y: must be > 0 m' "$T/stderr" ||
+    { echo "FAIL: study [planar] motor_y = -1: $(cat "$T/stderr")"; fail=1; }
+printf '[study]\nquantity = planar\n[grid]\nomega-d = 900\nomega-e = 900\nsense = -1\n' >"$T/g.ini"
+"$V" sweep --study "$T/g.ini" --out "$T/out.csv" 2>"$T/stderr"
+[ $? = 2 ] && grep -q -- "\[grid\] sense: '-1' is not one of same, opposite, both" "$T/stderr" ||
+    { echo "FAIL: study [grid] sense = -1: $(cat "$T/stderr")"; fail=1; }
 # geometry belongs to quantity planar; a sense is a word
 rm -f "$T"/out.csv*
 "$V" sweep --quantity steady --k 100 --omega 1000 --h0 0.001 --out "$T/out.csv" 2>"$T/stderr"

@@ -57,8 +57,8 @@ static const cli_command planar_cmd = {
         {"leg", OPT_LEG, "W1:W2:S:N", NULL,
          "a manoeuvre instead: motor D at W1, E at W2 rad/s (or rpm), senses S (same or "
          "opposite) for N cycles of motor E; repeat the flag for each leg (up to 64). "
-         "The motors' angles carry over; prints the final pose (--omega-d/-e not "
-         "needed)"},
+         "The motors' angles carry over; prints the final pose (not with --omega-d, "
+         "--omega-e or --sense)"},
         {0}},
     .params = VF_PARAM_PLATFORM,
     .params_file = 1,
@@ -97,7 +97,7 @@ static const char *planar_message(vf_status st)
 }
 
 /* W1:W2:SENSE:CYCLES */
-static int parse_leg(const char *arg, vf_planar_leg *leg)
+static int parse_leg(const char *arg, int k, vf_planar_leg *leg)
 {
     char buf[256], *save = NULL;
     if (strlen(arg) >= sizeof buf) {
@@ -121,8 +121,13 @@ static int parse_leg(const char *arg, vf_planar_leg *leg)
         cli_error("planar: --leg: sense '%s' is not one of same, opposite", f[2]);
         return -1;
     }
-    if (cli_flag_long("leg", f[3], 1, 10000000, &cycles) != 0)
+    char why[200];
+    if (cli_parse_long(f[3], 1, 10000000, &cycles, why, sizeof why) != 0) {
+        cli_error("planar: --leg %d: CYCLES '%s': %s (a whole number of cycles of motor E, "
+                  "1 to 10000000)",
+                  k, f[3], why);
         return -1;
+    }
     leg->cycles = cycles;
     return 0;
 }
@@ -131,7 +136,7 @@ typedef struct {
     vf_planar pl;
     vf_planar_options o;
     const char *out_path;
-    int have_d, have_e, have_my, nlegs;
+    int have_d, have_e, have_my, have_sense, nlegs;
     vf_planar_leg legs[MAX_LEGS];
 } planar_args;
 
@@ -147,6 +152,7 @@ static int planar_flag(void *user, int code, const char *arg, double v)
             cli_error("planar: --sense: '%s' is not one of same, opposite", arg);
             return -1;
         }
+        a->have_sense = 1;
         return 0;
     case OPT_PHASE: a->pl.phase_rad = v; return 0;
     case OPT_L: a->pl.l_m = v; return 0;
@@ -170,7 +176,7 @@ static int planar_flag(void *user, int code, const char *arg, double v)
             cli_error("planar: --leg: at most %d legs", MAX_LEGS);
             return -1;
         }
-        if (parse_leg(arg, &a->legs[a->nlegs]) != 0)
+        if (parse_leg(arg, a->nlegs + 1, &a->legs[a->nlegs]) != 0)
             return -1;
         a->nlegs++;
         return 0;
@@ -196,6 +202,11 @@ int cmd_planar(int argc, char **argv)
     const char *out_path = A.out_path;
     int have_d = A.have_d, have_e = A.have_e, have_my = A.have_my, nlegs = A.nlegs;
     vf_planar_leg *legs = A.legs;
+    if (nlegs > 0 && (have_d || have_e || A.have_sense)) {
+        cli_error("planar: --%s and --leg: a manoeuvre's legs give the speeds and senses",
+                  have_d ? "omega-d" : have_e ? "omega-e" : "sense");
+        return EXIT_BAD_INPUT;
+    }
     if (nlegs > 0) {
         /* the first leg's speeds and sense for the checks of the geometry */
         pl.omega_d_rad_s = legs[0].omega_d_rad_s;

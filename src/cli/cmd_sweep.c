@@ -183,6 +183,7 @@ typedef struct {
     int quantity_set;
     char design_where[600]; /* where a [design] key is, "" if none */
     char planar_where[600]; /* where a [planar] key or flag is, "" if none */
+    char planar_origin[VF_PLANAR_PHASE + 1][600]; /* each geometry field's, by vf_planar_field */
     int have_motor_y;
 } study_load;
 
@@ -200,10 +201,17 @@ static const char *sense_spec(const char *text)
                                            : NULL;
 }
 
-/* a [planar] key or geometry flag into s->planar */
-static int planar_set(study_load *L, const char *key, double v, char *err, size_t n)
+/* a [planar] key or geometry flag into s->planar, from `origin` */
+static int planar_set(study_load *L, const char *key, double v, const char *origin, char *err,
+                      size_t n)
 {
     vf_planar *pl = &L->s->planar;
+    static const char *const keys[] = {"l", "h0", "motor_x", "motor_y", "inertia"};
+    for (int f = 0; f < 5; ++f)
+        if (strcmp(key, keys[f]) == 0)
+            snprintf(L->planar_origin[f], sizeof L->planar_origin[f], "%s", origin);
+    if (strcmp(key, "phase") == 0)
+        snprintf(L->planar_origin[VF_PLANAR_PHASE], sizeof L->planar_origin[0], "%s", origin);
     if (strcmp(key, "l") == 0) {
         pl->l_m = v;
         if (!L->have_motor_y)
@@ -251,14 +259,21 @@ static int study_key(void *user, const char *section, const char *key, const cha
         double v;
         if (!L->planar_where[0])
             snprintf(L->planar_where, sizeof L->planar_where, "%s: [planar] %s", where, key);
-        if (cli_parse_quantity(value, strcmp(key, "phase") == 0 ? "" : strcmp(key, "inertia") == 0 ? "" : "m", &v, err, n) != 0)
+        /* plain SI numbers, as everywhere in a study file */
+        if (cli_parse_double(value, &v, err, n) != 0)
             return -1;
-        return planar_set(L, key, v, err, n);
+        char origin[600];
+        snprintf(origin, sizeof origin, "%.500s: [planar] %s", where, key);
+        return planar_set(L, key, v, origin, err, n);
     }
     if (strcmp(section, "grid") == 0) {
         const int a = vf_study_axis_from_name(key);
         if (a >= 0) {
-            const char *spec = a == VF_AX_SENSE && sense_spec(value) ? sense_spec(value) : value;
+            if (a == VF_AX_SENSE && !sense_spec(value)) {
+                snprintf(err, n, "'%s' is not one of same, opposite, both", value);
+                return -1;
+            }
+            const char *spec = a == VF_AX_SENSE ? sense_spec(value) : value;
             if (vf_axis_parse(spec, &L->s->axis[a], err, n) != VF_OK)
                 return -1;
             L->s->axis_set[a] = 1;
@@ -507,9 +522,11 @@ int cmd_sweep(int argc, char **argv)
         for (int k = 0; k < 3; ++k)
             if (A.planar_set[k]) {
                 char err[200];
+                char origin[16];
+                snprintf(origin, sizeof origin, "--%s", keys[k]);
                 if (!L.planar_where[0])
-                    snprintf(L.planar_where, sizeof L.planar_where, "--%s", keys[k]);
-                planar_set(&L, keys[k], A.planar_v[k], err, sizeof err);
+                    snprintf(L.planar_where, sizeof L.planar_where, "%s", origin);
+                planar_set(&L, keys[k], A.planar_v[k], origin, err, sizeof err);
             }
     }
     if (L.planar_where[0] && s->quantity != VF_Q_PLANAR) {
@@ -536,6 +553,21 @@ int cmd_sweep(int argc, char **argv)
     }
     if (points_path && (rc = read_points(points_path, s)) != 0)
         goto done;
+    /* the planar geometry, each field blamed where it was given (the
+     * study's own check would name it as a flag) */
+    if (s->quantity == VF_Q_PLANAR && s->axis_set[VF_AX_OMEGA_D] && s->axis_set[VF_AX_OMEGA_E]) {
+        vf_planar q = s->planar;
+        q.omega_d_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_D], 0);
+        q.omega_e_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_E], 0);
+        vf_planar_field f;
+        vf_param_field pf;
+        char msg[600];
+        if (vf_planar_validate(&s->params, &q, &f, &pf, msg, sizeof msg) == VF_ERR_INVALID_INPUT &&
+            f >= VF_PLANAR_L && f <= VF_PLANAR_PHASE && L.planar_origin[f][0]) {
+            cli_error("%s: %s", L.planar_origin[f], msg);
+            goto done;
+        }
+    }
     rc = EXIT_BAD_INPUT;
     int bad;
     char err[1200];
