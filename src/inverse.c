@@ -252,8 +252,9 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
         if (!kc_try(ks, ks->k_ok * exp(step)))
             break;
     }
-    if (isnan(ks->k_bad)) {
-        /* attached up to 1e9 N/m: no finite k_c */
+    if (isnan(ks->k_bad) || !(ks->k_ok < 1e9)) {
+        /* attached up to 1e9 N/m: no finite k_c (also where the first
+         * rejected k lies beyond: the search does not look there) */
         out->k_c_n_per_m = INFINITY;
         out->at_kc = ks->ok;
         return out->status = VF_OK;
@@ -290,6 +291,12 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
                 fa *= 0.5;
             last = -1;
         }
+    }
+    if (!(ks->k_ok < 1e9)) {
+        /* the bracket closed above the search's ceiling: no finite k_c */
+        out->k_c_n_per_m = INFINITY;
+        out->at_kc = ks->ok;
+        return out->status = VF_OK;
     }
     out->k_c_n_per_m = ks->k_ok;
     out->beyond = ks->bad_status;

@@ -139,6 +139,7 @@ expect 2 "omega-range: LO must be < HI" -- kc --omega-range 1100:1000 --b 0.01 "
 expect 2 "omega-range: LO must be < HI" -- kc --omega-range 1000:1000 --b 0.01 "${KO[@]}"
 expect 2 "omega-range: HI 1300 rad/s is at or above lift-off" -- kc --omega-range 1000:1300 --b 0.01 "${KO[@]}"
 expect 2 "omega-range: cannot be given together with --omega" -- kc --omega-range 1000:1100 --omega 1050 --b 0.01 "${KO[@]}"
+expect 2 "--json: with --omega-range the curve's CSV goes to stdout" -- kc --omega-range 1000:1100 --b 0.01 --json
 expect 2 "b-range: cannot be given together with --b" -- kc --b-range 0:1 --b 0.01 --omega 1050 "${KO[@]}"
 expect 2 "omega-range: '1000' is not LO:HI" -- kc --omega-range 1000 --b 0.01 "${KO[@]}"
 expect 2 "omega-range: LO: 'x' " -- kc --omega-range x:1100 --b 0.01 "${KO[@]}"
@@ -345,6 +346,12 @@ awk -v p="$peak" -v m="$fmax" 'BEGIN { exit !(m == 0 && p > 0.1) }' ||
 expect_ok simulate --cycles 5 --json
 grep -q '"tail_cycles": 5' "$T/stdout" || { echo "FAIL: --cycles 5 shortens the tail"; cat "$T/stdout"; fail=1; }
 expect 2 "^vibroforce: --tail-cycles: 10 is more than --cycles 5" -- simulate --cycles 5 --tail-cycles 10
+
+# no finite k_c (attached up to the search's ceiling, 1e9 N/m): ok, with
+# k_c null in JSON and said so, not a k_c with a failing check beyond it
+expect_ok kc --omega 846 --b 0 --mu-forward 0.4 --mu-backward 0.6 --json
+grep -q '"status": "ok", "k_c_n_per_m": null, "k_c_unbounded": true' "$T/stdout" ||
+    { echo "FAIL: kc with no finite k_c: $(cut -c1-200 "$T/stdout")"; fail=1; }
 
 # kc --force: the permissible stiffness for a target force
 expect_ok kc --force 0.03 --b 0.01 --max-ripple 0.02 --json

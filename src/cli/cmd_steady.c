@@ -506,6 +506,12 @@ int cmd_kc(int argc, char **argv)
             cli_params_require(&cp, VF_PARAM_BIT(along_omega ? VF_PARAM_b : VF_PARAM_OMEGA)) != 0 ||
             cli_require_friction(&cp) != 0)
             return EXIT_BAD_INPUT;
+        if (json && !out_path) {
+            cli_error("--json: with --%s the curve's CSV goes to stdout; give --out FILE.csv "
+                      "for the JSON summary on stdout",
+                      range.flag);
+            return EXIT_BAD_INPUT;
+        }
         return kc_curve_run(&cp, &range, json, out_path);
     }
     const unsigned mask = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k);
@@ -530,7 +536,9 @@ int cmd_kc(int argc, char **argv)
         cli_json_begin(&j, stdout);
         cli_json_str(&j, "status", vf_status_str(st));
         cli_json_num(&j, "k_c_n_per_m", kc.k_c_n_per_m);
-        cli_json_str(&j, "beyond_k_c", vf_status_str(kc.beyond));
+        /* JSON has no infinity: k_c is null then, and this says why */
+        cli_json_bool(&j, "k_c_unbounded", st == VF_OK && isinf(kc.k_c_n_per_m));
+        cli_json_str(&j, "beyond_k_c", st == VF_OK && isinf(kc.k_c_n_per_m) ? "" : vf_status_str(kc.beyond));
         cli_json_num(&j, "omega_rad_s", cp.p.omega_rad_s);
         cli_json_num(&j, "b_n_s_per_m", cp.p.b_n_s_per_m);
         cli_json_num(&j, "omega_onset_rad_s", onset);
@@ -543,6 +551,13 @@ int cmd_kc(int argc, char **argv)
         }
         cli_json_model(&j, &cp.p);
         cli_json_end(&j);
+    } else if (st == VF_OK && isinf(kc.k_c_n_per_m)) {
+        printf("no finite k_c at omega = %g rad/s (%.6g rpm), b = %g N s/m: the push stays "
+               "attached (certified) from soft springs up to 1e9 N/m, the search's ceiling\n",
+               cp.p.omega_rad_s, cli_rpm(cp.p.omega_rad_s), cp.p.b_n_s_per_m);
+        printf("  permissible range: every k the search tried; at the stiffest: x1 = %.3e m, mean "
+               "force %.6g N, cycle %s\n",
+               kc.at_kc.x1_m, kc.at_kc.force_mean_n, kc.at_kc.cycle_shape);
     } else if (st == VF_OK) {
         printf("k_c = %.10g N/m at omega = %g rad/s (%.6g rpm), b = %g N s/m\n", kc.k_c_n_per_m,
                cp.p.omega_rad_s, cli_rpm(cp.p.omega_rad_s), cp.p.b_n_s_per_m);

@@ -323,7 +323,14 @@ static int take_row(rows_t *R, const char *line, size_t len, int kc)
     R->ripple[i] = field_num(f[s + 11], END(s + 11));
     R->kover[i] = NAN;
     if (kc && nf >= s + 21) {
-        name_id(R->kc_name, &R->nkc, R->kc_count, f[s + 18], (size_t)(END(s + 18) - f[s + 18]));
+        /* a sample outside the model's domain has no k_c status of its
+         * own: it counts under its status (invalid_input) */
+        const char *ka = f[s + 18], *kz = END(s + 18);
+        if (ka == kz) {
+            ka = f[s];
+            kz = END(s);
+        }
+        name_id(R->kc_name, &R->nkc, R->kc_count, ka, (size_t)(kz - ka));
         R->kover[i] = field_num(f[s + 20], END(s + 20));
     }
 #undef END
