@@ -86,13 +86,16 @@ static int write_row(void *user, const vf_planar_row *r)
     return 1;
 }
 
-/* the status's message; work_limit's own speaks of the closed forms of
- * the 1-D model */
+/* the status's message; work_limit's and not_converged's own speak of
+ * the 1-D model's closed forms and equations */
 static const char *planar_message(vf_status st)
 {
     if (st == VF_ERR_BUDGET)
         return "a cycle of motor E needed more than its step budget (200000 integration "
                "steps and searches: a contact point coming to rest again and again)";
+    if (st == VF_ERR_NOT_CONVERGED)
+        return "the integration of a slip (CVODE) or the search for a switch failed before "
+               "the motion became periodic";
     return vf_status_message(st);
 }
 
