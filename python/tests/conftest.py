@@ -23,11 +23,11 @@ def run_cli(*args, check=True):
 
 
 def same(cli_value, py_value):
-    """A JSON value (null for NaN) equals a Python one to the last digit:
-    the CLI prints 17 significant digits, which read back to the same
-    double."""
+    """A JSON value (null for NaN, and for an unbounded k_c's inf) equals a
+    Python one to the last digit: the CLI prints 17 significant digits,
+    which read back to the same double."""
     if cli_value is None:
-        return isinstance(py_value, float) and math.isnan(py_value)
+        return isinstance(py_value, float) and not math.isfinite(py_value)
     if isinstance(cli_value, bool):
         return bool(py_value) == cli_value
     if isinstance(cli_value, (int, float)):

@@ -111,8 +111,9 @@ def kc(params=None, omega=None, b=None, *, threads=None):
     """The critical stiffness k_c (Fig. 11): the permissible range is
     0 < k < k_c, over arrays of ``omega`` (rad/s) and ``b`` (N s/m).
 
-    Keys of ``vibroforce kc --json``: ``status``, ``k_c_n_per_m`` (N/m),
-    ``beyond_k_c`` (the check that fails just above k_c), ``omega_rad_s``,
+    Keys of ``vibroforce kc --json``: ``status``, ``k_c_n_per_m`` (N/m;
+    inf where the push stays attached up to 1e9 N/m, ``k_c_unbounded`` 1
+    then), ``beyond_k_c`` (the check that fails just above k_c), ``omega_rad_s``,
     ``b_n_s_per_m``, ``omega_onset_rad_s``, ``x1_at_k_c_m`` (m),
     ``force_mean_at_k_c_n``, ``force_min_at_k_c_n``,
     ``force_max_at_k_c_n`` (N), ``cycle_shape_at_k_c``; NaN where not ok.

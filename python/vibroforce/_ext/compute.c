@@ -156,7 +156,7 @@ typedef struct {
     workspaces W;
     vf_steady_options o;
     columns C;
-    int status, kc, beyond, onset, x1, fmean, fmin, fmax, shape;
+    int status, kc, unbounded, beyond, onset, x1, fmean, fmin, fmax, shape;
 } kc_ctx;
 
 static void kc_kernel(void *vctx, int tid, long i)
@@ -169,7 +169,10 @@ static void kc_kernel(void *vctx, int tid, long i)
     vf_status st = vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k), NULL, NULL, 0);
     if (st == VF_OK) {
         st = vf_kc_compute(x->W.ws[tid], &p, &x->o, &kc);
-        col_s(&x->C, x->beyond, i, vf_status_str(kc.beyond));
+        /* no finite k_c: nothing fails beyond it (as kc --json) */
+        const int unb = st == VF_OK && isinf(kc.k_c_n_per_m);
+        col_s(&x->C, x->beyond, i, unb ? "" : vf_status_str(kc.beyond));
+        col_i(&x->C, x->unbounded, i, unb);
     }
     col_s(&x->C, x->status, i, vf_status_str(st));
     col_f(&x->C, x->onset, i, vf_steady_onset_rad_s(x->W.ws[tid], &p));
@@ -201,6 +204,7 @@ PyObject *vf_py_kc(PyObject *self, PyObject *args)
     vf_steady_options_default(&x->o);
     if ((x->status = cols_add_str(&x->C, n, "status", STATUS_WIDTH)) < 0 ||
         (x->kc = cols_add(&x->C, n, "k_c_n_per_m", COL_F64, 1)) < 0 ||
+        (x->unbounded = cols_add(&x->C, n, "k_c_unbounded", COL_I64, 1)) < 0 ||
         (x->beyond = cols_add_str(&x->C, n, "beyond_k_c", STATUS_WIDTH)) < 0 ||
         (x->onset = cols_add(&x->C, n, "omega_onset_rad_s", COL_F64, 1)) < 0 ||
         (x->x1 = cols_add(&x->C, n, "x1_at_k_c_m", COL_F64, 1)) < 0 ||
