@@ -48,7 +48,7 @@ const char *vf_objective_str(vf_objective o)
     return o == VF_OBJ_OMEGA ? "omega" : (o == VF_OBJ_STRESS ? "stress" : "ripple");
 }
 
-int vf_objective_parse(const char *s, vf_objective *o)
+vf_status vf_objective_parse(const char *s, vf_objective *o)
 {
     if (strcmp(s, "ripple") == 0)
         *o = VF_OBJ_RIPPLE;
@@ -57,8 +57,8 @@ int vf_objective_parse(const char *s, vf_objective *o)
     else if (strcmp(s, "stress") == 0)
         *o = VF_OBJ_STRESS;
     else
-        return -1;
-    return 0;
+        return VF_ERR_INVALID_INPUT;
+    return VF_OK;
 }
 
 void vf_design_problem_default(vf_design_problem *p)

@@ -16,17 +16,17 @@ const char *vf_sense_str(vf_sense s)
     return s == VF_SENSE_SAME ? "same" : (s == VF_SENSE_OPPOSITE ? "opposite" : "?");
 }
 
-int vf_sense_parse(const char *text, vf_sense *s)
+vf_status vf_sense_parse(const char *text, vf_sense *s)
 {
     if (strcmp(text, "same") == 0) {
         *s = VF_SENSE_SAME;
-        return 0;
+        return VF_OK;
     }
     if (strcmp(text, "opposite") == 0) {
         *s = VF_SENSE_OPPOSITE;
-        return 0;
+        return VF_OK;
     }
-    return -1;
+    return VF_ERR_INVALID_INPUT;
 }
 
 void vf_planar_default(vf_planar *pl)

@@ -30,14 +30,14 @@ const char *vf_quantity_str(vf_quantity q)
     return (q >= VF_Q_STEADY && q < VF_Q_COUNT) ? quantity_names[q] : "?";
 }
 
-int vf_quantity_parse(const char *s, vf_quantity *q)
+vf_status vf_quantity_parse(const char *s, vf_quantity *q)
 {
     for (int i = 0; i < VF_Q_COUNT; ++i)
         if (strcmp(s, quantity_names[i]) == 0) {
             *q = (vf_quantity)i;
-            return 0;
+            return VF_OK;
         }
-    return -1;
+    return VF_ERR_INVALID_INPUT;
 }
 
 /* ---- axes ----------------------------------------------------------------- */

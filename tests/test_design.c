@@ -224,7 +224,7 @@ static void test_bad_problems(void **st)
     assert_int_equal(vf_design_check(&p, &what, msg, sizeof msg), VF_ERR_INVALID_INPUT);
     assert_string_equal(what, "omega-range");
     vf_objective ob;
-    assert_int_equal(vf_objective_parse("cost", &ob), -1);
+    assert_int_equal(vf_objective_parse("cost", &ob), VF_ERR_INVALID_INPUT);
 }
 
 int main(void)

@@ -310,9 +310,9 @@ static void test_bad_input(void **state)
     assert_int_equal(vf_planar_validate(&p, &pl, &f, NULL, NULL, 0), VF_ERR_INVALID_INPUT);
     assert_string_equal(vf_planar_field_name(f), "sense");
     vf_sense s;
-    assert_int_equal(vf_sense_parse("same", &s), 0);
+    assert_int_equal(vf_sense_parse("same", &s), VF_OK);
     assert_int_equal(s, VF_SENSE_SAME);
-    assert_int_equal(vf_sense_parse("sideways", &s), -1);
+    assert_int_equal(vf_sense_parse("sideways", &s), VF_ERR_INVALID_INPUT);
     /* a failed run leaves NaN, never a number that looks like a result */
     pl = drive(900, 900, VF_SENSE_OPPOSITE);
     pl.omega_e_rad_s = 2000.0;

@@ -38,7 +38,8 @@ extern "C" {
 typedef enum vf_objective { VF_OBJ_RIPPLE = 0, VF_OBJ_OMEGA, VF_OBJ_STRESS } vf_objective;
 
 VF_API const char *vf_objective_str(vf_objective o);
-VF_API int vf_objective_parse(const char *s, vf_objective *o); /* 0 on success */
+/* VF_OK, or VF_ERR_INVALID_INPUT for a name that is not ripple, omega or stress */
+VF_API vf_status vf_objective_parse(const char *s, vf_objective *o);
 
 #define VF_DESIGN_NCONS 8 /* force above, force below, ripple, margin, stress, deflection,
                              p_attached, force_quantiles (the last two: robust design only) */

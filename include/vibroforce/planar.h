@@ -44,7 +44,7 @@ typedef enum vf_sense { VF_SENSE_OPPOSITE = -1, VF_SENSE_SAME = 1 } vf_sense;
 
 VF_API const char *vf_sense_str(vf_sense s); /* "opposite", "same" */
 /* 0 and *s set for "same" or "opposite", -1 otherwise */
-VF_API int vf_sense_parse(const char *text, vf_sense *s);
+VF_API vf_status vf_sense_parse(const char *text, vf_sense *s); /* VF_ERR_INVALID_INPUT if neither */
 
 /* The platform's geometry and drive beyond vf_params (which gives M, m, r,
  * g and the friction law; its omega, k, b and object are not used). */

@@ -116,7 +116,7 @@ VF_API void vf_study_free_points(vf_study *s);
 
 VF_API const char *vf_quantity_str(vf_quantity q);
 /* 0 on success */
-VF_API int vf_quantity_parse(const char *s, vf_quantity *q);
+VF_API vf_status vf_quantity_parse(const char *s, vf_quantity *q); /* VF_ERR_INVALID_INPUT: unknown */
 /* The flag name of an axis: "k", "mu-forward", "object-mass", "force"... */
 VF_API const char *vf_study_axis_name(int axis);
 /* The id of an axis name, -1 if none. */
