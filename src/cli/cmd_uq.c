@@ -558,6 +558,18 @@ static const char *sampling_kind(vf_sampling how)
     return how == VF_SAMPLING_SOBOL ? "scrambled Sobol'" : "Monte Carlo";
 }
 
+/* the end of every report's JSON object: the statuses (and k_c's, where
+ * computed), the model, the version */
+static void json_end_report(cli_json *j, const uq_run *r)
+{
+    rows_t *R = r->R;
+    json_counts(j, "status_counts", R->status_name, R->status_count, R->nstatus, 1);
+    if (r->want_kc)
+        json_counts(j, "k_c_status_counts", R->kc_name, R->kc_count, R->nkc, 0);
+    cli_json_model(j, &r->s->params);
+    cli_json_end(j);
+}
+
 /* the distribution of the push: p_attached, quantiles, statuses */
 static int report_uq(const uq_run *r)
 {
@@ -607,11 +619,7 @@ static int report_uq(const uq_run *r)
             fputc('}', stdout);
         }
         fputc('}', stdout);
-        json_counts(&j, "status_counts", Rp->status_name, Rp->status_count, Rp->nstatus, 1);
-        if (want_kc)
-            json_counts(&j, "k_c_status_counts", Rp->kc_name, Rp->kc_count, Rp->nkc, 0);
-        cli_json_model(&j, p);
-        cli_json_end(&j);
+        json_end_report(&j, r);
     } else {
         /* the nominal k, b, omega, or "uncertain" where they are */
         char kbw[3][40];
@@ -723,9 +731,7 @@ static int report_sobol(const uq_run *r)
             fputc('}', stdout);
         }
         fputc('}', stdout);
-        json_counts(&j, "status_counts", Rp->status_name, Rp->status_count, Rp->nstatus, 1);
-        cli_json_model(&j, p);
-        cli_json_end(&j);
+        json_end_report(&j, r);
     } else {
         printf("Sobol' indices at k = %.9g N/m, b = %.9g N s/m, omega = %.10g rad/s: N = %ld "
                "(%ld solves, %s, seed %llu)\n",
@@ -804,9 +810,7 @@ static int report_morris(const uq_run *r)
             fputc('}', stdout);
         }
         fputc('}', stdout);
-        json_counts(&j, "status_counts", Rp->status_name, Rp->status_count, Rp->nstatus, 1);
-        cli_json_model(&j, p);
-        cli_json_end(&j);
+        json_end_report(&j, r);
     } else {
         printf("Morris elementary effects at k = %.9g N/m, b = %.9g N s/m, omega = %.10g "
                "rad/s: %ld trajectories (%ld solves, seed %llu)\n",
