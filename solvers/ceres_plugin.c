@@ -99,6 +99,11 @@ void vf_ceres_solve(int n, vf_lsq_fn f, void *user, double *x, const vf_lsq_opti
     out->converged = 0;
 }
 
+int vf_ceres_available(void)
+{
+    return plugin() != NULL;
+}
+
 int vf_ceres_has_suitesparse(void)
 {
     const vf_ceres_plugin *t = plugin();

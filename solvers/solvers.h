@@ -12,6 +12,9 @@ extern "C" {
 const char *vf_ceres_version(void);
 /* 1 if this Ceres was built with SuiteSparse (and it is linked) */
 int vf_ceres_has_suitesparse(void);
+/* 1 if the full ceres::Solver (the plugin, ceres_plugin.c) can be used:
+ * eq 31's seven-unknown solve; otherwise that falls back to Brent */
+int vf_ceres_available(void);
 
 /* The 32 direction numbers of Sobol' dimension dim (0 <= dim <
  * VF_SOBOL_TABLE_DIM; NULL otherwise), v[k] for bit k of the Gray code

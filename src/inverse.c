@@ -461,12 +461,14 @@ static void branch_edge(walk *wk, double w_bad, double w_ok, const vf_steady *ok
 typedef struct {
     walk *wk;
     double F;
+    int evals; /* Brent's evaluations: the solve's iteration count */
 } force_ctx;
 
 /* F_mean(omega) - F on a certified branch; NaN off it */
 static double force_gap(double w, void *user)
 {
     force_ctx *c = user;
+    c->evals++;
     vf_steady t;
     if (walk_to(c->wk, w, &t) != VF_OK)
         return NAN;
@@ -516,7 +518,7 @@ static vf_status solve_bracket(walk *wk, double wa, const vf_steady *a, double w
             return out->status = VF_OK;
         }
     }
-    force_ctx fc = {wk, F};
+    force_ctx fc = {wk, F, 0};
     wk->last = *a;
     double w;
     const int rc = vf_brent(force_gap, &fc, wa, wb, a->force_mean_n - F, b->force_mean_n - F,
@@ -528,7 +530,7 @@ static vf_status solve_bracket(walk *wk, double wa, const vf_steady *a, double w
         return out->status = VF_ERR_NOT_CONVERGED;
     out->state = t;
     out->omega_rad_s = w;
-    out->iterations = t.iterations;
+    out->iterations = fc.evals;
     return out->status = VF_OK;
 }
 

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../solvers/solvers.h"
 #include "cycle.h"
 #include "internal.h"
 #include "steady_eqs.h"
@@ -639,8 +640,15 @@ static void describe(const vf_study *s, sink *k)
         emitf(k, " %s=%.17g", vf_param_column((vf_param_field)f),
               vf_param_get(&s->params, (vf_param_field)f));
     emitf(k, " (axes override these)\n# solver: residual_tol=%.17g max_iterations=%d "
-             "min_phase_rad=%.17g guesses=%u\n",
+             "min_phase_rad=%.17g guesses=%u",
           o->residual_tol, o->max_iterations, o->min_phase_rad, o->guesses);
+    /* the speed for a force is eq 31's Ceres solve where the plugin is
+     * there, Brent's method where not: rows agree only to ~1e-13, so the
+     * header (and the study id) says which, and merge or --resume refuse
+     * to mix them */
+    if (s->quantity == VF_Q_OMEGA)
+        emitf(k, " eq31=%s", vf_ceres_available() ? "ceres" : "brent");
+    emits(k, "\n");
     if (s->quantity == VF_Q_PLANAR)
         emitf(k, "# planar: l_m=%.17g h0_m=%.17g motor_x_m=%.17g motor_y_m=%.17g "
                  "inertia_kg_m2=%.17g phase_rad=%.17g\n",

@@ -634,6 +634,10 @@ static int set_solver(vf_steady_options *o, const char *ka, const char *kz, cons
         o->guesses = (unsigned)l;
         return 0;
     }
+    /* eq 31's solver: the regenerated header says which this build has,
+     * and a file written by the other does not match it */
+    if (key_is(ka, kz, "eq31") && (key_is(va, vz, "ceres") || key_is(va, vz, "brent")))
+        return 0;
     return -1;
 }
 
