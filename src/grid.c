@@ -21,7 +21,10 @@ static int parse_num(const char *s, const char *end, double *v)
     char *e;
     errno = 0;
     *v = vf_strtod_dec(buf, &e);
-    return (e == buf || *e != '\0' || errno == ERANGE || !isfinite(*v)) ? -1 : 0;
+    /* a subnormal (ERANGE, nonzero) reads as itself, as in a flag; an
+     * overflow or a value that underflows to 0 does not read */
+    return (e == buf || *e != '\0' || (errno == ERANGE && *v == 0.0) || !isfinite(*v)) ? -1
+                                                                                       : 0;
 }
 
 void vf_axis_single(vf_axis *ax, double v)

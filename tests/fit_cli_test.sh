@@ -73,6 +73,8 @@ expect 2 "order.csv:7: force_min_n .* N is above force_mean_n .* by more than 3 
 # a simulate trace says its speed: cut at another it is refused
 "$V" simulate --k 150 --b 0.01 --omega 1050 --cycles 100 --samples-per-cycle 16 --out "$T/sim.csv" >/dev/null
 expect 2 "sim.csv: its header says omega_rad_s=1050, not --omega 1100" -- fit --fit mu --trace "$T/sim.csv" --omega 1100 --k 150 --b 0.01
+# and the manipulator it was made with: taken from the header, refused if another is given
+expect 2 "sim.csv: its header says k_n_per_m=150, not --k 5000" -- fit --fit mu --trace "$T/sim.csv" --omega 1050 --k 5000
 # a run above lift-off, with nothing fitted that moves lift-off: bad input
 awk -F, -v OFS=, 'NR == 4 { $1 = 1300 } { print }' "$T/runs.csv" >"$T/lift.csv"
 expect 2 "lift.csv:4: omega_rad_s 1300 is at or above lift-off" -- fit --fit mu-forward,mu-backward --data "$T/lift.csv"

@@ -342,26 +342,48 @@ typedef struct {
 } trace_spec;
 
 /* reads a force log and reduces it to one run; 0, -1 bad input, -2 I/O */
-/* The motor speed a vibroforce trace records in its '#' header lines
- * (simulate writes omega_rad_s=...), NaN if none; the file is left where
- * it was. */
-static double header_omega(FILE *f)
+/* A value a vibroforce trace records in its '#' header lines (simulate
+ * writes " omega_rad_s=... k_n_per_m=... b_n_s_per_m=..."; key is " name="),
+ * NaN if none; the file is left where it was. */
+static double header_value(FILE *f, const char *key)
 {
     const long pos = ftell(f);
     double w = NAN;
     char buf[2048];
     while (pos >= 0 && fgets(buf, sizeof buf, f) && buf[0] == '#') {
-        const char *p = strstr(buf, " omega_rad_s=");
+        const char *p = strstr(buf, key);
         if (p) {
             char *e;
-            const double v = vf_strtod_dec(p + strlen(" omega_rad_s="), &e);
-            if (e != p + strlen(" omega_rad_s=") && isfinite(v))
+            const double v = vf_strtod_dec(p + strlen(key), &e);
+            if (e != p + strlen(key) && isfinite(v))
                 w = v;
         }
     }
     if (pos >= 0)
         fseek(f, pos, SEEK_SET);
     return w;
+}
+
+/* The trace's manipulator: the header's value where the flag is not given
+ * (NaN without either: the model's), refused where both are and differ */
+static int trace_manipulator(const trace_spec *ts, FILE *f, const char *key, const char *flag,
+                             double given, double *out)
+{
+    const double h = header_value(f, key);
+    *out = given;
+    if (!isfinite(h))
+        return 0;
+    if (isnan(given)) {
+        *out = h;
+        return 0;
+    }
+    if (!(fabs(h - given) <= 1e-9 * fabs(h))) {
+        cli_error("%s: its header says%s%.17g, not --%s %.17g: the trace was made with another "
+                  "manipulator",
+                  ts->path, key, h, flag, given);
+        return -1;
+    }
+    return 0;
 }
 
 static int read_trace(const trace_spec *ts, run_list *l, int *json)
@@ -372,11 +394,17 @@ static int read_trace(const trace_spec *ts, run_list *l, int *json)
         return -1;
     /* a trace that says at which speed it was made must be cut at that one:
      * at another the fold smears the waveform and the fit is wrong */
-    const double hw = header_omega(f);
+    const double hw = header_value(f, " omega_rad_s=");
     if (isfinite(hw) && !(fabs(hw - ts->omega) <= 1e-9 * hw)) {
         cli_error("%s: its header says omega_rad_s=%.17g, not --omega %.17g: the cycles would "
                   "be cut at the wrong period",
                   ts->path, hw, ts->omega);
+        fclose(f);
+        return -1;
+    }
+    double tk, tb;
+    if (trace_manipulator(ts, f, " k_n_per_m=", "k", ts->k, &tk) != 0 ||
+        trace_manipulator(ts, f, " b_n_s_per_m=", "b", ts->b, &tb) != 0) {
         fclose(f);
         return -1;
     }
@@ -476,8 +504,8 @@ static int read_trace(const trace_spec *ts, run_list *l, int *json)
     }
     l->trace[l->n - 1] = st;
     r->omega_rad_s = ts->omega;
-    r->k_n_per_m = ts->k;
-    r->b_n_s_per_m = ts->b;
+    r->k_n_per_m = tk;
+    r->b_n_s_per_m = tb;
     r->value[VF_FIT_MEAN] = st.mean_n;
     r->sd[VF_FIT_MEAN] = st.mean_se_n;
     r->value[VF_FIT_MIN] = st.wave_min_n;
