@@ -1060,7 +1060,8 @@ static int fit_flag(void *user, int code, const char *arg, double v)
                 return -1;
             }
             if (!(v > 0.0) && !(f == VF_PARAM_b && v == 0.0)) {
-                cli_error("--%s: must be > 0 (for --trace %s), got %s", flag, t->path, arg);
+                cli_error("--%s: must be %s 0 (for --trace %s), got %s", flag,
+                          f == VF_PARAM_b ? ">=" : ">", t->path, arg);
                 return -1;
             }
             *dst = v;
@@ -1077,13 +1078,26 @@ static int fit_flag(void *user, int code, const char *arg, double v)
     case OPT_FIT:
         return parse_fit(arg, A->q, &A->np);
     case OPT_DATA:
+    case OPT_TRACE:
+    case OPT_PLOT:
+        if (!arg[0]) {
+            cli_error("--%s: an empty path",
+                      code == OPT_DATA ? "data" : code == OPT_TRACE ? "trace" : "plot");
+            return -1;
+        }
+        if (code == OPT_PLOT) {
+            A->plot_dir = arg;
+            return 0;
+        }
+        if (code == OPT_TRACE)
+            goto trace;
         if (A->ndata == 16) {
             cli_error("--data: at most 16 files");
             return -1;
         }
         A->data[A->ndata++] = arg;
         return 0;
-    case OPT_TRACE:
+    trace:
         if (A->ntr == 64) {
             cli_error("--trace: at most 64 logs");
             return -1;
@@ -1092,9 +1106,6 @@ static int fit_flag(void *user, int code, const char *arg, double v)
         return 0;
     case OPT_OUT:
         A->out_path = arg;
-        return 0;
-    case OPT_PLOT:
-        A->plot_dir = arg;
         return 0;
     case OPT_THREADS:
         if (cli_flag_long("threads", arg, 1, 256, &n) != 0)
@@ -1254,7 +1265,9 @@ int cmd_fit(int argc, char **argv)
     rc = cli_exit_for(st);
     if (plot_dir && st != VF_ERR_FIT_START && write_plot(plot_dir, &res, &l, rr) != 0)
         rc = EXIT_RUNTIME;
-    if (out_path) {
+    if (out_path && rc == EXIT_RUNTIME) {
+        cli_error("fit: %s not written: the figure failed", out_path); /* no file on failure */
+    } else if (out_path) {
         if (st == VF_OK) {
             if (write_params(out_path, &res, &cp, q, np, l.n) != 0)
                 rc = EXIT_RUNTIME;
