@@ -721,7 +721,7 @@ vf_status vf_k_range_for_force(vf_steady_workspace *ws, const vf_params *p,
     if (!scan)
         return out->status = VF_ERR_NO_MEMORY;
     out->n = VF_K_FOR_FORCE_N;
-    int first = -1, last = -1;
+    int first = -1, last = -1, unreachable = 0;
     vf_status seen = VF_ERR_FORCE_UNREACHABLE;
     for (int i = 0; i < out->n; ++i) {
         const double k = pow(10.0, -1.0 + 0.25 * i);
@@ -737,10 +737,13 @@ vf_status vf_k_range_for_force(vf_steady_workspace *ws, const vf_params *p,
             last = i;
         if (st != VF_OK && first < 0)
             seen = st;
+        unreachable |= st == VF_ERR_FORCE_UNREACHABLE;
     }
     if (first < 0) {
+        /* no k pushes F: where some k stays attached but falls short the
+         * force is out of reach, whatever the stiffer k (which detach) say */
         free(scan);
-        return out->status = seen;
+        return out->status = unreachable ? VF_ERR_FORCE_UNREACHABLE : seen;
     }
     out->lo_open = first == 0;
     out->hi_open = last == out->n - 1;
