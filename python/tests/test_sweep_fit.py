@@ -84,3 +84,6 @@ def test_fit_recovers_the_example():
         vf.fit(runs, "stiffness")
     with pytest.raises(ValueError, match="unknown column"):
         vf.fit({"omega_rad_s": [1000.0], "forse": [0.1]}, "r")
+    # a path is not a table: say how to read one
+    with pytest.raises(TypeError, match="pandas.read_csv"):
+        vf.fit("studies/fit_example_runs.csv", "r")

@@ -51,7 +51,7 @@ def fit(runs, fit, params=None, *, max_iterations=None, linear_solver="sparse_sc
     lo, hi). ``params``: the start and every parameter not fitted.
 
     Returns the keys of ``vibroforce fit --json``: ``status`` (ok,
-    unidentifiable, not_converged, fit_not_certified, fit_start ...),
+    unidentifiable, not_converged, not_certified, start_not_certified ...),
     ``message``, ``parameter_order``, ``parameters``, ``start``,
     ``standard_errors`` (dicts by name), ``correlation``, ``covariance``
     (arrays), ``unidentifiable``, ``chi2``, ``dof``, ``measurements``,
@@ -71,6 +71,9 @@ def fit(runs, fit, params=None, *, max_iterations=None, linear_solver="sparse_sc
         params = Params()
     if not isinstance(params, Params):
         raise TypeError("fit: params must be a vibroforce.Params")
+    if not hasattr(runs, "keys"):
+        raise TypeError("fit: runs must be a mapping of columns or a pandas DataFrame (read a "
+                        "CSV with pandas.read_csv(path, comment='#'))")
     keys = list(runs.keys())
     unknown = [k for k in keys if k not in RUN_COLUMNS]
     if unknown:
