@@ -325,8 +325,10 @@ static void evaluate(ctx *C, const double *u, design_eval *d)
             attach = -1.0;
     }
     if (!usable) {
+        /* no steady state: every constraint penalised, the robust ones only
+         * where they exist */
         for (int i = 0; i < VF_DESIGN_NCONS; ++i)
-            d->c[i] = PENALTY;
+            d->c[i] = i >= 6 && !p->robust ? -1.0 : PENALTY;
         d->f = PENALTY;
     } else {
         const double F = d->st.force_mean_n, Fmax = d->st.force_max_n, Ft = p->force_n;
@@ -505,7 +507,7 @@ static void fill_result(const vf_design_problem *p, const ctx *C, const design_e
     /* active: constraints within 1e-3 of their limit, variables at a bound */
     r->active[0] = '\0';
     for (int i = 0; i < VF_DESIGN_NCONS; ++i)
-        if (d->c[i] > -1e-3 && (i != 1 || d->c[0] <= -1e-3)) {
+        if (d->c[i] > -1e-3 && d->c[i] < PENALTY && (i != 1 || d->c[0] <= -1e-3)) {
             strncat(r->active, r->active[0] ? ", " : "", sizeof r->active - strlen(r->active) - 1);
             strncat(r->active, cons_names[i], sizeof r->active - strlen(r->active) - 1);
         }
@@ -653,11 +655,13 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
         r->violated = (best >= 0) ? "margin" : cons_names[worst];
         if (best < 0 && d->st.status != VF_OK && d->c[worst] >= PENALTY)
             r->violated = "steady_state";
-        /* every constraint the closest design misses, worst first */
+        /* every constraint the closest design misses, worst first; a
+         * design without a steady state misses that, and its constraints
+         * were not evaluated */
         snprintf(r->violated_all, sizeof r->violated_all, "%s", r->violated);
         int done[VF_DESIGN_NCONS] = {0};
         done[worst] = 1;
-        for (;;) {
+        for (; strcmp(r->violated, "steady_state") != 0;) {
             int next = -1;
             for (int i = 0; i < VF_DESIGN_NCONS; ++i)
                 if (!done[i] && d->c[i] > FEAS_TOL && (next < 0 || d->c[i] > d->c[next]))
