@@ -157,6 +157,12 @@ rc=$?
 check "[ $rc = 130 ] || [ $rc = 0 ]" "an interrupted uq exited $rc"
 check "cmp -s '$T/r.csv' '$T/r2.csv'" "uq --resume differs from an uninterrupted run"
 check "cmp -s '$T/tr' '$T/tr2'" "the summary after --resume differs"
+# interrupted without --out: it says that nothing is kept, exits 130, and
+# with --json prints an object that says so
+timeout --preserve-status -s INT 1 "$V" uq "${A[@]}" --samples 262144 --threads 2 --json >"$T/ij" 2>"$T/ie"
+irc=$?
+check "[ $irc = 130 ] && grep -q 'nothing is kept without --out' '$T/ie' && grep -q '\"status\": \"interrupted\"' '$T/ij'" \
+    "an interrupted uq without --out exited $irc with '$(cat "$T/ie")'"
 # sweep --points of a uq file's own samples gives its rows' numbers: to
 # the solver's accuracy (1e-9 relative), since uq starts every sample
 # from the nominal state and a sweep from the row before

@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -364,8 +365,37 @@ static void rows_free(rows_t *R)
     free(R->kover);
 }
 
-static int compute_rows(const vf_study *s, int threads, rows_t *R, int kc)
+/* SIGINT / SIGTERM while uq computes without --out: nothing is kept, and
+ * the run says so (with --json as its object) before it ends 130 / 143.
+ * Only async-signal-safe calls. */
+static volatile sig_atomic_t interrupt_json;
+
+static void on_interrupt(int sig)
 {
+    static const char text[] = "vibroforce: uq: interrupted: nothing is kept without --out "
+                               "(--out FILE.csv keeps what is computed, and --resume goes on)\n";
+    static const char json[] = "{\"status\": \"interrupted\", \"message\": \"nothing is kept "
+                               "without --out\"}\n";
+    ssize_t w = write(2, text, sizeof text - 1);
+    if (interrupt_json)
+        w = write(1, json, sizeof json - 1);
+    (void)w;
+    _exit(sig == SIGTERM ? 143 : 130);
+}
+
+/* json: -1 no interruption message (design's check samples), else whether
+ * uq prints JSON */
+static int compute_rows(const vf_study *s, int threads, rows_t *R, int kc, int json)
+{
+    if (json >= 0) {
+        interrupt_json = json;
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_interrupt;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+    }
     pool P;
     memset(&P, 0, sizeof P);
     P.s = s;
@@ -490,7 +520,7 @@ int uq_check_design(const uq_inputs *u, const vf_params *p, long n, vf_sampling 
         cli_error_io("design: out of memory for the check samples");
         goto out;
     }
-    if ((rc = compute_rows(s, threads, &R, 0)) != 0)
+    if ((rc = compute_rows(s, threads, &R, 0, -1)) != 0)
         goto out;
     int ok_id = -1;
     for (int i = 0; i < R.nstatus; ++i)
@@ -1068,7 +1098,7 @@ int cmd_uq(int argc, char **argv)
             cli_error("uq: --resume and --shard need --out FILE.csv");
             goto done;
         }
-        if ((rc = compute_rows(s, (int)threads, &R, want_kc)) != 0)
+        if ((rc = compute_rows(s, (int)threads, &R, want_kc, json)) != 0)
             goto done;
     }
     rc = 0;
