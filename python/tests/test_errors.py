@@ -57,7 +57,8 @@ def test_scalar_inputs_raise_the_clis_message():
 
 
 def test_wrong_types_and_keywords():
-    for bad in ("150", 1 + 2j, ["a", "b"], np.array([1 + 1j]), None.__class__):
+    for bad in ("150", 1 + 2j, ["a", "b"], np.array([1 + 1j]), None.__class__, True,
+                np.array([True, False])):
         with pytest.raises(TypeError):
             vf.steady(P, k=bad, omega=1050)
     with pytest.raises(TypeError, match="unknown field"):

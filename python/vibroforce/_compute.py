@@ -41,6 +41,9 @@ def _inputs(func, params, given, required):
     out = {}
     for kw, (column, _flag) in required.items():
         v = given.get(kw)
+        if isinstance(v, (bool, np.bool_)) or (
+                isinstance(v, np.ndarray) and v.dtype.kind == "b"):
+            raise TypeError(f"{func}: {kw} must be numbers, not booleans")
         if v is None:
             if column not in params.given:
                 raise ValueError(f"{func}: missing {kw} (give {kw}= or {column} in the Params)")
