@@ -585,6 +585,7 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
         !(sum.force_mean_n >= sum.force_min_n - mean_tol &&
           sum.force_mean_n <= sum.force_max_n + mean_tol))
         return VF_ERR_PRECISION;
+    sum.tail_attached = o->target != VF_TARGET_NONE && sum.force_min_n > 0.0;
     if (out)
         *out = sum;
     return VF_OK;

@@ -411,9 +411,11 @@ static void test_kc(void **st)
     p.k_n_per_m = 0.95 * kcv;
     assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &sum), VF_OK);
     assert_true(sum.force_min_n > 0.0 && sum.tail_contacts_made == 0);
+    assert_true(sum.tail_attached);
     p.k_n_per_m = 1.1 * kcv;
     assert_int_equal(vf_simulate(&p, &o, NULL, NULL, &sum), VF_OK);
     assert_true(sum.tail_contacts_made > 0);
+    assert_false(sum.tail_attached); /* simulated (ok), but the push lets go */
     /* k_c grows with the speed (Fig. 11's permissible range widens) */
     p.omega_rad_s = 1150.0;
     vf_kc kc2;

@@ -98,6 +98,9 @@ typedef struct vf_sim_summary {
                                 check needs (the transient may exceed the tail's max) */
     double t_peak_s;         /* when it was reached */
     double t_end_s;          /* the simulated time, cycles x 2 pi / omega */
+    int tail_attached;       /* 1 if the force stayed above 0 over the whole tail: a
+                                push that holds on; 0 if it fell to 0 (the contact
+                                opens, or the tip only grazes) or with no target */
     double speed_m_s;        /* platform speed over the tail, drift per cycle / period */
 } vf_sim_summary;
 

@@ -385,7 +385,8 @@ def simulate(params=None, k=None, b=None, omega=None, *, target="wall", gap=0.0,
     ``tail_cycles`` (N), ``contact_losses``, ``cycles``, ``events``,
     ``tail_cycles``, ``contacts_made``, ``impacts_per_s``,
     ``drift_per_cycle_m``, ``speed_m_s``, ``separations``,
-    ``tail_separations``, ``force_peak_n`` and ``t_peak_s`` (the largest
+    ``tail_separations``, ``tail_attached`` (1 if the force stayed above 0
+    over the tail), ``force_peak_n`` and ``t_peak_s`` (the largest
     force of the whole run and when), ``t_end_s``; NaN and None where not
     ok; and the run's ``target``, ``gap_m``, ``samples_per_cycle``) and, with ``trace``, ``trace``: a dict of arrays,
     one row per mode switch and ``samples_per_cycle`` uniform samples per

@@ -223,6 +223,8 @@ int cmd_simulate(int argc, char **argv)
          * tip leaving the object (deformation below 0), see sim.h */
         cli_json_int(&j, "separations", s.separations);
         cli_json_int(&j, "tail_separations", s.tail_separations);
+        /* ok is "simulated"; whether the push holds on is this */
+        cli_json_bool(&j, "tail_attached", s.tail_attached);
         cli_json_num(&j, "force_peak_n", s.force_peak_n);
         cli_json_num(&j, "t_peak_s", s.t_peak_s);
         cli_json_num(&j, "t_end_s", s.t_end_s);
@@ -239,6 +241,11 @@ int cmd_simulate(int argc, char **argv)
                s.tail_cycles);
         printf("  force mean       %.10g N\n", s.force_mean_n);
         printf("  force min / max  %.10g / %.10g N\n", s.force_min_n, s.force_max_n);
+        if (o.target != VF_TARGET_NONE)
+            printf("  contact          %s\n",
+                   s.tail_attached ? "held over the tail (force > 0 throughout)"
+                                   : "not held: the force falls to 0 in the tail (the contact "
+                                     "opens or only grazes: not an attached push)");
         printf("  impacts          %.6g per second (%ld contacts made in the tail)\n",
                s.impacts_per_s, s.tail_contacts_made);
         printf("  platform drift   %.6g m per cycle = %.6g mm/s\n", s.drift_per_cycle_m,

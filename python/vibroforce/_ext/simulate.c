@@ -191,6 +191,7 @@ PyObject *vf_py_simulate(PyObject *self, PyObject *args)
     INT("separations", s.separations);
     INT("tail_separations", s.tail_separations);
     INT("tail_contacts_made", s.tail_contacts_made);
+    INT("tail_attached", s.tail_attached);
     NUM("x_platform_end_m", s.x_platform_end_m);
     NUM("force_peak_n", s.force_peak_n);
     NUM("t_peak_s", s.t_peak_s);
