@@ -16,7 +16,7 @@ void vf_msg(char *buf, size_t size, const char *fmt, ...)
 /* d/dq at fixed alpha of the mode functions of vf_signal_mode_basis
  * (signal.c): the stiffness derivative of a slip phase (steady_eqs.c) */
 struct vf_signal;
-void vf_signal_mode_basis_dq(const struct vf_signal *s, double tau_s, double *dec,
-                             double *des);
+void vf_signal_mode_basis_dq(const struct vf_signal *s, double tau_s, double ec, double es,
+                             double *dec, double *des);
 
 #endif

@@ -84,13 +84,14 @@ void vf_signal_mode_basis(const vf_signal *s, double tau, double *ec, double *es
  * wn2): d c_q/dq = tau s_q / 2 and d s_q/dq = (tau c_q - s_q) / (2 q),
  * entire in q like c_q and s_q themselves; near q tau^2 = 0 the second is
  * its power series tau^3 sum_m (m + 1) z^m / (2m + 3)!, z = q tau^2 (the
- * closed form would cancel there). The k-derivative of a slip phase
- * (steady_eqs.c) is made of these, since dq/dk = -1/M. */
-void vf_signal_mode_basis_dq(const vf_signal *s, double tau, double *dec, double *des)
+ * closed form would cancel there). ec, es: the two functions at tau, as
+ * vf_signal_mode_basis gives them (the caller has them already). The
+ * k-derivative of a slip phase (steady_eqs.c) is made of these, since
+ * dq/dk = -1/M. */
+void vf_signal_mode_basis_dq(const vf_signal *s, double tau, double ec, double es, double *dec,
+                             double *des)
 {
     const double alpha = s->alpha_1_s, q = mode_q(alpha, s->wn2_1_s2);
-    double ec, es;
-    mode_basis(alpha, s->wn2_1_s2, tau, &ec, &es);
     *dec = 0.5 * tau * es;
     const double z = q * tau * tau;
     if (fabs(z) < 1.0) {

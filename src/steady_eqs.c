@@ -122,7 +122,7 @@ vf_status vf_phase_evaluate(const vf_params *p, int dir, double tha, double xa,
         const double dPa = dPc * ca + dPs * sa, dQa = -dPc * sa + dPs * ca;
         const double dC = -dp0 - dPa, dD = alpha * dC - w * dQa, dq = -1.0 / p->M_kg;
         double dec, des;
-        vf_signal_mode_basis_dq(sg, tau, &dec, &des);
+        vf_signal_mode_basis_dq(sg, tau, m.ec, m.es, &dec, &des);
         const double C1 = D - alpha * C, D1 = m.q * C - alpha * D;
         const double dC1 = dD - alpha * dC, dD1 = dq * C + m.q * dC - alpha * dD;
         o->x_k = dp0 + dPc * ce + dPs * se + dC * m.ec + dD * m.es + dq * (C * dec + D * des);
