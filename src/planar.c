@@ -132,6 +132,61 @@ static vf_status bad(vf_planar_field f, vf_planar_field *field, char *msg, size_
     return VF_ERR_INVALID_INPUT;
 }
 
+/* The length of pl that field f names (h0, motor-x, motor-y or l) */
+static double *length_of(vf_planar *pl, vf_planar_field f)
+{
+    return f == VF_PLANAR_H0        ? &pl->h0_m
+           : f == VF_PLANAR_MOTOR_X ? &pl->motor_x_m
+           : f == VF_PLANAR_MOTOR_Y ? &pl->motor_y_m
+                                    : &pl->l_m;
+}
+
+/* No speed keeps contact point `point` loaded: the geometry is at fault.
+ * Names (in *field and msg) the first length that, at its default, would
+ * let the requested speeds stand, or else the first that is not its
+ * default; 0 if every length is its default. `falls`: what the reaction
+ * does, for the message. */
+static int blame_length(const vf_params *p, const vf_planar *pl, const char *point,
+                        const char *falls, vf_planar_field *field, char *msg, size_t n)
+{
+    static const vf_planar_field cand[] = {VF_PLANAR_H0, VF_PLANAR_MOTOR_X, VF_PLANAR_MOTOR_Y,
+                                           VF_PLANAR_L};
+    const size_t nc = sizeof cand / sizeof cand[0];
+    vf_planar def, given = *pl;
+    vf_planar_default(&def);
+    for (size_t c = 0; c < nc; ++c) {
+        vf_planar q = *pl;
+        const double v = *length_of(&given, cand[c]), d0 = *length_of(&def, cand[c]);
+        *length_of(&q, cand[c]) = d0;
+        double qn[3], qx[3];
+        vf_planar_normal_range(p, &q, qn, qx);
+        if (qn[0] > 0.0 && qn[1] > 0.0 && qn[2] > 0.0 && v != d0) {
+            if (field)
+                *field = cand[c];
+            vf_msg(msg, n,
+                   "contact point %s lifts off at every speed: with %s = %.6g m its normal "
+                   "reaction %s (at the default %.6g m the speeds given keep every point "
+                   "loaded)",
+                   point, vf_planar_field_name(cand[c]), v, falls, d0);
+            return 1;
+        }
+    }
+    /* more than one length at fault */
+    for (size_t c = 0; c < nc; ++c) {
+        const double v = *length_of(&given, cand[c]);
+        if (v != *length_of(&def, cand[c])) {
+            if (field)
+                *field = cand[c];
+            vf_msg(msg, n,
+                   "contact point %s lifts off at every speed: its normal reaction %s with %s = "
+                   "%.6g m and the other lengths given",
+                   point, falls, vf_planar_field_name(cand[c]), v);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_field *field,
                              vf_param_field *pf, char *msg, size_t n)
 {
@@ -229,56 +284,9 @@ vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_
             vf_msg(falls, sizeof falls, "overflows (the moments are not finite)");
         else
             vf_msg(falls, sizeof falls, "falls to %.6g N", mn[worst]);
-        if (isnan(mn[worst]) || !(wl > 1e-6 * fmax(pl->omega_d_rad_s, pl->omega_e_rad_s))) {
-            vf_planar def, q;
-            vf_planar_default(&def);
-            const vf_planar_field cand[] = {VF_PLANAR_H0, VF_PLANAR_MOTOR_X, VF_PLANAR_MOTOR_Y,
-                                            VF_PLANAR_L};
-            for (size_t c = 0; c < sizeof cand / sizeof cand[0]; ++c) {
-                q = *pl;
-                double *v = cand[c] == VF_PLANAR_H0 ? &q.h0_m
-                            : cand[c] == VF_PLANAR_MOTOR_X ? &q.motor_x_m
-                            : cand[c] == VF_PLANAR_MOTOR_Y ? &q.motor_y_m
-                                                           : &q.l_m;
-                const double given = *v;
-                *v = cand[c] == VF_PLANAR_H0 ? def.h0_m
-                     : cand[c] == VF_PLANAR_MOTOR_X ? def.motor_x_m
-                     : cand[c] == VF_PLANAR_MOTOR_Y ? def.motor_y_m
-                                                    : def.l_m;
-                double qn[3], qx[3];
-                vf_planar_normal_range(p, &q, qn, qx);
-                if (qn[0] > 0.0 && qn[1] > 0.0 && qn[2] > 0.0 && given != *v) {
-                    if (field)
-                        *field = cand[c];
-                    vf_msg(msg, n,
-                           "contact point %s lifts off at every speed: with %s = %.6g m its "
-                           "normal reaction %s (at the default %.6g m the speeds given keep "
-                           "every point loaded)",
-                           contact_name[worst], vf_planar_field_name(cand[c]), given, falls, *v);
-                    return VF_ERR_INVALID_INPUT; /* no speed at all: the geometry */
-                }
-            }
-            /* more than one length at fault: the first that is not its default */
-            for (size_t c = 0; c < sizeof cand / sizeof cand[0]; ++c) {
-                const double given = cand[c] == VF_PLANAR_H0 ? pl->h0_m
-                                     : cand[c] == VF_PLANAR_MOTOR_X ? pl->motor_x_m
-                                     : cand[c] == VF_PLANAR_MOTOR_Y ? pl->motor_y_m
-                                                                    : pl->l_m;
-                const double d0 = cand[c] == VF_PLANAR_H0 ? def.h0_m
-                                  : cand[c] == VF_PLANAR_MOTOR_X ? def.motor_x_m
-                                  : cand[c] == VF_PLANAR_MOTOR_Y ? def.motor_y_m
-                                                                 : def.l_m;
-                if (given != d0) {
-                    if (field)
-                        *field = cand[c];
-                    vf_msg(msg, n,
-                           "contact point %s lifts off at every speed: its normal reaction %s "
-                           "with %s = %.6g m and the other lengths given",
-                           contact_name[worst], falls, vf_planar_field_name(cand[c]), given);
-                    return VF_ERR_INVALID_INPUT;
-                }
-            }
-        }
+        if ((isnan(mn[worst]) || !(wl > 1e-6 * fmax(pl->omega_d_rad_s, pl->omega_e_rad_s))) &&
+            blame_length(p, pl, contact_name[worst], falls, field, msg, n))
+            return VF_ERR_INVALID_INPUT; /* no speed at all: the geometry */
         vf_msg(msg, n,
                "contact point %s lifts off: its normal reaction falls to %.6g N (every contact "
                "point must stay loaded; with this sense and phase both motors at one speed "
