@@ -218,6 +218,16 @@ static int kc_try(kc_search *s, double k)
     return 0;
 }
 
+/* Attached up to the search's ceiling of 1e9 N/m (also where the first
+ * rejected k lies beyond it: the search does not look there): no finite
+ * k_c */
+static vf_status no_finite_kc(const kc_search *ks, vf_kc *out)
+{
+    out->k_c_n_per_m = INFINITY;
+    out->at_kc = ks->ok;
+    return out->status = VF_OK;
+}
+
 /* The largest certified k: march up from the certified start (doubling
  * while the margin F_min / F_mean is wide, 25 % steps once it narrows),
  * then close the bracket to 1e-10 by false position on the margin in log k
@@ -252,13 +262,8 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
         if (!kc_try(ks, ks->k_ok * exp(step)))
             break;
     }
-    if (isnan(ks->k_bad) || !(ks->k_ok < 1e9)) {
-        /* attached up to 1e9 N/m: no finite k_c (also where the first
-         * rejected k lies beyond: the search does not look there) */
-        out->k_c_n_per_m = INFINITY;
-        out->at_kc = ks->ok;
-        return out->status = VF_OK;
-    }
+    if (isnan(ks->k_bad))
+        return no_finite_kc(ks, out);
     /* Illinois false position on the margin in log k: the end that stays
      * twice in a row has its value halved; bisection where the margin is
      * not known on both sides */
@@ -292,12 +297,8 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
             last = -1;
         }
     }
-    if (!(ks->k_ok < 1e9)) {
-        /* the bracket closed above the search's ceiling: no finite k_c */
-        out->k_c_n_per_m = INFINITY;
-        out->at_kc = ks->ok;
-        return out->status = VF_OK;
-    }
+    if (!(ks->k_ok < 1e9))
+        return no_finite_kc(ks, out); /* the bracket closed above the ceiling */
     out->k_c_n_per_m = ks->k_ok;
     out->beyond = ks->bad_status;
     out->at_kc = ks->ok;
