@@ -205,9 +205,12 @@ static int emit(sim *s, vf_planar_event ev, double tau, const double *y)
     return s->cb(s->user, &r);
 }
 
+static void straight_state(const sim *s, const vf_signal *x, double tp, double y[6]);
+
 /* uniform samples with tau < tau1: from CVODE's interpolant over its last
- * step (slipping), the closed form (pivot) or the state (at rest) */
-static vf_status samples(sim *s, double tau1, int from_cvode)
+ * step (slipping), the straight slip's closed form x from s->tau on
+ * (straight, else NULL), the pivot's closed form or the state (at rest) */
+static vf_status samples(sim *s, double tau1, int from_cvode, const vf_signal *straight)
 {
     const int n = s->o->samples_per_cycle;
     if (!s->cb || n <= 0)
@@ -229,6 +232,9 @@ static vf_status samples(sim *s, double tau1, int from_cvode)
                 N_VDestroy(yv);
             if (flag != CV_SUCCESS)
                 return VF_ERR_NOT_CONVERGED;
+            yp = y;
+        } else if (straight) {
+            straight_state(s, straight, ts - s->tau, y);
             yp = y;
         }
         if (emit(s, VF_PEV_SAMPLE, ts, yp))
@@ -847,19 +853,8 @@ static int slide_straight(sim *s, double tau_end, int *why, vf_status *rc)
     const double tp = c == VF_SIGNAL_CROSSING ? root : room;
     s->work++;
     /* trace samples before the end */
-    const int n = s->o->samples_per_cycle;
-    while (s->cb && n > 0 && s->next_sample < n) {
-        const double ts = s->T * s->next_sample / n;
-        if (!(ts < s->tau + tp))
-            break;
-        double y[6];
-        straight_state(s, &x, ts - s->tau, y);
-        if (emit(s, VF_PEV_SAMPLE, ts, y)) {
-            *rc = VF_ERR_INTERRUPTED;
-            return 1;
-        }
-        s->next_sample++;
-    }
+    if ((*rc = samples(s, s->tau + tp, 0, &x)) != VF_OK)
+        return 1;
     double y[6];
     straight_state(s, &x, tp, y);
     s->X = y[3];
@@ -929,7 +924,7 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
                 return VF_ERR_NOT_CONVERGED;
             CVodeGetCurrentTime(s->cv, &t);
         }
-        vf_status rc = samples(s, t, 1);
+        vf_status rc = samples(s, t, 1, NULL);
         if (rc != VF_OK)
             return rc;
         s->tau = t;
@@ -1050,13 +1045,13 @@ static vf_status run_cycle(sim *s)
             if (rc != VF_OK)
                 return rc;
             if (which < 0) {
-                rc = samples(s, s->T, 0);
+                rc = samples(s, s->T, 0, NULL);
                 if (rc != VF_OK)
                     return rc;
                 s->tau = s->T;
                 break;
             }
-            rc = samples(s, tb, 0);
+            rc = samples(s, tb, 0, NULL);
             if (rc != VF_OK)
                 return rc;
             s->tau = tb;
@@ -1080,7 +1075,7 @@ static vf_status run_cycle(sim *s)
             if (rc != VF_OK)
                 return rc;
             const double t1 = which < 0 ? s->T : tr;
-            rc = samples(s, t1, 0);
+            rc = samples(s, t1, 0, NULL);
             if (rc != VF_OK)
                 return rc;
             double y[6];
