@@ -428,22 +428,30 @@ static vf_status check_corners(const vf_study *s, const check_ctx *k, int *bad, 
     return VF_OK;
 }
 
+vf_status vf_study_planar_check(const vf_study *s, vf_planar_field *field,
+                                vf_param_field *param_field, char *msg, size_t n)
+{
+    vf_planar q = s->planar;
+    q.omega_d_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_D], 0);
+    q.omega_e_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_E], 0);
+    /* a sense not given is the default, opposite (vf_study_check sets it) */
+    const double sense = s->axis_set[VF_AX_SENSE] ? vf_axis_value(&s->axis[VF_AX_SENSE], 0) : -1.0;
+    q.sense = sense > 0.0 ? VF_SENSE_SAME : VF_SENSE_OPPOSITE;
+    return vf_planar_validate(&s->params, &q, field, param_field, msg, n) ==
+                   VF_ERR_INVALID_INPUT
+               ? VF_ERR_INVALID_INPUT
+               : VF_OK;
+}
+
 /* what a quantity checks of its own settings: the planar geometry, the
  * design problem */
 static vf_status check_quantity(const vf_study *s, char *err, size_t n)
 {
     if (s->quantity == VF_Q_PLANAR) {
-        /* the geometry, phase and platform at the grid's first point;
-         * lift-off is a row's status, not an error */
-        vf_planar q = s->planar;
-        q.omega_d_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_D], 0);
-        q.omega_e_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_E], 0);
-        q.sense = vf_axis_value(&s->axis[VF_AX_SENSE], 0) > 0.0 ? VF_SENSE_SAME
-                                                                 : VF_SENSE_OPPOSITE;
         vf_planar_field f;
         vf_param_field pf;
         char m3[600];
-        if (vf_planar_validate(&s->params, &q, &f, &pf, m3, sizeof m3) == VF_ERR_INVALID_INPUT) {
+        if (vf_study_planar_check(s, &f, &pf, m3, sizeof m3) != VF_OK) {
             if (f == VF_PLANAR_PLATFORM)
                 vf_msg(err, n, "%s", m3);
             else

@@ -135,6 +135,13 @@ VF_API const char *vf_study_axis_column(int axis);
  * as a whole) and a message in err. */
 VF_API vf_status vf_study_check(vf_study *s, int *bad_axis, char *err, size_t n);
 
+/* Quantity planar: its geometry, phase and platform at the grid's first
+ * point (the omega-d and omega-e axes set), as vf_study_check checks them:
+ * VF_ERR_INVALID_INPUT with the field (planar.h) and a message, else VF_OK
+ * (a lift-off is a row's status, not an error). */
+VF_API vf_status vf_study_planar_check(const vf_study *s, vf_planar_field *field,
+                                       vf_param_field *param_field, char *msg, size_t n);
+
 /* The CSV header: '#' comment lines (tool version, study, grid with every
  * value of every axis, model, solver, a study id that identifies them) and
  * the column line. Returns its whole length, as snprintf does, and writes

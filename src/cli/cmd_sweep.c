@@ -556,13 +556,10 @@ int cmd_sweep(int argc, char **argv)
     /* the planar geometry, each field blamed where it was given (the
      * study's own check would name it as a flag) */
     if (s->quantity == VF_Q_PLANAR && s->axis_set[VF_AX_OMEGA_D] && s->axis_set[VF_AX_OMEGA_E]) {
-        vf_planar q = s->planar;
-        q.omega_d_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_D], 0);
-        q.omega_e_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_E], 0);
         vf_planar_field f;
         vf_param_field pf;
         char msg[600];
-        if (vf_planar_validate(&s->params, &q, &f, &pf, msg, sizeof msg) == VF_ERR_INVALID_INPUT &&
+        if (vf_study_planar_check(s, &f, &pf, msg, sizeof msg) != VF_OK &&
             f >= VF_PLANAR_L && f <= VF_PLANAR_PHASE && L.planar_origin[f][0]) {
             cli_error("%s: %s", L.planar_origin[f], msg);
             goto done;
