@@ -2,6 +2,7 @@
  * file and/or flags, run to CSV by sweep_run.c. */
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -206,32 +207,30 @@ static int planar_set(study_load *L, const char *key, double v, const char *orig
                       size_t n)
 {
     vf_planar *pl = &L->s->planar;
-    static const char *const keys[] = {"l", "h0", "motor_x", "motor_y", "inertia"};
-    for (int f = 0; f < 5; ++f)
-        if (strcmp(key, keys[f]) == 0)
-            snprintf(L->planar_origin[f], sizeof L->planar_origin[f], "%s", origin);
-    if (strcmp(key, "phase") == 0)
-        snprintf(L->planar_origin[VF_PLANAR_PHASE], sizeof L->planar_origin[0], "%s", origin);
-    if (strcmp(key, "l") == 0) {
-        pl->l_m = v;
-        if (!L->have_motor_y)
+    static const struct {
+        const char *key;
+        vf_planar_field field;
+        size_t offset; /* of its double in vf_planar */
+    } keys[] = {{"l", VF_PLANAR_L, offsetof(vf_planar, l_m)},
+                {"h0", VF_PLANAR_H0, offsetof(vf_planar, h0_m)},
+                {"motor_x", VF_PLANAR_MOTOR_X, offsetof(vf_planar, motor_x_m)},
+                {"motor_y", VF_PLANAR_MOTOR_Y, offsetof(vf_planar, motor_y_m)},
+                {"inertia", VF_PLANAR_INERTIA, offsetof(vf_planar, inertia_kg_m2)},
+                {"phase", VF_PLANAR_PHASE, offsetof(vf_planar, phase_rad)}};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
+        if (strcmp(key, keys[i].key) != 0)
+            continue;
+        snprintf(L->planar_origin[keys[i].field], sizeof L->planar_origin[0], "%s", origin);
+        *(double *)(void *)((char *)pl + keys[i].offset) = v;
+        /* the motors sit at l / 4 unless placed */
+        if (keys[i].field == VF_PLANAR_L && !L->have_motor_y)
             pl->motor_y_m = v / 4.0;
-    } else if (strcmp(key, "h0") == 0) {
-        pl->h0_m = v;
-    } else if (strcmp(key, "phase") == 0) {
-        pl->phase_rad = v;
-    } else if (strcmp(key, "motor_x") == 0) {
-        pl->motor_x_m = v;
-    } else if (strcmp(key, "motor_y") == 0) {
-        pl->motor_y_m = v;
-        L->have_motor_y = 1;
-    } else if (strcmp(key, "inertia") == 0) {
-        pl->inertia_kg_m2 = v;
-    } else {
-        snprintf(err, n, "unknown key");
-        return -1;
+        if (keys[i].field == VF_PLANAR_MOTOR_Y)
+            L->have_motor_y = 1;
+        return 0;
     }
-    return 0;
+    snprintf(err, n, "unknown key");
+    return -1;
 }
 
 static int study_key(void *user, const char *section, const char *key, const char *value,
