@@ -387,15 +387,6 @@ static void on_interrupt(int sig)
  * uq prints JSON */
 static int compute_rows(const vf_study *s, int threads, rows_t *R, int kc, int json)
 {
-    if (json >= 0) {
-        interrupt_json = json;
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_interrupt;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, NULL);
-        sigaction(SIGTERM, &sa, NULL);
-    }
     pool P;
     memset(&P, 0, sizeof P);
     P.s = s;
@@ -404,6 +395,17 @@ static int compute_rows(const vf_study *s, int threads, rows_t *R, int kc, int j
     if (!P.text) {
         cli_error_io("uq: out of memory");
         return EXIT_RUNTIME;
+    }
+    /* while the samples are computed only: the report after them is not
+     * "nothing kept" */
+    struct sigaction sa, old_int, old_term;
+    if (json >= 0) {
+        interrupt_json = json;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_interrupt;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, &old_int);
+        sigaction(SIGTERM, &sa, &old_term);
     }
     pthread_mutex_init(&P.mu, NULL);
     pthread_t th[256];
@@ -415,6 +417,10 @@ static int compute_rows(const vf_study *s, int threads, rows_t *R, int kc, int j
         worker(&P); /* no thread could start: this one does it all */
     for (int t = 0; t < started; ++t)
         pthread_join(th[t], NULL);
+    if (json >= 0) {
+        sigaction(SIGINT, &old_int, NULL);
+        sigaction(SIGTERM, &old_term, NULL);
+    }
     pthread_mutex_destroy(&P.mu);
     int rc = P.nomem ? EXIT_RUNTIME : 0;
     if (rc)
