@@ -6,6 +6,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 
+#include "vibroforce/status.h"
+
 #define VF_PI 3.14159265358979323846
 #define VF_TWO_PI 6.28318530717958647692
 
@@ -18,5 +20,15 @@ void vf_msg(char *buf, size_t size, const char *fmt, ...)
 struct vf_signal;
 void vf_signal_mode_basis_dq(const struct vf_signal *s, double tau_s, double ec, double es,
                              double *dec, double *des);
+
+/* whether omega_rad_s > the forward onset (onset.c): the verdict of
+ * vf_onset_compute (*above), reached with only as much of its search as
+ * it needs; *out as vf_onset_compute's where the onset was found, else
+ * with omega_onset NaN. Not an installed call: the steady solve's
+ * below-onset check for a friction law it has not seen. */
+struct vf_params;
+struct vf_onset;
+vf_status vf_onset_above(const struct vf_params *p, double object_mass_kg, double omega_rad_s,
+                         int *above, struct vf_onset *out);
 
 #endif

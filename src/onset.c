@@ -19,8 +19,10 @@
  * breaks first, forward locomotion begins at its breakaway speed (eq 7
  * with mu_static_forward, closed form). Otherwise the drift per cycle of
  * the free platform's periodic motion (locomotion.c, the event-driven
- * simulator) is scanned upward and the first speed where it turns
- * positive is bisected to 1e-10.
+ * simulator) is scanned upward from the forward breakaway and refined by
+ * Brent's method to 1e-10 where it turns positive (onset_forward).
+ * vf_onset_above answers "is this speed above the onset" with only as
+ * much of either search as that needs.
  */
 #include "vibroforce/onset.h"
 
@@ -108,14 +110,19 @@ static double reverse_margin(double rho, void *user)
     return rho * (sin(the) + mu * cos(the)) + mu;
 }
 
-/* the single-coefficient onset: where the slips merge */
-static vf_status onset_merge(const vf_params *p, double MO, vf_onset *out)
+/* the single-coefficient onset: where the slips merge. With a finite
+ * `query` (a speed), only whether query is above it, as in onset_drift:
+ * the scan stops at the first grid ratio that decides, and only the cell
+ * that holds query is refined (*side, *out as there). */
+static vf_status onset_merge(const vf_params *p, double MO, double query, vf_onset *out,
+                             int *side)
 {
     const double mu = p->mu_static_forward;
     const double Weff = (p->M_kg + MO + 2.0 * p->m_kg) * p->g_m_s2;
     const double two_mr = 2.0 * p->m_kg * p->r_m;
     const double rho_min = mu / sqrt(1.0 + mu * mu);
     const double rho_lift = vf_weight_n(p) / Weff;
+    const double rho_q = two_mr * query * query / Weff; /* NaN without a query */
     if (!(rho_min < rho_lift))
         return VF_ERR_NO_LOCOMOTION;
     /* scan for the first sign change of the reverse margin, then Brent */
@@ -126,6 +133,10 @@ static vf_status onset_merge(const vf_params *p, double MO, vf_onset *out)
         const double r1 = rho_min + (rho_lift - rho_min) * i / n;
         const double f1 = reverse_margin(r1, &ctx);
         if (!isnan(f0) && !isnan(f1) && (f0 > 0.0) != (f1 > 0.0)) {
+            if (r1 < rho_q) {
+                *side = 1;
+                return VF_OK;
+            }
             double rho;
             if (vf_brent(reverse_margin, &ctx, r0, r1, f0, f1, 1e-15, 0.0, 200, &rho) != 0)
                 return VF_ERR_NOT_CONVERGED;
@@ -134,6 +145,10 @@ static vf_status onset_merge(const vf_params *p, double MO, vf_onset *out)
             out->omega_locomotion_rad_s = out->omega_onset_rad_s;
             out->locomotion_direction = 1;
             free_slip(rho, mu, &out->theta_slip_start_rad, &out->theta_slip_end_rad);
+            return VF_OK;
+        }
+        if (r1 >= rho_q) {
+            *side = -1;
             return VF_OK;
         }
         r0 = r1;
@@ -156,27 +171,19 @@ static int drift_sign(const vf_params *p, double MO, double w)
     return l.direction;
 }
 
-/* does the free platform drift at w: forward (want > 0), or either way
- * (want = 0) */
-static int drifts(const vf_params *p, double MO, double w, int want)
-{
-    const int d = drift_sign(p, MO, w);
-    return want > 0 ? d > 0 : d != 0;
-}
-
-/* the lowest speed in (lo, hi) from which the free platform walks forward
- * (want > 0) or either way (want = 0) */
-static vf_status onset_drift(const vf_params *p, double MO, double lo, double hi, int want,
-                             double *w)
+/* the lowest speed in (lo, hi) from which the free platform drifts
+ * either way: the first of 128 grid speeds that does, bisected to 1e-10
+ * against the one before it */
+static vf_status onset_either(const vf_params *p, double MO, double lo, double hi, double *w)
 {
     const int n = 128;
     double a = lo;
     for (int i = 1; i < n; ++i) {
         double b = lo + (hi - lo) * i / n;
-        if (drifts(p, MO, b, want)) {
+        if (drift_sign(p, MO, b) != 0) {
             for (int it = 0; it < 200 && b - a > 1e-10 * b; ++it) {
                 const double c = 0.5 * (a + b);
-                if (drifts(p, MO, c, want))
+                if (drift_sign(p, MO, c) != 0)
                     b = c;
                 else
                     a = c;
@@ -189,8 +196,82 @@ static vf_status onset_drift(const vf_params *p, double MO, double lo, double hi
     return VF_ERR_NO_LOCOMOTION;
 }
 
-vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
+typedef struct {
+    const vf_params *p;
+    double MO;
+} drift_ctx;
+
+/* the free platform's drift per cycle at w less locomotion.c's rounding
+ * threshold: > 0 exactly where it walks forward (-threshold where its
+ * motion is not periodic: no walk) */
+static double forward_drift(double w, void *user)
 {
+    const drift_ctx *c = user;
+    vf_params q = *c->p;
+    q.omega_rad_s = w;
+    vf_locomotion l;
+    const double tol = 1e-12 * 2.0 * q.m_kg * q.r_m / q.M_kg;
+    if (vf_locomotion_compute(&q, c->MO, &l) != VF_OK)
+        return -tol;
+    return l.drift_per_cycle_m - tol;
+}
+
+/* The lowest speed in (wf, hi) from which the free platform walks
+ * forward: the first of n = 32 grid speeds over (wf, hi) with forward
+ * drift, and Brent's method on the drift between it and the speed before
+ * it, to 1e-10. Forward drift needs a forward slip, and that needs
+ * omega >= wf, the forward breakaway of eq 7, so the grid starts there.
+ * The drift is a smooth function of the speed that turns positive once
+ * (its minimum, then a steady rise, over the laws tried); a window of
+ * forward drift narrower than a cell would be missed.
+ *
+ * `query` (NaN: none) asks only whether query > the onset; the scan then
+ * stops as soon as the grid says (*side): -1 when a grid speed >= query
+ * does not drift and none before it did (the onset is above it, so query
+ * is below), +1 when the first drifting grid speed is below query (the
+ * onset is at or below it). Only when query falls in the cell where the
+ * drift turns positive is the onset refined: *side 0, *w the onset. */
+static vf_status onset_forward(const vf_params *p, double MO, double wf, double hi, double query,
+                               double *w, int *side)
+{
+    const int n = 32;
+    drift_ctx ctx = {p, MO};
+    double a = wf;
+    *side = 0;
+    for (int i = 1; i < n; ++i) {
+        const double b = wf + (hi - wf) * i / n, fb = forward_drift(b, &ctx);
+        if (fb > 0.0) {
+            if (b < query) {
+                *side = 1;
+                *w = b;
+                return VF_OK;
+            }
+            const double fa = forward_drift(a, &ctx);
+            if (fa > 0.0) { /* at the breakaway itself */
+                *w = a;
+                return VF_OK;
+            }
+            return vf_brent(forward_drift, &ctx, a, b, fa, fb, 1e-10, 0.0, 200, w) == 0
+                       ? VF_OK
+                       : VF_ERR_NOT_CONVERGED;
+        }
+        if (b >= query) {
+            *side = -1;
+            *w = b;
+            return VF_OK;
+        }
+        a = b;
+    }
+    return VF_ERR_NO_LOCOMOTION;
+}
+
+/* vf_onset_compute, or with a finite `query` only as far as it takes to
+ * say whether query > omega_onset (onset_drift): *side as there, and
+ * omega_onset NaN unless *side is 0 */
+static vf_status onset_compute(const vf_params *p, double MO, double query, vf_onset *out,
+                               int *side)
+{
+    *side = 0;
     unsigned mask = VF_PARAM_PLATFORM;
     if (MO > 0.0)
         mask |= VF_PARAM_OBJECT_FRICTION;
@@ -217,7 +298,7 @@ vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
                        (MO == 0.0 || (p->object_mu_static == mu && p->object_mu_kinetic == mu));
     if (single) {
         out->method = VF_ONSET_MERGE;
-        return onset_merge(p, MO, out);
+        return onset_merge(p, MO, query, out, side);
     }
     const double wf = out->omega_c_min_rad_s, wb = out->omega_c_min_backward_rad_s;
     const double lift = out->omega_liftoff_rad_s;
@@ -239,7 +320,7 @@ vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
         out->locomotion_direction = drift_at_break = drift_sign(p, MO, wlo * (1.0 + 1e-9));
         double w;
         if (out->locomotion_direction == 0) {
-            if (onset_drift(p, MO, wlo, lift, 0, &w) == VF_OK) {
+            if (onset_either(p, MO, wlo, lift, &w) == VF_OK) {
                 out->omega_locomotion_rad_s = w;
                 out->locomotion_direction = drift_sign(p, MO, w);
             } else {
@@ -250,11 +331,17 @@ vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
     if (wf < wb || (wf == wb && drift_at_break > 0)) {
         out->method = VF_ONSET_BREAKAWAY;
         out->omega_onset_rad_s = wf;
+    } else if (wf == wb && out->locomotion_direction > 0) {
+        /* the first drift, either way, is forward: that is the onset */
+        out->method = VF_ONSET_DRIFT;
+        out->omega_onset_rad_s = out->omega_locomotion_rad_s;
     } else {
         out->method = VF_ONSET_DRIFT;
         double w;
-        if ((rc = onset_drift(p, MO, wlo, lift, 1, &w)) != VF_OK)
+        if ((rc = onset_forward(p, MO, wf, lift, query, &w, side)) != VF_OK)
             return rc;
+        if (*side != 0)
+            return VF_OK;
         out->omega_onset_rad_s = w;
     }
     if (!(out->omega_onset_rad_s < lift)) {
@@ -263,4 +350,22 @@ vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
     }
     out->drive_ratio_onset = two_mr * out->omega_onset_rad_s * out->omega_onset_rad_s / Weff;
     return VF_OK;
+}
+
+vf_status vf_onset_compute(const vf_params *p, double MO, vf_onset *out)
+{
+    int side;
+    return onset_compute(p, MO, NAN, out, &side);
+}
+
+vf_status vf_onset_above(const vf_params *p, double MO, double omega_rad_s, int *above,
+                         vf_onset *out)
+{
+    int side;
+    const vf_status rc = onset_compute(p, MO, omega_rad_s, out, &side);
+    if (rc == VF_OK)
+        *above = side != 0 ? side > 0 : omega_rad_s > out->omega_onset_rad_s;
+    else
+        *above = 0;
+    return rc;
 }

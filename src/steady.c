@@ -19,9 +19,12 @@
  *     nodes). A node is a pure function of (mu, rho): the guess, and so
  *     every result, does not depend on what the workspace was asked
  *     before (a sweep's threads and a resumed run agree to the bit). A
- *     sweep fills the grid once; a Monte Carlo with a new law at every
- *     call pays one node solve per point (about 0.16 M instructions), where
- *     a table per law cost 160 of them.
+ *     sweep fills the grid once. A direction-dependent law is first
+ *     started from the table of the nearest single coefficient on a 0.05
+ *     grid (canonical_mu), which Ceres takes to the point's own cycle in
+ *     about 93 % of a Monte Carlo whose law changes at every call; only
+ *     the rest pay a node solve of their own law (about 0.16 M
+ *     instructions).
  *  2. Shooting on the exact dynamics: from stick at x1, the first slip
  *     onset (23), the forward phase to its first v = 0, the reverse phase
  *     to its first v = 0 give x3(x1); Brent's method on x3(x1) - x1 gives
@@ -57,8 +60,13 @@ void vf_steady_options_default(vf_steady_options *o)
 
 /* the soft-spring guess against rho = A/W for one friction law (see the
  * top): node i at rho = i / (SOFT_N - 1); state 0 not solved yet, 1 solved,
- * 2 no soft-spring cycle there (below the onset, or at lift-off) */
+ * 2 no soft-spring cycle there (below the onset, or at lift-off). The
+ * workspace keeps the table of the last law it was asked and those of
+ * SOFT_CANON canonical laws (canonical_mu), in the slot of their grid
+ * index, so that a point whose own law comes next does not take the
+ * canonical tables' place. */
 #define SOFT_N 401
+#define SOFT_CANON 8
 typedef struct {
     int have_mu;
     double mu[4]; /* the law the nodes are for */
@@ -72,7 +80,8 @@ struct vf_steady_workspace {
     vf_tinyn *tiny_kc; /* the k_c boundary system (inverse.c) */
     double onset_key[4]; /* the friction law of the cached onset */
     double onset_ratio;  /* its drive ratio A / W (vf_steady_onset_rad_s) */
-    soft_table soft;
+    soft_table soft_own;                /* the last law asked */
+    soft_table soft_canon[SOFT_CANON];  /* canonical laws, slot = grid index mod SOFT_CANON */
 };
 
 vf_steady_workspace *vf_steady_workspace_new(void)
@@ -116,25 +125,76 @@ vf_tinyn *vf_steady_workspace_kc_solver(vf_steady_workspace *ws)
  * parameters). So the ratio is computed once per friction law, on one
  * canonical platform (a pure function of the law, whatever was asked
  * before), and scaled: omega_onset = sqrt(rho_onset W / (2 m r)). */
+static void friction_key(const vf_params *p, double key[4])
+{
+    key[0] = p->mu_static_forward;
+    key[1] = p->mu_kinetic_forward;
+    key[2] = p->mu_static_backward;
+    key[3] = p->mu_kinetic_backward;
+}
+
+/* the canonical platform of a friction law: the defaults with its
+ * coefficients */
+static void onset_platform(const double key[4], vf_params *c)
+{
+    vf_params_default(c);
+    c->mu_static_forward = key[0];
+    c->mu_kinetic_forward = key[1];
+    c->mu_static_backward = key[2];
+    c->mu_kinetic_backward = key[3];
+}
+
+static void onset_store(vf_steady_workspace *ws, const double key[4], vf_status s,
+                        const vf_onset *on)
+{
+    ws->onset_ratio = (s == VF_OK) ? on->drive_ratio_onset : INFINITY;
+    memcpy(ws->onset_key, key, 4 * sizeof key[0]);
+}
+
 double vf_steady_onset_rad_s(vf_steady_workspace *ws, const vf_params *p)
 {
-    const double key[4] = {p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
-                           p->mu_kinetic_backward};
+    double key[4];
+    friction_key(p, key);
     if (memcmp(key, ws->onset_key, sizeof key) != 0 || isnan(ws->onset_ratio)) {
         vf_params c;
-        vf_params_default(&c);
-        c.mu_static_forward = key[0];
-        c.mu_kinetic_forward = key[1];
-        c.mu_static_backward = key[2];
-        c.mu_kinetic_backward = key[3];
+        onset_platform(key, &c);
         vf_onset on;
-        const vf_status s = vf_onset_compute(&c, 0.0, &on);
-        ws->onset_ratio = (s == VF_OK) ? on.drive_ratio_onset : INFINITY;
-        memcpy(ws->onset_key, key, sizeof key);
+        onset_store(ws, key, vf_onset_compute(&c, 0.0, &on), &on);
     }
     if (!isfinite(ws->onset_ratio))
         return INFINITY;
     return sqrt(ws->onset_ratio * vf_weight_n(p) / (2.0 * p->m_kg * p->r_m));
+}
+
+/* is the onset of p's friction law cached? */
+static int onset_cached(const vf_steady_workspace *ws, const vf_params *p)
+{
+    double key[4];
+    friction_key(p, key);
+    return !isnan(ws->onset_ratio) && memcmp(key, ws->onset_key, sizeof key) == 0;
+}
+
+/* p's speed at or below its onset: the verdict of !(omega >
+ * vf_steady_onset_rad_s), but where the onset is not cached, only as much
+ * of its search as the verdict needs (vf_onset_above, at the canonical
+ * platform's speed of the same drive ratio); cached if it was found */
+static int at_or_below_onset(vf_steady_workspace *ws, const vf_params *p)
+{
+    if (!onset_cached(ws, p)) {
+        double key[4];
+        friction_key(p, key);
+        vf_params c;
+        onset_platform(key, &c);
+        const double rho = vf_drive_amplitude_n(p) / vf_weight_n(p);
+        const double wq = sqrt(rho * vf_weight_n(&c) / (2.0 * c.m_kg * c.r_m));
+        vf_onset on;
+        int above;
+        const vf_status s = vf_onset_above(&c, 0.0, wq, &above, &on);
+        if (s == VF_OK && isnan(on.omega_onset_rad_s))
+            return !above; /* decided by a bound: nothing to cache */
+        onset_store(ws, key, s, &on);
+    }
+    return !(p->omega_rad_s > vf_steady_onset_rad_s(ws, p));
 }
 
 const char *vf_stability_str(vf_stability s)
@@ -437,26 +497,24 @@ static int soft_solve(double rho, const double mu[4], soft_ctx *c)
     return 0;
 }
 
-static void platform_mu(const vf_params *p, double mu[4])
-{
-    mu[0] = p->mu_static_forward;
-    mu[1] = p->mu_kinetic_forward;
-    mu[2] = p->mu_static_backward;
-    mu[3] = p->mu_kinetic_backward;
-}
-
-/* node i of the table for mu, solved if it was not: 1 if it has a cycle */
-static int soft_node(soft_table *t, const double mu[4], int i)
+/* table t, emptied for the law mu unless it holds it */
+static soft_table *soft_table_for(soft_table *t, const double mu[4])
 {
     if (!t->have_mu || memcmp(t->mu, mu, sizeof t->mu) != 0) {
         memcpy(t->mu, mu, sizeof t->mu);
         memset(t->state, 0, sizeof t->state);
         t->have_mu = 1;
     }
+    return t;
+}
+
+/* node i of table t, solved if it was not: 1 if it has a cycle */
+static int soft_node(soft_table *t, int i)
+{
     if (t->state[i] == 0) {
         soft_ctx c;
         const double rho = (double)i / (SOFT_N - 1.0);
-        const int ok = i > 0 && i < SOFT_N - 1 && soft_solve(rho, mu, &c);
+        const int ok = i > 0 && i < SOFT_N - 1 && soft_solve(rho, t->mu, &c);
         t->state[i] = ok ? 1 : 2;
         if (ok) {
             t->f0[i] = c.f0;
@@ -469,15 +527,38 @@ static int soft_node(soft_table *t, const double mu[4], int i)
     return t->state[i] == 1;
 }
 
-static int guess_soft_spring(vf_steady_workspace *ws, const vf_params *p, double z[6])
+/* The law whose soft-spring table starts a point of a direction-dependent
+ * law first: the single coefficient nearest the mean of its four, on a
+ * grid of 0.05 (*slot: its grid index). One table serves every law near
+ * it, so a Monte Carlo whose law changes at every call does not solve a
+ * node of its own per point (13 us of the 21 us of a certified point),
+ * and the guess is still a pure function of the point. Ceres converges
+ * from it to the point's own cycle; where it does not, the point's own
+ * table comes next. 0 for a single-coefficient law (its own table is the
+ * canonical one) or a mean below 0.025. */
+static int canonical_mu(const double mu[4], double mc[4], unsigned *slot)
+{
+    if (mu[1] == mu[0] && mu[2] == mu[0] && mu[3] == mu[0])
+        return 0;
+    const double step = 0.05;
+    const double n = round(0.25 * (mu[0] + mu[1] + mu[2] + mu[3]) / step);
+    if (!(n >= 1.0 && n < 1e6))
+        return 0;
+    mc[0] = mc[1] = mc[2] = mc[3] = step * n;
+    *slot = (unsigned)n % SOFT_CANON;
+    return 1;
+}
+
+/* the soft-spring guess of p from table t's law mu: p's own (own = 1),
+ * which also solves a rho next to the onset or lift-off directly, or a
+ * canonical law's */
+static int guess_soft_spring(soft_table *t, const vf_params *p, const double mu[4], int own,
+                             double z[6])
 {
     const double A = vf_drive_amplitude_n(p), W = vf_weight_n(p), rho = A / W;
-    soft_table *t = &ws->soft;
-    double mu[4];
-    platform_mu(p, mu);
     const int i = (int)lround(rho * (SOFT_N - 1.0));
     double f0, th[3], yf;
-    if (i >= 0 && i < SOFT_N && soft_node(t, mu, i)) {
+    if (i >= 0 && i < SOFT_N && soft_node(soft_table_for(t, mu), i)) {
         f0 = t->f0[i];
         yf = t->yf[i];
         for (int j = 0; j < 3; ++j)
@@ -485,7 +566,7 @@ static int guess_soft_spring(vf_steady_workspace *ws, const vf_params *p, double
     } else {
         /* next to the onset or lift-off: this rho's own soft cycle */
         soft_ctx c;
-        if (!soft_solve(rho, mu, &c))
+        if (!own || !soft_solve(rho, mu, &c))
             return 0;
         f0 = c.f0;
         th[0] = c.th1;
@@ -643,22 +724,14 @@ static int guess_shooting(const vf_params *p, shoot_root *roots, int max)
 
 /* ---- driver ------------------------------------------------------------ */
 
-/* is the onset of p's friction law cached? */
-static int onset_cached(const vf_steady_workspace *ws, const vf_params *p)
-{
-    const double key[4] = {p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
-                           p->mu_kinetic_backward};
-    return !isnan(ws->onset_ratio) && memcmp(key, ws->onset_key, sizeof key) == 0;
-}
-
-/* The checks before any solve. The onset (one search per friction law,
- * about 0.5 M instructions) is left *pending when it is not cached and
- * nothing else needs it yet: a certified push exists only above the onset
- * (docs/model.md section 5), so it is computed after the solve, and only
- * if the solve did not certify (onset_verdict). A sweep, whose friction
- * law stays, always has it cached and rejects points below the onset
- * before solving; a Monte Carlo over mu does not pay for it at the points
- * that certify. */
+/* The checks before any solve. The onset is left *pending when it is not
+ * cached and nothing else needs it yet: a certified push exists only above
+ * the onset (docs/model.md section 5), so a point that certifies from a
+ * soft-spring guess needs no onset, and one that does not is checked then
+ * (cold), with only as much of the onset's search as the verdict needs. A
+ * sweep, whose friction law stays, always has it cached and rejects points
+ * below the onset before solving; a Monte Carlo over mu does not pay for
+ * it at the points that certify. */
 static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady *out,
                           int *pending)
 {
@@ -710,12 +783,13 @@ double vf_static_push_omega_rad_s(const vf_params *p, double force_n)
     return sqrt(A / (2.0 * p->m_kg * p->r_m));
 }
 
-/* after a solve whose onset check was pending: a point at or below the
- * onset that did not certify is below_onset, as precheck would have said */
+/* after a solve whose onset check is still pending: a point at or below
+ * the onset that did not certify is below_onset, as precheck would have
+ * said */
 static vf_status onset_verdict(vf_steady_workspace *ws, const vf_params *p, vf_steady *out,
                                int pending)
 {
-    if (pending && out->status != VF_OK && !(p->omega_rad_s > vf_steady_onset_rad_s(ws, p))) {
+    if (pending && out->status != VF_OK && at_or_below_onset(ws, p)) {
         vf_steady_clear(out, p->omega_rad_s);
         out->status = VF_ERR_BELOW_ONSET;
     }
@@ -813,21 +887,42 @@ static int add_start(sim_start *st, int n, double th, double x)
     return n + 1;
 }
 
-/* The paper's shape from the soft-spring and shooting guesses, then every
- * other shape: the four-phase cycles the shooting met, then the simulator
- * from the warm guess `g` (if any) and from the best rejected root. */
+/* The paper's shape from the soft-spring guesses (the canonical law's,
+ * then the point's own) and the shooting, then every other shape: the
+ * four-phase cycles the shooting met, then the simulator from the warm
+ * guess `g` (if any) and from the best rejected root. A pending onset
+ * check (*pending, see precheck) is settled once the soft-spring guesses
+ * have failed: below the onset the rest cannot give an answer that a
+ * sweep, which knows the onset beforehand, would give, so it is not
+ * tried. */
 static vf_status cold(vf_steady_workspace *ws, const vf_params *p,
                       const vf_steady_options *o, const vf_steady *g, vf_steady *out,
-                      int have)
+                      int have, int *pending)
 {
-    double z[6];
+    double z[6], mu[4], mc[4];
+    unsigned slot;
     vf_steady trial;
-    const int have_soft = (o->guesses & VF_GUESS_SOFT) && guess_soft_spring(ws, p, z);
+    friction_key(p, mu);
+    if ((o->guesses & VF_GUESS_SOFT) && canonical_mu(mu, mc, &slot) &&
+        guess_soft_spring(&ws->soft_canon[slot], p, mc, 0, z)) {
+        solve_from_z(ws, p, o, z, &trial);
+        consider(out, &trial, &have);
+        if (out->status == VF_OK)
+            return VF_OK;
+    }
+    const int have_soft = (o->guesses & VF_GUESS_SOFT) && guess_soft_spring(&ws->soft_own, p, mu, 1, z);
     if (have_soft) {
         solve_from_z(ws, p, o, z, &trial);
         consider(out, &trial, &have);
         if (out->status == VF_OK)
             return VF_OK;
+    }
+    if (pending && *pending) {
+        *pending = 0;
+        if (at_or_below_onset(ws, p)) {
+            vf_steady_clear(out, p->omega_rad_s);
+            return out->status = VF_ERR_BELOW_ONSET;
+        }
     }
     shoot_root roots[3];
     const int nz = (o->guesses & VF_GUESS_SHOOT) ? guess_shooting(p, roots, 3) : 0;
@@ -901,12 +996,13 @@ vf_status vf_steady_solve(vf_steady_workspace *ws, const vf_params *p,
     int pending;
     if (precheck(ws, p, out, &pending) != VF_OK)
         return out->status;
-    cold(ws, p, o, NULL, out, 0);
+    cold(ws, p, o, NULL, out, 0, &pending);
     return onset_verdict(ws, p, out, pending);
 }
 
 static vf_status solve_from(vf_steady_workspace *ws, const vf_params *p,
-                            const vf_steady_options *o, const vf_steady *g, vf_steady *out);
+                            const vf_steady_options *o, const vf_steady *g, vf_steady *out,
+                            int *pending);
 
 vf_status vf_steady_solve_from(vf_steady_workspace *ws, const vf_params *p,
                                const vf_steady_options *o, const vf_steady *g,
@@ -915,7 +1011,7 @@ vf_status vf_steady_solve_from(vf_steady_workspace *ws, const vf_params *p,
     int pending;
     if (precheck(ws, p, out, &pending) != VF_OK)
         return out->status;
-    solve_from(ws, p, o, g, out);
+    solve_from(ws, p, o, g, out, &pending);
     return onset_verdict(ws, p, out, pending);
 }
 
@@ -928,11 +1024,14 @@ vf_status vf_steady_solve_branch(vf_steady_workspace *ws, const vf_params *p,
         return out->status;
     vf_steady_options warm = *o;
     warm.guesses = VF_GUESS_WARM;
-    return solve_from(ws, p, &warm, g, out);
+    return solve_from(ws, p, &warm, g, out, NULL);
 }
 
+/* the warm start g, then the cold guesses; *pending (NULL: no onset
+ * verdict wanted) as in cold */
 static vf_status solve_from(vf_steady_workspace *ws, const vf_params *p,
-                            const vf_steady_options *o, const vf_steady *g, vf_steady *out)
+                            const vf_steady_options *o, const vf_steady *g, vf_steady *out,
+                            int *pending)
 {
     int have = 0;
     if (o->guesses & VF_GUESS_WARM) {
@@ -956,5 +1055,5 @@ static vf_status solve_from(vf_steady_workspace *ws, const vf_params *p,
             }
         }
     }
-    return cold(ws, p, o, g, out, have);
+    return cold(ws, p, o, g, out, have, pending);
 }

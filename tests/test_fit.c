@@ -86,18 +86,11 @@ static int setup(void **state)
     return 0;
 }
 
-/* deterministic normal deviates: xorshift64* and Box-Muller */
-static double uniform01(uint64_t *s)
-{
-    *s ^= *s >> 12;
-    *s ^= *s << 25;
-    *s ^= *s >> 27;
-    return ((double)((*s * 2685821657736338717ull) >> 11) + 0.5) * 0x1.0p-53;
-}
+/* deterministic normal deviates: Box-Muller on test_uniform01 (testutil.h) */
 
 static double normal(uint64_t *s)
 {
-    const double u = uniform01(s), v = uniform01(s);
+    const double u = test_uniform01(s), v = test_uniform01(s);
     return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
 }
 
@@ -106,7 +99,7 @@ static void noisy(uint64_t seed, vf_fit_run *runs)
 {
     uint64_t s = 0x9e3779b97f4a7c15ull ^ (seed * 0xbf58476d1ce4e5b9ull);
     for (int i = 0; i < 8; ++i)
-        (void)uniform01(&s);
+        (void)test_uniform01(&s);
     for (int i = 0; i < NRUNS; ++i) {
         runs[i] = clean[i];
         for (int q = 0; q < 3; ++q) {

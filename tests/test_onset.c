@@ -1,9 +1,11 @@
 /* test_onset.c - eqs 6 and 7, lift-off and the locomotion onset
  * (onset.c, docs/model.md section 2) against independent evidence: eq 6
  * minimised numerically, CVODE integration of the free slip, and the exact
- * scaling of every critical speed with sqrt(W_eff / 2 m r). */
+ * scaling of every critical speed with sqrt(W_eff / 2 m r); the bounded
+ * verdict of vf_onset_above against the full search. */
 #include <string.h>
 
+#include "../src/internal.h"
 #include "reference/hybrid_ref.h"
 #include "testutil.h"
 #include "vibroforce/locomotion.h"
@@ -143,6 +145,55 @@ static void test_locomotion_above_breakaway(void **st)
     assert_int_equal(l.direction, 1);
 }
 
+/* vf_onset_above stops its search once the verdict is known: it must give
+ * the verdict of the full search, omega > omega_onset, at every speed, on
+ * both sides and inside the interval where the drift turns positive, for
+ * each way the onset is found, and the full onset where it refines it. */
+static void test_onset_above_is_the_full_verdict(void **st)
+{
+    (void)st;
+    const double laws[][4] = {
+        {0.55, 0.5, 0.47, 0.42},  /* backward breaks first: the drift search */
+        {0.5, 0.45, 0.5, 0.45},   /* equal breakaways, kinetic below static */
+        {0.5, 0.5, 0.5, 0.5},     /* the paper's: the slips merge */
+        {0.4, 0.4, 0.6, 0.6},     /* forward breaks first: eq 7 */
+    };
+    const vf_onset_method want[] = {VF_ONSET_DRIFT, VF_ONSET_DRIFT, VF_ONSET_MERGE,
+                                    VF_ONSET_BREAKAWAY};
+    const double rel[] = {-0.3, -0.1, -0.02, -3e-3, -1e-4, -1e-8, 0.0, 1e-8, 1e-4, 3e-3,
+                          0.02, 0.1};
+    for (size_t l = 0; l < sizeof laws / sizeof laws[0]; ++l) {
+        vf_params p = table1();
+        p.mu_static_forward = laws[l][0];
+        p.mu_kinetic_forward = laws[l][1];
+        p.mu_static_backward = laws[l][2];
+        p.mu_kinetic_backward = laws[l][3];
+        vf_onset full;
+        assert_int_equal(vf_onset_compute(&p, 0.0, &full), VF_OK);
+        assert_int_equal(full.method, want[l]);
+        const double w0 = full.omega_onset_rad_s;
+        int refined = 0;
+        for (size_t i = 0; i < sizeof rel / sizeof rel[0]; ++i) {
+            const double w = w0 * (1.0 + rel[i]);
+            vf_onset on;
+            int above = -1;
+            assert_int_equal(vf_onset_above(&p, 0.0, w, &above, &on), VF_OK);
+            if (above != (w > w0)) {
+                print_error("law %zu, omega = onset (1 %+g): above = %d\n", l, rel[i], above);
+                fail();
+            }
+            if (!isnan(on.omega_onset_rad_s)) {
+                assert_true(on.omega_onset_rad_s == w0);
+                refined++;
+            }
+        }
+        /* the search stops short: the speeds far from the onset are decided
+         * without refining it (eq 7 and the paper's law are cheap anyway) */
+        if (want[l] == VF_ONSET_DRIFT && l == 0)
+            assert_true(refined < (int)(sizeof rel / sizeof rel[0]));
+    }
+}
+
 static void test_params_validation(void **st)
 {
     (void)st;
@@ -220,6 +271,7 @@ int main(void)
         cmocka_unit_test(test_onset_scaling),
         cmocka_unit_test(test_liftoff_and_heavy_object),
         cmocka_unit_test(test_locomotion_above_breakaway),
+        cmocka_unit_test(test_onset_above_is_the_full_verdict),
         cmocka_unit_test(test_params_validation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -378,6 +378,56 @@ static void test_warm_equals_cold(void **st)
     }
 }
 
+/* A Monte Carlo over the friction law: every point's answer is a pure
+ * function of the point, whatever the workspace solved before (the
+ * canonical soft-spring tables, the onset cached or not), and a point is
+ * below_onset exactly where its speed is at or below the onset. Points
+ * of random direction-dependent laws, M, m, r, k, b, with speeds within
+ * 4 % of their onset (both sides), solved in a fresh workspace each and
+ * in one shared workspace that first had the onset of the law cached. */
+static void test_random_laws_history_free(void **st)
+{
+    (void)st;
+    uint64_t seed = 0x2545f4914f6cdd1dull;
+    vf_steady_workspace *shared = vf_steady_workspace_new();
+    assert_non_null(shared);
+    int below = 0, ok = 0;
+    for (int i = 0; i < 60; ++i) {
+        vf_params p;
+        vf_params_default(&p);
+        p.mu_static_forward = 0.4 + 0.2 * test_uniform01(&seed);
+        p.mu_kinetic_forward = p.mu_static_forward * (0.85 + 0.15 * test_uniform01(&seed));
+        p.mu_static_backward = 0.4 + 0.2 * test_uniform01(&seed);
+        p.mu_kinetic_backward = p.mu_static_backward * (0.85 + 0.15 * test_uniform01(&seed));
+        p.M_kg *= 0.95 + 0.1 * test_uniform01(&seed);
+        p.m_kg *= 0.95 + 0.1 * test_uniform01(&seed);
+        p.k_n_per_m = 10.0 * pow(100.0, test_uniform01(&seed));
+        p.b_n_s_per_m = 1e-3 * pow(10.0, test_uniform01(&seed));
+        vf_steady_workspace *fresh = vf_steady_workspace_new();
+        assert_non_null(fresh);
+        const double onset = vf_steady_onset_rad_s(fresh, &p);
+        vf_steady_workspace_free(fresh);
+        if (!isfinite(onset))
+            continue;
+        p.omega_rad_s = fmin(onset * (0.96 + 0.08 * test_uniform01(&seed)),
+                             0.999 * vf_omega_liftoff_rad_s(&p));
+        vf_steady a, b;
+        fresh = vf_steady_workspace_new();
+        vf_steady_solve(fresh, &p, &opt, &a);
+        vf_steady_workspace_free(fresh);
+        vf_steady_onset_rad_s(shared, &p); /* this law's onset cached */
+        vf_steady_solve(shared, &p, &opt, &b);
+        assert_string_equal(vf_status_str(a.status), vf_status_str(b.status));
+        assert_memory_equal(&a.force_mean_n, &b.force_mean_n, sizeof a.force_mean_n);
+        assert_memory_equal(&a.x1_m, &b.x1_m, sizeof a.x1_m);
+        assert_int_equal(a.status == VF_ERR_BELOW_ONSET, !(p.omega_rad_s > onset));
+        below += a.status == VF_ERR_BELOW_ONSET;
+        ok += a.status == VF_OK;
+    }
+    vf_steady_workspace_free(shared);
+    assert_true(below >= 10 && ok >= 10); /* both sides were met */
+}
+
 /* ---- k_c ------------------------------------------------------------------ */
 
 static void test_kc(void **st)
@@ -731,6 +781,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_jacobians_exact),
+        cmocka_unit_test_setup_teardown(test_random_laws_history_free, NULL, NULL),
         cmocka_unit_test(test_vs_sim_section9),
         cmocka_unit_test(test_vs_sim_needle),
         cmocka_unit_test(test_vs_sim_overdamped),

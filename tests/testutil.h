@@ -23,4 +23,13 @@
         }                                                                           \
     } while (0)
 
+/* deterministic uniform deviates in (0, 1): xorshift64* */
+static inline double test_uniform01(uint64_t *s)
+{
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return ((double)((*s * 2685821657736338717ull) >> 11) + 0.5) * 0x1.0p-53;
+}
+
 #endif
