@@ -94,13 +94,29 @@ dl_dep = cc.find_library('dl', required: false)
 # In a subproject (the Python package built by pip, python/meson.build)
 # nothing of it is installed: the extension links the static library.
 vf_map = meson.current_source_dir() / 'src' / 'vibroforce.map'
+# The library's C++ (TinySolver, the Sobol' table) needs only operator new,
+# bad_alloc and the exception runtime of libstdc++: linked in statically
+# (and kept local by the version script), a process that never fits does
+# not map and relocate libstdc++.so, 1.1 of the 2.2 ms a call of the
+# command spent starting up beyond /bin/true (tests/bench: startup_ms).
+# (Not under a sanitizer, whose runtime must see every operator new.)
+cxx = meson.get_compiler('cpp')
+static_cxx_runtime = []
+if get_option('b_sanitize') == 'none'
+  foreach a : ['-static-libstdc++', '-static-libgcc']
+    if cxx.has_link_argument(a)
+      static_cxx_runtime += a
+    endif
+  endforeach
+endif
 libvibroforce = library('vibroforce',
   lib_sources, solver_sources, 'solvers/ceres_plugin.c', vf_version_h,
   include_directories: inc,
   c_args: ['-DVF_CERES_PLUGIN'],
   dependencies: [m_dep, thread_dep, dl_dep, ceres_headers_dep, eigen_dep, nlopt_dep, boost_dep] + sundials_deps,
   gnu_symbol_visibility: 'hidden',
-  link_args: cc.get_linker_id().startswith('ld.') ? ['-Wl,--version-script=' + vf_map] : [],
+  link_args: (cc.get_linker_id().startswith('ld.') ? ['-Wl,--version-script=' + vf_map] : []) +
+    static_cxx_runtime,
   link_depends: vf_map,
   version: meson.project_version(),
   install: not meson.is_subproject())

@@ -81,8 +81,11 @@
 #include <stdlib.h>
 #include <sys/resource.h>
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+extern char **environ;
 
 #include "vibroforce/planar.h"
 #include "vibroforce/sim.h"
@@ -573,25 +576,27 @@ static int cmp_double(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+/* posix_spawn (clone with CLONE_VFORK on glibc): a fork would copy this
+ * benchmark's page tables, Ceres and all, and charge that to the child */
 static double spawn_median_ms(char *const argv[], int n)
 {
     double t[64];
     if (n > 64)
         n = 64;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
     for (int i = 0; i < n; ++i) {
         const double t0 = now_s();
-        const pid_t pid = fork();
-        if (pid == 0) {
-            const int fd = open("/dev/null", O_WRONLY);
-            dup2(fd, 1);
-            dup2(fd, 2);
-            execv(argv[0], argv);
-            _exit(127);
-        }
+        pid_t pid;
         int st;
+        if (posix_spawn(&pid, argv[0], &fa, NULL, argv, environ) != 0)
+            return NAN;
         waitpid(pid, &st, 0);
         t[i] = 1e3 * (now_s() - t0);
     }
+    posix_spawn_file_actions_destroy(&fa);
     qsort(t, (size_t)n, sizeof t[0], cmp_double);
     return t[n / 2];
 }
