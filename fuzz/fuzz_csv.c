@@ -27,14 +27,13 @@ static vf_study *study(void)
     vf_steady_options_default(&s->opts);
     vf_design_problem_default(&s->design);
     s->quantity = VF_Q_STEADY;
-    char err[300];
-    int bad;
-    if (vf_axis_parse("lin:10:200:3", &s->axis[VF_AX_K], err, sizeof err) ||
-        vf_axis_parse("1000,1100,1200", &s->axis[VF_AX_OMEGA], err, sizeof err) ||
-        vf_axis_parse("0.01", &s->axis[VF_AX_B], err, sizeof err))
+    vf_error err;
+    if (vf_axis_parse("lin:10:200:3", &s->axis[VF_AX_K], &err) ||
+        vf_axis_parse("1000,1100,1200", &s->axis[VF_AX_OMEGA], &err) ||
+        vf_axis_parse("0.01", &s->axis[VF_AX_B], &err))
         __builtin_trap();
     s->axis_set[VF_AX_K] = s->axis_set[VF_AX_OMEGA] = s->axis_set[VF_AX_B] = 1;
-    if (vf_study_check(s, &bad, err, sizeof err) != VF_OK)
+    if (vf_study_check(s, &err) != VF_OK)
         __builtin_trap();
     return s;
 }

@@ -23,7 +23,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memcpy(t, data, size);
     t[size] = '\0';
     char err[512];
-    if (vf_axis_parse(t, &ax, err, sizeof err) == VF_OK) {
+    if (vf_axis_parse(t, &ax, NULL) == VF_OK) {
         if (ax.n < 1 || ax.n > VF_GRID_MAX_POINTS)
             __builtin_trap();
         double lo, hi;

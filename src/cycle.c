@@ -222,7 +222,7 @@ vf_status vf_cycle_certify(const vf_params *p, const vf_steady_options *o, const
                            vf_steady *out)
 {
     vf_steady_clear(out, p->omega_rad_s);
-    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
+    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL);
     if (rc != VF_OK)
         return out->status = rc;
     if (!vf_cycle_sequence_valid(c))

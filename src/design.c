@@ -108,12 +108,13 @@ static int finite_pos(double v)
     return isfinite(v) && v > 0.0;
 }
 
-vf_status vf_design_check(const vf_design_problem *p, const char **what, char *msg, size_t n)
+vf_status vf_design_check(const vf_design_problem *p, vf_error *err)
 {
+    vf_error_clear(err);
 #define BAD(w, ...)                                                                        \
     do {                                                                                   \
-        *what = (w);                                                                       \
-        vf_msg(msg, n, __VA_ARGS__);                                                       \
+        vf_error_input(err, VF_INPUT_DESIGN, -1, (w));                                     \
+        vf_msg(vf_error_buf(err), vf_error_size(err), __VA_ARGS__);                        \
         return VF_ERR_INVALID_INPUT;                                                       \
     } while (0)
     if (!finite_pos(p->force_n))
@@ -261,7 +262,7 @@ static void robust_constraints(ctx *C, const vf_params *nominal, double *c_att, 
         sample_params(R, j, &q);
         vf_steady st;
         vf_status rc;
-        if (vf_params_validate(&q, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), NULL, NULL, 0) !=
+        if (vf_params_validate(&q, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), NULL) !=
             VF_OK)
             rc = VF_ERR_INVALID_INPUT;
         else
@@ -529,12 +530,10 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
     r->violated = "";
     r->nlopt_result_str = "";
     r->state.status = VF_ERR_NOT_CONVERGED;
-    const char *what;
-    char msg[256];
-    vf_status rc = vf_design_check(p, &what, msg, sizeof msg);
+    vf_status rc = vf_design_check(p, NULL);
     if (rc != VF_OK)
         return r->status = rc;
-    rc = vf_params_validate(&p->params, VF_PARAM_PLATFORM, NULL, NULL, 0);
+    rc = vf_params_validate(&p->params, VF_PARAM_PLATFORM, NULL);
     if (rc != VF_OK)
         return r->status = rc;
     /* the box in u */

@@ -72,7 +72,18 @@ void vf_fit_options_default(vf_fit_options *o)
     vf_steady_options_default(&o->steady);
 }
 
-vf_status vf_fit_param_from_name(const char *name, vf_fit_param *out, char *msg, size_t n)
+static vf_status param_from_name(const char *name, vf_fit_param *out, char *msg, size_t n);
+
+vf_status vf_fit_param_from_name(const char *name, vf_fit_param *out, vf_error *err)
+{
+    vf_error_clear(err);
+    const vf_status rc = param_from_name(name, out, vf_error_buf(err), vf_error_size(err));
+    if (rc != VF_OK)
+        vf_error_input(err, VF_INPUT_FIT, -1, name);
+    return rc;
+}
+
+static vf_status param_from_name(const char *name, vf_fit_param *out, char *msg, size_t n)
 {
     memset(out, 0, sizeof *out);
     out->lo = -INFINITY;
@@ -410,7 +421,7 @@ static void run_params(const fit_ctx *F, const double *theta, const fit_run *R, 
 
 static int params_ok(const vf_params *p)
 {
-    return vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0) == VF_OK;
+    return vf_params_validate(p, VF_PARAM_ALL, NULL) == VF_OK;
 }
 
 /* The constraints of run R at v: c (nv) and, if cv != NULL, their
@@ -676,11 +687,9 @@ static vf_status check_inputs(const vf_params *start, const vf_fit_run *runs, lo
                               const vf_fit_param *params, int np, vf_fit_result *out,
                               int *sd_given)
 {
-    char msg[512];
-    vf_param_field bad;
-    if (vf_params_validate(start, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), &bad, msg,
-                           sizeof msg) != VF_OK)
-        FAIL("start %s: %s", vf_param_name(bad), msg);
+    vf_error pe;
+    if (vf_params_validate(start, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), &pe) != VF_OK)
+        FAIL("start %s: %s", pe.name, pe.message);
     if (np < 1 || np > VF_FIT_MAX_PARAMS)
         FAIL("fit 1 to %d parameters, not %d", VF_FIT_MAX_PARAMS, np);
     if (nruns < np)

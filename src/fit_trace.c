@@ -181,8 +181,18 @@ static double bin_offset(const double *sum, const long *cnt, int B, int b, doubl
     return v > 0.0 ? 0.5 * sqrt(v) : 0.0;
 }
 
+static vf_status analyze(const double *t, const double *f, long n, double omega,
+                         const vf_trace_options *o, vf_trace_stats *out, char *msg, size_t mn);
+
 vf_status vf_trace_analyze(const double *t, const double *f, long n, double omega,
-                           const vf_trace_options *o, vf_trace_stats *out, char *msg, size_t mn)
+                           const vf_trace_options *o, vf_trace_stats *out, vf_error *err)
+{
+    vf_error_clear(err);
+    return analyze(t, f, n, omega, o, out, vf_error_buf(err), vf_error_size(err));
+}
+
+static vf_status analyze(const double *t, const double *f, long n, double omega,
+                         const vf_trace_options *o, vf_trace_stats *out, char *msg, size_t mn)
 {
     memset(out, 0, sizeof *out);
     out->samples = n;

@@ -36,7 +36,15 @@ void vf_axis_single(vf_axis *ax, double v)
     snprintf(ax->spec, sizeof ax->spec, "%.17g", v);
 }
 
-vf_status vf_axis_parse(const char *text, vf_axis *ax, char *err, size_t n)
+static vf_status parse(const char *text, vf_axis *ax, char *err, size_t n);
+
+vf_status vf_axis_parse(const char *text, vf_axis *ax, vf_error *err)
+{
+    vf_error_clear(err);
+    return parse(text, ax, vf_error_buf(err), vf_error_size(err));
+}
+
+static vf_status parse(const char *text, vf_axis *ax, char *err, size_t n)
 {
     memset(ax, 0, sizeof *ax);
     if (!text || !*text) {

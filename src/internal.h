@@ -15,6 +15,12 @@
 void vf_msg(char *buf, size_t size, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* a vf_error's input (kind, id and name; err may be NULL), and its
+ * message buffer for vf_msg (NULL and 0 for a NULL err) */
+void vf_error_input(vf_error *err, vf_input_kind kind, int id, const char *name);
+char *vf_error_buf(vf_error *err);
+size_t vf_error_size(const vf_error *err);
+
 /* d/dq at fixed alpha of the mode functions of vf_signal_mode_basis
  * (signal.c): the stiffness derivative of a slip phase (steady_eqs.c) */
 struct vf_signal;

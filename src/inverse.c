@@ -325,7 +325,7 @@ vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p0,
     out->beyond = VF_OK;
     vf_params p = *p0;
     p.k_n_per_m = 1.0;
-    vf_status rc = vf_params_validate(&p, VF_PARAM_ALL, NULL, NULL, 0);
+    vf_status rc = vf_params_validate(&p, VF_PARAM_ALL, NULL);
     if (rc != VF_OK)
         return out->status = rc;
     kc_search ks = {ws, o, p, {0}, 1.0, NAN, NAN, NAN, VF_OK, 0};
@@ -540,9 +540,10 @@ vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
 {
     scan->p = *p;
     scan->n = 0;
+    scan->onset_rad_s = NAN;
     vf_params q = *p;
     q.omega_rad_s = 0.5 * vf_omega_liftoff_rad_s(p);
-    vf_status rc = vf_params_validate(&q, VF_PARAM_ALL, NULL, NULL, 0);
+    vf_status rc = vf_params_validate(&q, VF_PARAM_ALL, NULL);
     if (rc != VF_OK)
         return rc;
     const double lo = vf_steady_onset_rad_s(ws, &q), hi = vf_omega_liftoff_rad_s(&q);

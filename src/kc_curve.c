@@ -406,7 +406,7 @@ vf_status vf_kc_curve(vf_steady_workspace *ws, const vf_params *p0, const vf_ste
         p.omega_rad_s = hi;
     else
         p.b_n_s_per_m = hi;
-    vf_status rc = vf_params_validate(&p, VF_PARAM_ALL, NULL, NULL, 0);
+    vf_status rc = vf_params_validate(&p, VF_PARAM_ALL, NULL);
     if (rc != VF_OK)
         return rc;
     const double onset = vf_steady_onset_rad_s(ws, &p);

@@ -79,7 +79,7 @@ vf_status vf_locomotion_compute(const vf_params *p, double MO, vf_locomotion *ou
     unsigned mask = VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OMEGA);
     if (MO > 0.0)
         mask |= VF_PARAM_OBJECT_FRICTION;
-    vf_status rc = vf_params_validate(p, mask, NULL, NULL, 0);
+    vf_status rc = vf_params_validate(p, mask, NULL);
     if (rc != VF_OK)
         return out->status = rc;
     if (!(MO >= 0.0) || !isfinite(MO))

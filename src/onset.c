@@ -272,26 +272,29 @@ static vf_status onset_compute(const vf_params *p, double MO, double query, vf_o
                                int *side)
 {
     *side = 0;
+    memset(out, 0, sizeof *out);
+    out->omega_c_min_rad_s = out->theta_c_min_rad = NAN;
+    out->omega_c_min_backward_rad_s = out->theta_c_min_backward_rad = NAN;
+    out->omega_liftoff_rad_s = NAN;
+    out->omega_onset_rad_s = NAN;
+    out->omega_locomotion_rad_s = NAN;
+    out->drive_ratio_onset = NAN;
+    out->theta_slip_start_rad = out->theta_slip_end_rad = NAN;
     unsigned mask = VF_PARAM_PLATFORM;
     if (MO > 0.0)
         mask |= VF_PARAM_OBJECT_FRICTION;
-    vf_status rc = vf_params_validate(p, mask, NULL, NULL, 0);
+    vf_status rc = vf_params_validate(p, mask, NULL);
     if (rc != VF_OK)
         return rc;
     if (!(MO >= 0.0) || !isfinite(MO))
         return VF_ERR_INVALID_INPUT;
-    if ((rc = vf_params_check_friction(p, NULL, NULL, 0)) != VF_OK)
+    if ((rc = vf_params_check_friction(p, NULL)) != VF_OK)
         return rc;
     out->omega_c_min_rad_s = vf_omega_c_min_dir_rad_s(p, MO, 1);
     out->theta_c_min_rad = 0.5 * VF_PI + atan(p->mu_static_forward);
     out->omega_c_min_backward_rad_s = vf_omega_c_min_dir_rad_s(p, MO, -1);
     out->theta_c_min_backward_rad = 1.5 * VF_PI - atan(p->mu_static_backward);
     out->omega_liftoff_rad_s = vf_omega_liftoff_rad_s(p);
-    out->omega_onset_rad_s = NAN;
-    out->omega_locomotion_rad_s = NAN;
-    out->locomotion_direction = 0;
-    out->drive_ratio_onset = NAN;
-    out->theta_slip_start_rad = out->theta_slip_end_rad = NAN;
     const double mu = p->mu_static_forward;
     const int single = p->mu_kinetic_forward == mu && p->mu_static_backward == mu &&
                        p->mu_kinetic_backward == mu &&

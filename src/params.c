@@ -149,15 +149,15 @@ double vf_drive_amplitude_n(const vf_params *p)
     return 2.0 * p->m_kg * p->r_m * p->omega_rad_s * p->omega_rad_s;
 }
 
-vf_status vf_params_check_friction(const vf_params *p, vf_param_field *field, char *msg,
-                                   size_t n)
+vf_status vf_params_check_friction(const vf_params *p, vf_error *err)
 {
+    vf_error_clear(err);
     if (p->mu_static_forward > 0.0 || p->mu_static_backward > 0.0)
         return VF_OK;
-    if (field)
-        *field = VF_PARAM_MU_SF;
-    vf_msg(msg, n, "must be > 0 (or mu-static-backward > 0): without friction nothing "
-                   "sticks, so there is no stick-slip cycle");
+    vf_error_input(err, VF_INPUT_PARAM, VF_PARAM_MU_SF, vf_param_name(VF_PARAM_MU_SF));
+    vf_msg(vf_error_buf(err), vf_error_size(err),
+           "must be > 0 (or mu-static-backward > 0): without friction nothing "
+           "sticks, so there is no stick-slip cycle");
     return VF_ERR_INVALID_INPUT;
 }
 
@@ -267,11 +267,22 @@ static vf_status check_pair(const vf_params *p, vf_param_field fs, vf_param_fiel
     return VF_ERR_INVALID_INPUT;
 }
 
-vf_status vf_params_validate(const vf_params *p, unsigned mask,
-                             vf_param_field *field, char *msg, size_t n)
+static vf_status validate(const vf_params *p, unsigned mask, vf_param_field *field, char *msg,
+                          size_t n);
+
+vf_status vf_params_validate(const vf_params *p, unsigned mask, vf_error *err)
 {
-    if (field)
-        *field = VF_PARAM_NONE;
+    vf_error_clear(err);
+    vf_param_field f = VF_PARAM_NONE;
+    const vf_status s = validate(p, mask, &f, vf_error_buf(err), vf_error_size(err));
+    if (s != VF_OK)
+        vf_error_input(err, VF_INPUT_PARAM, f, vf_param_name(f));
+    return s;
+}
+
+static vf_status validate(const vf_params *p, unsigned mask, vf_param_field *field, char *msg,
+                          size_t n)
+{
     vf_status s;
 #define CHECK(e)                                                           \
     if ((s = (e)) != VF_OK)                                                \

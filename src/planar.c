@@ -187,32 +187,29 @@ static int blame_length(const vf_params *p, const vf_planar *pl, const char *poi
     return 0;
 }
 
-vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_field *field,
-                             vf_param_field *pf, char *msg, size_t n)
+static vf_status validate(const vf_params *p, const vf_planar *pl, vf_planar_field *field,
+                          char *msg, size_t n);
+
+vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_error *err)
 {
-    if (field)
-        *field = VF_PLANAR_NONE;
-    if (pf)
-        *pf = VF_PARAM_NONE;
-    vf_param_field f;
-    char m2[300];
-    vf_status rc = vf_params_validate(p, VF_PARAM_PLATFORM, &f, m2, sizeof m2);
-    if (rc != VF_OK) {
-        if (field)
-            *field = VF_PLANAR_PLATFORM;
-        if (pf)
-            *pf = f;
-        vf_msg(msg, n, "%s", m2);
+    vf_error_clear(err);
+    /* the platform first: the one check of the model's fields, and the
+     * one friction rule (params.h) */
+    vf_status rc = vf_params_validate(p, VF_PARAM_PLATFORM, err);
+    if (rc == VF_OK)
+        rc = vf_params_check_friction(p, err);
+    if (rc != VF_OK)
         return VF_ERR_INVALID_INPUT;
-    }
-    if (!(p->mu_static_forward > 0.0) && !(p->mu_static_backward > 0.0)) {
-        if (field)
-            *field = VF_PLANAR_PLATFORM;
-        if (pf)
-            *pf = VF_PARAM_MU_SF;
-        vf_msg(msg, n, "the planar model needs friction: a static coefficient > 0");
-        return VF_ERR_INVALID_INPUT;
-    }
+    vf_planar_field f = VF_PLANAR_NONE;
+    rc = validate(p, pl, &f, vf_error_buf(err), vf_error_size(err));
+    if (rc != VF_OK)
+        vf_error_input(err, VF_INPUT_PLANAR, f, vf_planar_field_name(f));
+    return rc;
+}
+
+static vf_status validate(const vf_params *p, const vf_planar *pl, vf_planar_field *field,
+                          char *msg, size_t n)
+{
     if (!(pl->l_m > 0.0) || !isfinite(pl->l_m))
         return bad(VF_PLANAR_L, field, msg, n, "must be > 0 m, got %.17g", pl->l_m);
     if (!(pl->h0_m >= 0.0) || !isfinite(pl->h0_m))

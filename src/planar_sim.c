@@ -1235,7 +1235,7 @@ vf_status vf_planar_compute(const vf_params *p, const vf_planar *pl, const vf_pl
         vf_planar_options_default(&od);
         o = &od;
     }
-    vf_status rc = vf_planar_validate(p, pl, NULL, NULL, NULL, 0);
+    vf_status rc = vf_planar_validate(p, pl, NULL);
     if (rc == VF_OK)
         rc = check_options(o);
     if (rc != VF_OK)
@@ -1256,7 +1256,29 @@ vf_status vf_planar_compute(const vf_params *p, const vf_planar *pl, const vf_pl
     return out->status = rc;
 }
 
+static vf_status manoeuvre(const vf_params *p, const vf_planar *pl, const vf_planar_leg *legs,
+                           int nlegs, const vf_planar_options *o, vf_planar_callback cb,
+                           void *user, vf_planar_row *end_row);
+
 vf_status vf_planar_manoeuvre(const vf_params *p, const vf_planar *pl, const vf_planar_leg *legs,
+                              int nlegs, const vf_planar_options *o, vf_planar_callback cb,
+                              void *user, vf_planar_row *end_row)
+{
+    const vf_status rc = manoeuvre(p, pl, legs, nlegs, o, cb, user, end_row);
+    if (rc != VF_OK && end_row) {
+        /* no number is a result (README: errors and outputs) */
+        memset(end_row, 0, sizeof *end_row);
+        end_row->t_s = end_row->theta_d_rad = end_row->theta_e_rad = NAN;
+        end_row->x_m = end_row->y_m = end_row->yaw_rad = NAN;
+        end_row->vx_m_s = end_row->vy_m_s = end_row->yaw_rate_rad_s = NAN;
+        for (int c = 0; c < 3; ++c)
+            end_row->normal_n[c] = NAN;
+        end_row->pivot = -1;
+    }
+    return rc;
+}
+
+static vf_status manoeuvre(const vf_params *p, const vf_planar *pl, const vf_planar_leg *legs,
                               int nlegs, const vf_planar_options *o, vf_planar_callback cb,
                               void *user, vf_planar_row *end_row)
 {
@@ -1279,7 +1301,7 @@ vf_status vf_planar_manoeuvre(const vf_params *p, const vf_planar *pl, const vf_
         vf_planar any = q;
         if (any.omega_d_rad_s == any.omega_e_rad_s)
             any.omega_d_rad_s = nextafter(any.omega_d_rad_s, INFINITY);
-        const vf_status rc = vf_planar_validate(p, k == 0 ? &q : &any, NULL, NULL, NULL, 0);
+        const vf_status rc = vf_planar_validate(p, k == 0 ? &q : &any, NULL);
         if (rc != VF_OK)
             return rc;
     }

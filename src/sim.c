@@ -21,6 +21,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 #include "internal.h"
 #include "vibroforce/signal.h"
@@ -333,10 +334,31 @@ static void state_at(const vf_signal *xM, const vf_signal *xO, double tau,
     st->vO = y[1];
 }
 
+static vf_status simulate(const vf_params *p, const vf_sim_options *o, vf_sim_callback cb,
+                          void *user, vf_sim_summary *out);
+
+/* after a failure: no number is a result (README: errors and outputs) */
+static void summary_clear(vf_sim_summary *s)
+{
+    memset(s, 0, sizeof *s);
+    s->force_mean_n = s->force_min_n = s->force_max_n = NAN;
+    s->impacts_per_s = s->drift_per_cycle_m = s->x_platform_end_m = NAN;
+    s->force_peak_n = s->t_peak_s = s->t_end_s = s->speed_m_s = NAN;
+}
+
 vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
                       vf_sim_callback cb, void *user, vf_sim_summary *out)
 {
-    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
+    const vf_status rc = simulate(p, o, cb, user, out);
+    if (rc != VF_OK && out)
+        summary_clear(out);
+    return rc;
+}
+
+static vf_status simulate(const vf_params *p, const vf_sim_options *o, vf_sim_callback cb,
+                          void *user, vf_sim_summary *out)
+{
+    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL);
     if (rc != VF_OK)
         return rc;
     if (!(o->gap_m >= 0.0) || !isfinite(o->gap_m) || o->cycles < 1 ||

@@ -73,3 +73,32 @@ void vf_msg(char *buf, size_t size, const char *fmt, ...)
     vsnprintf(buf, size, fmt, ap);
     va_end(ap);
 }
+
+void vf_error_clear(vf_error *err)
+{
+    if (!err)
+        return;
+    err->kind = VF_INPUT_NONE;
+    err->id = -1;
+    err->name[0] = '\0';
+    err->message[0] = '\0';
+}
+
+void vf_error_input(vf_error *err, vf_input_kind kind, int id, const char *name)
+{
+    if (!err)
+        return;
+    err->kind = kind;
+    err->id = id;
+    snprintf(err->name, sizeof err->name, "%s", name ? name : "");
+}
+
+char *vf_error_buf(vf_error *err)
+{
+    return err ? err->message : NULL;
+}
+
+size_t vf_error_size(const vf_error *err)
+{
+    return err ? sizeof err->message : 0;
+}

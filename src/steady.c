@@ -208,7 +208,7 @@ vf_status vf_steady_certify(const vf_params *p, const vf_steady_options *o,
                             const double xs[3], const double ths[3], vf_steady *out)
 {
     vf_steady_clear(out, p->omega_rad_s);
-    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
+    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL);
     if (rc != VF_OK)
         return out->status = rc;
     /* theta1 into [0, 2 pi), the others shifted with it */
@@ -737,9 +737,9 @@ static vf_status precheck(vf_steady_workspace *ws, const vf_params *p, vf_steady
 {
     *pending = 0;
     vf_steady_clear(out, p->omega_rad_s);
-    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL, NULL, 0);
+    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL);
     if (rc == VF_OK)
-        rc = vf_params_check_friction(p, NULL, NULL, 0); /* no stick, no cycle (22)-(27) */
+        rc = vf_params_check_friction(p, NULL); /* no stick, no cycle (22)-(27) */
     /* undamped and driven at its natural frequency: no periodic particular
      * solution of (15), (19) */
     if (rc == VF_OK && p->b_n_s_per_m == 0.0 &&

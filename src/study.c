@@ -401,17 +401,18 @@ static vf_status check_corners(const vf_study *s, const check_ctx *k, int *bad, 
         }
         vf_params q = s->params;
         apply_axes(&q, maxes, v, nm);
-        vf_param_field f;
-        char m2[400];
-        vf_status rc = vf_params_validate(&q, mask, &f, m2, sizeof m2);
+        vf_error pe;
+        vf_status rc = vf_params_validate(&q, mask, &pe);
         if (rc == VF_OK && (k->usable & VF_PARAM_BIT(VF_PARAM_OMEGA)) &&
             !(q.omega_rad_s > 0.0 && isfinite(q.omega_rad_s))) {
             rc = VF_ERR_INVALID_INPUT;
-            f = VF_PARAM_OMEGA;
-            vf_msg(m2, sizeof m2, "must be > 0 rad/s, got %.17g", q.omega_rad_s);
+            pe.id = VF_PARAM_OMEGA;
+            vf_msg(pe.message, sizeof pe.message, "must be > 0 rad/s, got %.17g", q.omega_rad_s);
         }
         if (rc == VF_OK && s->quantity != VF_Q_ONSET)
-            rc = vf_params_check_friction(&q, &f, m2, sizeof m2);
+            rc = vf_params_check_friction(&q, &pe);
+        const vf_param_field f = (vf_param_field)pe.id;
+        const char *m2 = pe.message;
         if (rc != VF_OK) {
             const int a = axis_of_field(maxes, nm, f);
             if (a >= 0) {
@@ -428,8 +429,7 @@ static vf_status check_corners(const vf_study *s, const check_ctx *k, int *bad, 
     return VF_OK;
 }
 
-vf_status vf_study_planar_check(const vf_study *s, vf_planar_field *field,
-                                vf_param_field *param_field, char *msg, size_t n)
+vf_status vf_study_planar_check(const vf_study *s, vf_error *err)
 {
     vf_planar q = s->planar;
     q.omega_d_rad_s = vf_axis_value(&s->axis[VF_AX_OMEGA_D], 0);
@@ -437,10 +437,10 @@ vf_status vf_study_planar_check(const vf_study *s, vf_planar_field *field,
     /* a sense not given is the default, opposite (vf_study_check sets it) */
     const double sense = s->axis_set[VF_AX_SENSE] ? vf_axis_value(&s->axis[VF_AX_SENSE], 0) : -1.0;
     q.sense = sense > 0.0 ? VF_SENSE_SAME : VF_SENSE_OPPOSITE;
-    return vf_planar_validate(&s->params, &q, field, param_field, msg, n) ==
-                   VF_ERR_INVALID_INPUT
-               ? VF_ERR_INVALID_INPUT
-               : VF_OK;
+    if (vf_planar_validate(&s->params, &q, err) == VF_ERR_INVALID_INPUT)
+        return VF_ERR_INVALID_INPUT;
+    vf_error_clear(err); /* a lift-off is a row's status */
+    return VF_OK;
 }
 
 /* what a quantity checks of its own settings: the planar geometry, the
@@ -448,14 +448,12 @@ vf_status vf_study_planar_check(const vf_study *s, vf_planar_field *field,
 static vf_status check_quantity(const vf_study *s, char *err, size_t n)
 {
     if (s->quantity == VF_Q_PLANAR) {
-        vf_planar_field f;
-        vf_param_field pf;
-        char m3[600];
-        if (vf_study_planar_check(s, &f, &pf, m3, sizeof m3) != VF_OK) {
-            if (f == VF_PLANAR_PLATFORM)
-                vf_msg(err, n, "%s", m3);
+        vf_error pe;
+        if (vf_study_planar_check(s, &pe) != VF_OK) {
+            if (pe.kind == VF_INPUT_PLANAR)
+                vf_msg(err, n, "--%s: %s", pe.name, pe.message);
             else
-                vf_msg(err, n, "--%s: %s", vf_planar_field_name(f), m3);
+                vf_msg(err, n, "%s", pe.message);
             return VF_ERR_INVALID_INPUT;
         }
     }
@@ -465,10 +463,9 @@ static vf_status check_quantity(const vf_study *s, char *err, size_t n)
         d.force_n = 1.0;
         if (d.force_tol_n < 0.0)
             d.force_tol_n = 0.01;
-        const char *what;
-        char m3[300];
-        if (vf_design_check(&d, &what, m3, sizeof m3) != VF_OK) {
-            vf_msg(err, n, "design %s: %s", what, m3);
+        vf_error de;
+        if (vf_design_check(&d, &de) != VF_OK) {
+            vf_msg(err, n, "design %s: %s", de.name, de.message);
             return VF_ERR_INVALID_INPUT;
         }
     }
@@ -498,7 +495,20 @@ static vf_status uq_nominal(vf_study *s)
     return VF_OK;
 }
 
-vf_status vf_study_check(vf_study *s, int *bad, char *err, size_t n)
+static vf_status check_study(vf_study *s, int *bad, char *err, size_t n);
+
+vf_status vf_study_check(vf_study *s, vf_error *err)
+{
+    vf_error_clear(err);
+    int bad = -1;
+    const vf_status rc = check_study(s, &bad, vf_error_buf(err), vf_error_size(err));
+    if (rc != VF_OK)
+        vf_error_input(err, bad >= 0 ? VF_INPUT_AXIS : VF_INPUT_NONE, bad,
+                       bad >= 0 ? vf_study_axis_name(bad) : "");
+    return rc;
+}
+
+static vf_status check_study(vf_study *s, int *bad, char *err, size_t n)
 {
     *bad = -1;
     check_ctx k;
@@ -1159,7 +1169,7 @@ vf_status vf_study_run_chain(const vf_study *s, long c, vf_steady_workspace *ws,
         /* a point of a list outside the model's domain: its status and
          * nothing else (a grid's points were all checked before) */
         if (s->npts > 0 && vf_params_validate(&cx.p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA),
-                                              NULL, NULL, 0) != VF_OK) {
+                                              NULL) != VF_OK) {
             put_str(out, vf_status_str(VF_ERR_INVALID_INPUT));
             for (int k = 1; k < count_fields(q->outputs); ++k)
                 put_str(out, "");

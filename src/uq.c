@@ -30,7 +30,15 @@ static const char *const dist_syntax[VF_DIST_COUNT] = {
     "normal:MEAN:SD", "truncnormal:MEAN:SD:LO:HI", "uniform:LO:HI", "lognormal:MEDIAN:GSD",
     "triangular:LO:MODE:HI"};
 
-vf_status vf_dist_parse(const char *spec, vf_dist *d, char *msg, size_t n)
+static vf_status dist_parse(const char *spec, vf_dist *d, char *msg, size_t n);
+
+vf_status vf_dist_parse(const char *spec, vf_dist *d, vf_error *err)
+{
+    vf_error_clear(err);
+    return dist_parse(spec, d, vf_error_buf(err), vf_error_size(err));
+}
+
+static vf_status dist_parse(const char *spec, vf_dist *d, char *msg, size_t n)
 {
     memset(d, 0, sizeof *d);
     const char *colon = strchr(spec, ':');
@@ -264,8 +272,18 @@ double vf_dist_sd(const vf_dist *d)
 
 /* ---- a set of uncertain inputs ----------------------------------------- */
 
+static vf_status set_mvn(vf_uq_set *s, int k, const int *ids, const double *mean,
+                         const double *cov, char *msg, size_t n);
+
 vf_status vf_uq_set_mvn(vf_uq_set *s, int k, const int *ids, const double *mean,
-                        const double *cov, char *msg, size_t n)
+                        const double *cov, vf_error *err)
+{
+    vf_error_clear(err);
+    return set_mvn(s, k, ids, mean, cov, vf_error_buf(err), vf_error_size(err));
+}
+
+static vf_status set_mvn(vf_uq_set *s, int k, const int *ids, const double *mean,
+                         const double *cov, char *msg, size_t n)
 {
     if (k < 1 || s->nind + k > VF_UQ_MAX_DIM) {
         vf_msg(msg, n, "%d jointly normal parameters and %d others: at most %d in all", k,

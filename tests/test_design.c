@@ -204,25 +204,28 @@ static void test_bad_problems(void **st)
 {
     (void)st;
     vf_design_problem p;
-    const char *what;
-    char msg[256];
+    vf_error e;
     vf_design_problem_default(&p);
     p.margin = 1.0;
-    assert_int_equal(vf_design_check(&p, &what, msg, sizeof msg), VF_ERR_INVALID_INPUT);
-    assert_string_equal(what, "margin");
+    assert_int_equal(vf_design_check(&p, &e), VF_ERR_INVALID_INPUT);
+    assert_string_equal(e.name, "margin");
+    assert_int_equal(e.kind, VF_INPUT_DESIGN);
     vf_design_problem_default(&p);
     p.b_lo = 0.2;
-    assert_int_equal(vf_design_check(&p, &what, msg, sizeof msg), VF_ERR_INVALID_INPUT);
-    assert_string_equal(what, "b-range");
+    assert_int_equal(vf_design_check(&p, &e), VF_ERR_INVALID_INPUT);
+    assert_string_equal(e.name, "b-range");
+    assert_int_equal(e.kind, VF_INPUT_DESIGN);
     vf_design_problem_default(&p);
     p.force_tol_n = -1e-3;
-    assert_int_equal(vf_design_check(&p, &what, msg, sizeof msg), VF_ERR_INVALID_INPUT);
-    assert_string_equal(what, "force-tol");
+    assert_int_equal(vf_design_check(&p, &e), VF_ERR_INVALID_INPUT);
+    assert_string_equal(e.name, "force-tol");
+    assert_int_equal(e.kind, VF_INPUT_DESIGN);
     vf_design_problem_default(&p);
     p.omega_lo = 1000;
     p.omega_hi = 1300;
-    assert_int_equal(vf_design_check(&p, &what, msg, sizeof msg), VF_ERR_INVALID_INPUT);
-    assert_string_equal(what, "omega-range");
+    assert_int_equal(vf_design_check(&p, &e), VF_ERR_INVALID_INPUT);
+    assert_string_equal(e.name, "omega-range");
+    assert_int_equal(e.kind, VF_INPUT_DESIGN);
     vf_objective ob;
     assert_int_equal(vf_objective_parse("cost", &ob), VF_ERR_INVALID_INPUT);
 }

@@ -41,8 +41,8 @@ static const char *const fitted[3] = {"mu-forward", "mu-backward", "r"};
 static double truth_of(const vf_params *t, const char *name)
 {
     vf_fit_param q;
-    char msg[256];
-    assert_int_equal(vf_fit_param_from_name(name, &q, msg, sizeof msg), VF_OK);
+    vf_error msg;
+    assert_int_equal(vf_fit_param_from_name(name, &q, &msg), VF_OK);
     return vf_param_get(t, (vf_param_field)__builtin_ctz(q.fields));
 }
 
@@ -111,9 +111,9 @@ static void noisy(uint64_t seed, vf_fit_run *runs)
 
 static int params_of(const char *const *names, int n, vf_fit_param *out)
 {
-    char msg[256];
+    vf_error msg;
     for (int i = 0; i < n; ++i)
-        assert_int_equal(vf_fit_param_from_name(names[i], &out[i], msg, sizeof msg), VF_OK);
+        assert_int_equal(vf_fit_param_from_name(names[i], &out[i], &msg), VF_OK);
     return n;
 }
 
@@ -369,8 +369,8 @@ static void test_trace(void **state)
     vf_trace_options to;
     vf_trace_options_default(&to);
     vf_trace_stats ts;
-    char msg[256];
-    assert_int_equal(vf_trace_analyze(t, f, n, p.omega_rad_s, &to, &ts, msg, sizeof msg), VF_OK);
+    vf_error msg;
+    assert_int_equal(vf_trace_analyze(t, f, n, p.omega_rad_s, &to, &ts, &msg), VF_OK);
     printf("  %ld samples at %.1f Hz, %ld cycles, %ld used from t = %.3f s, %d bins\n", ts.samples,
            ts.sample_rate_hz, ts.cycles_total, ts.cycles_used, ts.t_steady_s, ts.bins);
     printf("  mean %.7g +- %.2g (true %.7g), waveform min %.7g +- %.2g (true %.7g), max %.7g +- "
@@ -404,7 +404,7 @@ static void test_trace(void **state)
             const double a = (t[i] - fine.t[j]) / (fine.t[j + 1] - fine.t[j]);
             g[i] = fine.f[j] + a * (fine.f[j + 1] - fine.f[j]);
         }
-        assert_int_equal(vf_trace_analyze(t, g, n, p.omega_rad_s, &to, &q, msg, sizeof msg), VF_OK);
+        assert_int_equal(vf_trace_analyze(t, g, n, p.omega_rad_s, &to, &q, &msg), VF_OK);
         free(g);
     }
     printf("  noise-free: mean %.9g +- %.2g, min %.9g +- %.2g, max %.9g +- %.2g\n", q.mean_n,
@@ -421,9 +421,9 @@ static void test_trace(void **state)
     assert_true(ts.cycle_max_n > s.force_max_n + noise);
     /* a time that goes back is refused, naming the sample */
     t[1000] = t[999];
-    assert_int_equal(vf_trace_analyze(t, f, n, p.omega_rad_s, &to, &ts, msg, sizeof msg),
+    assert_int_equal(vf_trace_analyze(t, f, n, p.omega_rad_s, &to, &ts, &msg),
                      VF_ERR_INVALID_INPUT);
-    assert_non_null(strstr(msg, "sample 1001"));
+    assert_non_null(strstr(msg.message, "sample 1001"));
     free(t);
     free(f);
     free(fine.t);
@@ -463,16 +463,16 @@ static void test_trace_not_settled(void **state)
     vf_trace_options to;
     vf_trace_options_default(&to);
     vf_trace_stats ts;
-    char msg[256];
+    vf_error msg;
     trace_buf b;
     trace_of(400, &b);
-    assert_int_equal(vf_trace_analyze(b.t, b.f, b.n, 1050.0, &to, &ts, msg, sizeof msg),
+    assert_int_equal(vf_trace_analyze(b.t, b.f, b.n, 1050.0, &to, &ts, &msg),
                      VF_ERR_INVALID_INPUT);
-    assert_non_null(strstr(msg, "not settled"));
+    assert_non_null(strstr(msg.message, "not settled"));
     free(b.t);
     free(b.f);
     trace_of(1000, &b);
-    assert_int_equal(vf_trace_analyze(b.t, b.f, b.n, 1050.0, &to, &ts, msg, sizeof msg), VF_OK);
+    assert_int_equal(vf_trace_analyze(b.t, b.f, b.n, 1050.0, &to, &ts, &msg), VF_OK);
     free(b.t);
     free(b.f);
     assert_true(ts.drift_n != 0.0);
@@ -513,7 +513,7 @@ static void test_bad_inputs(void **state)
     vf_fit_run runs[NRUNS];
     noisy(1, runs);
     vf_fit_param q[3];
-    char msg[256];
+    vf_error msg;
     params_of(fitted, 3, q);
     expect_invalid(runs, 2, q, 3, "at least as many runs as parameters");
     vf_fit_run bad[NRUNS];
@@ -533,14 +533,14 @@ static void test_bad_inputs(void **state)
     q[2].hi = 0.0019;
     expect_invalid(runs, NRUNS, q, 3, "outside the bounds");
     params_of(fitted, 3, q);
-    assert_int_equal(vf_fit_param_from_name("mu", &q[2], msg, sizeof msg), VF_OK);
+    assert_int_equal(vf_fit_param_from_name("mu", &q[2], &msg), VF_OK);
     expect_invalid(runs, NRUNS, q, 3, "both fit");
-    assert_int_equal(vf_fit_param_from_name("stiffness", &q[0], msg, sizeof msg),
+    assert_int_equal(vf_fit_param_from_name("stiffness", &q[0], &msg),
                      VF_ERR_INVALID_INPUT);
-    assert_non_null(strstr(msg, "not a model parameter"));
-    assert_int_equal(vf_fit_param_from_name("omega", &q[0], msg, sizeof msg),
+    assert_non_null(strstr(msg.message, "not a model parameter"));
+    assert_int_equal(vf_fit_param_from_name("omega", &q[0], &msg),
                      VF_ERR_INVALID_INPUT);
-    assert_int_equal(vf_fit_param_from_name("object-mass", &q[0], msg, sizeof msg),
+    assert_int_equal(vf_fit_param_from_name("object-mass", &q[0], &msg),
                      VF_ERR_INVALID_INPUT);
 }
 

@@ -12,17 +12,17 @@ static void test_axis_forms(void **st)
 {
     (void)st;
     vf_axis a;
-    char err[256];
-    assert_int_equal(vf_axis_parse("1050", &a, err, sizeof err), VF_OK);
+    vf_error err;
+    assert_int_equal(vf_axis_parse("1050", &a, &err), VF_OK);
     assert_int_equal(a.n, 1);
     assert_true(vf_axis_value(&a, 0) == 1050.0);
-    assert_int_equal(vf_axis_parse("0.1,0.2,3e-2", &a, err, sizeof err), VF_OK);
+    assert_int_equal(vf_axis_parse("0.1,0.2,3e-2", &a, &err), VF_OK);
     assert_int_equal(a.n, 3);
     assert_true(vf_axis_value(&a, 2) == 3e-2);
-    assert_int_equal(vf_axis_parse("lin:980:1250:28", &a, err, sizeof err), VF_OK);
+    assert_int_equal(vf_axis_parse("lin:980:1250:28", &a, &err), VF_OK);
     assert_true(vf_axis_value(&a, 0) == 980.0 && vf_axis_value(&a, 27) == 1250.0);
     assert_close(vf_axis_value(&a, 1), 990.0, 1e-15, 0);
-    assert_int_equal(vf_axis_parse("log:10:20000:40", &a, err, sizeof err), VF_OK);
+    assert_int_equal(vf_axis_parse("log:10:20000:40", &a, &err), VF_OK);
     /* the endpoints exactly, and the ratio constant */
     assert_true(vf_axis_value(&a, 0) == 10.0 && vf_axis_value(&a, 39) == 20000.0);
     const double r = pow(2000.0, 1.0 / 39);
@@ -32,12 +32,12 @@ static void test_axis_forms(void **st)
     vf_axis_range(&a, &lo, &hi);
     assert_true(lo == 10.0 && hi == 20000.0);
     /* a descending lin axis is allowed */
-    assert_int_equal(vf_axis_parse("lin:5:1:5", &a, err, sizeof err), VF_OK);
+    assert_int_equal(vf_axis_parse("lin:5:1:5", &a, &err), VF_OK);
     assert_true(vf_axis_value(&a, 4) == 1.0);
     /* what the spec says round-trips */
     vf_axis b;
-    assert_int_equal(vf_axis_parse("log:0.001:1:7", &a, err, sizeof err), VF_OK);
-    assert_int_equal(vf_axis_parse(a.spec, &b, err, sizeof err), VF_OK);
+    assert_int_equal(vf_axis_parse("log:0.001:1:7", &a, &err), VF_OK);
+    assert_int_equal(vf_axis_parse(a.spec, &b, &err), VF_OK);
     for (int i = 0; i < 7; ++i)
         assert_true(vf_axis_value(&a, i) == vf_axis_value(&b, i));
 }
@@ -50,12 +50,12 @@ static void test_axis_malformed(void **st)
                          "nan", "lin:0:1:2000000000", "1,2,x"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         vf_axis a;
-        char err[256] = "";
-        if (vf_axis_parse(bad[i], &a, err, sizeof err) != VF_ERR_INVALID_INPUT) {
+        vf_error err;
+        if (vf_axis_parse(bad[i], &a, &err) != VF_ERR_INVALID_INPUT) {
             print_error("'%s' was accepted\n", bad[i]);
             fail();
         }
-        assert_true(strlen(err) > 0);
+        assert_true(strlen(err.message) > 0);
     }
 }
 
@@ -66,9 +66,9 @@ static vf_study *make_study(void)
     s->params.b_n_s_per_m = 0.01;
     vf_steady_options_default(&s->opts);
     s->quantity = VF_Q_STEADY;
-    char err[256];
-    vf_axis_parse("log:50:5000:6", &s->axis[VF_AX_K], err, sizeof err);
-    vf_axis_parse("lin:1000:1200:3", &s->axis[VF_AX_OMEGA], err, sizeof err);
+    vf_error err;
+    vf_axis_parse("log:50:5000:6", &s->axis[VF_AX_K], &err);
+    vf_axis_parse("lin:1000:1200:3", &s->axis[VF_AX_OMEGA], &err);
     s->axis_set[VF_AX_K] = s->axis_set[VF_AX_OMEGA] = 1;
     return s;
 }
@@ -77,9 +77,8 @@ static void test_study_layout(void **st)
 {
     (void)st;
     vf_study *s = make_study();
-    int bad;
-    char err[512];
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_OK);
+    vf_error err;
+    assert_int_equal(vf_study_check(s, &err), VF_OK);
     assert_int_equal(s->points, 18);
     assert_int_equal(s->chain_length, 6);
     assert_int_equal(s->chains, 3);
@@ -117,18 +116,17 @@ static void test_study_layout(void **st)
 static void test_study_rejects(void **st)
 {
     (void)st;
-    int bad;
-    char err[512];
+    vf_error err;
     vf_study *s = make_study();
     s->quantity = VF_Q_KC; /* k is not an axis of kc */
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
-    assert_int_equal(bad, VF_AX_K);
+    assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
+    assert_int_equal(err.id, VF_AX_K);
     free(s);
     /* a grid past lift-off is not refused: those points get rows with
      * status liftoff */
     s = make_study();
-    vf_axis_parse("lin:1000:1300:4", &s->axis[VF_AX_OMEGA], err, sizeof err);
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_OK);
+    vf_axis_parse("lin:1000:1300:4", &s->axis[VF_AX_OMEGA], &err);
+    assert_int_equal(vf_study_check(s, &err), VF_OK);
     vf_steady_workspace *ws = vf_steady_workspace_new();
     vf_text t = {0};
     assert_int_equal(vf_study_run_chain(s, 3, ws, &t), VF_OK); /* omega = 1300 */
@@ -142,41 +140,41 @@ static void test_study_rejects(void **st)
     /* a negative value and a kinetic coefficient above its static one, at
      * any corner of the grid, name the axis */
     s = make_study();
-    vf_axis_parse("lin:0.4:0.6:3", &s->axis[VF_AX_ALIAS + 4], err, sizeof err); /* mu-kinetic */
+    vf_axis_parse("lin:0.4:0.6:3", &s->axis[VF_AX_ALIAS + 4], &err); /* mu-kinetic */
     s->axis_set[VF_AX_ALIAS + 4] = 1;
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
-    assert_int_equal(bad, VF_AX_ALIAS + 4);
-    assert_non_null(strstr(err, "must not exceed"));
+    assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
+    assert_int_equal(err.id, VF_AX_ALIAS + 4);
+    assert_non_null(strstr(err.message, "must not exceed"));
     free(s);
     s = make_study();
-    vf_axis_parse("-0.1,0.2", &s->axis[VF_PARAM_M], err, sizeof err);
+    vf_axis_parse("-0.1,0.2", &s->axis[VF_PARAM_M], &err);
     s->axis_set[VF_PARAM_M] = 1;
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
-    assert_int_equal(bad, VF_PARAM_M);
+    assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
+    assert_int_equal(err.id, VF_PARAM_M);
     free(s);
     /* two shorthands of equal specificity naming one coefficient */
     s = make_study();
-    vf_axis_parse("0.3,0.4", &s->axis[VF_AX_ALIAS + 1], err, sizeof err); /* mu-forward */
-    vf_axis_parse("0.5", &s->axis[VF_AX_ALIAS + 3], err, sizeof err);     /* mu-static */
+    vf_axis_parse("0.3,0.4", &s->axis[VF_AX_ALIAS + 1], &err); /* mu-forward */
+    vf_axis_parse("0.5", &s->axis[VF_AX_ALIAS + 3], &err);     /* mu-static */
     s->axis_set[VF_AX_ALIAS + 1] = s->axis_set[VF_AX_ALIAS + 3] = 1;
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
+    assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
     free(s);
     /* the more specific axis wins whatever the order: mu-forward sets both
      * forward coefficients, mu-static-forward overrides the static one */
     s = make_study();
-    vf_axis_parse("0.3,0.35", &s->axis[VF_AX_ALIAS + 1], err, sizeof err);
-    vf_axis_parse("0.45", &s->axis[VF_PARAM_MU_SF], err, sizeof err);
+    vf_axis_parse("0.3,0.35", &s->axis[VF_AX_ALIAS + 1], &err);
+    vf_axis_parse("0.45", &s->axis[VF_PARAM_MU_SF], &err);
     s->axis_set[VF_AX_ALIAS + 1] = s->axis_set[VF_PARAM_MU_SF] = 1;
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_OK);
+    assert_int_equal(vf_study_check(s, &err), VF_OK);
     assert_true(s->params.mu_static_forward == 0.45); /* a single value: the model's */
     assert_int_equal(s->naxes, 4);                   /* k, omega, b, mu-forward */
     assert_int_equal(s->points, 36);
     free(s);
     s = make_study();
-    vf_axis_parse("lin:1:2:100000", &s->axis[VF_AX_K], err, sizeof err);
-    vf_axis_parse("lin:1000:1100:100000", &s->axis[VF_AX_OMEGA], err, sizeof err);
-    assert_int_equal(vf_study_check(s, &bad, err, sizeof err), VF_ERR_INVALID_INPUT);
-    assert_non_null(strstr(err, "more than the limit"));
+    vf_axis_parse("lin:1:2:100000", &s->axis[VF_AX_K], &err);
+    vf_axis_parse("lin:1000:1100:100000", &s->axis[VF_AX_OMEGA], &err);
+    assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
+    assert_non_null(strstr(err.message, "more than the limit"));
     free(s);
 }
 

@@ -198,9 +198,8 @@ static void test_params_validation(void **st)
 {
     (void)st;
     vf_params p = table1();
-    vf_param_field f;
-    char msg[256];
-    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg), VF_OK);
+    vf_error msg;
+    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &msg), VF_OK);
     struct {
         double *field;
         double value;
@@ -220,9 +219,11 @@ static void test_params_validation(void **st)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         vf_params_default(&p);
         *cases[i].field = cases[i].value;
-        assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg),
+        assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &msg),
                          VF_ERR_INVALID_INPUT);
-        assert_int_equal(f, cases[i].expect);
+        assert_int_equal(msg.id, cases[i].expect);
+        assert_int_equal(msg.kind, VF_INPUT_PARAM);
+        assert_string_equal(msg.name, vf_param_name(cases[i].expect));
     }
     /* each field valid, their products not doubles: the lift-off speed
      * overflows, W = (M + 2 m) g overflows, 2 m r underflows; the field
@@ -244,22 +245,22 @@ static void test_params_validation(void **st)
         p.m_kg = derived[i].m;
         p.r_m = derived[i].r;
         p.g_m_s2 = derived[i].g;
-        assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg),
+        assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &msg),
                          VF_ERR_INVALID_INPUT);
-        assert_int_equal(f, derived[i].expect);
-        assert_non_null(strstr(msg, derived[i].says));
+        assert_int_equal(msg.id, derived[i].expect);
+        assert_non_null(strstr(msg.message, derived[i].says));
     }
     vf_params_default(&p);
     const double lift = vf_omega_liftoff_rad_s(&p);
     p.omega_rad_s = lift;
-    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg), VF_ERR_LIFTOFF);
-    assert_int_equal(f, VF_PARAM_OMEGA);
-    assert_non_null(strstr(msg, "lift-off"));
+    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &msg), VF_ERR_LIFTOFF);
+    assert_int_equal(msg.id, VF_PARAM_OMEGA);
+    assert_non_null(strstr(msg.message, "lift-off"));
     p.omega_rad_s = lift * (1.0 - 1e-12);
-    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &f, msg, sizeof msg), VF_OK);
+    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL, &msg), VF_OK);
     /* a field outside the mask is not checked */
     p.k_n_per_m = -1.0;
-    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k), &f, msg, sizeof msg),
+    assert_int_equal(vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k), &msg),
                      VF_OK);
 }
 

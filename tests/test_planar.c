@@ -239,11 +239,11 @@ static void test_statics_balance(void **state)
     print_message("lift-off: 1-D %.6g rad/s, planar with h0 = %g m: %.6g rad/s\n", w1, eq.h0_m, w2);
     assert_true(w2 < w1);
     eq.omega_d_rad_s = eq.omega_e_rad_s = nextafter(w2, 0.0) * (1.0 - 1e-9);
-    assert_int_equal(vf_planar_validate(&p, &eq, NULL, NULL, NULL, 0), VF_OK);
+    assert_int_equal(vf_planar_validate(&p, &eq, NULL), VF_OK);
     eq.omega_d_rad_s = eq.omega_e_rad_s = w2 * (1.0 + 1e-9);
-    vf_planar_field f = VF_PLANAR_NONE;
-    assert_int_equal(vf_planar_validate(&p, &eq, &f, NULL, NULL, 0), VF_ERR_LIFTOFF);
-    assert_string_equal(vf_planar_field_name(f), "omega-d");
+    vf_error e;
+    assert_int_equal(vf_planar_validate(&p, &eq, &e), VF_ERR_LIFTOFF);
+    assert_string_equal(e.name, "omega-d");
 }
 
 static void compare_reference(vf_params p, vf_planar pl, long cycles)
@@ -291,24 +291,24 @@ static void test_bad_input(void **state)
     (void)state;
     vf_params p;
     vf_params_default(&p);
-    vf_planar_field f;
+    vf_error e;
     vf_planar pl = drive(900, 900, VF_SENSE_OPPOSITE);
     pl.l_m = -0.05;
-    assert_int_equal(vf_planar_validate(&p, &pl, &f, NULL, NULL, 0), VF_ERR_INVALID_INPUT);
-    assert_string_equal(vf_planar_field_name(f), "l");
+    assert_int_equal(vf_planar_validate(&p, &pl, &e), VF_ERR_INVALID_INPUT);
+    assert_string_equal(e.name, "l");
     pl = drive(900, 900, VF_SENSE_OPPOSITE);
     pl.h0_m = -1e-3;
-    assert_int_equal(vf_planar_validate(&p, &pl, &f, NULL, NULL, 0), VF_ERR_INVALID_INPUT);
-    assert_string_equal(vf_planar_field_name(f), "h0");
+    assert_int_equal(vf_planar_validate(&p, &pl, &e), VF_ERR_INVALID_INPUT);
+    assert_string_equal(e.name, "h0");
     pl = drive(900, 900, VF_SENSE_OPPOSITE);
     pl.phase_rad = 2.0 * 3.14159265358979323846;
-    assert_int_equal(vf_planar_validate(&p, &pl, &f, NULL, NULL, 0), VF_ERR_INVALID_INPUT);
-    assert_string_equal(vf_planar_field_name(f), "phase");
+    assert_int_equal(vf_planar_validate(&p, &pl, &e), VF_ERR_INVALID_INPUT);
+    assert_string_equal(e.name, "phase");
     pl.phase_rad = -0.1;
-    assert_int_equal(vf_planar_validate(&p, &pl, &f, NULL, NULL, 0), VF_ERR_INVALID_INPUT);
+    assert_int_equal(vf_planar_validate(&p, &pl, &e), VF_ERR_INVALID_INPUT);
     pl = drive(900, 900, (vf_sense)0);
-    assert_int_equal(vf_planar_validate(&p, &pl, &f, NULL, NULL, 0), VF_ERR_INVALID_INPUT);
-    assert_string_equal(vf_planar_field_name(f), "sense");
+    assert_int_equal(vf_planar_validate(&p, &pl, &e), VF_ERR_INVALID_INPUT);
+    assert_string_equal(e.name, "sense");
     vf_sense s;
     assert_int_equal(vf_sense_parse("same", &s), VF_OK);
     assert_int_equal(s, VF_SENSE_SAME);

@@ -21,6 +21,10 @@
 #include <time.h>
 
 #include "testutil.h"
+#include "vibroforce/inverse.h"
+#include "vibroforce/locomotion.h"
+#include "vibroforce/onset.h"
+#include "vibroforce/planar.h"
 #include "vibroforce/sim.h"
 #include "vibroforce/steady.h"
 
@@ -272,9 +276,104 @@ static void test_every_ok_keeps_its_promises(void **st)
     assert_true(sim_oks >= draws / 80);
 }
 
+/* The contract of every output after a failure (README: errors and
+ * outputs): *out is written whatever was in it, its status (where it has
+ * one) is the returned status, and a number that is not a result is NaN.
+ * The structs are filled with a sentinel first, and each call gets an
+ * input it must refuse (a negative platform mass) or one it cannot
+ * answer (a speed below the onset). */
+#define SENTINEL 12345.0
+static void test_outputs_after_failure(void **st)
+{
+    (void)st;
+    vf_params bad;
+    vf_params_default(&bad);
+    bad.k_n_per_m = 150.0;
+    bad.b_n_s_per_m = 0.01;
+    bad.omega_rad_s = 1050.0;
+    bad.M_kg = -1.0;
+    vf_params slow = bad;
+    slow.M_kg = 0.12;
+    slow.omega_rad_s = 500.0; /* below the onset */
+    vf_steady_options o;
+    vf_steady_options_default(&o);
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    assert_non_null(ws);
+    vf_error err;
+    memset(&err, 0x55, sizeof err);
+    assert_int_equal(vf_params_validate(&bad, VF_PARAM_ALL, &err), VF_ERR_INVALID_INPUT);
+    assert_int_equal(err.kind, VF_INPUT_PARAM);
+    assert_int_equal(err.id, VF_PARAM_M);
+    assert_string_equal(err.name, "M");
+    assert_non_null(strstr(err.message, "must be > 0"));
+    assert_int_equal(vf_params_validate(&slow, VF_PARAM_ALL, &err), VF_OK);
+    assert_int_equal(err.kind, VF_INPUT_NONE); /* cleared on success */
+    assert_string_equal(err.message, "");
+
+    vf_sim_options so;
+    vf_sim_options_default(&so);
+    vf_sim_summary sum;
+    memset(&sum, 0, sizeof sum);
+    sum.force_mean_n = sum.force_peak_n = sum.speed_m_s = SENTINEL;
+    sum.cycles = 7;
+    assert_int_equal(vf_simulate(&bad, &so, NULL, NULL, &sum), VF_ERR_INVALID_INPUT);
+    assert_true(isnan(sum.force_mean_n) && isnan(sum.force_peak_n) && isnan(sum.speed_m_s));
+    assert_int_equal(sum.cycles, 0);
+
+    vf_onset on;
+    memset(&on, 0, sizeof on);
+    on.omega_onset_rad_s = on.omega_c_min_rad_s = on.omega_liftoff_rad_s = SENTINEL;
+    assert_int_equal(vf_onset_compute(&bad, 0.0, &on), VF_ERR_INVALID_INPUT);
+    assert_true(isnan(on.omega_onset_rad_s) && isnan(on.omega_c_min_rad_s) &&
+                isnan(on.omega_liftoff_rad_s));
+
+    vf_locomotion loc;
+    memset(&loc, 0, sizeof loc);
+    loc.drift_per_cycle_m = SENTINEL;
+    const vf_status lrc = vf_locomotion_compute(&bad, 0.0, &loc);
+    assert_int_equal(lrc, VF_ERR_INVALID_INPUT);
+    assert_int_equal(loc.status, lrc);
+    assert_true(isnan(loc.drift_per_cycle_m));
+
+    const vf_params *cases[2] = {&bad, &slow};
+    for (int c = 0; c < 2; ++c) {
+        vf_steady s;
+        memset(&s, 0, sizeof s);
+        s.force_mean_n = s.x1_m = SENTINEL;
+        const vf_status src = vf_steady_solve(ws, cases[c], &o, &s);
+        assert_int_equal(src, c == 0 ? VF_ERR_INVALID_INPUT : VF_ERR_BELOW_ONSET);
+        assert_int_equal(s.status, src);
+        assert_true(isnan(s.force_mean_n) && isnan(s.x1_m));
+        vf_kc kc;
+        memset(&kc, 0, sizeof kc);
+        kc.k_c_n_per_m = SENTINEL;
+        const vf_status krc = vf_kc_compute(ws, cases[c], &o, &kc);
+        assert_true(krc != VF_OK);
+        assert_int_equal(kc.status, krc);
+        assert_true(isnan(kc.k_c_n_per_m));
+    }
+
+    vf_planar pl;
+    vf_planar_default(&pl);
+    vf_planar_result pr;
+    memset(&pr, 0, sizeof pr);
+    pr.drift_x_per_cycle_m = pr.speed_mm_s = SENTINEL;
+    const vf_status prc = vf_planar_compute(&bad, &pl, NULL, NULL, NULL, &pr);
+    assert_int_equal(prc, VF_ERR_INVALID_INPUT);
+    assert_true(isnan(pr.drift_x_per_cycle_m) && isnan(pr.speed_mm_s));
+    vf_planar_leg leg = {900.0, 900.0, VF_SENSE_OPPOSITE, 3};
+    vf_planar_row end;
+    end.x_m = end.t_s = SENTINEL;
+    assert_int_equal(vf_planar_manoeuvre(&bad, &pl, &leg, 1, NULL, NULL, NULL, &end),
+                     VF_ERR_INVALID_INPUT);
+    assert_true(isnan(end.x_m) && isnan(end.t_s));
+    vf_steady_workspace_free(ws);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_outputs_after_failure),
         cmocka_unit_test(test_every_ok_keeps_its_promises),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -63,12 +63,12 @@ static void test_distributions(void **st)
                                   "lognormal:0.001:1.05", "triangular:1:1.7:4"};
     for (size_t s = 0; s < sizeof specs / sizeof specs[0]; ++s) {
         vf_dist d;
-        char msg[300];
-        assert_int_equal(vf_dist_parse(specs[s], &d, msg, sizeof msg), VF_OK);
+        vf_error msg;
+        assert_int_equal(vf_dist_parse(specs[s], &d, &msg), VF_OK);
         char back[300];
         vf_dist_format(&d, back, sizeof back);
         vf_dist e;
-        assert_int_equal(vf_dist_parse(back, &e, msg, sizeof msg), VF_OK);
+        assert_int_equal(vf_dist_parse(back, &e, &msg), VF_OK);
         assert_true(memcmp(&d, &e, sizeof d) == 0);
         const double lo = d.kind == VF_DIST_LOGNORMAL ? 0.0 : -100.0, hi = 100.0;
         for (double u = 0.0005; u < 1.0; u += 0.0371) {
@@ -110,9 +110,9 @@ static void test_bad_distributions(void **st)
                                 "truncnormal:0:1:50:60", ""};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         vf_dist d;
-        char msg[300] = "";
-        assert_int_equal(vf_dist_parse(bad[i], &d, msg, sizeof msg), VF_ERR_INVALID_INPUT);
-        assert_true(strlen(msg) > 10);
+        vf_error msg;
+        assert_int_equal(vf_dist_parse(bad[i], &d, &msg), VF_ERR_INVALID_INPUT);
+        assert_true(strlen(msg.message) > 10);
     }
 }
 
@@ -124,8 +124,8 @@ static void test_mvn(void **st)
     const int ids[2] = {3, 5};
     const double mean[2] = {0.5, 1e-3};
     const double cov[4] = {4e-4, 3e-7, 3e-7, 1e-9}; /* correlation 0.75 */
-    char msg[300];
-    assert_int_equal(vf_uq_set_mvn(&s, 2, ids, mean, cov, msg, sizeof msg), VF_OK);
+    vf_error msg;
+    assert_int_equal(vf_uq_set_mvn(&s, 2, ids, mean, cov, &msg), VF_OK);
     /* the sample covariance of many points */
     const long n = 1 << 16;
     double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
@@ -144,9 +144,9 @@ static void test_mvn(void **st)
     /* not positive definite, not symmetric */
     const double npd[4] = {1.0, 2.0, 2.0, 1.0}, nsym[4] = {1.0, 0.5, 0.1, 1.0};
     memset(&s, 0, sizeof s);
-    assert_int_equal(vf_uq_set_mvn(&s, 2, ids, mean, npd, msg, sizeof msg), VF_ERR_INVALID_INPUT);
-    assert_non_null(strstr(msg, "positive definite"));
-    assert_int_equal(vf_uq_set_mvn(&s, 2, ids, mean, nsym, msg, sizeof msg), VF_ERR_INVALID_INPUT);
+    assert_int_equal(vf_uq_set_mvn(&s, 2, ids, mean, npd, &msg), VF_ERR_INVALID_INPUT);
+    assert_non_null(strstr(msg.message, "positive definite"));
+    assert_int_equal(vf_uq_set_mvn(&s, 2, ids, mean, nsym, &msg), VF_ERR_INVALID_INPUT);
 }
 
 /* every elementary interval of volume 2^-m with t = 0 in dimensions 1, 2
@@ -372,11 +372,11 @@ static void test_sobol_model_double_loop(void **st)
     M.ws = vf_steady_workspace_new();
     vf_steady_options_default(&M.o);
     memset(&M.set, 0, sizeof M.set);
-    char msg[200];
+    vf_error msg;
     M.set.nind = 3;
-    assert_int_equal(vf_dist_parse("uniform:0.45:0.55", &M.set.dist[0], msg, sizeof msg), VF_OK);
-    assert_int_equal(vf_dist_parse("normal:2.1e-4:4.2e-6", &M.set.dist[1], msg, sizeof msg), VF_OK);
-    assert_int_equal(vf_dist_parse("uniform:1060:1100", &M.set.dist[2], msg, sizeof msg), VF_OK);
+    assert_int_equal(vf_dist_parse("uniform:0.45:0.55", &M.set.dist[0], &msg), VF_OK);
+    assert_int_equal(vf_dist_parse("normal:2.1e-4:4.2e-6", &M.set.dist[1], &msg), VF_OK);
+    assert_int_equal(vf_dist_parse("uniform:1060:1100", &M.set.dist[2], &msg), VF_OK);
     const int d = 3;
     const long N = 2048;
     double *fA = malloc(N * sizeof *fA), *fB = malloc(N * sizeof *fB),

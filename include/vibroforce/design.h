@@ -84,9 +84,9 @@ typedef struct vf_design_problem {
 VF_API void vf_design_problem_default(vf_design_problem *p);
 
 /* Checks the problem: ranges not empty or inverted, margin in [0, 1), ...
- * Returns VF_ERR_INVALID_INPUT with the offending option's name
- * ("force-tol", "b-range", ...) in *what. */
-VF_API vf_status vf_design_check(const vf_design_problem *p, const char **what, char *msg, size_t n);
+ * Returns VF_ERR_INVALID_INPUT with the offending option in *err
+ * (VF_INPUT_DESIGN, its name "force-tol", "b-range", ...; status.h). */
+VF_API vf_status vf_design_check(const vf_design_problem *p, vf_error *err);
 
 /* One line with every setting (for the headers of study files). */
 VF_API void vf_design_describe(const vf_design_problem *p, char *buf, size_t n);

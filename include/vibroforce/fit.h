@@ -75,12 +75,11 @@ typedef struct vf_fit_param {
     double lo, hi;   /* -inf / +inf: unbounded (the field's domain still holds) */
 } vf_fit_param;
 
-/* Fills *out for a name; lo, hi unbounded. VF_ERR_INVALID_INPUT with a
- * message if the name is not a parameter or cannot be fitted from forces
- * against a wall (omega is per run; the object's mass and friction and g
- * ... see the message). */
-VF_API vf_status vf_fit_param_from_name(const char *name, vf_fit_param *out, char *msg,
-                                 size_t msg_size);
+/* Fills *out for a name; lo, hi unbounded. VF_ERR_INVALID_INPUT with the
+ * name and why in *err (VF_INPUT_FIT; status.h) if it is not a parameter
+ * or cannot be fitted from forces against a wall (omega is per run; the
+ * object's mass and friction and g ... see the message). */
+VF_API vf_status vf_fit_param_from_name(const char *name, vf_fit_param *out, vf_error *err);
 
 typedef enum vf_fit_linear_solver {
     VF_FIT_SPARSE_SCHUR = 0,           /* per-run blocks eliminated, SuiteSparse (default) */
@@ -209,11 +208,12 @@ typedef struct vf_trace_stats {
 } vf_trace_stats;
 
 /* t strictly increasing and finite, force finite. VF_ERR_INVALID_INPUT with
- * a message (the first bad sample's index) otherwise, or when fewer than
- * min_cycles steady cycles or fewer than 8 samples per cycle remain. */
-VF_API vf_status vf_trace_analyze(const double *t_s, const double *force_n, long n, double omega_rad_s,
-                           const vf_trace_options *o, vf_trace_stats *out, char *msg,
-                           size_t msg_size);
+ * why in *err (the first bad sample's index; status.h) otherwise, or when
+ * fewer than min_cycles steady cycles or fewer than 8 samples per cycle
+ * remain. */
+VF_API vf_status vf_trace_analyze(const double *t_s, const double *force_n, long n,
+                                  double omega_rad_s, const vf_trace_options *o,
+                                  vf_trace_stats *out, vf_error *err);
 
 /* 1 if a run's measured minimum force says the manipulator let go (or
  * pushes in impulses): min below 3 sd of 0, or below 1 % of the mean when

@@ -26,9 +26,9 @@ typedef struct vf_axis {
     char spec[256];         /* the text it was parsed from, normalised */
 } vf_axis;
 
-/* Parses `text`; on failure VF_ERR_INVALID_INPUT and a message (without
- * the axis name) in err. */
-VF_API vf_status vf_axis_parse(const char *text, vf_axis *ax, char *err, size_t n);
+/* Parses `text`; on failure VF_ERR_INVALID_INPUT and a message in *err
+ * (VF_INPUT_NONE: the text names no axis; status.h). */
+VF_API vf_status vf_axis_parse(const char *text, vf_axis *ax, vf_error *err);
 
 /* A single value. */
 VF_API void vf_axis_single(vf_axis *ax, double v);

@@ -126,19 +126,15 @@ VF_API void vf_param_set(vf_params *p, vf_param_field f, double v);
  * r, g) omega < omega_liftoff. Checks in field order and stops at the first
  * bad one (a kinetic coefficient above its static one is reported on the
  * kinetic field). On failure returns VF_ERR_INVALID_INPUT or
- * VF_ERR_LIFTOFF, stores the field in *field (if not NULL) and a message
- * that starts with the problem (not the field's name) in msg. */
-VF_API vf_status vf_params_validate(const vf_params *p, unsigned mask,
-                             vf_param_field *field, char *msg,
-                             size_t msg_size);
+ * VF_ERR_LIFTOFF with the field in *err (VF_INPUT_PARAM; status.h). */
+VF_API vf_status vf_params_validate(const vf_params *p, unsigned mask, vf_error *err);
 
 /* The friction rule of every stick-slip model (onset, steady push, k_c,
  * speed, design, fit): at least one static coefficient of the platform is
  * > 0, or nothing ever sticks. VF_OK, or VF_ERR_INVALID_INPUT with the
- * field (mu_static_forward) in *field and the reason in msg (both may be
- * NULL). The one place this rule is written. */
-VF_API vf_status vf_params_check_friction(const vf_params *p, vf_param_field *field, char *msg,
-                                          size_t msg_size);
+ * field (mu_static_forward) in *err (may be NULL). The one place this
+ * rule is written. */
+VF_API vf_status vf_params_check_friction(const vf_params *p, vf_error *err);
 
 /* A = 2 m r omega^2, the amplitude of the combined horizontal drive, N. */
 VF_API double vf_drive_amplitude_n(const vf_params *p);

@@ -75,12 +75,11 @@ typedef enum vf_planar_field {
     VF_PLANAR_OMEGA_D,
     VF_PLANAR_OMEGA_E,
     VF_PLANAR_SENSE,
-    VF_PLANAR_PHASE,
-    VF_PLANAR_PLATFORM /* a field of vf_params: see *param_field */
+    VF_PLANAR_PHASE
 } vf_planar_field;
 
 /* Its flag name: "l", "h0", "motor-x", "motor-y", "inertia", "omega-d",
- * "omega-e", "sense", "phase" ("" for VF_PLANAR_PLATFORM / NONE). */
+ * "omega-e", "sense", "phase" ("" for NONE). */
 VF_API const char *vf_planar_field_name(vf_planar_field f);
 
 /* The inertia used: inertia_kg_m2, or M l^2 / 12 when that is 0. */
@@ -94,11 +93,10 @@ VF_API double vf_planar_inertia_kg_m2(const vf_params *p, const vf_planar *pl);
  * cycle the phase fixes; with different speeds the two motor angles drift
  * through every combination, so it is over all of them. Returns VF_OK,
  * VF_ERR_INVALID_INPUT or VF_ERR_LIFTOFF (a contact point lifts off: the
- * field is the faster motor's speed) with the field in *field, the
- * vf_params field in *param_field where that applies (either may be NULL)
- * and a message in msg. */
-VF_API vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_planar_field *field,
-                             vf_param_field *param_field, char *msg, size_t msg_size);
+ * field is the faster motor's speed) with the input in *err (status.h):
+ * VF_INPUT_PARAM for a field of the platform, VF_INPUT_PLANAR for the
+ * geometry, speeds, sense and phase. */
+VF_API vf_status vf_planar_validate(const vf_params *p, const vf_planar *pl, vf_error *err);
 
 /* The three normal reactions (A, B, C) at motor angles theta_D, theta_E:
  * section 13.2 (statics). */
@@ -204,7 +202,8 @@ typedef struct vf_planar_leg {
  * geometry and the first leg's phase (its speeds and sense are replaced
  * by each leg's). Every leg is validated first (lift-off with any phase
  * relation, as for different speeds). *end_row, if not NULL, gets the
- * final state. Statuses as vf_planar_compute, without NOT_PERIODIC. */
+ * final state (on a failure every number NaN). Statuses as
+ * vf_planar_compute, without NOT_PERIODIC. */
 VF_API vf_status vf_planar_manoeuvre(const vf_params *p, const vf_planar *pl,
                               const vf_planar_leg *legs, int nlegs,
                               const vf_planar_options *o, vf_planar_callback row_cb,

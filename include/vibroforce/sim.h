@@ -109,7 +109,8 @@ typedef struct vf_sim_summary {
  * samples_per_cycle > 0, uniform samples. Bounded: every phase search
  * is (signal.h), and a cycle holds at most max_events_per_cycle events.
  * Returns VF_OK with *out filled (finite, 0 <= min <= mean <= max up to
- * the rounding of the mean's sum), or a failure and *out untouched:
+ * the rounding of the mean's sum), or a failure with every number of *out
+ * NaN and every count 0 (README: errors and outputs):
  * VF_ERR_RESONANCE, VF_ERR_PRECISION (a phase that cannot be represented
  * or whose next event cannot be decided: b or k at extreme values),
  * VF_ERR_BUDGET, VF_ERR_EVENT_LIMIT, VF_ERR_INTERRUPTED or an input error. */

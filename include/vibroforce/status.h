@@ -75,6 +75,39 @@ VF_API const char *vf_status_str(vf_status status);
 /* One sentence for people. */
 VF_API const char *vf_status_message(vf_status status);
 
+/* Which input a check or a parser rejected, and why: the one shape in
+ * which every function of the library that validates or parses input
+ * reports (params.h, planar.h, design.h, grid.h, study.h, uq.h, fit.h).
+ * Such a function takes a vf_error * last, which may be NULL; on VF_OK it
+ * leaves it as vf_error_clear does, on a failure it fills it in.
+ *   kind, id: what `id` indexes (VF_INPUT_NONE: the input as a whole, or
+ *             a text that has no field of its own, such as one grid axis
+ *             or one distribution; id is then -1);
+ *   name:     that input's flag name, as the command line spells it ("k",
+ *             "mu-static-forward", "force-tol", "omega-d"), "" for none;
+ *   message:  what is wrong, starting with the problem, not the name
+ *             ("must be > 0 kg, got -1").
+ * A caller that knows where the input came from (a file and line, a flag)
+ * adds that; the library does not know it. */
+typedef enum vf_input_kind {
+    VF_INPUT_NONE = 0,
+    VF_INPUT_PARAM,  /* id: a vf_param_field (params.h) */
+    VF_INPUT_PLANAR, /* id: a vf_planar_field (planar.h) */
+    VF_INPUT_DESIGN, /* id: -1; name: the design option ("force-tol", "b-range") */
+    VF_INPUT_AXIS,   /* id: a study axis (study.h: VF_AX_*) */
+    VF_INPUT_FIT     /* id: -1; name: the fitted parameter or option */
+} vf_input_kind;
+
+typedef struct vf_error {
+    vf_input_kind kind;
+    int id;
+    char name[64];
+    char message[1024];
+} vf_error;
+
+/* kind VF_INPUT_NONE, id -1, empty name and message; NULL is ignored */
+VF_API void vf_error_clear(vf_error *err);
+
 #ifdef __cplusplus
 }
 #endif

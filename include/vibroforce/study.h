@@ -131,16 +131,15 @@ VF_API const char *vf_study_axis_column(int axis);
  * must be axes the quantity uses, the other axes single values. A speed at or above lift-off is
  * not an error: its points get rows with status liftoff. Two axes of the
  * same specificity naming one field are an error. On failure
- * VF_ERR_INVALID_INPUT with the axis in *bad_axis (-1 if about the study
- * as a whole) and a message in err. */
-VF_API vf_status vf_study_check(vf_study *s, int *bad_axis, char *err, size_t n);
+ * VF_ERR_INVALID_INPUT with the axis in *err (VF_INPUT_AXIS, its id and
+ * name; VF_INPUT_NONE about the study as a whole; status.h). */
+VF_API vf_status vf_study_check(vf_study *s, vf_error *err);
 
 /* Quantity planar: its geometry, phase and platform at the grid's first
  * point (the omega-d and omega-e axes set), as vf_study_check checks them:
- * VF_ERR_INVALID_INPUT with the field (planar.h) and a message, else VF_OK
+ * VF_ERR_INVALID_INPUT with the input in *err (vf_planar_validate), else VF_OK
  * (a lift-off is a row's status, not an error). */
-VF_API vf_status vf_study_planar_check(const vf_study *s, vf_planar_field *field,
-                                       vf_param_field *param_field, char *msg, size_t n);
+VF_API vf_status vf_study_planar_check(const vf_study *s, vf_error *err);
 
 /* The CSV header: '#' comment lines (tool version, study, grid with every
  * value of every axis, model, solver, a study id that identifies them) and

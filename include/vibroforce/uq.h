@@ -39,10 +39,10 @@ typedef struct vf_dist {
 } vf_dist;
 
 /* Parses "KIND:A:B..." (the syntax of flags and of [uncertain] keys).
- * VF_ERR_INVALID_INPUT with a message naming what is wrong (an unknown
+ * VF_ERR_INVALID_INPUT with what is wrong in *err (status.h): an unknown
  * kind, a field that is not a number, SD <= 0, LO >= HI, a mode outside
- * [LO, HI], ...). */
-VF_API vf_status vf_dist_parse(const char *spec, vf_dist *d, char *msg, size_t n);
+ * [LO, HI], .... */
+VF_API vf_status vf_dist_parse(const char *spec, vf_dist *d, vf_error *err);
 /* The spec again, with 17 significant digits (reads back to the same d). */
 VF_API void vf_dist_format(const vf_dist *d, char *buf, size_t n);
 /* The quantile (inverse CDF) at u in (0, 1). */
@@ -77,10 +77,10 @@ typedef struct vf_uq_set {
 static inline int vf_uq_dim(const vf_uq_set *s) { return s->nind + s->nmvn; }
 
 /* The normal block from a covariance (row-major k x k, symmetric):
- * VF_ERR_INVALID_INPUT with a message if it is not symmetric or not
+ * VF_ERR_INVALID_INPUT with why in *err if it is not symmetric or not
  * positive definite (Cholesky), or k + nind > VF_UQ_MAX_DIM. */
 VF_API vf_status vf_uq_set_mvn(vf_uq_set *s, int k, const int *ids, const double *mean,
-                        const double *cov, char *msg, size_t n);
+                               const double *cov, vf_error *err);
 /* Values x[0..d-1] (in the order of s->id) of the point u. */
 VF_API void vf_uq_transform(const vf_uq_set *s, const double *u, double *x);
 

@@ -337,10 +337,9 @@ int cli_params_check(cli_params *cp, unsigned mask)
     if (mask & VF_PARAM_BIT(VF_PARAM_OMEGA))
         mask |= VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
                 VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_g);
-    vf_param_field bad;
-    char msg[512];
-    if (vf_params_validate(&cp->p, mask, &bad, msg, sizeof msg) != VF_OK) {
-        cli_param_error(cp, bad, msg);
+    vf_error e;
+    if (vf_params_validate(&cp->p, mask, &e) != VF_OK) {
+        cli_param_error(cp, (vf_param_field)e.id, e.message);
         return -1;
     }
     return 0;
@@ -353,11 +352,10 @@ int cli_params_finish(cli_params *cp, unsigned mask)
 
 int cli_require_friction(const cli_params *cp)
 {
-    vf_param_field f;
-    char msg[300];
-    if (vf_params_check_friction(&cp->p, &f, msg, sizeof msg) == VF_OK)
+    vf_error e;
+    if (vf_params_check_friction(&cp->p, &e) == VF_OK)
         return 0;
-    cli_param_error(cp, f, msg);
+    cli_param_error(cp, (vf_param_field)e.id, e.message);
     return -1;
 }
 

@@ -369,10 +369,9 @@ int cmd_design(int argc, char **argv)
         rb.q_hi = q_hi;
         p.robust = &rb;
     }
-    const char *what;
-    char msg[300];
-    if (vf_design_check(&p, &what, msg, sizeof msg) != VF_OK) {
-        cli_error("--%s: %s", what, msg);
+    vf_error e;
+    if (vf_design_check(&p, &e) != VF_OK) {
+        cli_error("--%s: %s", e.name, e.message);
         free(rx);
         return EXIT_BAD_INPUT;
     }

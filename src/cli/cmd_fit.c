@@ -489,9 +489,9 @@ static int read_trace(const trace_spec *ts, run_list *l, int *json)
     vf_trace_options o;
     vf_trace_options_default(&o);
     vf_trace_stats st;
-    char msg[512];
-    if (vf_trace_analyze(t, F, n, ts->omega, &o, &st, msg, sizeof msg) != VF_OK) {
-        cli_error("%s: %s", ts->path, msg);
+    vf_error e;
+    if (vf_trace_analyze(t, F, n, ts->omega, &o, &st, &e) != VF_OK) {
+        cli_error("%s: %s", ts->path, e.message);
         goto done;
     }
     char origin[320];
@@ -553,10 +553,10 @@ static int parse_fit(const char *arg, vf_fit_param *q, int *np)
             }
             *hi++ = '\0';
         }
-        char msg[512];
+        vf_error e;
         vf_fit_param *p = &q[*np];
-        if (vf_fit_param_from_name(tok, p, msg, sizeof msg) != VF_OK) {
-            cli_error("--fit: %s", msg);
+        if (vf_fit_param_from_name(tok, p, &e) != VF_OK) {
+            cli_error("--fit: %s", e.message);
             return -1;
         }
         if (lo) {

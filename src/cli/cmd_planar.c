@@ -225,19 +225,18 @@ int cmd_planar(int argc, char **argv)
         pl.motor_y_m = pl.l_m / 4.0;
     if (cli_params_finish(&cp, VF_PARAM_PLATFORM) != 0)
         return EXIT_BAD_INPUT;
-    vf_planar_field f;
-    vf_param_field pf;
-    char msg[600];
-    const vf_status vs = vf_planar_validate(&cp.p, &pl, &f, &pf, msg, sizeof msg);
+    vf_error e;
+    const vf_status vs = vf_planar_validate(&cp.p, &pl, &e);
     if (vs != VF_OK) {
         /* lift-off included: a speed no contact point can carry is bad input */
-        if (f == VF_PLANAR_PLATFORM && pf != VF_PARAM_NONE)
-            cli_param_error(&cp, pf, msg);
+        const int f = e.id;
+        if (e.kind == VF_INPUT_PARAM)
+            cli_param_error(&cp, (vf_param_field)e.id, e.message);
         else if (nlegs > 0 && (f == VF_PLANAR_OMEGA_D || f == VF_PLANAR_OMEGA_E ||
                                f == VF_PLANAR_SENSE))
-            cli_error("planar: --leg 1: %s", msg); /* its speeds came from the first leg */
+            cli_error("planar: --leg 1: %s", e.message); /* its speeds came from the first leg */
         else
-            cli_error("planar: --%s: %s", vf_planar_field_name(f), msg);
+            cli_error("planar: --%s: %s", e.name, e.message);
         return EXIT_BAD_INPUT;
     }
     cli_out af;
@@ -280,10 +279,10 @@ int cmd_planar(int argc, char **argv)
             q.sense = legs[k].sense;
             if (k > 0 && q.omega_d_rad_s == q.omega_e_rad_s)
                 q.omega_d_rad_s = nextafter(q.omega_d_rad_s, INFINITY);
-            if (vf_planar_validate(&cp.p, &q, &f, &pf, msg, sizeof msg) != VF_OK) {
+            if (vf_planar_validate(&cp.p, &q, &e) != VF_OK) {
                 if (out_path)
                     cli_out_abort(&af);
-                cli_error("planar: --leg %d: %s", k + 1, msg);
+                cli_error("planar: --leg %d: %s", k + 1, e.message);
                 return EXIT_BAD_INPUT;
             }
         }

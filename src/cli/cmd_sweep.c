@@ -273,8 +273,11 @@ static int study_key(void *user, const char *section, const char *key, const cha
                 return -1;
             }
             const char *spec = a == VF_AX_SENSE ? sense_spec(value) : value;
-            if (vf_axis_parse(spec, &L->s->axis[a], err, n) != VF_OK)
+            vf_error ae;
+            if (vf_axis_parse(spec, &L->s->axis[a], &ae) != VF_OK) {
+                snprintf(err, n, "%s", ae.message);
                 return -1;
+            }
             L->s->axis_set[a] = 1;
             snprintf(L->axis_origin[a], sizeof L->axis_origin[a], "%s: [grid] %s", where, key);
         }
@@ -542,9 +545,9 @@ int cmd_sweep(int argc, char **argv)
     for (int a = 0; a < VF_AX_COUNT; ++a) {
         if (!axis_text[a])
             continue;
-        char err[600];
-        if (vf_axis_parse(axis_text[a], &s->axis[a], err, sizeof err) != VF_OK) {
-            cli_error("--%s: %s", vf_study_axis_name(a), err);
+        vf_error err;
+        if (vf_axis_parse(axis_text[a], &s->axis[a], &err) != VF_OK) {
+            cli_error("--%s: %s", vf_study_axis_name(a), err.message);
             goto done;
         }
         s->axis_set[a] = 1;
@@ -555,25 +558,23 @@ int cmd_sweep(int argc, char **argv)
     /* the planar geometry, each field blamed where it was given (the
      * study's own check would name it as a flag) */
     if (s->quantity == VF_Q_PLANAR && s->axis_set[VF_AX_OMEGA_D] && s->axis_set[VF_AX_OMEGA_E]) {
-        vf_planar_field f;
-        vf_param_field pf;
-        char msg[600];
-        if (vf_study_planar_check(s, &f, &pf, msg, sizeof msg) != VF_OK &&
-            f >= VF_PLANAR_L && f <= VF_PLANAR_PHASE && L.planar_origin[f][0]) {
-            cli_error("%s: %s", L.planar_origin[f], msg);
+        vf_error pe;
+        if (vf_study_planar_check(s, &pe) != VF_OK && pe.kind == VF_INPUT_PLANAR &&
+            pe.id >= VF_PLANAR_L && pe.id <= VF_PLANAR_PHASE && L.planar_origin[pe.id][0]) {
+            cli_error("%s: %s", L.planar_origin[pe.id], pe.message);
             goto done;
         }
     }
     rc = EXIT_BAD_INPUT;
-    int bad;
-    char err[1200];
-    if (vf_study_check(s, &bad, err, sizeof err) != VF_OK) {
-        if (bad >= 0 && s->axis_set[bad])
-            cli_error("%s: %s", L.axis_origin[bad], err);
-        else if (bad >= 0)
-            cli_error("--%s: %s", vf_study_axis_name(bad), err);
+    vf_error err;
+    if (vf_study_check(s, &err) != VF_OK) {
+        const int bad = err.id;
+        if (err.kind == VF_INPUT_AXIS && s->axis_set[bad])
+            cli_error("%s: %s", L.axis_origin[bad], err.message);
+        else if (err.kind == VF_INPUT_AXIS)
+            cli_error("--%s: %s", err.name, err.message);
         else
-            cli_error("sweep: %s", err);
+            cli_error("sweep: %s", err.message);
         goto done;
     }
     if (ro.shard_n > s->chains) {

@@ -515,10 +515,9 @@ int uq_check_design(const uq_inputs *u, const vf_params *p, long n, vf_sampling 
     for (long j = 0; j < n; ++j)
         uq_point(u, how, seed, (uint64_t)j, s->pts + j * d);
     snprintf(s->psource, sizeof s->psource, "design check");
-    int bad;
-    char err[600];
-    if (vf_study_check(s, &bad, err, sizeof err) != VF_OK) {
-        cli_error("design: the check samples: %s", err);
+    vf_error err;
+    if (vf_study_check(s, &err) != VF_OK) {
+        cli_error("design: the check samples: %s", err.message);
         rc = EXIT_BAD_INPUT;
         goto out;
     }
@@ -1043,16 +1042,14 @@ int cmd_uq(int argc, char **argv)
              : mode == MODE_MORRIS ? " --morris (trajectories of d + 1 points)"
                                    : "",
              how == VF_SAMPLING_SOBOL ? "sobol" : "mc", seed, samples, desc);
-    int bad;
-    char err[1200];
-    const vf_status sc = vf_study_check(s, &bad, err, sizeof err);
+    vf_error err;
+    const vf_status sc = vf_study_check(s, &err);
     if (sc != VF_OK) {
         if (sc == VF_ERR_NO_MEMORY) {
             cli_error_io("uq: out of memory");
             rc = EXIT_RUNTIME;
         } else {
-            cli_error("uq: %s%s%s", bad >= 0 ? vf_study_axis_name(bad) : "", bad >= 0 ? ": " : "",
-                      err);
+            cli_error("uq: %s%s%s", err.name, err.name[0] ? ": " : "", err.message);
         }
         goto done;
     }

@@ -742,12 +742,12 @@ static int set_grid(vf_study *s, const char *p, const char *z, char *why, size_t
         }
         memcpy(spec, eq + 3, sl);
         spec[sl] = '\0';
-        char err[300];
-        const vf_status st = vf_axis_parse(spec, &s->axis[a], err, sizeof err);
+        vf_error err;
+        const vf_status st = vf_axis_parse(spec, &s->axis[a], &err);
         free(spec);
         if (st != VF_OK || s->axis[a].n != cnt) {
             snprintf(why, n, "its grid line: axis %s: %s", vf_study_axis_name(a),
-                     st != VF_OK ? err : "the count does not match the values");
+                     st != VF_OK ? err.message : "the count does not match the values");
             return -2;
         }
         s->axis_set[a] = 1;
@@ -910,10 +910,9 @@ int sweep_header_study(const sweep_header *h, vf_study *s, char *why, size_t n)
         snprintf(why, n, "its header has a points line without its values");
         return -1;
     }
-    int bad;
-    char err[600];
-    if (vf_study_check(s, &bad, err, sizeof err) != VF_OK) {
-        snprintf(why, n, "its header describes a study this vibroforce refuses: %s", err);
+    vf_error err;
+    if (vf_study_check(s, &err) != VF_OK) {
+        snprintf(why, n, "its header describes a study this vibroforce refuses: %s", err.message);
         return -1;
     }
     if (h->shard_n < 1 || h->shard_i < 1 || h->shard_i > h->shard_n || h->shard_n > s->chains) {

@@ -66,9 +66,9 @@ static int add(uq_inputs *u, int axis, const char *spec, const char *origin, cha
         snprintf(err, n, "more than %d uncertain parameters", VF_UQ_MAX_DIM);
         return -1;
     }
-    char msg[400];
-    if (vf_dist_parse(spec, &u->dist[u->n], msg, sizeof msg) != VF_OK) {
-        snprintf(err, n, "%s", msg);
+    vf_error e;
+    if (vf_dist_parse(spec, &u->dist[u->n], &e) != VF_OK) {
+        snprintf(err, n, "%s", e.message);
         return -1;
     }
     u->axis[u->n] = axis;
@@ -294,9 +294,9 @@ static int read_covariance(uq_inputs *u)
                 return EXIT_BAD_INPUT;
             }
     }
-    char msg[400];
-    if (vf_uq_set_mvn(&u->set, c.np, c.axis, c.mean, cov, msg, sizeof msg) != VF_OK) {
-        cli_error("%s: %s", u->cov_path, msg);
+    vf_error e;
+    if (vf_uq_set_mvn(&u->set, c.np, c.axis, c.mean, cov, &e) != VF_OK) {
+        cli_error("%s: %s", u->cov_path, e.message);
         return EXIT_BAD_INPUT;
     }
     return 0;

@@ -258,15 +258,14 @@ static double study_rate(const char *k_axis, long *points)
     vf_steady_options_default(&s->opts);
     vf_design_problem_default(&s->design);
     s->quantity = VF_Q_STEADY;
-    char err[512];
-    vf_axis_parse(k_axis, &s->axis[VF_AX_K], err, sizeof err);
-    vf_axis_parse("lin:1000:1250:100", &s->axis[VF_AX_OMEGA], err, sizeof err);
+    vf_error err;
+    vf_axis_parse(k_axis, &s->axis[VF_AX_K], &err);
+    vf_axis_parse("lin:1000:1250:100", &s->axis[VF_AX_OMEGA], &err);
     s->axis_set[VF_AX_K] = s->axis_set[VF_AX_OMEGA] = 1;
-    int bad;
     vf_steady_workspace *ws = vf_steady_workspace_new();
     vf_text t = {0};
     double rate = -1.0;
-    if (ws && vf_study_check(s, &bad, err, sizeof err) == VF_OK) {
+    if (ws && vf_study_check(s, &err) == VF_OK) {
         const double t0 = now_s();
         for (long c = 0; c < s->chains; ++c) {
             t.len = 0;
@@ -309,14 +308,12 @@ static void bench_kc(int quick)
     vf_steady_options_default(&s->opts);
     vf_design_problem_default(&s->design);
     s->quantity = VF_Q_KC;
-    char err[512];
-    vf_axis_parse(quick ? "lin:1000:1250:20" : "lin:1000:1250:100", &s->axis[VF_AX_OMEGA], err,
-                  sizeof err);
-    vf_axis_parse("log:0.001:1:10", &s->axis[VF_AX_B], err, sizeof err);
+    vf_error err;
+    vf_axis_parse(quick ? "lin:1000:1250:20" : "lin:1000:1250:100", &s->axis[VF_AX_OMEGA], &err);
+    vf_axis_parse("log:0.001:1:10", &s->axis[VF_AX_B], &err);
     s->axis_set[VF_AX_OMEGA] = s->axis_set[VF_AX_B] = 1;
-    int bad;
     vf_text t = {0};
-    if (vf_study_check(s, &bad, err, sizeof err) == VF_OK) {
+    if (vf_study_check(s, &err) == VF_OK) {
         const double t0 = now_s();
         for (long c = 0; c < s->chains; ++c) {
             t.len = 0;
@@ -499,9 +496,8 @@ static void bench_fit(int quick)
     vf_params_default(&start);
     vf_fit_param q[3];
     const char *names[3] = {"mu-forward", "mu-backward", "r"};
-    char msg[256];
     for (int j = 0; j < 3; ++j)
-        vf_fit_param_from_name(names[j], &q[j], msg, sizeof msg);
+        vf_fit_param_from_name(names[j], &q[j], NULL);
     vf_fit_options o;
     vf_fit_options_default(&o);
     const long nc = sysconf(_SC_NPROCESSORS_ONLN);

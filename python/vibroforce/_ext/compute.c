@@ -95,7 +95,7 @@ static void steady_kernel(void *vctx, int tid, long i)
     p.b_n_s_per_m = x->b[i];
     p.omega_rad_s = x->omega[i];
     vf_steady s;
-    vf_status st = vf_params_validate(&p, VF_PARAM_ALL, NULL, NULL, 0);
+    vf_status st = vf_params_validate(&p, VF_PARAM_ALL, NULL);
     if (st == VF_OK) {
         st = vf_steady_solve(x->W.ws[tid], &p, &x->o, &s);
         col_s(&x->C, x->damping, i, vf_damping_str(vf_damping_of(&p)));
@@ -166,7 +166,7 @@ static void kc_kernel(void *vctx, int tid, long i)
     p.omega_rad_s = x->omega[i];
     p.b_n_s_per_m = x->b[i];
     vf_kc kc;
-    vf_status st = vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k), NULL, NULL, 0);
+    vf_status st = vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k), NULL);
     if (st == VF_OK) {
         st = vf_kc_compute(x->W.ws[tid], &p, &x->o, &kc);
         /* no finite k_c: nothing fails beyond it (as kc --json) */
@@ -248,8 +248,7 @@ static void omega_kernel(void *vctx, int tid, long i)
     p.k_n_per_m = x->k[i];
     p.b_n_s_per_m = x->b[i];
     const double F = x->force[i];
-    vf_status st = vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), NULL,
-                                      NULL, 0);
+    vf_status st = vf_params_validate(&p, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), NULL);
     if (st == VF_OK && !(isfinite(F) && F > 0.0))
         st = VF_ERR_INVALID_INPUT;
     vf_omega_scan *scan = x->scan[tid];
@@ -347,7 +346,7 @@ static void onset_kernel(void *vctx, int tid, long i)
     const double MO = x->mo[i];
     p.object_mass_kg = MO;
     vf_status st = vf_params_validate(&p, VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_OBJECT_MASS) |
-                                              VF_PARAM_OBJECT_FRICTION, NULL, NULL, 0);
+                                              VF_PARAM_OBJECT_FRICTION, NULL);
     vf_onset on;
     if (st == VF_OK)
         st = vf_onset_compute(&p, MO, &on);
@@ -532,15 +531,15 @@ static void design_kernel(void *vctx, int tid, long i)
     p.threads = x->inner_threads;
     if (!x->tol_given)
         p.force_tol_n = 0.01 * p.force_n;
-    const char *what = NULL;
-    char why[300] = "", msg[340] = "";
+    vf_error why;
+    char msg[640] = "";
     vf_status st = VF_OK;
     if (!(isfinite(p.force_n) && p.force_n > 0.0)) {
         st = VF_ERR_INVALID_INPUT;
         snprintf(msg, sizeof msg, "force: must be > 0 N, got %g", p.force_n);
-    } else if (vf_design_check(&p, &what, why, sizeof why) != VF_OK) {
+    } else if (vf_design_check(&p, &why) != VF_OK) {
         st = VF_ERR_INVALID_INPUT;
-        snprintf(msg, sizeof msg, "--%.30s: %s", what ? what : "design", why);
+        snprintf(msg, sizeof msg, "--%.60s: %.560s", why.name, why.message);
     }
     col_s(&x->C, x->objective, i, vf_objective_str(p.objective));
     if (st != VF_OK) {

@@ -131,14 +131,14 @@ PyObject *vf_py_fit(PyObject *self, PyObject *args)
     for (Py_ssize_t i = 0; i < np_; ++i) {
         const char *name;
         double lo, hi;
-        char msg[512];
+        vf_error e;
         if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, i), "sdd", &name, &lo, &hi)) {
             Py_DECREF(seq);
             return NULL;
         }
-        if (vf_fit_param_from_name(name, &fp[i], msg, sizeof msg) != VF_OK) {
+        if (vf_fit_param_from_name(name, &fp[i], &e) != VF_OK) {
             Py_DECREF(seq);
-            PyErr_Format(PyExc_ValueError, "fit: %s", msg);
+            PyErr_Format(PyExc_ValueError, "fit: %s", e.message);
             return NULL;
         }
         fp[i].lo = lo;
