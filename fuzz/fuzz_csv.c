@@ -86,9 +86,7 @@ static void finished(const uint8_t *data, size_t size)
         vf_study *s = malloc(sizeof *s);
         if (s)
             (void)sweep_header_study(&h, s, why, sizeof why);
-        if (s)
-            vf_study_free_points(s);
-        free(s);
+        vf_study_free(s);
         sweep_header_free(&h);
     }
     sweep_reader_free(&r);

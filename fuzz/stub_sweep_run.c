@@ -30,9 +30,7 @@ int sweep_run(const vf_study *s, const sweep_run_options *o)
         __builtin_trap();
     sweep_header_free(&hd);
     sweep_reader_free(&r);
-    if (back)
-        vf_study_free_points(back);
-    free(back);
+    vf_study_free(back);
     free(h);
     return 0;
 }

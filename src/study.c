@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,6 +15,7 @@
 #include "cycle.h"
 #include "internal.h"
 #include "steady_eqs.h"
+#include "study_def.h"
 #include "vibroforce/inverse.h"
 #include "vibroforce/locomotion.h"
 #include "vibroforce/onset.h"
@@ -894,6 +896,113 @@ void vf_study_free_points(vf_study *s)
     free(s->pts);
     s->pts = NULL;
     s->npts = 0;
+}
+
+/* ---- the opaque study: making and describing one ------------------------ */
+
+vf_study *vf_study_new(vf_quantity q)
+{
+    vf_study *s = calloc(1, sizeof *s);
+    if (!s)
+        return NULL;
+    s->quantity = q;
+    vf_params_default(&s->params);
+    vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    vf_planar_default(&s->planar);
+    return s;
+}
+
+void vf_study_free(vf_study *s)
+{
+    if (!s)
+        return;
+    vf_study_free_points(s);
+    free(s);
+}
+
+void vf_study_set_name(vf_study *s, const char *name)
+{
+    snprintf(s->name, sizeof s->name, "%s", name ? name : "");
+}
+
+void vf_study_set_params(vf_study *s, const vf_params *p)
+{
+    s->params = *p;
+}
+
+void vf_study_set_options(vf_study *s, const vf_steady_options *o)
+{
+    s->opts = *o;
+}
+
+void vf_study_set_design(vf_study *s, const vf_design_problem *d)
+{
+    s->design = *d;
+}
+
+void vf_study_set_planar(vf_study *s, const vf_planar *pl)
+{
+    s->planar = *pl;
+}
+
+vf_status vf_study_set_axis(vf_study *s, int axis, const char *spec, vf_error *err)
+{
+    if (axis < 0 || axis >= VF_AX_COUNT) {
+        vf_error_clear(err);
+        vf_msg(vf_error_buf(err), vf_error_size(err), "axis %d is not a study axis", axis);
+        return VF_ERR_INVALID_INPUT;
+    }
+    const vf_status rc = vf_axis_parse(spec, &s->axis[axis], err);
+    if (rc != VF_OK) {
+        vf_error_input(err, VF_INPUT_AXIS, axis, vf_study_axis_name(axis));
+        return rc;
+    }
+    s->axis_set[axis] = 1;
+    return VF_OK;
+}
+
+vf_status vf_study_set_points(vf_study *s, int ncols, const int *cols, long npts,
+                              const double *values, const char *source)
+{
+    if (npts < 1 || ncols < 1 || ncols > VF_AX_COUNT || !cols || !values ||
+        (size_t)npts > SIZE_MAX / sizeof(double) / (size_t)ncols)
+        return VF_ERR_INVALID_INPUT;
+    for (int j = 0; j < ncols; ++j)
+        if (cols[j] < 0 || cols[j] >= VF_AX_COUNT)
+            return VF_ERR_INVALID_INPUT;
+    const size_t n = (size_t)npts * (size_t)ncols;
+    double *copy = malloc(n * sizeof *copy);
+    if (!copy)
+        return VF_ERR_NO_MEMORY;
+    memcpy(copy, values, n * sizeof *copy);
+    vf_study_free_points(s);
+    s->pts = copy;
+    s->npts = npts;
+    s->npcols = ncols;
+    memcpy(s->pcol, cols, (size_t)ncols * sizeof cols[0]);
+    snprintf(s->psource, sizeof s->psource, "%s", source ? source : "");
+    return VF_OK;
+}
+
+long vf_study_points(const vf_study *s)
+{
+    return s->points;
+}
+
+long vf_study_chains(const vf_study *s)
+{
+    return s->chains;
+}
+
+long vf_study_chain_length(const vf_study *s)
+{
+    return s->chain_length;
+}
+
+vf_quantity vf_study_quantity(const vf_study *s)
+{
+    return s->quantity;
 }
 
 /* What a chain carries from point to point, and the point being written */

@@ -6,6 +6,7 @@
 
 #include "testutil.h"
 #include "vibroforce/grid.h"
+#include "../src/study_def.h"
 #include "vibroforce/study.h"
 
 static void test_axis_forms(void **st)
@@ -59,18 +60,23 @@ static void test_axis_malformed(void **st)
     }
 }
 
+/* a study made through the public API (study.h) alone */
+static vf_study *make_study_of(vf_quantity q)
+{
+    vf_study *s = vf_study_new(q);
+    assert_non_null(s);
+    vf_params p;
+    vf_params_default(&p);
+    p.b_n_s_per_m = 0.01;
+    vf_study_set_params(s, &p);
+    assert_int_equal(vf_study_set_axis(s, VF_AX_K, "log:50:5000:6", NULL), VF_OK);
+    assert_int_equal(vf_study_set_axis(s, VF_AX_OMEGA, "lin:1000:1200:3", NULL), VF_OK);
+    return s;
+}
+
 static vf_study *make_study(void)
 {
-    vf_study *s = calloc(1, sizeof *s);
-    vf_params_default(&s->params);
-    s->params.b_n_s_per_m = 0.01;
-    vf_steady_options_default(&s->opts);
-    s->quantity = VF_Q_STEADY;
-    vf_error err;
-    vf_axis_parse("log:50:5000:6", &s->axis[VF_AX_K], &err);
-    vf_axis_parse("lin:1000:1200:3", &s->axis[VF_AX_OMEGA], &err);
-    s->axis_set[VF_AX_K] = s->axis_set[VF_AX_OMEGA] = 1;
-    return s;
+    return make_study_of(VF_Q_STEADY);
 }
 
 static void test_study_layout(void **st)
@@ -79,9 +85,9 @@ static void test_study_layout(void **st)
     vf_study *s = make_study();
     vf_error err;
     assert_int_equal(vf_study_check(s, &err), VF_OK);
-    assert_int_equal(s->points, 18);
-    assert_int_equal(s->chain_length, 6);
-    assert_int_equal(s->chains, 3);
+    assert_int_equal(vf_study_points(s), 18);
+    assert_int_equal(vf_study_chain_length(s), 6);
+    assert_int_equal(vf_study_chains(s), 3);
     /* a chain's rows do not depend on what the workspace computed before */
     vf_steady_workspace *ws1 = vf_steady_workspace_new(), *ws2 = vf_steady_workspace_new();
     vf_text a = {0}, b = {0};
@@ -103,29 +109,32 @@ static void test_study_layout(void **st)
     vf_study_header(s, h, sizeof h);
     assert_non_null(strstr(h, "18 points in 3 chains of 6"));
     const unsigned long long id = vf_study_id(s);
-    vf_params_set_mu(&s->params, 0.49);
+    vf_params q;
+    vf_params_default(&q);
+    q.b_n_s_per_m = 0.01;
+    vf_params_set_mu(&q, 0.49);
+    vf_study_set_params(s, &q);
     assert_true(vf_study_id(s) != id);
     vf_text_free(&a);
     vf_text_free(&b);
     vf_text_free(&junk);
     vf_steady_workspace_free(ws1);
     vf_steady_workspace_free(ws2);
-    free(s);
+    vf_study_free(s);
 }
 
 static void test_study_rejects(void **st)
 {
     (void)st;
     vf_error err;
-    vf_study *s = make_study();
-    s->quantity = VF_Q_KC; /* k is not an axis of kc */
+    vf_study *s = make_study_of(VF_Q_KC); /* k is not an axis of kc */
     assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
     assert_int_equal(err.id, VF_AX_K);
-    free(s);
+    vf_study_free(s);
     /* a grid past lift-off is not refused: those points get rows with
      * status liftoff */
     s = make_study();
-    vf_axis_parse("lin:1000:1300:4", &s->axis[VF_AX_OMEGA], &err);
+    vf_study_set_axis(s, VF_AX_OMEGA, "lin:1000:1300:4", &err);
     assert_int_equal(vf_study_check(s, &err), VF_OK);
     vf_steady_workspace *ws = vf_steady_workspace_new();
     vf_text t = {0};
@@ -136,46 +145,43 @@ static void test_study_rejects(void **st)
     assert_null(strstr(t.data, "liftoff"));
     vf_text_free(&t);
     vf_steady_workspace_free(ws);
-    free(s);
+    vf_study_free(s);
     /* a negative value and a kinetic coefficient above its static one, at
      * any corner of the grid, name the axis */
     s = make_study();
-    vf_axis_parse("lin:0.4:0.6:3", &s->axis[VF_AX_ALIAS + 4], &err); /* mu-kinetic */
-    s->axis_set[VF_AX_ALIAS + 4] = 1;
+    vf_study_set_axis(s, VF_AX_ALIAS + 4, "lin:0.4:0.6:3", &err); /* mu-kinetic */
     assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
     assert_int_equal(err.id, VF_AX_ALIAS + 4);
     assert_non_null(strstr(err.message, "must not exceed"));
-    free(s);
+    vf_study_free(s);
     s = make_study();
-    vf_axis_parse("-0.1,0.2", &s->axis[VF_PARAM_M], &err);
-    s->axis_set[VF_PARAM_M] = 1;
+    vf_study_set_axis(s, VF_PARAM_M, "-0.1,0.2", &err);
     assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
     assert_int_equal(err.id, VF_PARAM_M);
-    free(s);
+    vf_study_free(s);
     /* two shorthands of equal specificity naming one coefficient */
     s = make_study();
-    vf_axis_parse("0.3,0.4", &s->axis[VF_AX_ALIAS + 1], &err); /* mu-forward */
-    vf_axis_parse("0.5", &s->axis[VF_AX_ALIAS + 3], &err);     /* mu-static */
-    s->axis_set[VF_AX_ALIAS + 1] = s->axis_set[VF_AX_ALIAS + 3] = 1;
+    vf_study_set_axis(s, VF_AX_ALIAS + 1, "0.3,0.4", &err); /* mu-forward */
+    vf_study_set_axis(s, VF_AX_ALIAS + 3, "0.5", &err);     /* mu-static */
     assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
-    free(s);
+    vf_study_free(s);
     /* the more specific axis wins whatever the order: mu-forward sets both
      * forward coefficients, mu-static-forward overrides the static one */
     s = make_study();
-    vf_axis_parse("0.3,0.35", &s->axis[VF_AX_ALIAS + 1], &err);
-    vf_axis_parse("0.45", &s->axis[VF_PARAM_MU_SF], &err);
-    s->axis_set[VF_AX_ALIAS + 1] = s->axis_set[VF_PARAM_MU_SF] = 1;
+    vf_study_set_axis(s, VF_AX_ALIAS + 1, "0.3,0.35", &err);
+    vf_study_set_axis(s, VF_PARAM_MU_SF, "0.45", &err);
     assert_int_equal(vf_study_check(s, &err), VF_OK);
-    assert_true(s->params.mu_static_forward == 0.45); /* a single value: the model's */
-    assert_int_equal(s->naxes, 4);                   /* k, omega, b, mu-forward */
-    assert_int_equal(s->points, 36);
-    free(s);
+    /* internals (study_def.h): a single value becomes the model's */
+    assert_true(s->params.mu_static_forward == 0.45);
+    assert_int_equal(s->naxes, 4); /* k, omega, b, mu-forward */
+    assert_int_equal(vf_study_points(s), 36);
+    vf_study_free(s);
     s = make_study();
-    vf_axis_parse("lin:1:2:100000", &s->axis[VF_AX_K], &err);
-    vf_axis_parse("lin:1000:1100:100000", &s->axis[VF_AX_OMEGA], &err);
+    vf_study_set_axis(s, VF_AX_K, "lin:1:2:100000", &err);
+    vf_study_set_axis(s, VF_AX_OMEGA, "lin:1000:1100:100000", &err);
     assert_int_equal(vf_study_check(s, &err), VF_ERR_INVALID_INPUT);
     assert_non_null(strstr(err.message, "more than the limit"));
-    free(s);
+    vf_study_free(s);
 }
 
 int main(void)

@@ -81,38 +81,48 @@ enum {
     VF_AX_COUNT
 };
 
-typedef struct vf_study {
-    char name[128];
-    vf_quantity quantity;
-    vf_params params;          /* the model; axes override their fields */
-    vf_steady_options opts;
-    vf_design_problem design;  /* quantity design: all but margin and force;
-                                  force_tol_n < 0 means 1 % of each force */
-    vf_planar planar;          /* quantity planar: the geometry and phase (the
-                                  speeds and sense are axes) */
-    vf_axis axis[VF_AX_COUNT];
-    int axis_set[VF_AX_COUNT]; /* given by the study (file or flags) */
-    /* filled by vf_study_check */
-    int order[VF_AX_COUNT], naxes; /* the axes, innermost first */
-    int nown;                  /* the first nown of them are the quantity's own */
-    long points, chain_length, chains;
-    /* points instead of a grid: npts > 0 points, each with a value for
-     * the axes pcol[0..npcols-1] (model fields or shorthands, no two of
-     * one specificity naming one field), row-major in pts (malloc'ed:
-     * vf_study_free_points), and a line on where they came from */
-    long npts;
-    int npcols, pcol[VF_AX_COUNT];
-    double *pts;
-    char psource[2048];
-    /* quantity uq: k_c and the steady state at the study's own model,
-     * where every point's k_c search and steady solve start (filled by
-     * vf_study_check) */
-    vf_kc nominal_kc;
-    vf_steady nominal_steady;
-} vf_study;
+/* A study is opaque: made by vf_study_new, described by the setters below,
+ * completed by vf_study_check, run chain by chain, freed by
+ * vf_study_free. (Its definition, src/study_def.h, is not installed: the
+ * command, built with the library, reads it directly.) */
+typedef struct vf_study vf_study;
 
-/* Frees the points and sets npts to 0; safe on a study without any. */
-VF_API void vf_study_free_points(vf_study *s);
+/* A study of quantity q with the defaults: Table I's model
+ * (vf_params_default), the default solver settings, design problem and
+ * planar geometry, no axis given (each is its parameter's single value)
+ * and no points. NULL if out of memory. */
+VF_API vf_study *vf_study_new(vf_quantity q);
+/* Frees it and its points; accepts NULL. */
+VF_API void vf_study_free(vf_study *s);
+
+/* The description. The setters copy what they are given; each may be
+ * called again before vf_study_check, which must come after the last. */
+VF_API void vf_study_set_name(vf_study *s, const char *name);
+VF_API void vf_study_set_params(vf_study *s, const vf_params *p);
+VF_API void vf_study_set_options(vf_study *s, const vf_steady_options *o);
+/* quantity design: everything but margin and force (the axes);
+ * force_tol_n < 0 means 1 % of each point's force */
+VF_API void vf_study_set_design(vf_study *s, const vf_design_problem *d);
+/* quantity planar: the geometry and phase (the speeds and sense are axes) */
+VF_API void vf_study_set_planar(vf_study *s, const vf_planar *pl);
+/* Axis `axis` (VF_AX_*, vf_study_axis_from_name) from its text (grid.h:
+ * a value, a list, lin:, log:); VF_ERR_INVALID_INPUT with *err if the text
+ * is not an axis or the id is not one. */
+VF_API vf_status vf_study_set_axis(vf_study *s, int axis, const char *spec, vf_error *err);
+/* Points instead of a grid: npts rows of ncols values, row-major, the
+ * value of axis cols[j] in column j (model fields or shorthands), and a
+ * line on where they came from; replaces any earlier points.
+ * VF_ERR_NO_MEMORY, or VF_ERR_INVALID_INPUT for npts < 1, ncols outside
+ * [1, VF_AX_COUNT] or an axis id that is not one. */
+VF_API vf_status vf_study_set_points(vf_study *s, int ncols, const int *cols, long npts,
+                                     const double *values, const char *source);
+
+/* What vf_study_check found: the number of points (rows), of chains, and
+ * of points per chain (the innermost axis's length, or 1); 0 before it. */
+VF_API long vf_study_points(const vf_study *s);
+VF_API long vf_study_chains(const vf_study *s);
+VF_API long vf_study_chain_length(const vf_study *s);
+VF_API vf_quantity vf_study_quantity(const vf_study *s);
 
 VF_API const char *vf_quantity_str(vf_quantity q);
 /* 0 on success */

@@ -587,8 +587,6 @@ int cmd_sweep(int argc, char **argv)
     }
     rc = sweep_run(s, &ro);
 done:
-    if (s)
-        vf_study_free_points(s);
-    free(s);
+    vf_study_free(s);
     return rc;
 }

@@ -548,9 +548,7 @@ int uq_check_design(const uq_inputs *u, const vf_params *p, long n, vf_sampling 
     rc = 0;
 out:
     rows_free(&R);
-    if (s)
-        vf_study_free_points(s);
-    free(s);
+    vf_study_free(s);
     return rc;
 }
 
@@ -1116,9 +1114,7 @@ int cmd_uq(int argc, char **argv)
                                                                 : report_morris(&run);
 done:
     rows_free(&R);
-    if (s)
-        vf_study_free_points(s);
-    free(s);
+    vf_study_free(s);
     free(u);
     free(L);
     return rc;

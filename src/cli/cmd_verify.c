@@ -249,9 +249,7 @@ done:
     if (have_header)
         sweep_header_free(&h);
     sweep_reader_free(&r);
-    if (s)
-        vf_study_free_points(s);
-    free(s);
+    vf_study_free(s);
     close(fd);
     return rc;
 }

@@ -21,7 +21,7 @@
 #include <stddef.h>
 #include <sys/types.h>
 
-#include "vibroforce/study.h"
+#include "../study_def.h" /* the command reads a study's fields */
 
 #define SWEEP_SHARD_PREFIX "# shard: "
 #define SWEEP_END_PREFIX "# end: "

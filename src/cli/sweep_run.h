@@ -3,7 +3,7 @@
 #ifndef VIBROFORCE_SWEEP_RUN_H
 #define VIBROFORCE_SWEEP_RUN_H
 
-#include "vibroforce/study.h"
+#include "../study_def.h" /* the command reads a study's fields */
 
 typedef struct sweep_run_options {
     const char *out;   /* final file ("<out>.partial" until done), or "-",

@@ -250,33 +250,30 @@ static void bench_steady(int quick)
 /* a steady study run chain by chain on this thread: points per second */
 static double study_rate(const char *k_axis, long *points)
 {
-    vf_study *s = calloc(1, sizeof *s);
+    vf_study *s = vf_study_new(VF_Q_STEADY);
     if (!s)
         return -1.0;
-    vf_params_default(&s->params);
-    s->params.b_n_s_per_m = 0.01;
-    vf_steady_options_default(&s->opts);
-    vf_design_problem_default(&s->design);
-    s->quantity = VF_Q_STEADY;
-    vf_error err;
-    vf_axis_parse(k_axis, &s->axis[VF_AX_K], &err);
-    vf_axis_parse("lin:1000:1250:100", &s->axis[VF_AX_OMEGA], &err);
-    s->axis_set[VF_AX_K] = s->axis_set[VF_AX_OMEGA] = 1;
+    vf_params p;
+    vf_params_default(&p);
+    p.b_n_s_per_m = 0.01;
+    vf_study_set_params(s, &p);
+    vf_study_set_axis(s, VF_AX_K, k_axis, NULL);
+    vf_study_set_axis(s, VF_AX_OMEGA, "lin:1000:1250:100", NULL);
     vf_steady_workspace *ws = vf_steady_workspace_new();
     vf_text t = {0};
     double rate = -1.0;
-    if (ws && vf_study_check(s, &err) == VF_OK) {
+    if (ws && vf_study_check(s, NULL) == VF_OK) {
         const double t0 = now_s();
-        for (long c = 0; c < s->chains; ++c) {
+        for (long c = 0; c < vf_study_chains(s); ++c) {
             t.len = 0;
             vf_study_run_chain(s, c, ws, &t);
         }
-        rate = s->points / (now_s() - t0);
-        *points = s->points;
+        rate = vf_study_points(s) / (now_s() - t0);
+        *points = vf_study_points(s);
     }
     vf_text_free(&t);
     vf_steady_workspace_free(ws);
-    free(s);
+    vf_study_free(s);
     return rate;
 }
 
@@ -297,32 +294,26 @@ static int count_point(void *user, const vf_kc_point *pt)
 
 static void bench_kc(int quick)
 {
-    vf_study *s = calloc(1, sizeof *s);
+    vf_study *s = vf_study_new(VF_Q_KC);
     vf_steady_workspace *ws = vf_steady_workspace_new();
     if (!s || !ws) {
-        free(s);
+        vf_study_free(s);
         vf_steady_workspace_free(ws);
         return;
     }
-    vf_params_default(&s->params);
-    vf_steady_options_default(&s->opts);
-    vf_design_problem_default(&s->design);
-    s->quantity = VF_Q_KC;
-    vf_error err;
-    vf_axis_parse(quick ? "lin:1000:1250:20" : "lin:1000:1250:100", &s->axis[VF_AX_OMEGA], &err);
-    vf_axis_parse("log:0.001:1:10", &s->axis[VF_AX_B], &err);
-    s->axis_set[VF_AX_OMEGA] = s->axis_set[VF_AX_B] = 1;
+    vf_study_set_axis(s, VF_AX_OMEGA, quick ? "lin:1000:1250:20" : "lin:1000:1250:100", NULL);
+    vf_study_set_axis(s, VF_AX_B, "log:0.001:1:10", NULL);
     vf_text t = {0};
-    if (vf_study_check(s, &err) == VF_OK) {
+    if (vf_study_check(s, NULL) == VF_OK) {
         const double t0 = now_s();
-        for (long c = 0; c < s->chains; ++c) {
+        for (long c = 0; c < vf_study_chains(s); ++c) {
             t.len = 0;
             vf_study_run_chain(s, c, ws, &t);
         }
-        report("kc_points_per_s", s->points / (now_s() - t0));
+        report("kc_points_per_s", vf_study_points(s) / (now_s() - t0));
     }
     vf_text_free(&t);
-    free(s);
+    vf_study_free(s);
     vf_params p;
     vf_params_default(&p);
     p.b_n_s_per_m = 0.01;
