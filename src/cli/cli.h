@@ -11,6 +11,10 @@
 #include "vibroforce/params.h"
 #include "vibroforce/status.h"
 
+/* pi, for the units people read (degrees, rpm); the model's own angles
+ * never leave radians */
+#define CLI_PI 3.14159265358979323846
+
 enum {
     EXIT_OK_ = 0,
     EXIT_RUNTIME = 1,    /* an I/O failure or a computation that could not run */

@@ -20,7 +20,7 @@ typedef struct {
                            exact doubles, so 130um is the double 130e-6 */
 } unit_suffix;
 
-#define RPM_RAD_S (2.0 * 3.14159265358979323846 / 60.0)
+#define RPM_RAD_S (2.0 * CLI_PI / 60.0)
 
 static const unit_suffix suffixes[] = {
     {"rad/s", "rad/s", 1.0, 1.0}, {"rad/s", "rpm", RPM_RAD_S, 1.0},

@@ -327,7 +327,7 @@ int cmd_planar(int argc, char **argv)
             printf("manoeuvre of %d leg%s, %ld cycles of motor E (%.6g s): final pose x %.6g m, "
                    "y %.6g m, yaw %.6g rad (%.4g deg)\n",
                    nlegs, nlegs == 1 ? "" : "s", total, end.t_s, end.x_m, end.y_m, end.yaw_rad,
-                   end.yaw_rad * 180.0 / 3.14159265358979323846);
+                   end.yaw_rad * 180.0 / CLI_PI);
         } else {
             printf("the manoeuvre stopped: %s (%s)\n", planar_message(st), vf_status_str(st));
         }

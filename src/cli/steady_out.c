@@ -104,7 +104,7 @@ void cli_json_cycle(cli_json *j, const vf_steady *s)
 
 void cli_print_steady(FILE *f, const vf_steady *s, int in)
 {
-    const double deg = 180.0 / 3.14159265358979323846;
+    const double deg = 180.0 / CLI_PI;
     fprintf(f, "%*sstatus            %s: %s\n", in, "", vf_status_str(s->status),
             vf_status_message(s->status));
     if (s->status == VF_ERR_SUBHARMONIC) {
