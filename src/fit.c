@@ -683,19 +683,11 @@ static const char *qname(int q)
     return names[q];
 }
 
-static vf_status check_inputs(const vf_params *start, const vf_fit_run *runs, long nruns,
-                              const vf_fit_param *params, int np, vf_fit_result *out,
-                              int *sd_given)
+/* The fitted parameters: fields, each coefficient fitted once (their union
+ * in *seen), bounds, one start value per shorthand within its bounds. */
+static vf_status check_fit_params(const vf_params *start, const vf_fit_param *params, int np,
+                                  vf_fit_result *out, unsigned *seen_out)
 {
-    vf_error pe;
-    if (vf_params_validate(start, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), &pe) != VF_OK)
-        FAIL("start %s: %s", pe.name, pe.message);
-    if (np < 1 || np > VF_FIT_MAX_PARAMS)
-        FAIL("fit 1 to %d parameters, not %d", VF_FIT_MAX_PARAMS, np);
-    if (nruns < np)
-        FAIL("%ld run%s for %d fitted parameters: a fit needs at least as many runs as "
-             "parameters",
-             nruns, nruns == 1 ? "" : "s", np);
     unsigned seen = 0;
     for (int j = 0; j < np; ++j) {
         const vf_fit_param *q = &params[j];
@@ -727,74 +719,121 @@ static vf_status check_inputs(const vf_params *start, const vf_fit_run *runs, lo
             FAIL("%s: the start value %g is outside the bounds [%g, %g]", q->name, v0, q->lo,
                  q->hi);
     }
+    *seen_out = seen;
+    return VF_OK;
+}
+
+/* Run i's speed, manipulator, mass and measured values for its kind. */
+static vf_status check_run_values(const vf_fit_run *r, long i, int fit_k, vf_fit_result *out)
+{
+    if (!(r->omega_rad_s > 0.0) || !isfinite(r->omega_rad_s))
+        FAIL("run %ld: omega_rad_s must be a positive number, got %g", i + 1, r->omega_rad_s);
+    if (!isnan(r->k_n_per_m) && !(r->k_n_per_m > 0.0 && isfinite(r->k_n_per_m)))
+        FAIL("run %ld: k_n_per_m must be > 0, got %g", i + 1, r->k_n_per_m);
+    if (!isnan(r->b_n_s_per_m) && !(r->b_n_s_per_m >= 0.0 && isfinite(r->b_n_s_per_m)))
+        FAIL("run %ld: b_n_s_per_m must be >= 0, got %g", i + 1, r->b_n_s_per_m);
+    if (!isnan(r->object_mass_kg) && !(r->object_mass_kg >= 0.0))
+        FAIL("run %ld: object_mass_kg must be >= 0, got %g", i + 1, r->object_mass_kg);
+    if (r->kind == VF_FIT_RUN_KC) {
+        if (!(r->value[VF_FIT_KC] > 0.0 && isfinite(r->value[VF_FIT_KC])))
+            FAIL("run %ld: a k_c observation needs k_c_n_per_m > 0", i + 1);
+        if (fit_k)
+            FAIL("run %ld: k cannot be fitted with a k_c observation (there k is what is "
+                 "measured)",
+                 i + 1);
+    } else {
+        if (!isfinite(r->value[VF_FIT_MEAN]) || !(r->value[VF_FIT_MEAN] > 0.0))
+            FAIL("run %ld: force_mean_n must be a positive number, got %g", i + 1,
+                 r->value[VF_FIT_MEAN]);
+        if (!isnan(r->value[VF_FIT_KC]))
+            FAIL("run %ld: a force run has no k_c", i + 1);
+        if (vf_fit_run_detached(r))
+            FAIL("run %ld: the measured minimum force %g N is indistinguishable from 0 (%s): "
+                 "the manipulator lets go or pushes in impacts, and the model's steady push "
+                 "keeps contact; the run is refused",
+                 i + 1, r->value[VF_FIT_MIN],
+                 isnan(r->sd[VF_FIT_MIN]) ? "below 1 % of the mean" : "within 3 sd of 0");
+        /* min <= mean <= max is not checked: with noise independent
+         * per value, a small ripple can come out inverted */
+    }
+    return VF_OK;
+}
+
+/* Run i's sds: finite, > 0, only for given values, and given for every
+ * value or none (*with_sd: -1 until a value is seen, then whether it had one). */
+static vf_status check_run_sds(const vf_fit_run *r, long i, int *with_sd, vf_fit_result *out)
+{
+    for (int q = 0; q < VF_FIT_NQ; ++q) {
+        if (isnan(r->value[q])) {
+            if (!isnan(r->sd[q]))
+                FAIL("run %ld: an sd for %s, which is not given", i + 1, qname(q));
+            continue;
+        }
+        if (!isfinite(r->value[q]))
+            FAIL("run %ld: %s is not finite", i + 1, qname(q));
+        const int has = !isnan(r->sd[q]);
+        if (has && !(r->sd[q] > 0.0 && isfinite(r->sd[q])))
+            FAIL("run %ld: the sd of %s must be > 0, got %g", i + 1, qname(q), r->sd[q]);
+        if (*with_sd < 0)
+            *with_sd = has;
+        else if (*with_sd != has)
+            FAIL("run %ld: %s %s an sd while other values %s: give an sd for every "
+                 "measured value or for none",
+                 i + 1, qname(q), has ? "has" : "has no", has ? "have none" : "have one");
+    }
+    return VF_OK;
+}
+
+/* Run i against a fitted k or b: the data may give it, one value for all
+ * force runs (the first seen in *k0, *b0). */
+static vf_status check_run_manipulator(const vf_fit_run *r, long i, int fit_k, int fit_b,
+                                       double *k0, double *b0, vf_fit_result *out)
+{
+    /* a fitted k or b is one manipulator: the data may give it, once */
+    const int fit_kb[2] = {fit_k, fit_b};
+    const double kb[2] = {r->k_n_per_m, r->b_n_s_per_m};
+    double *first[2] = {k0, b0};
+    for (int m = 0; m < 2; ++m) {
+        if (r->kind != VF_FIT_RUN_FORCE || !fit_kb[m] || isnan(kb[m]))
+            continue;
+        if (isnan(*first[m]))
+            *first[m] = kb[m];
+        else if (kb[m] != *first[m])
+            FAIL("run %ld: %s is fitted as one manipulator shared by all runs, but the data "
+                 "gives it per run (%g and %g)",
+                 i + 1, m ? "b" : "k", *first[m], kb[m]);
+    }
+    return VF_OK;
+}
+
+/* The start, the fitted parameters and every run checked: the first
+ * problem in out->message. */
+static vf_status check_inputs(const vf_params *start, const vf_fit_run *runs, long nruns,
+                              const vf_fit_param *params, int np, vf_fit_result *out,
+                              int *sd_given)
+{
+    vf_error pe;
+    if (vf_params_validate(start, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA), &pe) != VF_OK)
+        FAIL("start %s: %s", pe.name, pe.message);
+    if (np < 1 || np > VF_FIT_MAX_PARAMS)
+        FAIL("fit 1 to %d parameters, not %d", VF_FIT_MAX_PARAMS, np);
+    if (nruns < np)
+        FAIL("%ld run%s for %d fitted parameters: a fit needs at least as many runs as "
+             "parameters",
+             nruns, nruns == 1 ? "" : "s", np);
+    unsigned seen = 0;
+    if (check_fit_params(start, params, np, out, &seen) != VF_OK)
+        return out->status;
     const int fit_k = (seen & VF_PARAM_BIT(VF_PARAM_k)) != 0;
     const int fit_b = (seen & VF_PARAM_BIT(VF_PARAM_b)) != 0;
     int with_sd = -1;
     double k0 = NAN, b0 = NAN;
     for (long i = 0; i < nruns; ++i) {
         const vf_fit_run *r = &runs[i];
-        if (!(r->omega_rad_s > 0.0) || !isfinite(r->omega_rad_s))
-            FAIL("run %ld: omega_rad_s must be a positive number, got %g", i + 1, r->omega_rad_s);
-        if (!isnan(r->k_n_per_m) && !(r->k_n_per_m > 0.0 && isfinite(r->k_n_per_m)))
-            FAIL("run %ld: k_n_per_m must be > 0, got %g", i + 1, r->k_n_per_m);
-        if (!isnan(r->b_n_s_per_m) && !(r->b_n_s_per_m >= 0.0 && isfinite(r->b_n_s_per_m)))
-            FAIL("run %ld: b_n_s_per_m must be >= 0, got %g", i + 1, r->b_n_s_per_m);
-        if (!isnan(r->object_mass_kg) && !(r->object_mass_kg >= 0.0))
-            FAIL("run %ld: object_mass_kg must be >= 0, got %g", i + 1, r->object_mass_kg);
-        if (r->kind == VF_FIT_RUN_KC) {
-            if (!(r->value[VF_FIT_KC] > 0.0 && isfinite(r->value[VF_FIT_KC])))
-                FAIL("run %ld: a k_c observation needs k_c_n_per_m > 0", i + 1);
-            if (fit_k)
-                FAIL("run %ld: k cannot be fitted with a k_c observation (there k is what is "
-                     "measured)",
-                     i + 1);
-        } else {
-            if (!isfinite(r->value[VF_FIT_MEAN]) || !(r->value[VF_FIT_MEAN] > 0.0))
-                FAIL("run %ld: force_mean_n must be a positive number, got %g", i + 1,
-                     r->value[VF_FIT_MEAN]);
-            if (!isnan(r->value[VF_FIT_KC]))
-                FAIL("run %ld: a force run has no k_c", i + 1);
-            if (vf_fit_run_detached(r))
-                FAIL("run %ld: the measured minimum force %g N is indistinguishable from 0 (%s): "
-                     "the manipulator lets go or pushes in impacts, and the model's steady push "
-                     "keeps contact; the run is refused",
-                     i + 1, r->value[VF_FIT_MIN],
-                     isnan(r->sd[VF_FIT_MIN]) ? "below 1 % of the mean" : "within 3 sd of 0");
-            /* min <= mean <= max is not checked: with noise independent
-             * per value, a small ripple can come out inverted */
-        }
-        for (int q = 0; q < VF_FIT_NQ; ++q) {
-            if (isnan(r->value[q])) {
-                if (!isnan(r->sd[q]))
-                    FAIL("run %ld: an sd for %s, which is not given", i + 1, qname(q));
-                continue;
-            }
-            if (!isfinite(r->value[q]))
-                FAIL("run %ld: %s is not finite", i + 1, qname(q));
-            const int has = !isnan(r->sd[q]);
-            if (has && !(r->sd[q] > 0.0 && isfinite(r->sd[q])))
-                FAIL("run %ld: the sd of %s must be > 0, got %g", i + 1, qname(q), r->sd[q]);
-            if (with_sd < 0)
-                with_sd = has;
-            else if (with_sd != has)
-                FAIL("run %ld: %s %s an sd while other values %s: give an sd for every "
-                     "measured value or for none",
-                     i + 1, qname(q), has ? "has" : "has no", has ? "have none" : "have one");
-        }
-        /* a fitted k or b is one manipulator: the data may give it, once */
-        const int fit_kb[2] = {fit_k, fit_b};
-        const double kb[2] = {r->k_n_per_m, r->b_n_s_per_m};
-        double *first[2] = {&k0, &b0};
-        for (int m = 0; m < 2; ++m) {
-            if (r->kind != VF_FIT_RUN_FORCE || !fit_kb[m] || isnan(kb[m]))
-                continue;
-            if (isnan(*first[m]))
-                *first[m] = kb[m];
-            else if (kb[m] != *first[m])
-                FAIL("run %ld: %s is fitted as one manipulator shared by all runs, but the data "
-                     "gives it per run (%g and %g)",
-                     i + 1, m ? "b" : "k", *first[m], kb[m]);
-        }
+        if (check_run_values(r, i, fit_k, out) != VF_OK ||
+            check_run_sds(r, i, &with_sd, out) != VF_OK ||
+            check_run_manipulator(r, i, fit_k, fit_b, &k0, &b0, out) != VF_OK)
+            return out->status;
     }
     *sd_given = with_sd > 0;
     return VF_OK;
@@ -1023,9 +1062,28 @@ static vf_arrow *build(fit_ctx *F, double *v, double *theta, const double *lo, c
     return vf_arrow_new(&pb, err, nerr);
 }
 
-vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nruns,
-                       const vf_fit_param *params, int np, const vf_fit_options *o,
-                       vf_fit_result *out, vf_fit_run_result *runs_out)
+/* ---- the driver's steps ---------------------------------------------------- */
+
+/* What vf_fit_solve works on: the problem, its unknowns and the solver's
+ * state, from the checked inputs to the result. */
+typedef struct {
+    fit_ctx F;
+    double theta[P_MAX], lo[P_MAX], hi[P_MAX]; /* scaled: in units of F.scale */
+    int sd_given;
+    double sd0;                 /* the unit weight without sd (N) */
+    double *v;                  /* the runs' unknowns, block after block */
+    vf_steady_workspace *ws;
+    vf_tinyn *tn;
+    vf_fit_run_result *rr;      /* runs_out, or a private array without one */
+    int *sizes, *nres;
+    vf_arrow *A;
+    char err[256];
+    vf_arrow_summary sum;       /* of the last ceres::Solve */
+    double initial_cost;        /* of the first */
+} fit_work;
+
+/* Clears *out: every statistic NaN until computed, the start as fitted. */
+static void result_init(vf_fit_result *out, const vf_params *start, int np)
 {
     memset(out, 0, sizeof *out);
     out->nparams = np > 0 && np <= VF_FIT_MAX_PARAMS ? np : 0;
@@ -1039,79 +1097,111 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
             out->covariance[j * VF_FIT_MAX_PARAMS + k] =
                 out->correlation[j * VF_FIT_MAX_PARAMS + k] = NAN;
     }
+}
+
+/* The start in *st0, with a fitted k or b from the data's value where it
+ * gives one. */
+static void start_from_data(const vf_params *start, const vf_fit_run *runs, long nruns,
+                            const vf_fit_param *params, int np, vf_params *st0)
+{
     /* a fitted k or b starts from the data's value where it gives one (the
      * same for every run: check_inputs) */
-    vf_params st0 = *start;
+    *st0 = *start;
     for (int j = 0; j < np && j < VF_FIT_MAX_PARAMS; ++j)
         for (long i = nruns - 1; i >= 0; --i) {
             if (runs[i].kind != VF_FIT_RUN_FORCE)
                 continue;
             if ((params[j].fields & VF_PARAM_BIT(VF_PARAM_k)) && !isnan(runs[i].k_n_per_m))
-                st0.k_n_per_m = runs[i].k_n_per_m;
+                st0->k_n_per_m = runs[i].k_n_per_m;
             if ((params[j].fields & VF_PARAM_BIT(VF_PARAM_b)) && !isnan(runs[i].b_n_s_per_m))
-                st0.b_n_s_per_m = runs[i].b_n_s_per_m;
+                st0->b_n_s_per_m = runs[i].b_n_s_per_m;
         }
-    start = &st0;
-    out->fitted = st0;
-    int sd_given = 0;
-    if (check_inputs(start, runs, nruns, params, np, out, &sd_given) != VF_OK)
-        return out->status;
-    out->sd_given = sd_given;
-    const int P = np;
-    fit_ctx F;
-    memset(&F, 0, sizeof F);
-    F.start = *start;
-    F.runs = runs;
-    F.params = params;
-    F.np = P;
-    F.h = 1e-6;
-    double theta[P_MAX], lo[P_MAX], hi[P_MAX];
-    for (int j = 0; j < P; ++j) {
+}
+
+/* The problem's context and the scaled start theta with its bounds; the
+ * names and start values into out. */
+static void init_context(fit_work *W, const vf_params *start, const vf_fit_run *runs,
+                         const vf_fit_param *params, int np, vf_fit_result *out)
+{
+    fit_ctx *F = &W->F;
+    memset(F, 0, sizeof *F);
+    F->start = *start;
+    F->runs = runs;
+    F->params = params;
+    F->np = np;
+    F->h = 1e-6;
+    for (int j = 0; j < np; ++j) {
         snprintf(out->name[j], sizeof out->name[j], "%s", params[j].name);
         const double v0 = vf_param_get(start, (vf_param_field)__builtin_ctz(params[j].fields));
         out->start[j] = v0;
-        F.scale[j] = v0 != 0.0 ? fabs(v0) : 1.0;
-        theta[j] = v0 / F.scale[j];
+        F->scale[j] = v0 != 0.0 ? fabs(v0) : 1.0;
+        W->theta[j] = v0 / F->scale[j];
         /* every fittable parameter is >= 0 (> 0 where the evaluation's
          * validation says so) */
-        lo[j] = fmax(params[j].lo, 0.0) / F.scale[j];
-        hi[j] = params[j].hi / F.scale[j];
+        W->lo[j] = fmax(params[j].lo, 0.0) / F->scale[j];
+        W->hi[j] = params[j].hi / F->scale[j];
     }
+}
+
+/* The unit weight without sd into *sd0_n: 1 % of the median mean force. */
+static vf_status assumed_sd(const vf_fit_run *runs, long nruns, double *sd0_n)
+{
     /* unit weights without sd: 1 % of the median mean force, 1 % of a k_c */
-    double sd0 = NAN;
-    {
-        double *m = malloc(sizeof(double) * (size_t)nruns);
-        long nm = 0;
-        if (!m)
-            return out->status = VF_ERR_NO_MEMORY;
-        for (long i = 0; i < nruns; ++i)
-            if (runs[i].kind == VF_FIT_RUN_FORCE)
-                m[nm++] = runs[i].value[VF_FIT_MEAN];
-        if (nm) {
-            qsort(m, (size_t)nm, sizeof *m, cmp_double);
-            sd0 = 0.01 * m[nm / 2];
-        }
-        free(m);
+    *sd0_n = NAN;
+    double *m = malloc(sizeof(double) * (size_t)nruns);
+    long nm = 0;
+    if (!m)
+        return VF_ERR_NO_MEMORY;
+    for (long i = 0; i < nruns; ++i)
+        if (runs[i].kind == VF_FIT_RUN_FORCE)
+            m[nm++] = runs[i].value[VF_FIT_MEAN];
+    if (nm) {
+        qsort(m, (size_t)nm, sizeof *m, cmp_double);
+        *sd0_n = 0.01 * m[nm / 2];
     }
-    out->sd_assumed_n = sd_given ? NAN : sd0;
-    F.nfr = nruns;
-    F.fr = calloc((size_t)nruns, sizeof *F.fr);
-    double *v = malloc(sizeof(double) * (size_t)nruns * NV_MAX);
-    vf_steady_workspace *ws = vf_steady_workspace_new();
-    vf_tinyn *tn = vf_tinyn_new();
-    vf_fit_run_result *rr = runs_out ? runs_out : calloc((size_t)nruns, sizeof *rr);
-    int *sizes = NULL, *nres = NULL;
-    vf_arrow *A = NULL;
-    vf_status status = VF_OK;
-    if (!F.fr || !v || !ws || !tn || !rr) {
-        status = VF_ERR_NO_MEMORY;
-        goto done;
-    }
+    free(m);
+    return VF_OK;
+}
+
+/* The work arrays for nruns runs; VF_ERR_NO_MEMORY if one is missing. */
+static vf_status work_alloc(fit_work *W, long nruns, vf_fit_run_result *runs_out)
+{
+    W->F.nfr = nruns;
+    W->F.fr = calloc((size_t)nruns, sizeof *W->F.fr);
+    W->v = malloc(sizeof(double) * (size_t)nruns * NV_MAX);
+    W->ws = vf_steady_workspace_new();
+    W->tn = vf_tinyn_new();
+    W->rr = runs_out ? runs_out : calloc((size_t)nruns, sizeof *W->rr);
+    if (!W->F.fr || !W->v || !W->ws || !W->tn || !W->rr)
+        return VF_ERR_NO_MEMORY;
+    return VF_OK;
+}
+
+/* Frees what work_alloc and the solve took (not runs_out). */
+static void work_free(fit_work *W, const vf_fit_run_result *runs_out)
+{
+    vf_arrow_free(W->A);
+    free(W->sizes);
+    free(W->nres);
+    free(W->F.fr);
+    free(W->v);
+    vf_steady_workspace_free(W->ws);
+    vf_tinyn_free(W->tn);
+    if (W->rr != runs_out)
+        free(W->rr);
+}
+
+/* Every run's measured values and weights, its result cleared; the count
+ * of values and the dof into out, refused without sd and without a dof. */
+static vf_status setup_runs(fit_work *W, vf_fit_result *out)
+{
+    fit_ctx *F = &W->F;
+    const int P = F->np;
     /* the measured values of every run and their weights */
     long nmeas = 0;
-    for (long i = 0; i < nruns; ++i) {
-        fit_run *R = &F.fr[i];
-        const vf_fit_run *in = &runs[i];
+    for (long i = 0; i < F->nfr; ++i) {
+        fit_run *R = &F->fr[i];
+        const vf_fit_run *in = &F->runs[i];
         R->index = i;
         R->kind = in->kind;
         for (int q = 0; q < VF_FIT_NQ; ++q) {
@@ -1119,213 +1209,310 @@ vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nrun
                 continue;
             R->q[R->ndata] = q;
             R->meas[R->ndata] = in->value[q];
-            const double sd = sd_given ? in->sd[q] : (q == VF_FIT_KC ? 0.01 * in->value[q] : sd0);
+            const double sd =
+                W->sd_given ? in->sd[q] : (q == VF_FIT_KC ? 0.01 * in->value[q] : W->sd0);
             R->wt[R->ndata++] = 1.0 / sd;
         }
         nmeas += R->ndata;
-        rr[i].status = rr[i].start_status = VF_OK;
+        W->rr[i].status = W->rr[i].start_status = VF_OK;
         for (int q = 0; q < VF_FIT_NQ; ++q)
-            rr[i].predicted[q] = rr[i].residual[q] = NAN; /* until fitted */
+            W->rr[i].predicted[q] = W->rr[i].residual[q] = NAN; /* until fitted */
     }
     out->measurements = nmeas;
     out->dof = nmeas - P;
-    if (!sd_given && out->dof < 1) {
+    if (!W->sd_given && out->dof < 1) {
         vf_msg(out->message, sizeof out->message,
                "%ld measured values for %d parameters and no sd: nothing is left to estimate the "
                "noise from; give the sd of each value",
                nmeas, P);
-        status = VF_ERR_INVALID_INPUT;
-        goto done;
+        return VF_ERR_INVALID_INPUT;
     }
+    return VF_OK;
+}
+
+/* Every run's certified state at the start, laid out in W->v; the runs
+ * without one named. */
+static vf_status start_states(fit_work *W, const vf_fit_options *o, vf_fit_result *out)
+{
+    fit_ctx *F = &W->F;
     /* the start: a certified state for every run */
-    {
-        long off = 0, nbad = 0;
-        for (long b = 0; b < F.nfr; ++b) {
-            fit_run *R = &F.fr[b];
-            vf_params p;
-            run_params(&F, theta, R, &p);
-            R->offset = off;
-            R->start_status = start_state(ws, o, &p, R, v + off);
-            rr[R->index].start_status = R->start_status;
-            if (R->start_status != VF_OK) {
-                ++nbad;
-                continue;
-            }
-            off += R->nv;
+    long off = 0, nbad = 0;
+    for (long b = 0; b < F->nfr; ++b) {
+        fit_run *R = &F->fr[b];
+        vf_params p;
+        run_params(F, W->theta, R, &p);
+        R->offset = off;
+        R->start_status = start_state(W->ws, o, &p, R, W->v + off);
+        W->rr[R->index].start_status = R->start_status;
+        if (R->start_status != VF_OK) {
+            ++nbad;
+            continue;
         }
-        if (nbad) {
-            vf_msg(out->message, sizeof out->message,
-                   "%ld run%s without a certified state at the start parameters:", nbad,
-                   nbad == 1 ? "" : "s");
-            list_runs(out->message, sizeof out->message, rr, F.fr, F.nfr, 1);
-            /* no fit: each run's status is its start's */
-            for (long b = 0; b < F.nfr; ++b)
-                rr[F.fr[b].index].status = F.fr[b].start_status;
-            status = VF_ERR_FIT_START;
-            goto done;
-        }
+        off += R->nv;
     }
-    char err[256] = "";
+    if (nbad) {
+        vf_msg(out->message, sizeof out->message,
+               "%ld run%s without a certified state at the start parameters:", nbad,
+               nbad == 1 ? "" : "s");
+        list_runs(out->message, sizeof out->message, W->rr, F->fr, F->nfr, 1);
+        /* no fit: each run's status is its start's */
+        for (long b = 0; b < F->nfr; ++b)
+            W->rr[F->fr[b].index].status = F->fr[b].start_status;
+        return VF_ERR_FIT_START;
+    }
+    return VF_OK;
+}
+
+/* Certifies every run at the fitted theta; the count found in another shape. */
+static long certify_all(fit_work *W, const vf_fit_options *o, vf_fit_result *out)
+{
+    fit_ctx *F = &W->F;
+    /* certify every run at the fitted parameters */
+    long reshaped = 0;
+    double maxr = 0.0;
+    out->runs_not_certified = 0;
+    for (long b = 0; b < F->nfr; ++b) {
+        certify_run(F, W->ws, W->tn, o, W->theta, &F->fr[b], W->v + F->fr[b].offset,
+                    &W->rr[F->fr[b].index], &maxr);
+        reshaped += F->fr[b].reshape;
+        out->runs_not_certified += W->rr[F->fr[b].index].status != VF_OK;
+    }
+    out->max_cycle_residual = maxr;
+    return reshaped;
+}
+
+/* Lays the blocks in v out again with the reshaped runs' new unknowns. */
+static vf_status relayout_blocks(fit_ctx *F, double *v)
+{
+    /* a run is certified in another shape: lay the blocks out again
+     * with its new unknowns and refit from here */
+    double *nv = malloc(sizeof(double) * (size_t)F->nfr * NV_MAX);
+    if (!nv)
+        return VF_ERR_NO_MEMORY;
+    long off = 0;
+    for (long b = 0; b < F->nfr; ++b) {
+        fit_run *R = &F->fr[b];
+        if (R->reshape) {
+            R->cyc = R->new_cyc;
+            R->nv = 2 * R->cyc.n + (R->kind == VF_FIT_RUN_KC);
+            memcpy(nv + off, R->new_v, sizeof(double) * (size_t)R->nv);
+            R->reshape = 0;
+        } else {
+            memcpy(nv + off, v + R->offset, sizeof(double) * (size_t)R->nv);
+        }
+        R->offset = off;
+        off += R->nv;
+    }
+    memcpy(v, nv, sizeof(double) * (size_t)off);
+    free(nv);
+    return VF_OK;
+}
+
+/* Builds the Ceres problem (via the plugin) and solves it, certifying
+ * every run; refits while a run changes its cycle shape. */
+static vf_status solve_with_restarts(fit_work *W, const vf_fit_options *o, vf_fit_result *out)
+{
     vf_arrow_options ao = {o->max_iterations, o->function_tolerance, o->parameter_tolerance,
                            o->gradient_tolerance, (int)o->linear_solver, o->threads};
-    vf_arrow_summary sum;
-    double initial_cost = NAN;
     for (int attempt = 0;; ++attempt) {
-        vf_arrow_free(A);
-        A = build(&F, v, theta, lo, hi, &sizes, &nres, err, sizeof err);
-        if (!A) {
-            vf_msg(out->message, sizeof out->message, "Ceres: %s", err[0] ? err : "no memory");
-            status = VF_ERR_NO_MEMORY;
-            goto done;
+        vf_arrow_free(W->A);
+        W->A = build(&W->F, W->v, W->theta, W->lo, W->hi, &W->sizes, &W->nres, W->err,
+                     sizeof W->err);
+        if (!W->A) {
+            vf_msg(out->message, sizeof out->message, "Ceres: %s",
+                   W->err[0] ? W->err : "no memory");
+            return VF_ERR_NO_MEMORY;
         }
-        vf_arrow_solve(A, &ao, &sum);
-        out->iterations += sum.iterations;
-        out->solver_s += sum.total_s;
-        if (isnan(initial_cost))
-            initial_cost = sum.initial_cost;
-        if (!sum.usable) {
-            vf_msg(out->message, sizeof out->message, "Ceres: %s", sum.message);
-            status = VF_ERR_NOT_CONVERGED;
-            goto done;
+        vf_arrow_solve(W->A, &ao, &W->sum);
+        out->iterations += W->sum.iterations;
+        out->solver_s += W->sum.total_s;
+        if (isnan(W->initial_cost))
+            W->initial_cost = W->sum.initial_cost;
+        if (!W->sum.usable) {
+            vf_msg(out->message, sizeof out->message, "Ceres: %s", W->sum.message);
+            return VF_ERR_NOT_CONVERGED;
         }
-        /* certify every run at the fitted parameters */
-        long reshaped = 0;
-        double maxr = 0.0;
-        out->runs_not_certified = 0;
-        for (long b = 0; b < F.nfr; ++b) {
-            certify_run(&F, ws, tn, o, theta, &F.fr[b], v + F.fr[b].offset, &rr[F.fr[b].index],
-                        &maxr);
-            reshaped += F.fr[b].reshape;
-            out->runs_not_certified += rr[F.fr[b].index].status != VF_OK;
-        }
-        out->max_cycle_residual = maxr;
+        const long reshaped = certify_all(W, o, out);
         if (!reshaped || attempt >= o->max_shape_restarts)
-            break;
-        /* a run is certified in another shape: lay the blocks out again
-         * with its new unknowns and refit from here */
+            return VF_OK;
         ++out->shape_restarts;
-        double *nv = malloc(sizeof(double) * (size_t)F.nfr * NV_MAX);
-        if (!nv) {
-            status = VF_ERR_NO_MEMORY;
-            goto done;
-        }
-        long off = 0;
-        for (long b = 0; b < F.nfr; ++b) {
-            fit_run *R = &F.fr[b];
-            if (R->reshape) {
-                R->cyc = R->new_cyc;
-                R->nv = 2 * R->cyc.n + (R->kind == VF_FIT_RUN_KC);
-                memcpy(nv + off, R->new_v, sizeof(double) * (size_t)R->nv);
-                R->reshape = 0;
-            } else {
-                memcpy(nv + off, v + R->offset, sizeof(double) * (size_t)R->nv);
-            }
-            R->offset = off;
-            off += R->nv;
-        }
-        memcpy(v, nv, sizeof(double) * (size_t)off);
-        free(nv);
+        if (relayout_blocks(&W->F, W->v) != VF_OK)
+            return VF_ERR_NO_MEMORY;
     }
-    out->initial_cost = initial_cost;
-    out->final_cost = sum.final_cost;
+}
+
+/* The costs, fitted values and parameters, chi2 and the implied noise. */
+static void store_fit(const fit_work *W, const vf_params *start, vf_fit_result *out)
+{
+    const fit_ctx *F = &W->F;
+    const int P = F->np;
+    out->initial_cost = W->initial_cost;
+    out->final_cost = W->sum.final_cost;
     for (int j = 0; j < P; ++j)
-        out->value[j] = theta[j] * F.scale[j];
-    vf_fit_apply(start, params, P, out->value, &out->fitted);
+        out->value[j] = W->theta[j] * F->scale[j];
+    vf_fit_apply(start, F->params, P, out->value, &out->fitted);
     /* chi2 from the certified predictions */
     out->chi2 = 0.0;
-    for (long b = 0; b < F.nfr; ++b)
-        for (int k = 0; k < F.fr[b].ndata; ++k) {
-            const double r = rr[F.fr[b].index].residual[F.fr[b].q[k]];
+    for (long b = 0; b < F->nfr; ++b)
+        for (int k = 0; k < F->fr[b].ndata; ++k) {
+            const double r = W->rr[F->fr[b].index].residual[F->fr[b].q[k]];
             out->chi2 += r * r;
         }
     out->reduced_chi2 = out->dof > 0 ? out->chi2 / (double)out->dof : NAN;
-    if (!sd_given && out->dof > 0)
-        out->sd_estimated_n = sd0 * sqrt(out->reduced_chi2);
+    if (!W->sd_given && out->dof > 0)
+        out->sd_estimated_n = W->sd0 * sqrt(out->reduced_chi2);
+}
+
+/* Marks the parameters in S's weakest combination as unidentifiable. */
+static void mark_weakest_combination(const double *S, int P, unsigned *unidentifiable)
+{
+    /* rank deficient for SuiteSparseQR: the weakest combination */
+    double w[P_MAX], V[P_MAX * P_MAX];
+    sym_eigen(S, P, w, V);
+    int e = 0;
+    for (int i = 1; i < P; ++i)
+        if (w[i] < w[e])
+            e = i;
+    for (int j = 0; j < P; ++j)
+        if (fabs(V[j * P + e]) >= 0.3)
+            *unidentifiable |= 1u << j;
+}
+
+/* Identifiability from the reduced Fisher matrix, then Ceres' covariance
+ * of scaled theta into cov (*have_cov) where it is identifiable. */
+static vf_status identify_and_covariance(fit_work *W, const vf_fit_options *o,
+                                         vf_fit_result *out, double *cov, int *have_cov)
+{
+    const int P = W->F.np;
     /* identifiability from the reduced Fisher matrix */
     double S[P_MAX * P_MAX];
-    if (!fisher(&F, v, theta, S)) {
+    if (!fisher(&W->F, W->v, W->theta, S)) {
         vf_msg(out->message, sizeof out->message,
                "the Jacobian cannot be evaluated at the fitted parameters");
-        status = VF_ERR_NOT_CONVERGED;
-        goto done;
+        return VF_ERR_NOT_CONVERGED;
     }
     out->unidentifiable = identifiability(S, P, o->max_condition, &out->condition_index);
-    double cov[P_MAX * P_MAX];
-    int have_cov = 0;
+    *have_cov = 0;
     if (!out->unidentifiable && o->covariance) {
-        have_cov = vf_arrow_covariance(A, o->threads, cov, err, sizeof err);
-        if (!have_cov) {
-            /* rank deficient for SuiteSparseQR: the weakest combination */
-            double w[P_MAX], V[P_MAX * P_MAX];
-            sym_eigen(S, P, w, V);
-            int e = 0;
-            for (int i = 1; i < P; ++i)
-                if (w[i] < w[e])
-                    e = i;
-            for (int j = 0; j < P; ++j)
-                if (fabs(V[j * P + e]) >= 0.3)
-                    out->unidentifiable |= 1u << j;
+        *have_cov = vf_arrow_covariance(W->A, o->threads, cov, W->err, sizeof W->err);
+        if (!*have_cov)
+            mark_weakest_combination(S, P, &out->unidentifiable);
+    }
+    return VF_OK;
+}
+
+/* The message naming the unidentifiable parameters and what to do. */
+static void report_unidentifiable(const fit_work *W, const vf_fit_options *o, int have_cov,
+                                  vf_fit_result *out)
+{
+    const int P = W->F.np;
+    const vf_fit_param *params = W->F.params;
+    snprintf(out->message, sizeof out->message, "the data cannot determine ");
+    size_t len = strlen(out->message);
+    int first = 1;
+    for (int j = 0; j < P; ++j)
+        if (out->unidentifiable & (1u << j)) {
+            const int w = snprintf(out->message + len, sizeof out->message - len, "%s%s",
+                                   first ? "" : " and ", params[j].name);
+            if (w > 0 && (size_t)w < sizeof out->message - len)
+                len += (size_t)w;
+            first = 0;
         }
-    }
-    if (out->unidentifiable) {
-        snprintf(out->message, sizeof out->message, "the data cannot determine ");
-        size_t len = strlen(out->message);
-        int first = 1;
+    const int several = (out->unidentifiable & (out->unidentifiable - 1u)) != 0;
+    snprintf(out->message + len, sizeof out->message - len,
+             "%s (condition index %.3g > %g%s): %s", several ? " apart" : "",
+             out->condition_index, o->max_condition,
+             have_cov || !o->covariance ? "" : "; SuiteSparseQR finds J rank deficient",
+             several ? "fix one of them or add data that separates them"
+                     : "the data hardly depend on it");
+}
+
+/* The covariance (scaled by chi2/dof without sd), standard errors and
+ * correlations of the fitted parameters in their units. */
+static void store_covariance(const fit_work *W, const double *cov, vf_fit_result *out)
+{
+    const int P = W->F.np;
+    const double *scale = W->F.scale;
+    const double f = W->sd_given ? 1.0 : out->reduced_chi2;
+    for (int i = 0; i < P; ++i)
         for (int j = 0; j < P; ++j)
-            if (out->unidentifiable & (1u << j)) {
-                const int w = snprintf(out->message + len, sizeof out->message - len, "%s%s",
-                                       first ? "" : " and ", params[j].name);
-                if (w > 0 && (size_t)w < sizeof out->message - len)
-                    len += (size_t)w;
-                first = 0;
-            }
-        const int several = (out->unidentifiable & (out->unidentifiable - 1u)) != 0;
-        snprintf(out->message + len, sizeof out->message - len,
-                 "%s (condition index %.3g > %g%s): %s", several ? " apart" : "",
-                 out->condition_index, o->max_condition,
-                 have_cov || !o->covariance ? "" : "; SuiteSparseQR finds J rank deficient",
-                 several ? "fix one of them or add data that separates them"
-                         : "the data hardly depend on it");
-        status = VF_ERR_UNIDENTIFIABLE;
-        goto done;
-    }
-    if (have_cov) {
-        const double f = sd_given ? 1.0 : out->reduced_chi2;
-        for (int i = 0; i < P; ++i)
-            for (int j = 0; j < P; ++j)
-                out->covariance[i * VF_FIT_MAX_PARAMS + j] =
-                    cov[i * P + j] * f * F.scale[i] * F.scale[j];
-        for (int i = 0; i < P; ++i)
-            out->standard_error[i] = sqrt(out->covariance[i * VF_FIT_MAX_PARAMS + i]);
-        for (int i = 0; i < P; ++i)
-            for (int j = 0; j < P; ++j)
-                out->correlation[i * VF_FIT_MAX_PARAMS + j] =
-                    out->covariance[i * VF_FIT_MAX_PARAMS + j] /
-                    (out->standard_error[i] * out->standard_error[j]);
-    }
-    if (!sum.converged) {
-        vf_msg(out->message, sizeof out->message, "Ceres did not converge: %s", sum.message);
-        status = VF_ERR_NOT_CONVERGED;
-        goto done;
+            out->covariance[i * VF_FIT_MAX_PARAMS + j] = cov[i * P + j] * f * scale[i] * scale[j];
+    for (int i = 0; i < P; ++i)
+        out->standard_error[i] = sqrt(out->covariance[i * VF_FIT_MAX_PARAMS + i]);
+    for (int i = 0; i < P; ++i)
+        for (int j = 0; j < P; ++j)
+            out->correlation[i * VF_FIT_MAX_PARAMS + j] =
+                out->covariance[i * VF_FIT_MAX_PARAMS + j] /
+                (out->standard_error[i] * out->standard_error[j]);
+}
+
+/* The status of a fit with its statistics: converged and every run certified. */
+static vf_status final_status(const fit_work *W, vf_fit_result *out)
+{
+    if (!W->sum.converged) {
+        vf_msg(out->message, sizeof out->message, "Ceres did not converge: %s", W->sum.message);
+        return VF_ERR_NOT_CONVERGED;
     }
     if (out->runs_not_certified) {
         vf_msg(out->message, sizeof out->message,
                "%ld run%s not certified at the fitted parameters:", out->runs_not_certified,
                out->runs_not_certified == 1 ? "" : "s");
-        list_runs(out->message, sizeof out->message, rr, F.fr, F.nfr, 0);
-        status = VF_ERR_FIT_NOT_CERTIFIED;
-        goto done;
+        list_runs(out->message, sizeof out->message, W->rr, W->F.fr, W->F.nfr, 0);
+        return VF_ERR_FIT_NOT_CERTIFIED;
     }
-    status = VF_OK;
-done:
-    vf_arrow_free(A);
-    free(sizes);
-    free(nres);
-    free(F.fr);
-    free(v);
-    vf_steady_workspace_free(ws);
-    vf_tinyn_free(tn);
-    if (rr != runs_out)
-        free(rr);
+    return VF_OK;
+}
+
+/* The fit with its work allocated: data, start, solve, statistics. */
+static vf_status run_fit(fit_work *W, const vf_params *start, const vf_fit_options *o,
+                         vf_fit_result *out)
+{
+    vf_status status = setup_runs(W, out);
+    if (status != VF_OK)
+        return status;
+    status = start_states(W, o, out);
+    if (status != VF_OK)
+        return status;
+    status = solve_with_restarts(W, o, out);
+    if (status != VF_OK)
+        return status;
+    store_fit(W, start, out);
+    double cov[P_MAX * P_MAX];
+    int have_cov = 0;
+    status = identify_and_covariance(W, o, out, cov, &have_cov);
+    if (status != VF_OK)
+        return status;
+    if (out->unidentifiable) {
+        report_unidentifiable(W, o, have_cov, out);
+        return VF_ERR_UNIDENTIFIABLE;
+    }
+    if (have_cov)
+        store_covariance(W, cov, out);
+    return final_status(W, out);
+}
+
+vf_status vf_fit_solve(const vf_params *start, const vf_fit_run *runs, long nruns,
+                       const vf_fit_param *params, int np, const vf_fit_options *o,
+                       vf_fit_result *out, vf_fit_run_result *runs_out)
+{
+    result_init(out, start, np);
+    vf_params st0;
+    start_from_data(start, runs, nruns, params, np, &st0);
+    start = &st0;
+    out->fitted = st0;
+    fit_work W;
+    memset(&W, 0, sizeof W);
+    W.initial_cost = NAN;
+    if (check_inputs(start, runs, nruns, params, np, out, &W.sd_given) != VF_OK)
+        return out->status;
+    out->sd_given = W.sd_given;
+    init_context(&W, start, runs, params, np, out);
+    if (assumed_sd(runs, nruns, &W.sd0) != VF_OK)
+        return out->status = VF_ERR_NO_MEMORY;
+    out->sd_assumed_n = W.sd_given ? NAN : W.sd0;
+    vf_status status = work_alloc(&W, nruns, runs_out);
+    if (status == VF_OK)
+        status = run_fit(&W, start, o, out);
+    work_free(&W, runs_out);
     return out->status = status;
 }
