@@ -355,10 +355,12 @@ vf_status vf_simulate(const vf_params *p, const vf_sim_options *o,
     return rc;
 }
 
-static vf_status simulate(const vf_params *p, const vf_sim_options *o, vf_sim_callback cb,
-                          void *user, vf_sim_summary *out)
+/* The options of a run are usable (and the parameters valid): counts in
+ * range, a gap and a start that are finite and not negative, a target
+ * that exists and, for a free object, has a mass. */
+static vf_status check_options(const vf_params *p, const vf_sim_options *o)
 {
-    vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL);
+    const vf_status rc = vf_params_validate(p, VF_PARAM_ALL, NULL);
     if (rc != VF_OK)
         return rc;
     if (!(o->gap_m >= 0.0) || !isfinite(o->gap_m) || o->cycles < 1 ||
@@ -372,243 +374,383 @@ static vf_status simulate(const vf_params *p, const vf_sim_options *o, vf_sim_ca
         (o->target != VF_TARGET_WALL && o->target != VF_TARGET_OBJECT &&
          o->target != VF_TARGET_NONE))
         return VF_ERR_INVALID_INPUT;
+    return VF_OK;
+}
 
-    model m;
-    m.M = p->M_kg;
-    m.MO = p->object_mass_kg;
-    m.k = p->k_n_per_m;
-    m.b = p->b_n_s_per_m;
-    m.mus_f = p->mu_static_forward;
-    m.muk_f = p->mu_kinetic_forward;
-    m.mus_b = p->mu_static_backward;
-    m.muk_b = p->mu_kinetic_backward;
-    m.omuk = p->object_mu_kinetic;
-    m.g = p->g_m_s2;
-    m.w = p->omega_rad_s;
-    m.A = vf_drive_amplitude_n(p);
-    m.W = vf_weight_n(p);
-    m.muMOg_s = p->object_mu_static * p->object_mass_kg * p->g_m_s2;
-    m.muMOg_k = p->object_mu_kinetic * p->object_mass_kg * p->g_m_s2;
+/* the model's constants from the parameters and the target of the run */
+static void model_setup(const vf_params *p, const vf_sim_options *o, model *m)
+{
+    m->M = p->M_kg;
+    m->MO = p->object_mass_kg;
+    m->k = p->k_n_per_m;
+    m->b = p->b_n_s_per_m;
+    m->mus_f = p->mu_static_forward;
+    m->muk_f = p->mu_kinetic_forward;
+    m->mus_b = p->mu_static_backward;
+    m->muk_b = p->mu_kinetic_backward;
+    m->omuk = p->object_mu_kinetic;
+    m->g = p->g_m_s2;
+    m->w = p->omega_rad_s;
+    m->A = vf_drive_amplitude_n(p);
+    m->W = vf_weight_n(p);
+    m->muMOg_s = p->object_mu_static * p->object_mass_kg * p->g_m_s2;
+    m->muMOg_k = p->object_mu_kinetic * p->object_mass_kg * p->g_m_s2;
     const int carry = o->target == VF_TARGET_NONE && o->carry_object;
-    m.Mfree = carry ? m.M + m.MO : m.M;
-    m.carry_s = carry ? m.muMOg_s : 0.0;
-    m.carry_k = carry ? m.muMOg_k : 0.0;
-    m.ratio = m.MO / (m.M + m.MO);
-    m.mred = m.M * m.MO / (m.M + m.MO);
-    m.target = o->target;
+    m->Mfree = carry ? m->M + m->MO : m->M;
+    m->carry_s = carry ? m->muMOg_s : 0.0;
+    m->carry_k = carry ? m->muMOg_k : 0.0;
+    m->ratio = m->MO / (m->M + m->MO);
+    m->mred = m->M * m->MO / (m->M + m->MO);
+    m->target = o->target;
+}
 
-    const double T = VF_TWO_PI / m.w;
-    state st = {-o->gap_m, 0.0, 0.0, 0.0, 0, 0, 0};
-    double phi = fmod(o->start_theta_rad, VF_TWO_PI);
-    if (o->start_deformation_m > 0.0) {
-        st.xM = o->start_deformation_m;
-        st.contact = 1;
-    }
-    st.mM = classify_platform(&m, phi, contact_force(&m, &st));
-    st.mO = classify_object(&m, contact_force(&m, &st));
-
-    vf_sim_summary sum = {0};
-    sum.force_min_n = INFINITY;
-    sum.force_max_n = -INFINITY;
-    sum.cycles = o->cycles;
-    sum.tail_cycles = o->tail_cycles;
-    const long tail_start = o->cycles - o->tail_cycles;
-    double force_integral = 0.0, x_tail_start = st.xM;
-
+/* What the event loop carries from one phase to the next. */
+typedef struct {
+    model m;
+    const vf_sim_options *o;
+    vf_sim_callback cb;
+    void *user;
+    double T;               /* the actuation period, s */
+    long tail_start;        /* the first cycle of the tail */
+    state st;
+    double phi;             /* angle within the current cycle, rad */
+    long cycle, events_this_cycle, zero_run;
+    int sample_i;           /* the next uniform sample of this cycle */
+    int tip_out;            /* apart since the last separation (or the start) */
+    double force_integral;  /* of the force over the tail so far, N s */
+    double x_tail_start;    /* platform position at the start of the tail, m */
+    vf_sim_summary sum;
     vf_sim_row row;
-    if (cb) {
-        fill_row(&m, &st, 0, phi, VF_EV_START, &row);
-        if (cb(user, &row))
-            return VF_ERR_INTERRUPTED;
+} run;
+
+/* hands one row to the callback: VF_ERR_INTERRUPTED if it asks to stop */
+static vf_status report_row(run *r, const state *st, long cycle, double phi,
+                            vf_sim_event ev)
+{
+    fill_row(&r->m, st, cycle, phi, ev, &r->row);
+    return r->cb(r->user, &r->row) ? VF_ERR_INTERRUPTED : VF_OK;
+}
+
+/* The run at t = 0: the model, the state at rest at the starting angle,
+ * the summary's starting values and the start row. */
+static vf_status run_start(const vf_params *p, const vf_sim_options *o,
+                           vf_sim_callback cb, void *user, run *r)
+{
+    model_setup(p, o, &r->m);
+    const model *m = &r->m;
+    r->o = o;
+    r->cb = cb;
+    r->user = user;
+    r->T = VF_TWO_PI / m->w;
+    r->st = (state){-o->gap_m, 0.0, 0.0, 0.0, 0, 0, 0};
+    r->phi = fmod(o->start_theta_rad, VF_TWO_PI);
+    if (o->start_deformation_m > 0.0) {
+        r->st.xM = o->start_deformation_m;
+        r->st.contact = 1;
     }
+    r->st.mM = classify_platform(m, r->phi, contact_force(m, &r->st));
+    r->st.mO = classify_object(m, contact_force(m, &r->st));
+
+    r->sum = (vf_sim_summary){0};
+    r->sum.force_min_n = INFINITY;
+    r->sum.force_max_n = -INFINITY;
+    r->sum.cycles = o->cycles;
+    r->sum.tail_cycles = o->tail_cycles;
+    r->tail_start = o->cycles - o->tail_cycles;
+    r->force_integral = 0.0;
+    r->x_tail_start = r->st.xM;
+
+    if (cb && report_row(r, &r->st, 0, r->phi, VF_EV_START) != VF_OK)
+        return VF_ERR_INTERRUPTED;
     const int spc = o->samples_per_cycle;
     /* the first uniform sample at or after the starting angle */
-    int sample_i = spc > 0 ? (int)ceil(phi / (VF_TWO_PI / spc)) : 0;
-    long cycle = 0, events_this_cycle = 0, zero_run = 0;
-    int tip_out = o->gap_m > 0.0; /* apart since the last separation (or the start) */
+    r->sample_i = spc > 0 ? (int)ceil(r->phi / (VF_TWO_PI / spc)) : 0;
+    r->cycle = 0;
+    r->events_this_cycle = 0;
+    r->zero_run = 0;
+    r->tip_out = o->gap_m > 0.0;
+    return VF_OK;
+}
+
+/* The closed forms of the current phase and where it ends: the earliest
+ * first crossing of its event functions, else the end of the cycle. */
+static vf_status next_event(const run *r, vf_signal *xM, vf_signal *xO,
+                            double *tau_s, int *kind)
+{
+    const model *m = &r->m;
+    const vf_status rc = build_phase(m, &r->st, r->phi, xM, xO);
+    if (rc != VF_OK)
+        return rc;
     watch wl[8];
-    while (cycle < o->cycles) {
-        vf_signal xM, xO;
-        if ((rc = build_phase(&m, &st, phi, &xM, &xO)) != VF_OK)
-            return rc;
-        const int nw = build_watches(&m, &st, phi, &xM, &xO, wl);
-        const double tau_h = (VF_TWO_PI - phi) / m.w;
-        double tau = tau_h;
-        int kind = EK_HORIZON;
-        for (int i = 0; i < nw; ++i) {
-            double r;
-            const vf_signal_result c = vf_signal_first_crossing(&wl[i].g, 1.0, tau, &r);
-            if (c < 0) /* no decision: the next event cannot be placed */
-                return vf_signal_status(c);
-            if (c == VF_SIGNAL_CROSSING && r < tau) {
-                tau = r;
-                kind = wl[i].kind;
-            }
-        }
-        const int in_tail = cycle >= tail_start;
-        /* the force over this phase: k d + b d' while in contact, else 0;
-         * its largest value over the whole run (the transient can exceed
-         * the tail), its range and mean over the tail */
-        double fmin = 0.0, fmax = 0.0;
-        if (st.contact) {
-            vf_signal d = xM, dd, F;
-            vf_signal_axpy(-1.0, &xO, &d);
-            vf_signal_deriv(&d, &dd);
-            vf_signal_zero(&F, d.alpha_1_s, d.wn2_1_s2, m.w);
-            vf_signal_axpy(m.k, &d, &F);
-            vf_signal_axpy(m.b, &dd, &F);
-            double tmax = 0.0;
-            const vf_signal_result c = vf_signal_range(&F, 0.0, tau, &fmin, &fmax, NULL, &tmax);
-            if (c < 0)
-                return vf_signal_status(c);
-            /* the loss watch ends the phase where k d + b d' falls to 0,
-             * so a lower value is a touch of 0 within rounding, which
-             * the force law makes 0; anything deeper would mean the
-             * watch and the range disagree */
-            if (fmin < -vf_signal_rounding_level(&F, 0.0, tau))
-                return VF_ERR_PRECISION;
-            if (fmin < 0.0)
-                fmin = 0.0;
-            if (in_tail)
-                force_integral += vf_signal_integral(&F, 0.0, tau);
-            if (fmax > sum.force_peak_n) {
-                sum.force_peak_n = fmax;
-                sum.t_peak_s = (cycle * VF_TWO_PI + phi) / m.w + tmax;
-            }
-        }
-        if (in_tail) {
-            if (fmin < sum.force_min_n)
-                sum.force_min_n = fmin;
-            if (fmax > sum.force_max_n)
-                sum.force_max_n = fmax;
-        }
-        /* uniform samples inside [phi, phi + w tau) */
-        if (cb && spc > 0) {
-            const double phi_end = phi + m.w * tau;
-            while (sample_i < spc) {
-                const double phis = sample_i * (VF_TWO_PI / spc);
-                if (!(phis < phi_end) && kind != EK_HORIZON)
-                    break;
-                state ss = st;
-                state_at(&xM, &xO, (phis - phi) / m.w, &ss);
-                fill_row(&m, &ss, cycle, phis, VF_EV_SAMPLE, &row);
-                if (cb(user, &row))
-                    return VF_ERR_INTERRUPTED;
-                ++sample_i;
-            }
-        }
-        state_at(&xM, &xO, tau, &st);
-        if (kind == EK_HORIZON) {
-            ++cycle;
-            phi = 0.0;
-            sample_i = 0;
-            events_this_cycle = 0;
-            zero_run = 0;
-            if (cycle == tail_start)
-                x_tail_start = st.xM;
-            continue;
-        }
-        phi += m.w * tau;
-        if (phi >= VF_TWO_PI) /* rounding at the very end of a cycle */
-            phi = nextafter(VF_TWO_PI, 0.0);
-        zero_run = (tau <= 1e-12 * T) ? zero_run + 1 : 0;
-        if (zero_run > 64 || ++events_this_cycle > o->max_events_per_cycle)
-            return VF_ERR_EVENT_LIMIT;
-        const double theta = phi;
-        vf_sim_event ev = VF_EV_SAMPLE;
-        switch (kind) {
-        case EK_PSTOP:
-            st.vM = 0.0;
-            st.mM = classify_platform(&m, theta, contact_force(&m, &st));
-            ev = VF_EV_PLATFORM_STOP;
-            break;
-        case EK_PBREAK_F:
-        case EK_PBREAK_R:
-            st.vM = 0.0;
-            st.mM = (kind == EK_PBREAK_F) ? 1 : -1;
-            ev = VF_EV_PLATFORM_BREAK;
-            break;
-        case EK_OSTOP:
-            st.vO = 0.0;
-            st.mO = classify_object(&m, contact_force(&m, &st));
-            ev = VF_EV_OBJECT_STOP;
-            break;
-        case EK_OBREAK:
-            st.vO = 0.0;
-            st.mO = 1;
-            ev = VF_EV_OBJECT_BREAK;
-            break;
-        case EK_LOSS:
-            st.contact = 0;
-            ++sum.contact_losses;
-            /* without damping the force falls to 0 with the deformation:
-             * the tip leaves at once (with damping, d > 0 here and EK_GEOM
-             * marks the separation if d does fall through 0) */
-            if (st.xM - st.xO <= 0.0)
-                count_separation(&sum, in_tail, &tip_out);
-            ev = VF_EV_CONTACT_LOSS;
-            break;
-        case EK_MAKE:
-        case EK_REENGAGE:
-            st.contact = 1;
-            tip_out = 0;
-            ++sum.contacts_made;
-            if (in_tail)
-                ++sum.tail_contacts_made;
-            ev = VF_EV_CONTACT_MADE;
-            break;
-        case EK_GEOM: /* d fell through 0 out of contact: the tip leaves */
-            count_separation(&sum, in_tail, &tip_out);
-            break;
-        default:
-            break;
-        }
-        /* a change of force can break a body that was stuck */
-        if (kind != EK_PBREAK_F && kind != EK_PBREAK_R && kind != EK_PSTOP &&
-            st.mM == 0) {
-            const int c = classify_platform(&m, theta, contact_force(&m, &st));
-            if (c)
-                st.mM = c;
-        }
-        if (kind != EK_OBREAK && kind != EK_OSTOP && st.mO == 0 &&
-            classify_object(&m, contact_force(&m, &st)))
-            st.mO = 1;
-        /* touching at rest relative to the object (d = d' = 0, the --gap 0
-         * start) and now moving into it: the force law acts from here on */
-        if (m.target != VF_TARGET_NONE && !st.contact && st.xM - st.xO == 0.0 &&
-            st.vM - st.vO == 0.0 && (st.mM > 0 || st.mO < 0))
-            st.contact = 1;
-        if (ev != VF_EV_SAMPLE) {
-            ++sum.events;
-            if (cb) {
-                fill_row(&m, &st, cycle, phi, ev, &row);
-                if (cb(user, &row))
-                    return VF_ERR_INTERRUPTED;
-            }
+    const int nw = build_watches(m, &r->st, r->phi, xM, xO, wl);
+    const double tau_h = (VF_TWO_PI - r->phi) / m->w;
+    double tau = tau_h;
+    int first = EK_HORIZON;
+    for (int i = 0; i < nw; ++i) {
+        double root;
+        const vf_signal_result c = vf_signal_first_crossing(&wl[i].g, 1.0, tau, &root);
+        if (c < 0) /* no decision: the next event cannot be placed */
+            return vf_signal_status(c);
+        if (c == VF_SIGNAL_CROSSING && root < tau) {
+            tau = root;
+            first = wl[i].kind;
         }
     }
+    *tau_s = tau;
+    *kind = first;
+    return VF_OK;
+}
+
+/* The force over the phase: k d + b d' while in contact, else 0; its
+ * largest value over the whole run (the transient can exceed the tail),
+ * its range and mean over the tail. */
+static vf_status phase_force(run *r, const vf_signal *xM, const vf_signal *xO,
+                             double tau, int in_tail)
+{
+    const model *m = &r->m;
+    double fmin = 0.0, fmax = 0.0;
+    if (r->st.contact) {
+        vf_signal d = *xM, dd, F;
+        vf_signal_axpy(-1.0, xO, &d);
+        vf_signal_deriv(&d, &dd);
+        vf_signal_zero(&F, d.alpha_1_s, d.wn2_1_s2, m->w);
+        vf_signal_axpy(m->k, &d, &F);
+        vf_signal_axpy(m->b, &dd, &F);
+        double tmax = 0.0;
+        const vf_signal_result c = vf_signal_range(&F, 0.0, tau, &fmin, &fmax, NULL, &tmax);
+        if (c < 0)
+            return vf_signal_status(c);
+        /* the loss watch ends the phase where k d + b d' falls to 0,
+         * so a lower value is a touch of 0 within rounding, which
+         * the force law makes 0; anything deeper would mean the
+         * watch and the range disagree */
+        if (fmin < -vf_signal_rounding_level(&F, 0.0, tau))
+            return VF_ERR_PRECISION;
+        if (fmin < 0.0)
+            fmin = 0.0;
+        if (in_tail)
+            r->force_integral += vf_signal_integral(&F, 0.0, tau);
+        if (fmax > r->sum.force_peak_n) {
+            r->sum.force_peak_n = fmax;
+            r->sum.t_peak_s = (r->cycle * VF_TWO_PI + r->phi) / m->w + tmax;
+        }
+    }
+    if (in_tail) {
+        if (fmin < r->sum.force_min_n)
+            r->sum.force_min_n = fmin;
+        if (fmax > r->sum.force_max_n)
+            r->sum.force_max_n = fmax;
+    }
+    return VF_OK;
+}
+
+/* the uniform samples inside [phi, phi + w tau), to the callback */
+static vf_status report_samples(run *r, const vf_signal *xM, const vf_signal *xO,
+                                double tau, int kind)
+{
+    const model *m = &r->m;
+    const int spc = r->o->samples_per_cycle;
+    if (!r->cb || !(spc > 0))
+        return VF_OK;
+    const double phi_end = r->phi + m->w * tau;
+    while (r->sample_i < spc) {
+        const double phis = r->sample_i * (VF_TWO_PI / spc);
+        if (!(phis < phi_end) && kind != EK_HORIZON)
+            break;
+        state ss = r->st;
+        state_at(xM, xO, (phis - r->phi) / m->w, &ss);
+        if (report_row(r, &ss, r->cycle, phis, VF_EV_SAMPLE) != VF_OK)
+            return VF_ERR_INTERRUPTED;
+        ++r->sample_i;
+    }
+    return VF_OK;
+}
+
+/* the phase reached the end of its cycle: the next cycle starts */
+static void next_cycle(run *r)
+{
+    ++r->cycle;
+    r->phi = 0.0;
+    r->sample_i = 0;
+    r->events_this_cycle = 0;
+    r->zero_run = 0;
+    if (r->cycle == r->tail_start)
+        r->x_tail_start = r->st.xM;
+}
+
+/* The angle moves on to the event; VF_ERR_EVENT_LIMIT if the events
+ * chatter (too many in a cycle, or a long run of phases of no length). */
+static vf_status advance_to_event(run *r, double tau)
+{
+    r->phi += r->m.w * tau;
+    if (r->phi >= VF_TWO_PI) /* rounding at the very end of a cycle */
+        r->phi = nextafter(VF_TWO_PI, 0.0);
+    r->zero_run = (tau <= 1e-12 * r->T) ? r->zero_run + 1 : 0;
+    if (r->zero_run > 64 || ++r->events_this_cycle > r->o->max_events_per_cycle)
+        return VF_ERR_EVENT_LIMIT;
+    return VF_OK;
+}
+
+/* The switch an event of this kind makes to the modes, the contact and
+ * the counts; the event a row reports (VF_EV_SAMPLE: none to report). */
+static vf_sim_event take_event(run *r, int kind, int in_tail)
+{
+    const model *m = &r->m;
+    state *st = &r->st;
+    const double theta = r->phi;
+    vf_sim_event ev = VF_EV_SAMPLE;
+    switch (kind) {
+    case EK_PSTOP:
+        st->vM = 0.0;
+        st->mM = classify_platform(m, theta, contact_force(m, st));
+        ev = VF_EV_PLATFORM_STOP;
+        break;
+    case EK_PBREAK_F:
+    case EK_PBREAK_R:
+        st->vM = 0.0;
+        st->mM = (kind == EK_PBREAK_F) ? 1 : -1;
+        ev = VF_EV_PLATFORM_BREAK;
+        break;
+    case EK_OSTOP:
+        st->vO = 0.0;
+        st->mO = classify_object(m, contact_force(m, st));
+        ev = VF_EV_OBJECT_STOP;
+        break;
+    case EK_OBREAK:
+        st->vO = 0.0;
+        st->mO = 1;
+        ev = VF_EV_OBJECT_BREAK;
+        break;
+    case EK_LOSS:
+        st->contact = 0;
+        ++r->sum.contact_losses;
+        /* without damping the force falls to 0 with the deformation:
+         * the tip leaves at once (with damping, d > 0 here and EK_GEOM
+         * marks the separation if d does fall through 0) */
+        if (st->xM - st->xO <= 0.0)
+            count_separation(&r->sum, in_tail, &r->tip_out);
+        ev = VF_EV_CONTACT_LOSS;
+        break;
+    case EK_MAKE:
+    case EK_REENGAGE:
+        st->contact = 1;
+        r->tip_out = 0;
+        ++r->sum.contacts_made;
+        if (in_tail)
+            ++r->sum.tail_contacts_made;
+        ev = VF_EV_CONTACT_MADE;
+        break;
+    case EK_GEOM: /* d fell through 0 out of contact: the tip leaves */
+        count_separation(&r->sum, in_tail, &r->tip_out);
+        break;
+    default:
+        break;
+    }
+    return ev;
+}
+
+/* After an event of this kind: the bodies still stuck that the new force
+ * breaks away, and a contact that starts without an impact. */
+static void settle_modes(run *r, int kind)
+{
+    const model *m = &r->m;
+    state *st = &r->st;
+    const double theta = r->phi;
+    /* a change of force can break a body that was stuck */
+    if (kind != EK_PBREAK_F && kind != EK_PBREAK_R && kind != EK_PSTOP &&
+        st->mM == 0) {
+        const int c = classify_platform(m, theta, contact_force(m, st));
+        if (c)
+            st->mM = c;
+    }
+    if (kind != EK_OBREAK && kind != EK_OSTOP && st->mO == 0 &&
+        classify_object(m, contact_force(m, st)))
+        st->mO = 1;
+    /* touching at rest relative to the object (d = d' = 0, the --gap 0
+     * start) and now moving into it: the force law acts from here on */
+    if (m->target != VF_TARGET_NONE && !st->contact && st->xM - st->xO == 0.0 &&
+        st->vM - st->vO == 0.0 && (st->mM > 0 || st->mO < 0))
+        st->contact = 1;
+}
+
+/* One phase: from the current state to its first event or the end of
+ * its cycle, with the force statistics, the samples and the event row. */
+static vf_status step_phase(run *r)
+{
+    vf_signal xM, xO;
+    double tau = 0.0;
+    int kind = EK_HORIZON;
+    vf_status rc = next_event(r, &xM, &xO, &tau, &kind);
+    if (rc != VF_OK)
+        return rc;
+    const int in_tail = r->cycle >= r->tail_start;
+    if ((rc = phase_force(r, &xM, &xO, tau, in_tail)) != VF_OK)
+        return rc;
+    if ((rc = report_samples(r, &xM, &xO, tau, kind)) != VF_OK)
+        return rc;
+    state_at(&xM, &xO, tau, &r->st);
+    if (kind == EK_HORIZON) {
+        next_cycle(r);
+        return VF_OK;
+    }
+    if ((rc = advance_to_event(r, tau)) != VF_OK)
+        return rc;
+    const vf_sim_event ev = take_event(r, kind, in_tail);
+    settle_modes(r, kind);
+    if (ev != VF_EV_SAMPLE) {
+        ++r->sum.events;
+        if (r->cb)
+            return report_row(r, &r->st, r->cycle, r->phi, ev);
+    }
+    return VF_OK;
+}
+
+/* The summary's means and rates over the tail, checked: VF_ERR_PRECISION
+ * if rounding made it no result. */
+static vf_status finish_summary(run *r)
+{
+    const vf_sim_options *o = r->o;
+    const double T = r->T;
+    vf_sim_summary *sum = &r->sum;
     const double tail_time = o->tail_cycles * T;
-    sum.force_mean_n = force_integral / tail_time;
-    sum.impacts_per_s = sum.tail_contacts_made / tail_time;
-    sum.drift_per_cycle_m = (st.xM - x_tail_start) / o->tail_cycles;
-    sum.x_platform_end_m = st.xM;
-    sum.t_end_s = o->cycles * T;
-    sum.speed_m_s = sum.drift_per_cycle_m / T;
+    sum->force_mean_n = r->force_integral / tail_time;
+    sum->impacts_per_s = sum->tail_contacts_made / tail_time;
+    sum->drift_per_cycle_m = (r->st.xM - r->x_tail_start) / o->tail_cycles;
+    sum->x_platform_end_m = r->st.xM;
+    sum->t_end_s = o->cycles * T;
+    sum->speed_m_s = sum->drift_per_cycle_m / T;
     /* an ok summary is finite with 0 <= min <= mean <= max: anything else
      * is rounding that swamped the closed forms, never a result. The mean
      * is a sum of phase integrals over the tail: it may pass a bound it
      * equals (a force constant over the tail) by the rounding of that sum */
-    const double mean_tol = 1e-12 * sum.force_max_n;
-    if (!isfinite(sum.force_mean_n) || !isfinite(sum.force_min_n) ||
-        !isfinite(sum.force_max_n) || !isfinite(sum.impacts_per_s) ||
-        !isfinite(sum.drift_per_cycle_m) || !isfinite(sum.x_platform_end_m) ||
-        !(0.0 <= sum.force_min_n && sum.force_min_n <= sum.force_max_n) ||
-        !(sum.force_peak_n >= sum.force_max_n) ||
-        !(sum.force_mean_n >= sum.force_min_n - mean_tol &&
-          sum.force_mean_n <= sum.force_max_n + mean_tol))
+    const double mean_tol = 1e-12 * sum->force_max_n;
+    if (!isfinite(sum->force_mean_n) || !isfinite(sum->force_min_n) ||
+        !isfinite(sum->force_max_n) || !isfinite(sum->impacts_per_s) ||
+        !isfinite(sum->drift_per_cycle_m) || !isfinite(sum->x_platform_end_m) ||
+        !(0.0 <= sum->force_min_n && sum->force_min_n <= sum->force_max_n) ||
+        !(sum->force_peak_n >= sum->force_max_n) ||
+        !(sum->force_mean_n >= sum->force_min_n - mean_tol &&
+          sum->force_mean_n <= sum->force_max_n + mean_tol))
         return VF_ERR_PRECISION;
-    sum.tail_attached = o->target != VF_TARGET_NONE && sum.force_min_n > 0.0;
+    sum->tail_attached = o->target != VF_TARGET_NONE && sum->force_min_n > 0.0;
+    return VF_OK;
+}
+
+static vf_status simulate(const vf_params *p, const vf_sim_options *o, vf_sim_callback cb,
+                          void *user, vf_sim_summary *out)
+{
+    vf_status rc = check_options(p, o);
+    if (rc != VF_OK)
+        return rc;
+    run r;
+    if ((rc = run_start(p, o, cb, user, &r)) != VF_OK)
+        return rc;
+    while (r.cycle < o->cycles)
+        if ((rc = step_phase(&r)) != VF_OK)
+            return rc;
+    if ((rc = finish_summary(&r)) != VF_OK)
+        return rc;
     if (out)
-        *out = sum;
+        *out = r.sum;
     return VF_OK;
 }
