@@ -524,43 +524,42 @@ static void fill_result(const vf_design_problem *p, const ctx *C, const design_e
     }
 }
 
-vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
+/* ---- the search ---------------------------------------------------------- */
+
+/* the checks, then the search box in u into lo and hi */
+static vf_status search_box(const vf_design_problem *p, double *lo, double *hi)
 {
-    memset(r, 0, sizeof *r);
-    r->violated = "";
-    r->nlopt_result_str = "";
-    r->state.status = VF_ERR_NOT_CONVERGED;
     vf_status rc = vf_design_check(p, NULL);
     if (rc != VF_OK)
-        return r->status = rc;
+        return rc;
     rc = vf_params_validate(&p->params, VF_PARAM_PLATFORM, NULL);
     if (rc != VF_OK)
-        return r->status = rc;
+        return rc;
     /* the box in u */
     double wlo = p->omega_lo, whi = p->omega_hi;
     if (wlo == 0.0 && whi == 0.0) {
         vf_steady_workspace *ws = vf_steady_workspace_new();
         if (!ws)
-            return r->status = VF_ERR_NO_MEMORY;
+            return VF_ERR_NO_MEMORY;
         wlo = vf_steady_onset_rad_s(ws, &p->params) * (1.0 + 1e-4);
         vf_steady_workspace_free(ws);
         whi = 0.99 * vf_omega_liftoff_rad_s(&p->params);
         if (!(wlo < whi))
-            return r->status = VF_ERR_NO_LOCOMOTION;
+            return VF_ERR_NO_LOCOMOTION;
     }
-    const double lo[NV] = {wlo, log10(p->b_lo), log10(p->t_lo), log10(p->len_lo), log10(p->width_lo)};
-    const double hi[NV] = {whi, log10(p->b_hi), log10(p->t_hi), log10(p->len_hi), log10(p->width_hi)};
+    const double box_lo[NV] = {wlo, log10(p->b_lo), log10(p->t_lo), log10(p->len_lo), log10(p->width_lo)};
+    const double box_hi[NV] = {whi, log10(p->b_hi), log10(p->t_hi), log10(p->len_hi), log10(p->width_hi)};
+    memcpy(lo, box_lo, sizeof box_lo);
+    memcpy(hi, box_hi, sizeof box_hi);
+    return VF_OK;
+}
 
-    const int S = p->starts + (p->global ? 1 : 0);
-    ctx *res = calloc((size_t)S, sizeof *res);
-    vf_opt_summary *sums = calloc((size_t)S, sizeof *sums);
-    if (!res || !sums) {
-        free(res);
-        free(sums);
-        return r->status = VF_ERR_NO_MEMORY;
-    }
-    /* the local starts, spread over threads (a worker that cannot be
-     * started runs on this thread: same starts, same result) */
+/* the local starts into res[s] and sums[s]; VF_ERR_NO_MEMORY without the workers' records */
+static vf_status run_local_starts(const vf_design_problem *p, const double *lo, const double *hi,
+                                  ctx *res, vf_opt_summary *sums)
+{
+    /* spread over threads (a worker that cannot be started runs on this
+     * thread: same starts, same result) */
     const int T = p->threads < p->starts ? p->threads : p->starts;
     worker_job *jobs = calloc((size_t)T, sizeof *jobs);
     pthread_t *th = calloc((size_t)T, sizeof *th);
@@ -569,9 +568,7 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
         free(jobs);
         free(th);
         free(created);
-        free(res);
-        free(sums);
-        return r->status = VF_ERR_NO_MEMORY;
+        return VF_ERR_NO_MEMORY;
     }
     for (int t = 0; t < T; ++t) {
         jobs[t] = (worker_job){p, lo, hi, p->starts * t / T, p->starts * (t + 1) / T - p->starts * t / T,
@@ -586,95 +583,145 @@ vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
     free(jobs);
     free(th);
     free(created);
-    /* the global search, on this thread: NLopt's generator is thread-local
-     * (Debian's NLopt 2.7 keeps it in TLS), so it is seeded here, just
-     * before ISRES runs, and the result does not depend on --threads */
-    if (p->global) {
-        ctx *C = &res[S - 1];
-        const int mem = ctx_init(C, p, lo, hi);
-        C->ws = vf_steady_workspace_new();
-        if (C->ws && C->nfree > 0 && mem == 0) {
-            double lb[NV], ub[NV], x[NV];
-            for (int j = 0; j < C->nfree; ++j) {
-                lb[j] = lo[C->free_idx[j]];
-                ub[j] = hi[C->free_idx[j]];
-                x[j] = 0.5 * (lb[j] + ub[j]);
-            }
-            vf_opt_options g = {VF_OPT_ISRES, 1e-7, 1e-10, FEAS_TOL, 40 * p->maxeval, 20260101ul, 0};
-            vf_opt_summary gs;
-            vf_opt_minimize((unsigned)C->nfree, lb, ub, x, VF_DESIGN_NCONS, nlopt_fn, C, &g, &gs);
-            /* polish the best point ISRES saw */
-            const design_eval *from = C->have_best ? &C->best : &C->closest;
-            for (int j = 0; j < C->nfree; ++j)
-                x[j] = from->u[C->free_idx[j]];
-            local_search(C, x, &sums[S - 1]);
+    return VF_OK;
+}
+
+/* the global start into C and *sum: ISRES, then COBYLA from the best point it saw */
+static void run_global_start(const vf_design_problem *p, const double *lo, const double *hi, ctx *C,
+                             vf_opt_summary *sum)
+{
+    /* on this thread: NLopt's generator is thread-local (Debian's NLopt 2.7
+     * keeps it in TLS), so it is seeded here, just before ISRES runs, and
+     * the result does not depend on --threads */
+    const int mem = ctx_init(C, p, lo, hi);
+    C->ws = vf_steady_workspace_new();
+    if (C->ws && C->nfree > 0 && mem == 0) {
+        double lb[NV], ub[NV], x[NV];
+        for (int j = 0; j < C->nfree; ++j) {
+            lb[j] = lo[C->free_idx[j]];
+            ub[j] = hi[C->free_idx[j]];
+            x[j] = 0.5 * (lb[j] + ub[j]);
         }
-        vf_steady_workspace_free(C->ws);
-        C->ws = NULL;
-        ctx_release(C);
+        vf_opt_options g = {VF_OPT_ISRES, 1e-7, 1e-10, FEAS_TOL, 40 * p->maxeval, 20260101ul, 0};
+        vf_opt_summary gs;
+        vf_opt_minimize((unsigned)C->nfree, lb, ub, x, VF_DESIGN_NCONS, nlopt_fn, C, &g, &gs);
+        /* polish the best point ISRES saw */
+        const design_eval *from = C->have_best ? &C->best : &C->closest;
+        for (int j = 0; j < C->nfree; ++j)
+            x[j] = from->u[C->free_idx[j]];
+        local_search(C, x, sum);
     }
-    /* reduce in start order */
-    int best = -1, closest = -1;
+    vf_steady_workspace_free(C->ws);
+    C->ws = NULL;
+    ctx_release(C);
+}
+
+/* the start kept (best feasible, else closest; -1: none), reduced in start order */
+static int pick_start(const ctx *res, int S, int *best, vf_design_result *r)
+{
+    int closest = -1;
+    *best = -1;
     for (int s = 0; s < S; ++s) {
         r->evaluations += res[s].evaluations;
-        if (res[s].have_best && (best < 0 || res[s].best.f < res[best].best.f))
-            best = s;
+        if (res[s].have_best && (*best < 0 || res[s].best.f < res[*best].best.f))
+            *best = s;
         if (res[s].have_closest &&
             (closest < 0 || res[s].closest.vmax < res[closest].closest.vmax))
             closest = s;
     }
-    const int pick = best >= 0 ? best : closest;
-    if (pick < 0) {
-        free(res);
-        free(sums);
-        return r->status = VF_ERR_NOT_CONVERGED;
-    }
-    const design_eval *d = best >= 0 ? &res[pick].best : &res[pick].closest;
-    r->best_start = pick;
-    r->nlopt_result = sums[pick].result;
-    r->nlopt_result_str = sums[pick].result_str ? sums[pick].result_str : "";
-    fill_result(p, &res[pick], d, r);
-    /* k_c at the design, exactly */
+    return *best >= 0 ? *best : closest;
+}
+
+/* k_c at the design, exactly (NaN where it cannot be computed) */
+static double design_k_c(const vf_design_problem *p, const design_eval *d)
+{
     vf_steady_workspace *ws = vf_steady_workspace_new();
     vf_params q = p->params;
     q.k_n_per_m = d->k;
     q.b_n_s_per_m = d->b;
     q.omega_rad_s = d->w;
     vf_kc kc;
-    r->k_c_n_per_m = (ws && vf_kc_compute(ws, &q, &p->steady, &kc) == VF_OK) ? kc.k_c_n_per_m : NAN;
+    const double k_c = (ws && vf_kc_compute(ws, &q, &p->steady, &kc) == VF_OK) ? kc.k_c_n_per_m : NAN;
     vf_steady_workspace_free(ws);
-    if (best >= 0 && d->k <= (1.0 - p->margin) * r->k_c_n_per_m * (1.0 + 1e-6)) {
-        r->status = VF_OK;
-    } else {
-        r->status = VF_ERR_INFEASIBLE;
-        int worst = 0;
-        for (int i = 1; i < VF_DESIGN_NCONS; ++i)
-            if (d->c[i] > d->c[worst])
-                worst = i;
-        r->violated = (best >= 0) ? "margin" : cons_names[worst];
-        if (best < 0 && d->st.status != VF_OK && d->c[worst] >= PENALTY)
-            r->violated = "steady_state";
-        /* every constraint the closest design misses, worst first; a
-         * design without a steady state misses that, and its constraints
-         * were not evaluated */
-        snprintf(r->violated_all, sizeof r->violated_all, "%s", r->violated);
-        int done[VF_DESIGN_NCONS] = {0};
-        done[worst] = 1;
-        for (; strcmp(r->violated, "steady_state") != 0;) {
-            int next = -1;
-            for (int i = 0; i < VF_DESIGN_NCONS; ++i)
-                if (!done[i] && d->c[i] > FEAS_TOL && (next < 0 || d->c[i] > d->c[next]))
-                    next = i;
-            if (next < 0)
-                break;
-            done[next] = 1;
-            if (strstr(r->violated_all, cons_names[next]))
-                continue; /* the two force bounds share a name */
-            const size_t len = strlen(r->violated_all);
-            snprintf(r->violated_all + len, sizeof r->violated_all - len, ", %s",
-                     cons_names[next]);
-        }
+    return k_c;
+}
+
+/* the verdict on an infeasible design: the constraint it could not meet, and every one missed */
+static void report_infeasible(const design_eval *d, int best, vf_design_result *r)
+{
+    r->status = VF_ERR_INFEASIBLE;
+    int worst = 0;
+    for (int i = 1; i < VF_DESIGN_NCONS; ++i)
+        if (d->c[i] > d->c[worst])
+            worst = i;
+    r->violated = (best >= 0) ? "margin" : cons_names[worst];
+    if (best < 0 && d->st.status != VF_OK && d->c[worst] >= PENALTY)
+        r->violated = "steady_state";
+    /* every constraint the closest design misses, worst first; a
+     * design without a steady state misses that, and its constraints
+     * were not evaluated */
+    snprintf(r->violated_all, sizeof r->violated_all, "%s", r->violated);
+    int done[VF_DESIGN_NCONS] = {0};
+    done[worst] = 1;
+    for (; strcmp(r->violated, "steady_state") != 0;) {
+        int next = -1;
+        for (int i = 0; i < VF_DESIGN_NCONS; ++i)
+            if (!done[i] && d->c[i] > FEAS_TOL && (next < 0 || d->c[i] > d->c[next]))
+                next = i;
+        if (next < 0)
+            break;
+        done[next] = 1;
+        if (strstr(r->violated_all, cons_names[next]))
+            continue; /* the two force bounds share a name */
+        const size_t len = strlen(r->violated_all);
+        snprintf(r->violated_all + len, sizeof r->violated_all - len, ", %s",
+                 cons_names[next]);
     }
+}
+
+/* the picked start's design into r, with its exact k_c and the verdict */
+static void keep_design(const vf_design_problem *p, const ctx *res, const vf_opt_summary *sums,
+                        int S, vf_design_result *r)
+{
+    int best;
+    const int pick = pick_start(res, S, &best, r);
+    if (pick < 0) {
+        r->status = VF_ERR_NOT_CONVERGED;
+        return;
+    }
+    const design_eval *d = best >= 0 ? &res[pick].best : &res[pick].closest;
+    r->best_start = pick;
+    r->nlopt_result = sums[pick].result;
+    r->nlopt_result_str = sums[pick].result_str ? sums[pick].result_str : "";
+    fill_result(p, &res[pick], d, r);
+    r->k_c_n_per_m = design_k_c(p, d);
+    if (best >= 0 && d->k <= (1.0 - p->margin) * r->k_c_n_per_m * (1.0 + 1e-6))
+        r->status = VF_OK;
+    else
+        report_infeasible(d, best, r);
+}
+
+vf_status vf_design_solve(const vf_design_problem *p, vf_design_result *r)
+{
+    memset(r, 0, sizeof *r);
+    r->violated = "";
+    r->nlopt_result_str = "";
+    r->state.status = VF_ERR_NOT_CONVERGED;
+    double lo[NV], hi[NV];
+    const vf_status rc = search_box(p, lo, hi);
+    if (rc != VF_OK)
+        return r->status = rc;
+    const int S = p->starts + (p->global ? 1 : 0);
+    ctx *res = calloc((size_t)S, sizeof *res);
+    vf_opt_summary *sums = calloc((size_t)S, sizeof *sums);
+    if (!res || !sums || run_local_starts(p, lo, hi, res, sums) != VF_OK) {
+        free(res);
+        free(sums);
+        return r->status = VF_ERR_NO_MEMORY;
+    }
+    if (p->global)
+        run_global_start(p, lo, hi, &res[S - 1], &sums[S - 1]);
+    keep_design(p, res, sums, S, r);
     free(res);
     free(sums);
     return r->status;

@@ -307,184 +307,249 @@ static int design_flag(void *user, int code, const char *arg, double v)
     return 0;
 }
 
-int cmd_design(int argc, char **argv)
+/* ---- the command --------------------------------------------------------- */
+
+#define GO_ON (-1) /* a step's return when the command carries on (else: the exit code) */
+
+/* the defaults, the flags and the model into a and its problem; GO_ON or the exit code */
+static int parse_design(int argc, char **argv, design_args *a, int *json)
 {
+    vf_design_problem *p = a->p;
     cli_params cp;
     cli_params_init(&cp);
-    vf_design_problem p;
-    vf_design_problem_default(&p);
-    build_flags(&p);
+    vf_design_problem_default(p);
+    build_flags(p);
     const long nc = sysconf(_SC_NPROCESSORS_ONLN);
-    p.threads = nc > 0 ? (int)nc : 1;
-    int json = 0;
-    static uq_inputs u;
-    uq_inputs_init(&u, VF_PARAM_PLATFORM, "design chooses k, b and omega; only the platform's "
-                                          "parameters (M, m, r, g, friction) can be uncertain");
-    design_args a = {.p = &p, .force = NAN, .u = &u, .p_att = 0.99, .q_lo = 0.05, .q_hi = 0.95,
-                     .robust_n = 128, .check_n = 4096, .seed = 1, .how = VF_SAMPLING_SOBOL};
-    const int pr = cli_parse(&design_cmd, argc, argv, &cp, &json, design_flag, &a);
+    p->threads = nc > 0 ? (int)nc : 1;
+    uq_inputs_init(a->u, VF_PARAM_PLATFORM, "design chooses k, b and omega; only the platform's "
+                                            "parameters (M, m, r, g, friction) can be uncertain");
+    const int pr = cli_parse(&design_cmd, argc, argv, &cp, json, design_flag, a);
     if (pr != CLI_PARSE_OK)
         return pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
-    const double force = a.force;
-    const int tol_given = a.tol_given, robust = a.robust;
-    const double p_att = a.p_att, q_lo = a.q_lo, q_hi = a.q_hi;
-    const long robust_n = a.robust_n, check_n = a.check_n;
-    const unsigned long long seed = a.seed;
-    const vf_sampling how = a.how;
-    if (isnan(force)) {
+    if (isnan(a->force)) {
         cli_error("missing required flag --force");
         return EXIT_BAD_INPUT;
     }
     if (cli_params_finish(&cp, VF_PARAM_PLATFORM) != 0 || cli_require_friction(&cp) != 0)
         return EXIT_BAD_INPUT;
-    p.params = cp.p;
-    p.force_n = force;
-    if (!tol_given)
-        p.force_tol_n = 0.01 * force;
-    if (a.robust_flags && !robust) {
+    p->params = cp.p;
+    p->force_n = a->force;
+    if (!a->tol_given)
+        p->force_tol_n = 0.01 * a->force;
+    if (a->robust_flags && !a->robust) {
         cli_error("design: distributions and robust settings need --robust");
         return EXIT_BAD_INPUT;
     }
+    return GO_ON;
+}
+
+/* --robust's common random numbers into rb (*rx: their values, the caller frees them) */
+static int robust_samples(const design_args *a, vf_design_robust *rb, double **rx)
+{
+    uq_inputs *u = a->u;
+    const int urc = uq_inputs_finish(u);
+    if (urc != 0)
+        return urc;
+    const int d = vf_uq_dim(&u->set);
+    double *x = malloc((size_t)a->robust_n * (size_t)d * sizeof *x);
+    if (!x) {
+        cli_error_io("design: out of memory");
+        return EXIT_RUNTIME;
+    }
+    for (long j = 0; j < a->robust_n; ++j)
+        uq_point(u, a->how, a->seed, (uint64_t)j, x + j * d);
+    rb->n = a->robust_n;
+    rb->d = d;
+    for (int i = 0; i < d; ++i)
+        rb->id[i] = u->set.id[i];
+    rb->x = x;
+    rb->p_attached = a->p_att;
+    rb->q_lo = a->q_lo;
+    rb->q_hi = a->q_hi;
+    *rx = x;
+    return GO_ON;
+}
+
+/* the problem (with --robust, its samples) checked and solved; GO_ON or the exit code */
+static int solve_design(const design_args *a, vf_design_result *r, vf_status *st)
+{
+    vf_design_problem *p = a->p;
     vf_design_robust rb;
     double *rx = NULL;
-    if (robust) {
-        const int urc = uq_inputs_finish(&u);
-        if (urc != 0)
-            return urc;
-        const int d = vf_uq_dim(&u.set);
-        rx = malloc((size_t)robust_n * (size_t)d * sizeof *rx);
-        if (!rx) {
-            cli_error_io("design: out of memory");
-            return EXIT_RUNTIME;
-        }
-        for (long j = 0; j < robust_n; ++j)
-            uq_point(&u, how, seed, (uint64_t)j, rx + j * d);
-        rb.n = robust_n;
-        rb.d = d;
-        for (int i = 0; i < d; ++i)
-            rb.id[i] = u.set.id[i];
-        rb.x = rx;
-        rb.p_attached = p_att;
-        rb.q_lo = q_lo;
-        rb.q_hi = q_hi;
-        p.robust = &rb;
+    if (a->robust) {
+        const int rrc = robust_samples(a, &rb, &rx);
+        if (rrc != GO_ON)
+            return rrc;
+        p->robust = &rb;
     }
     vf_error e;
-    if (vf_design_check(&p, &e) != VF_OK) {
+    if (vf_design_check(p, &e) != VF_OK) {
         cli_error("--%s: %s", e.name, e.message);
         free(rx);
+        p->robust = NULL;
         return EXIT_BAD_INPUT;
     }
-    vf_design_result r;
-    const vf_status st = vf_design_solve(&p, &r);
+    *st = vf_design_solve(p, r);
     free(rx);
-    p.robust = NULL;
-    if (st != VF_OK && st != VF_ERR_INFEASIBLE) {
-        cli_error("design: %s (%s)", vf_status_message(st), vf_status_str(st));
-        return cli_exit_for(st);
+    p->robust = NULL;
+    if (*st != VF_OK && *st != VF_ERR_INFEASIBLE) {
+        cli_error("design: %s (%s)", vf_status_message(*st), vf_status_str(*st));
+        return cli_exit_for(*st);
     }
+    return GO_ON;
+}
+
+/* --robust: the achieved values into *ck, the uncertain inputs for people into shown */
+static int check_robust(const design_args *a, const vf_design_result *r, uq_check *ck,
+                        char *shown, size_t n)
+{
     /* the achieved probabilities on fresh samples (another seed, more of them) */
+    const double lv[5] = {a->q_lo, 0.05, 0.5, 0.95, a->q_hi};
+    vf_params at = a->p->params;
+    at.k_n_per_m = r->k_n_per_m;
+    at.b_n_s_per_m = r->b_n_s_per_m;
+    at.omega_rad_s = r->omega_rad_s;
+    const int crc = uq_check_design(a->u, &at, a->check_n, a->how, a->seed ^ 0x9e3779b97f4a7c15ull,
+                                    a->p->threads, lv, 5, ck);
+    if (crc != 0)
+        return crc;
+    uq_inputs_describe(a->u, shown, n, 0);
+    return GO_ON;
+}
+
+/* the "robust" member of the JSON object: what was required and achieved */
+static void json_robust(const design_args *a, const vf_design_result *r, const uq_check *ck,
+                        const char *shown)
+{
+    cli_json o;
+    cli_json_begin(&o, stdout);
+    cli_json_str(&o, "uncertain", shown);
+    cli_json_num(&o, "p_attached_required", a->p_att);
+    cli_json_key(&o, "force_quantiles_required");
+    printf("[%.17g, %.17g]", a->q_lo, a->q_hi);
+    cli_json_int(&o, "robust_samples", a->robust_n);
+    cli_json_num(&o, "p_attached_constraint", r->constraint[6]);
+    cli_json_num(&o, "force_quantiles_constraint", r->constraint[7]);
+    cli_json_int(&o, "check_samples", ck->n);
+    cli_json_num(&o, "p_attached", ck->p_attached);
+    cli_json_key(&o, "p_attached_ci");
+    printf("[%.17g, %.17g]", ck->lo, ck->hi);
+    cli_json_num(&o, "force_mean_q_lo_n", ck->q[0]);
+    cli_json_num(&o, "force_mean_q_hi_n", ck->q[4]);
+    cli_json_num(&o, "force_mean_p05_n", ck->q[1]);
+    cli_json_num(&o, "force_mean_p50_n", ck->q[2]);
+    cli_json_num(&o, "force_mean_p95_n", ck->q[3]);
+    fputc('}', stdout);
+}
+
+/* the design as one JSON object (ck and shown: with --robust) */
+static void print_design_json(const design_args *a, const vf_design_result *r, vf_status st,
+                              const uq_check *ck, const char *shown)
+{
+    const vf_design_problem *p = a->p;
+    cli_json j;
+    cli_json_begin(&j, stdout);
+    cli_json_str(&j, "status", vf_status_str(st));
+    cli_json_str(&j, "objective", vf_objective_str(p->objective));
+    cli_json_num(&j, "k_n_per_m", r->k_n_per_m);
+    cli_json_num(&j, "b_n_s_per_m", r->b_n_s_per_m);
+    cli_json_num(&j, "omega_rad_s", r->omega_rad_s);
+    cli_json_num(&j, "thickness_m", r->thickness_m);
+    cli_json_num(&j, "length_m", r->length_m);
+    cli_json_num(&j, "width_m", r->width_m);
+    cli_json_str(&j, "steady_status", vf_status_str(r->state.status));
+    cli_json_steady_fields(&j, &r->state);
+    cli_json_num(&j, "k_c_n_per_m", r->k_c_n_per_m);
+    cli_json_num(&j, "stress_pa", r->stress_pa);
+    cli_json_num(&j, "safety_factor", r->safety_factor);
+    cli_json_num(&j, "deflection_m", r->deflection_m);
+    cli_json_str(&j, "active_constraints", r->active);
+    cli_json_str(&j, "violated_constraint", r->violated);
+    cli_json_str(&j, "violated_constraints", r->violated_all);
+    cli_json_str(&j, "nlopt_result", r->nlopt_result_str);
+    cli_json_int(&j, "evaluations", r->evaluations);
+    cli_json_str(&j, "cycle_shape", r->state.cycle_shape);
+    if (a->robust) {
+        cli_json_key(&j, "robust");
+        json_robust(a, r, ck, shown);
+    }
+    vf_params used = p->params; /* the design's k, b and omega */
+    used.k_n_per_m = r->k_n_per_m;
+    used.b_n_s_per_m = r->b_n_s_per_m;
+    used.omega_rad_s = r->omega_rad_s;
+    cli_json_model(&j, &used);
+    cli_json_end(&j);
+}
+
+/* the text lines of --robust: what was required and achieved */
+static void print_robust_text(const design_args *a, const uq_check *ck, const char *shown)
+{
+    const vf_design_problem *p = a->p;
+    printf("  robust          under %s: %ld common samples at every evaluation\n", shown,
+           a->robust_n);
+    printf("                  required P(attached) >= %.4g, F_mean quantiles %.3g..%.3g in "
+           "[%.6g, %.6g] N\n",
+           a->p_att, a->q_lo, a->q_hi, a->force - p->force_tol_n, a->force + p->force_tol_n);
+    printf("  achieved        on %ld fresh samples: P(attached) = %.6g, 95 %% Wilson "
+           "[%.6g, %.6g]; F_mean %.3g..%.3g quantiles %.6g..%.6g N (median %.6g)\n",
+           ck->n, ck->p_attached, ck->lo, ck->hi, a->q_lo, a->q_hi, ck->q[0], ck->q[4], ck->q[2]);
+}
+
+/* the design for people (ck and shown: with --robust) */
+static void print_design_text(const design_args *a, const vf_design_result *r, vf_status st,
+                              const uq_check *ck, const char *shown)
+{
+    const vf_design_problem *p = a->p;
+    printf("design for %.6g N +- %.3g N (minimize %s): %s%s%s\n", a->force, p->force_tol_n,
+           vf_objective_str(p->objective), vf_status_str(st),
+           st == VF_OK ? "" : " - no design meets every constraint; closest found, failing: ",
+           st == VF_OK ? "" : r->violated_all);
+    printf("  manipulator     k = %.6g N/m (from the flexure), b = %.6g N s/m\n", r->k_n_per_m,
+           r->b_n_s_per_m);
+    printf("  motor speed     omega = %.8g rad/s (%.6g rpm)\n", r->omega_rad_s,
+           cli_rpm(r->omega_rad_s));
+    printf("  flexure         t = %.4g um, l = %.4g mm, B = %.4g mm (E = %.3g Pa)\n",
+           1e6 * r->thickness_m, 1e3 * r->length_m, 1e3 * r->width_m, p->E_pa);
+    printf("  steady push     %s: mean %.6g N, min / max %.6g / %.6g N, ripple %.4g %%, "
+           "cycle %s\n",
+           vf_status_str(r->state.status), r->state.force_mean_n, r->state.force_min_n,
+           r->state.force_max_n, 100.0 * r->state.ripple,
+           r->state.cycle_shape[0] ? r->state.cycle_shape : "-");
+    printf("  attachment      k_c = %.6g N/m at this speed and damping: k / k_c = %.4g "
+           "(required <= %.4g)\n",
+           r->k_c_n_per_m, r->k_n_per_m / r->k_c_n_per_m, 1.0 - p->margin);
+    printf("  flexure stress  %.4g Pa at F_max, safety factor %.4g (required %.4g)\n",
+           r->stress_pa, r->safety_factor, p->safety);
+    printf("  tip deflection  %.4g m = %.3g %% of l (limit %.3g %%)\n", r->deflection_m,
+           100.0 * r->deflection_m / r->length_m, 100.0 * p->max_deflection);
+    printf("  at their limit  %s\n", r->active[0] ? r->active : "(none)");
+    printf("  NLopt           %s, %ld evaluations over %d start%s%s\n", r->nlopt_result_str,
+           r->evaluations, p->starts, p->starts > 1 ? "s" : "", p->global ? " and ISRES" : "");
+    if (a->robust)
+        print_robust_text(a, ck, shown);
+}
+
+int cmd_design(int argc, char **argv)
+{
+    vf_design_problem p;
+    static uq_inputs u;
+    design_args a = {.p = &p, .force = NAN, .u = &u, .p_att = 0.99, .q_lo = 0.05, .q_hi = 0.95,
+                     .robust_n = 128, .check_n = 4096, .seed = 1, .how = VF_SAMPLING_SOBOL};
+    int json = 0;
+    int rc = parse_design(argc, argv, &a, &json);
+    if (rc != GO_ON)
+        return rc;
+    vf_design_result r;
+    vf_status st;
+    if ((rc = solve_design(&a, &r, &st)) != GO_ON)
+        return rc;
     uq_check ck;
-    const double lv[5] = {q_lo, 0.05, 0.5, 0.95, q_hi};
     char shown[1400] = "";
-    if (robust) {
-        vf_params at = p.params;
-        at.k_n_per_m = r.k_n_per_m;
-        at.b_n_s_per_m = r.b_n_s_per_m;
-        at.omega_rad_s = r.omega_rad_s;
-        const int crc = uq_check_design(&u, &at, check_n, how, seed ^ 0x9e3779b97f4a7c15ull,
-                                        p.threads, lv, 5, &ck);
-        if (crc != 0)
-            return crc;
-        uq_inputs_describe(&u, shown, sizeof shown, 0);
-    }
-    if (json) {
-        cli_json j;
-        cli_json_begin(&j, stdout);
-        cli_json_str(&j, "status", vf_status_str(st));
-        cli_json_str(&j, "objective", vf_objective_str(p.objective));
-        cli_json_num(&j, "k_n_per_m", r.k_n_per_m);
-        cli_json_num(&j, "b_n_s_per_m", r.b_n_s_per_m);
-        cli_json_num(&j, "omega_rad_s", r.omega_rad_s);
-        cli_json_num(&j, "thickness_m", r.thickness_m);
-        cli_json_num(&j, "length_m", r.length_m);
-        cli_json_num(&j, "width_m", r.width_m);
-        cli_json_str(&j, "steady_status", vf_status_str(r.state.status));
-        cli_json_steady_fields(&j, &r.state);
-        cli_json_num(&j, "k_c_n_per_m", r.k_c_n_per_m);
-        cli_json_num(&j, "stress_pa", r.stress_pa);
-        cli_json_num(&j, "safety_factor", r.safety_factor);
-        cli_json_num(&j, "deflection_m", r.deflection_m);
-        cli_json_str(&j, "active_constraints", r.active);
-        cli_json_str(&j, "violated_constraint", r.violated);
-        cli_json_str(&j, "violated_constraints", r.violated_all);
-        cli_json_str(&j, "nlopt_result", r.nlopt_result_str);
-        cli_json_int(&j, "evaluations", r.evaluations);
-        cli_json_str(&j, "cycle_shape", r.state.cycle_shape);
-        if (robust) {
-            cli_json_key(&j, "robust");
-            cli_json o;
-            cli_json_begin(&o, stdout);
-            cli_json_str(&o, "uncertain", shown);
-            cli_json_num(&o, "p_attached_required", p_att);
-            cli_json_key(&o, "force_quantiles_required");
-            printf("[%.17g, %.17g]", q_lo, q_hi);
-            cli_json_int(&o, "robust_samples", robust_n);
-            cli_json_num(&o, "p_attached_constraint", r.constraint[6]);
-            cli_json_num(&o, "force_quantiles_constraint", r.constraint[7]);
-            cli_json_int(&o, "check_samples", ck.n);
-            cli_json_num(&o, "p_attached", ck.p_attached);
-            cli_json_key(&o, "p_attached_ci");
-            printf("[%.17g, %.17g]", ck.lo, ck.hi);
-            cli_json_num(&o, "force_mean_q_lo_n", ck.q[0]);
-            cli_json_num(&o, "force_mean_q_hi_n", ck.q[4]);
-            cli_json_num(&o, "force_mean_p05_n", ck.q[1]);
-            cli_json_num(&o, "force_mean_p50_n", ck.q[2]);
-            cli_json_num(&o, "force_mean_p95_n", ck.q[3]);
-            fputc('}', stdout);
-        }
-        vf_params used = p.params; /* the design's k, b and omega */
-        used.k_n_per_m = r.k_n_per_m;
-        used.b_n_s_per_m = r.b_n_s_per_m;
-        used.omega_rad_s = r.omega_rad_s;
-        cli_json_model(&j, &used);
-        cli_json_end(&j);
-    } else {
-        printf("design for %.6g N +- %.3g N (minimize %s): %s%s%s\n", force, p.force_tol_n,
-               vf_objective_str(p.objective), vf_status_str(st),
-               st == VF_OK ? "" : " - no design meets every constraint; closest found, failing: ",
-               st == VF_OK ? "" : r.violated_all);
-        printf("  manipulator     k = %.6g N/m (from the flexure), b = %.6g N s/m\n", r.k_n_per_m,
-               r.b_n_s_per_m);
-        printf("  motor speed     omega = %.8g rad/s (%.6g rpm)\n", r.omega_rad_s,
-               cli_rpm(r.omega_rad_s));
-        printf("  flexure         t = %.4g um, l = %.4g mm, B = %.4g mm (E = %.3g Pa)\n",
-               1e6 * r.thickness_m, 1e3 * r.length_m, 1e3 * r.width_m, p.E_pa);
-        printf("  steady push     %s: mean %.6g N, min / max %.6g / %.6g N, ripple %.4g %%, "
-               "cycle %s\n",
-               vf_status_str(r.state.status), r.state.force_mean_n, r.state.force_min_n,
-               r.state.force_max_n, 100.0 * r.state.ripple,
-               r.state.cycle_shape[0] ? r.state.cycle_shape : "-");
-        printf("  attachment      k_c = %.6g N/m at this speed and damping: k / k_c = %.4g "
-               "(required <= %.4g)\n",
-               r.k_c_n_per_m, r.k_n_per_m / r.k_c_n_per_m, 1.0 - p.margin);
-        printf("  flexure stress  %.4g Pa at F_max, safety factor %.4g (required %.4g)\n",
-               r.stress_pa, r.safety_factor, p.safety);
-        printf("  tip deflection  %.4g m = %.3g %% of l (limit %.3g %%)\n", r.deflection_m,
-               100.0 * r.deflection_m / r.length_m, 100.0 * p.max_deflection);
-        printf("  at their limit  %s\n", r.active[0] ? r.active : "(none)");
-        printf("  NLopt           %s, %ld evaluations over %d start%s%s\n", r.nlopt_result_str,
-               r.evaluations, p.starts, p.starts > 1 ? "s" : "", p.global ? " and ISRES" : "");
-        if (robust) {
-            printf("  robust          under %s: %ld common samples at every evaluation\n", shown,
-                   robust_n);
-            printf("                  required P(attached) >= %.4g, F_mean quantiles %.3g..%.3g in "
-                   "[%.6g, %.6g] N\n",
-                   p_att, q_lo, q_hi, force - p.force_tol_n, force + p.force_tol_n);
-            printf("  achieved        on %ld fresh samples: P(attached) = %.6g, 95 %% Wilson "
-                   "[%.6g, %.6g]; F_mean %.3g..%.3g quantiles %.6g..%.6g N (median %.6g)\n",
-                   ck.n, ck.p_attached, ck.lo, ck.hi, q_lo, q_hi, ck.q[0], ck.q[4], ck.q[2]);
-        }
-    }
+    if (a.robust && (rc = check_robust(&a, &r, &ck, shown, sizeof shown)) != GO_ON)
+        return rc;
+    if (json)
+        print_design_json(&a, &r, st, &ck, shown);
+    else
+        print_design_text(&a, &r, st, &ck, shown);
     return st == VF_OK ? 0 : EXIT_NOT_OK;
 }
