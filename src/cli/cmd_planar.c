@@ -188,6 +188,246 @@ static int planar_flag(void *user, int code, const char *arg, double v)
     }
 }
 
+/* What a run produced: the status, the trace's sink and the one result
+ * its mode fills (R for a single run, end for a manoeuvre). */
+typedef struct {
+    vf_status st;
+    trace_out to;
+    vf_planar_result R;
+    vf_planar_row end;
+} planar_outcome;
+
+/* Reports a platform that does not validate, naming its flag (or the first leg). */
+static void planar_invalid(cli_params *cp, const vf_error *e, int nlegs)
+{
+    /* lift-off included: a speed no contact point can carry is bad input */
+    const int f = e->id;
+    if (e->kind == VF_INPUT_PARAM)
+        cli_param_error(cp, (vf_param_field)e->id, e->message);
+    else if (nlegs > 0 && (f == VF_PLANAR_OMEGA_D || f == VF_PLANAR_OMEGA_E ||
+                           f == VF_PLANAR_SENSE))
+        cli_error("planar: --leg 1: %s", e->message); /* its speeds came from the first leg */
+    else
+        cli_error("planar: --%s: %s", e->name, e->message);
+}
+
+/* Checks the flags together, completes and validates the platform: 0 or EXIT_BAD_INPUT. */
+static int planar_check(cli_params *cp, planar_args *a)
+{
+    vf_planar *pl = &a->pl;
+    int have_d = a->have_d, have_e = a->have_e;
+    const int nlegs = a->nlegs;
+    if (nlegs > 0 && (have_d || have_e || a->have_sense)) {
+        cli_error("planar: --%s and --leg: a manoeuvre's legs give the speeds and senses",
+                  have_d ? "omega-d" : have_e ? "omega-e" : "sense");
+        return EXIT_BAD_INPUT;
+    }
+    if (nlegs > 0) {
+        /* the first leg's speeds and sense for the checks of the geometry */
+        pl->omega_d_rad_s = a->legs[0].omega_d_rad_s;
+        pl->omega_e_rad_s = a->legs[0].omega_e_rad_s;
+        pl->sense = a->legs[0].sense;
+        have_d = have_e = 1;
+    }
+    if (!have_d || !have_e) {
+        cli_error("planar: --%s is required", have_d ? "omega-e" : "omega-d");
+        return EXIT_BAD_INPUT;
+    }
+    if (!a->have_my)
+        pl->motor_y_m = pl->l_m / 4.0;
+    if (cli_params_finish(cp, VF_PARAM_PLATFORM) != 0)
+        return EXIT_BAD_INPUT;
+    vf_error e;
+    if (vf_planar_validate(&cp->p, pl, &e) != VF_OK) {
+        planar_invalid(cp, &e, nlegs);
+        return EXIT_BAD_INPUT;
+    }
+    return 0;
+}
+
+/* Writes the trace's header: the inputs, the model and the column line. */
+static void planar_trace_header(FILE *f, const vf_params *p, const vf_planar *pl)
+{
+    fprintf(f,
+            "# vibroforce %s planar: omega_d_rad_s=%.17g omega_e_rad_s=%.17g sense=%s "
+            "phase_rad=%.17g l_m=%.17g h0_m=%.17g motor_x_m=%.17g motor_y_m=%.17g "
+            "inertia_kg_m2=%.17g\n"
+            "# M_kg=%.17g m_kg=%.17g r_m=%.17g mu_static_forward=%.17g "
+            "mu_kinetic_forward=%.17g mu_static_backward=%.17g mu_kinetic_backward=%.17g "
+            "g_m_s2=%.17g\n"
+            "# pose of the body frame (centre of mass) in the world frame (the body frame "
+            "at t = 0); velocities in body axes; normal reactions of A (front), B (left), "
+            "C (right); mode_*: 0 at rest, 1 sliding; pivot: the contact the body turns "
+            "about (0 A, 1 B, 2 C), -1 none. Rows at every event and at uniform samples.\n"
+            "t_s,cycle,theta_d_rad,theta_e_rad,x_m,y_m,yaw_rad,vx_m_s,vy_m_s,"
+            "yaw_rate_rad_s,normal_a_n,normal_b_n,normal_c_n,mode_a,mode_b,"
+            "mode_c,pivot,event\n",
+            VF_VERSION, pl->omega_d_rad_s, pl->omega_e_rad_s, vf_sense_str(pl->sense),
+            pl->phase_rad, pl->l_m, pl->h0_m, pl->motor_x_m, pl->motor_y_m,
+            vf_planar_inertia_kg_m2(p, pl), p->M_kg, p->m_kg, p->r_m,
+            p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
+            p->mu_kinetic_backward, p->g_m_s2);
+}
+
+/* Validates every leg as a whole: -1 if all pass, else the first failing leg's index (e set). */
+static int planar_bad_leg(const vf_params *p, const planar_args *a, vf_error *e)
+{
+    /* lift-off with every phase relation */
+    for (int k = 0; k < a->nlegs; ++k) {
+        vf_planar q = a->pl;
+        q.omega_d_rad_s = a->legs[k].omega_d_rad_s;
+        q.omega_e_rad_s = a->legs[k].omega_e_rad_s;
+        q.sense = a->legs[k].sense;
+        if (k > 0 && q.omega_d_rad_s == q.omega_e_rad_s)
+            q.omega_d_rad_s = nextafter(q.omega_d_rad_s, INFINITY);
+        if (vf_planar_validate(p, &q, e) != VF_OK)
+            return k;
+    }
+    return -1;
+}
+
+/* Runs the manoeuvre or the single run, tracing to af: 0, or EXIT_BAD_INPUT for a bad leg. */
+static int planar_run(const cli_params *cp, const planar_args *a, cli_out *af, planar_outcome *out)
+{
+    const int trace = a->out_path != NULL;
+    out->to = (trace_out){trace ? af->f : NULL, 0};
+    if (a->nlegs > 0) {
+        vf_error e;
+        const int k = planar_bad_leg(&cp->p, a, &e);
+        if (k >= 0) {
+            if (trace)
+                cli_out_abort(af);
+            cli_error("planar: --leg %d: %s", k + 1, e.message);
+            return EXIT_BAD_INPUT;
+        }
+        out->st = vf_planar_manoeuvre(&cp->p, &a->pl, a->legs, a->nlegs, &a->o,
+                                      trace ? write_row : NULL, &out->to, &out->end);
+    } else {
+        out->st = vf_planar_compute(&cp->p, &a->pl, &a->o, trace ? write_row : NULL, &out->to,
+                                    &out->R);
+    }
+    return 0;
+}
+
+/* Ends the trace: aborted after a failed write or run, else committed. 0 or EXIT_RUNTIME. */
+static int planar_finish_trace(const char *out_path, cli_out *af, const planar_outcome *out)
+{
+    char err[PATH_MAX + 200];
+    if (out->to.err) {
+        cli_error_io("planar: writing '%s' failed: %s", out_path,
+                     out->to.err > 0 ? strerror(out->to.err) : "write error");
+        cli_out_abort(af);
+        return EXIT_RUNTIME;
+    }
+    if (out->st != VF_OK) {
+        cli_out_abort(af);
+    } else if (cli_out_commit(af, err, sizeof err) != 0) {
+        cli_error_io("planar: %s", err);
+        return EXIT_RUNTIME;
+    }
+    return 0;
+}
+
+/* The cycles of motor E of every leg together. */
+static long manoeuvre_cycles(const planar_args *a)
+{
+    long total = 0;
+    for (int k = 0; k < a->nlegs; ++k)
+        total += a->legs[k].cycles;
+    return total;
+}
+
+/* Prints the manoeuvre's final pose (or why it stopped) as one JSON object. */
+static void planar_json_manoeuvre(const cli_params *cp, const planar_args *a,
+                                  const planar_outcome *out)
+{
+    const vf_status st = out->st;
+    const vf_planar_row *end = &out->end;
+    cli_json j;
+    cli_json_begin(&j, stdout);
+    cli_json_str(&j, "status", vf_status_str(st));
+    cli_json_int(&j, "legs", a->nlegs);
+    cli_json_int(&j, "cycles", manoeuvre_cycles(a));
+    cli_json_num(&j, "x_m", st == VF_OK ? end->x_m : NAN);
+    cli_json_num(&j, "y_m", st == VF_OK ? end->y_m : NAN);
+    cli_json_num(&j, "yaw_rad", st == VF_OK ? end->yaw_rad : NAN);
+    cli_json_num(&j, "t_s", st == VF_OK ? end->t_s : NAN);
+    if (st != VF_OK)
+        cli_json_str(&j, "message", planar_message(st));
+    cli_json_model_fields(&j, &cp->p, VF_PARAM_PLATFORM);
+    cli_json_end(&j);
+}
+
+/* Prints the manoeuvre's final pose (or why it stopped) as text. */
+static void planar_print_manoeuvre(const planar_args *a, const planar_outcome *out)
+{
+    const int nlegs = a->nlegs;
+    const vf_planar_row *end = &out->end;
+    if (out->st == VF_OK)
+        printf("manoeuvre of %d leg%s, %ld cycles of motor E (%.6g s): final pose x %.6g m, "
+               "y %.6g m, yaw %.6g rad (%.4g deg)\n",
+               nlegs, nlegs == 1 ? "" : "s", manoeuvre_cycles(a), end->t_s, end->x_m, end->y_m,
+               end->yaw_rad, end->yaw_rad * 180.0 / CLI_PI);
+    else
+        printf("the manoeuvre stopped: %s (%s)\n", planar_message(out->st),
+               vf_status_str(out->st));
+}
+
+/* Prints the periodic motion's drift, rotation, speed and reactions as one JSON object. */
+static void planar_json_result(const cli_params *cp, const vf_planar *pl,
+                               const planar_outcome *out)
+{
+    const vf_planar_result *R = &out->R;
+    cli_json j;
+    cli_json_begin(&j, stdout);
+    cli_json_str(&j, "status", vf_status_str(out->st));
+    cli_json_num(&j, "drift_x_per_cycle_m", R->drift_x_per_cycle_m);
+    cli_json_num(&j, "drift_y_per_cycle_m", R->drift_y_per_cycle_m);
+    cli_json_num(&j, "rotation_per_cycle_rad", R->rotation_per_cycle_rad);
+    cli_json_num(&j, "speed_mm_s", R->speed_mm_s);
+    cli_json_num(&j, "turn_rate_deg_s", R->turn_rate_deg_s);
+    cli_json_int(&j, "period_cycles", R->period_cycles);
+    cli_json_int(&j, "cycles_to_settle", R->cycles_to_settle);
+    cli_json_int(&j, "slips_per_period", R->slips_per_period);
+    cli_json_num(&j, "omega_d_rad_s", pl->omega_d_rad_s);
+    cli_json_num(&j, "omega_e_rad_s", pl->omega_e_rad_s);
+    cli_json_str(&j, "sense", vf_sense_str(pl->sense));
+    cli_json_num(&j, "phase_rad", pl->phase_rad);
+    cli_json_num(&j, "l_m", pl->l_m);
+    cli_json_num(&j, "h0_m", pl->h0_m);
+    static const char *const nmin[3] = {"normal_a_min_n", "normal_b_min_n", "normal_c_min_n"};
+    for (int i = 0; i < 3; ++i)
+        cli_json_num(&j, nmin[i], R->normal_min_n[i]);
+    if (out->st != VF_OK)
+        cli_json_str(&j, "message", planar_message(out->st));
+    cli_json_model_fields(&j, &cp->p, VF_PARAM_PLATFORM);
+    cli_json_end(&j);
+}
+
+/* Prints the periodic motion's drift, rotation, speed and reactions (or why none) as text. */
+static void planar_print_result(const vf_planar *pl, const planar_outcome *out)
+{
+    const vf_planar_result *R = &out->R;
+    if (out->st != VF_OK) {
+        printf("no periodic motion of the planar platform: %s (%s)\n", planar_message(out->st),
+               vf_status_str(out->st));
+        return;
+    }
+    printf("planar platform, motor D %g rad/s, motor E %g rad/s, %s senses, phase %g rad:\n"
+           "periodic after %ld cycles of motor E (period %ld cycle%s, %ld slip%s in it)\n",
+           pl->omega_d_rad_s, pl->omega_e_rad_s, vf_sense_str(pl->sense), pl->phase_rad,
+           R->cycles_to_settle, R->period_cycles, R->period_cycles == 1 ? "" : "s",
+           R->slips_per_period, R->slips_per_period == 1 ? "" : "s");
+    printf("  drift            %.10g m along x, %.10g m along y per cycle (body frame)\n",
+           R->drift_x_per_cycle_m, R->drift_y_per_cycle_m);
+    printf("  rotation         %.10g rad per cycle\n", R->rotation_per_cycle_rad);
+    printf("  speed            %.6g mm/s\n", R->speed_mm_s);
+    printf("  turning rate     %.6g deg/s\n", R->turn_rate_deg_s);
+    printf("  normal reactions A %.4g..%.4g N, B %.4g..%.4g N, C %.4g..%.4g N\n",
+           R->normal_min_n[0], R->normal_max_n[0], R->normal_min_n[1], R->normal_max_n[1],
+           R->normal_min_n[2], R->normal_max_n[2]);
+}
+
 int cmd_planar(int argc, char **argv)
 {
     cli_params cp;
@@ -200,181 +440,29 @@ int cmd_planar(int argc, char **argv)
     const int pr = cli_parse(&planar_cmd, argc, argv, &cp, &json, planar_flag, &A);
     if (pr != CLI_PARSE_OK)
         return pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
-    vf_planar pl = A.pl;
-    vf_planar_options o = A.o;
-    const char *out_path = A.out_path;
-    int have_d = A.have_d, have_e = A.have_e, have_my = A.have_my, nlegs = A.nlegs;
-    vf_planar_leg *legs = A.legs;
-    if (nlegs > 0 && (have_d || have_e || A.have_sense)) {
-        cli_error("planar: --%s and --leg: a manoeuvre's legs give the speeds and senses",
-                  have_d ? "omega-d" : have_e ? "omega-e" : "sense");
-        return EXIT_BAD_INPUT;
-    }
-    if (nlegs > 0) {
-        /* the first leg's speeds and sense for the checks of the geometry */
-        pl.omega_d_rad_s = legs[0].omega_d_rad_s;
-        pl.omega_e_rad_s = legs[0].omega_e_rad_s;
-        pl.sense = legs[0].sense;
-        have_d = have_e = 1;
-    }
-    if (!have_d || !have_e) {
-        cli_error("planar: --%s is required", have_d ? "omega-e" : "omega-d");
-        return EXIT_BAD_INPUT;
-    }
-    if (!have_my)
-        pl.motor_y_m = pl.l_m / 4.0;
-    if (cli_params_finish(&cp, VF_PARAM_PLATFORM) != 0)
-        return EXIT_BAD_INPUT;
-    vf_error e;
-    const vf_status vs = vf_planar_validate(&cp.p, &pl, &e);
-    if (vs != VF_OK) {
-        /* lift-off included: a speed no contact point can carry is bad input */
-        const int f = e.id;
-        if (e.kind == VF_INPUT_PARAM)
-            cli_param_error(&cp, (vf_param_field)e.id, e.message);
-        else if (nlegs > 0 && (f == VF_PLANAR_OMEGA_D || f == VF_PLANAR_OMEGA_E ||
-                               f == VF_PLANAR_SENSE))
-            cli_error("planar: --leg 1: %s", e.message); /* its speeds came from the first leg */
-        else
-            cli_error("planar: --%s: %s", e.name, e.message);
-        return EXIT_BAD_INPUT;
-    }
+    int rc = planar_check(&cp, &A);
+    if (rc != 0)
+        return rc;
     cli_out af;
-    char err[PATH_MAX + 200];
-    if (out_path) {
-        const int orc = cli_out_open_trace(&af, "planar", out_path);
-        if (orc != 0)
-            return orc;
-        const vf_params *p = &cp.p;
-        fprintf(af.f,
-                "# vibroforce %s planar: omega_d_rad_s=%.17g omega_e_rad_s=%.17g sense=%s "
-                "phase_rad=%.17g l_m=%.17g h0_m=%.17g motor_x_m=%.17g motor_y_m=%.17g "
-                "inertia_kg_m2=%.17g\n"
-                "# M_kg=%.17g m_kg=%.17g r_m=%.17g mu_static_forward=%.17g "
-                "mu_kinetic_forward=%.17g mu_static_backward=%.17g mu_kinetic_backward=%.17g "
-                "g_m_s2=%.17g\n"
-                "# pose of the body frame (centre of mass) in the world frame (the body frame "
-                "at t = 0); velocities in body axes; normal reactions of A (front), B (left), "
-                "C (right); mode_*: 0 at rest, 1 sliding; pivot: the contact the body turns "
-                "about (0 A, 1 B, 2 C), -1 none. Rows at every event and at uniform samples.\n"
-                "t_s,cycle,theta_d_rad,theta_e_rad,x_m,y_m,yaw_rad,vx_m_s,vy_m_s,"
-                "yaw_rate_rad_s,normal_a_n,normal_b_n,normal_c_n,mode_a,mode_b,"
-                "mode_c,pivot,event\n",
-                VF_VERSION, pl.omega_d_rad_s, pl.omega_e_rad_s, vf_sense_str(pl.sense),
-                pl.phase_rad, pl.l_m, pl.h0_m, pl.motor_x_m, pl.motor_y_m,
-                vf_planar_inertia_kg_m2(p, &pl), p->M_kg, p->m_kg, p->r_m,
-                p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
-                p->mu_kinetic_backward, p->g_m_s2);
+    if (A.out_path) {
+        rc = cli_out_open_trace(&af, "planar", A.out_path);
+        if (rc != 0)
+            return rc;
+        planar_trace_header(af.f, &cp.p, &A.pl);
     }
-    trace_out to = {out_path ? af.f : NULL, 0};
-    vf_planar_result R;
-    vf_planar_row end;
-    vf_status st;
-    if (nlegs > 0) {
-        /* every leg validated as a whole, lift-off with every phase relation */
-        for (int k = 0; k < nlegs; ++k) {
-            vf_planar q = pl;
-            q.omega_d_rad_s = legs[k].omega_d_rad_s;
-            q.omega_e_rad_s = legs[k].omega_e_rad_s;
-            q.sense = legs[k].sense;
-            if (k > 0 && q.omega_d_rad_s == q.omega_e_rad_s)
-                q.omega_d_rad_s = nextafter(q.omega_d_rad_s, INFINITY);
-            if (vf_planar_validate(&cp.p, &q, &e) != VF_OK) {
-                if (out_path)
-                    cli_out_abort(&af);
-                cli_error("planar: --leg %d: %s", k + 1, e.message);
-                return EXIT_BAD_INPUT;
-            }
-        }
-        st = vf_planar_manoeuvre(&cp.p, &pl, legs, nlegs, &o, out_path ? write_row : NULL, &to,
-                                 &end);
-    } else {
-        st = vf_planar_compute(&cp.p, &pl, &o, out_path ? write_row : NULL, &to, &R);
-    }
-    if (out_path && to.err) {
-        cli_error_io("planar: writing '%s' failed: %s", out_path,
-                     to.err > 0 ? strerror(to.err) : "write error");
-        cli_out_abort(&af);
-        return EXIT_RUNTIME;
-    }
-    if (out_path) {
-        if (st != VF_OK) {
-            cli_out_abort(&af);
-        } else if (cli_out_commit(&af, err, sizeof err) != 0) {
-            cli_error_io("planar: %s", err);
-            return EXIT_RUNTIME;
-        }
-    }
-    if (nlegs > 0) {
-        long total = 0;
-        for (int k = 0; k < nlegs; ++k)
-            total += legs[k].cycles;
-        if (json) {
-            cli_json j;
-            cli_json_begin(&j, stdout);
-            cli_json_str(&j, "status", vf_status_str(st));
-            cli_json_int(&j, "legs", nlegs);
-            cli_json_int(&j, "cycles", total);
-            cli_json_num(&j, "x_m", st == VF_OK ? end.x_m : NAN);
-            cli_json_num(&j, "y_m", st == VF_OK ? end.y_m : NAN);
-            cli_json_num(&j, "yaw_rad", st == VF_OK ? end.yaw_rad : NAN);
-            cli_json_num(&j, "t_s", st == VF_OK ? end.t_s : NAN);
-            if (st != VF_OK)
-                cli_json_str(&j, "message", planar_message(st));
-            cli_json_model_fields(&j, &cp.p, VF_PARAM_PLATFORM);
-            cli_json_end(&j);
-        } else if (st == VF_OK) {
-            printf("manoeuvre of %d leg%s, %ld cycles of motor E (%.6g s): final pose x %.6g m, "
-                   "y %.6g m, yaw %.6g rad (%.4g deg)\n",
-                   nlegs, nlegs == 1 ? "" : "s", total, end.t_s, end.x_m, end.y_m, end.yaw_rad,
-                   end.yaw_rad * 180.0 / CLI_PI);
-        } else {
-            printf("the manoeuvre stopped: %s (%s)\n", planar_message(st), vf_status_str(st));
-        }
-        return cli_exit_for(st);
-    }
-    if (json) {
-        cli_json j;
-        cli_json_begin(&j, stdout);
-        cli_json_str(&j, "status", vf_status_str(st));
-        cli_json_num(&j, "drift_x_per_cycle_m", R.drift_x_per_cycle_m);
-        cli_json_num(&j, "drift_y_per_cycle_m", R.drift_y_per_cycle_m);
-        cli_json_num(&j, "rotation_per_cycle_rad", R.rotation_per_cycle_rad);
-        cli_json_num(&j, "speed_mm_s", R.speed_mm_s);
-        cli_json_num(&j, "turn_rate_deg_s", R.turn_rate_deg_s);
-        cli_json_int(&j, "period_cycles", R.period_cycles);
-        cli_json_int(&j, "cycles_to_settle", R.cycles_to_settle);
-        cli_json_int(&j, "slips_per_period", R.slips_per_period);
-        cli_json_num(&j, "omega_d_rad_s", pl.omega_d_rad_s);
-        cli_json_num(&j, "omega_e_rad_s", pl.omega_e_rad_s);
-        cli_json_str(&j, "sense", vf_sense_str(pl.sense));
-        cli_json_num(&j, "phase_rad", pl.phase_rad);
-        cli_json_num(&j, "l_m", pl.l_m);
-        cli_json_num(&j, "h0_m", pl.h0_m);
-        static const char *const nmin[3] = {"normal_a_min_n", "normal_b_min_n", "normal_c_min_n"};
-        for (int i = 0; i < 3; ++i)
-            cli_json_num(&j, nmin[i], R.normal_min_n[i]);
-        if (st != VF_OK)
-            cli_json_str(&j, "message", planar_message(st));
-        cli_json_model_fields(&j, &cp.p, VF_PARAM_PLATFORM);
-        cli_json_end(&j);
-    } else if (st == VF_OK) {
-        printf("planar platform, motor D %g rad/s, motor E %g rad/s, %s senses, phase %g rad:\n"
-               "periodic after %ld cycles of motor E (period %ld cycle%s, %ld slip%s in it)\n",
-               pl.omega_d_rad_s, pl.omega_e_rad_s, vf_sense_str(pl.sense), pl.phase_rad,
-               R.cycles_to_settle, R.period_cycles, R.period_cycles == 1 ? "" : "s",
-               R.slips_per_period, R.slips_per_period == 1 ? "" : "s");
-        printf("  drift            %.10g m along x, %.10g m along y per cycle (body frame)\n",
-               R.drift_x_per_cycle_m, R.drift_y_per_cycle_m);
-        printf("  rotation         %.10g rad per cycle\n", R.rotation_per_cycle_rad);
-        printf("  speed            %.6g mm/s\n", R.speed_mm_s);
-        printf("  turning rate     %.6g deg/s\n", R.turn_rate_deg_s);
-        printf("  normal reactions A %.4g..%.4g N, B %.4g..%.4g N, C %.4g..%.4g N\n",
-               R.normal_min_n[0], R.normal_max_n[0], R.normal_min_n[1], R.normal_max_n[1],
-               R.normal_min_n[2], R.normal_max_n[2]);
-    } else {
-        printf("no periodic motion of the planar platform: %s (%s)\n", planar_message(st),
-               vf_status_str(st));
-    }
-    return cli_exit_for(st);
+    planar_outcome out;
+    rc = planar_run(&cp, &A, &af, &out);
+    if (rc == 0 && A.out_path)
+        rc = planar_finish_trace(A.out_path, &af, &out);
+    if (rc != 0)
+        return rc;
+    if (A.nlegs > 0 && json)
+        planar_json_manoeuvre(&cp, &A, &out);
+    else if (A.nlegs > 0)
+        planar_print_manoeuvre(&A, &out);
+    else if (json)
+        planar_json_result(&cp, &A.pl, &out);
+    else
+        planar_print_result(&A.pl, &out);
+    return cli_exit_for(out.st);
 }

@@ -251,64 +251,54 @@ static int curve_row(void *user, const vf_kc_point *pt)
     return ferror(co->f) ? 1 : 0;
 }
 
-static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char *out_path)
+/* Resolves the range's keywords to the curve's ends and checks them: 0 or EXIT_BAD_INPUT. */
+static int kc_curve_ends(const kc_range *r, int along_omega, double onset, double lift,
+                         double *lo_out, double *hi_out)
 {
-    const int along_omega = strcmp(r->flag, "omega-range") == 0;
-    vf_steady_workspace *ws = vf_steady_workspace_new();
-    if (!ws) {
-        cli_error("kc: out of memory");
-        return EXIT_RUNTIME;
-    }
-    vf_params *p = &cp->p;
-    const double onset = vf_steady_onset_rad_s(ws, p), lift = vf_omega_liftoff_rad_s(p);
     double lo = r->lo, hi = r->hi;
     if (r->lo_onset)
         lo = onset;
     if (r->hi_liftoff)
         hi = lift * (1.0 - 1e-9);
+    *lo_out = lo;
+    *hi_out = hi;
     if (along_omega && !(lo < hi)) {
         cli_error("--omega-range: LO must be < HI, got %s (%.10g:%.10g rad/s)", r->text, lo, hi);
-        vf_steady_workspace_free(ws);
         return EXIT_BAD_INPUT;
     }
     if (along_omega && !(hi < lift)) {
         cli_error("--omega-range: HI %.10g rad/s is at or above lift-off (omega_liftoff = %.10g "
                   "rad/s): the platform would hop; use HI = liftoff to trace to just below it",
                   hi, lift);
-        vf_steady_workspace_free(ws);
         return EXIT_BAD_INPUT;
     }
     if (along_omega && !(hi > onset)) {
         cli_error("--omega-range: HI %.10g rad/s is at or below the locomotion onset (%.10g "
                   "rad/s): there is no k_c to trace",
                   hi, onset);
-        vf_steady_workspace_free(ws);
         return EXIT_BAD_INPUT;
     }
-    const char *out_arg = out_path; /* as given, for messages */
-    cli_out af;
-    memset(&af, 0, sizeof af);
+    return 0;
+}
+
+/* Opens --out before the trace, so that a bad one costs nothing: 0 or the exit code. */
+static int kc_curve_open(cli_out *af, const char *out_path)
+{
     char err[PATH_MAX + 200];
-    FILE *f = stdout;
-    if (out_path) {
-        /* checked and opened before the trace, so that a bad --out costs nothing */
-        const int orc = cli_out_open(&af, out_path, err, sizeof err);
-        if (orc != 0) {
-            if (orc == EXIT_RUNTIME)
-                cli_error_io("kc: --out: %s", err);
-            else
-                cli_error("kc: --out: %s", err);
-            vf_steady_workspace_free(ws);
-            return orc;
-        }
-        f = af.f;
-        if (af.t.kind == CLI_TARGET_STDOUT)
-            out_path = NULL; /* --out -: the summary goes to stderr */
-    }
-    const int to_file = af.f != NULL;
-    curve_out co;
-    memset(&co, 0, sizeof co);
-    snprintf(co.header, sizeof co.header,
+    const int orc = cli_out_open(af, out_path, err, sizeof err);
+    if (orc == EXIT_RUNTIME)
+        cli_error_io("kc: --out: %s", err);
+    else if (orc != 0)
+        cli_error("kc: --out: %s", err);
+    return orc;
+}
+
+/* Fills the CSV header the curve writes before its first point. */
+static void kc_curve_header(curve_out *co, const vf_params *p, double lo, double hi,
+                            double onset, double lift)
+{
+    const int along_omega = co->along_omega;
+    snprintf(co->header, sizeof co->header,
             "# vibroforce %s kc: k_c(%s) at %s = %.17g, traced by pseudo-arclength "
             "continuation from %.17g to %.17g%s\n"
             "# omega_onset_rad_s=%.17g omega_liftoff_rad_s=%.17g M_kg=%.17g m_kg=%.17g r_m=%.17g "
@@ -326,16 +316,16 @@ static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char 
             along_omega ? " rad/s" : " N s/m", onset, lift, p->M_kg, p->m_kg, p->r_m,
             p->mu_static_forward, p->mu_kinetic_forward, p->mu_static_backward,
             p->mu_kinetic_backward, p->g_m_s2);
-    vf_steady_options o;
-    vf_steady_options_default(&o);
-    co.f = f;
-    co.hi_liftoff = r->hi_liftoff;
-    co.along_omega = along_omega;
-    const vf_status st = vf_kc_curve(ws, p, &o, along_omega ? VF_KC_ALONG_OMEGA : VF_KC_ALONG_B,
-                                     lo, hi, curve_row, &co);
-    vf_steady_workspace_free(ws);
+}
+
+/* Ends the curve's output (aborted on failure, else kept): -1 to go on, else the exit code. */
+static int kc_curve_finish(cli_out *af, const curve_out *co, vf_status st, const kc_range *r,
+                           const char *out_arg)
+{
+    const int to_file = af->f != NULL;
+    char err[PATH_MAX + 200];
     if (st == VF_ERR_INVALID_INPUT || st == VF_ERR_LIFTOFF) {
-        cli_out_abort(&af);
+        cli_out_abort(af);
         cli_error("--%s: %s (%s)", r->flag, vf_status_message(st), vf_status_str(st));
         return EXIT_BAD_INPUT;
     }
@@ -344,71 +334,126 @@ static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char 
         const int e = errno;
         cli_error_io("kc: writing the curve to '%s' failed: %s", out_arg ? out_arg : "stdout",
                      e ? strerror(e) : "write error");
-        cli_out_abort(&af);
+        cli_out_abort(af);
         return EXIT_RUNTIME;
     }
-    if (co.n == 0) {
+    if (co->n == 0) {
         /* no curve at all: no file */
-        cli_out_abort(&af);
+        cli_out_abort(af);
         cli_error("kc: no k_c curve over %s: %s (%s)", r->text, vf_status_message(st),
                   vf_status_str(st));
         return cli_exit_for(st);
     }
-    if (to_file && cli_out_commit(&af, err, sizeof err) != 0) {
+    if (to_file && cli_out_commit(af, err, sizeof err) != 0) {
         cli_error_io("kc: %s", err);
         return EXIT_RUNTIME;
     } else if (!to_file && (fflush(stdout) != 0 || ferror(stdout))) {
         cli_error_io("kc: writing the curve to stdout failed: %s", strerror(errno));
         return EXIT_RUNTIME;
     }
-    FILE *s = out_path ? stdout : stderr;
-    if (json && out_path) {
-        cli_json j;
-        cli_json_begin(&j, stdout);
-        cli_json_str(&j, "status", vf_status_str(st));
-        cli_json_str(&j, "along", along_omega ? "omega" : "b");
-        cli_json_int(&j, "points", co.n);
-        cli_json_str(&j, "first_event", event_name(&co, co.first.event));
-        cli_json_str(&j, "first_status", vf_status_str(co.first.status));
-        cli_json_num(&j, "first_omega_rad_s", co.first.omega_rad_s);
-        cli_json_num(&j, "first_b_n_s_per_m", co.first.b_n_s_per_m);
-        cli_json_num(&j, "first_k_c_n_per_m", co.first.k_c_n_per_m);
-        cli_json_str(&j, "last_event", event_name(&co, co.last.event));
-        cli_json_str(&j, "last_status", vf_status_str(co.last.status));
-        cli_json_num(&j, "last_omega_rad_s", co.last.omega_rad_s);
-        cli_json_num(&j, "last_b_n_s_per_m", co.last.b_n_s_per_m);
-        cli_json_num(&j, "last_k_c_n_per_m", co.last.k_c_n_per_m);
-        cli_json_num(&j, "omega_onset_rad_s", onset);
-        cli_json_num(&j, "omega_liftoff_rad_s", lift);
-        cli_json_str(&j, "out", out_path);
-        cli_json_model(&j, p);
-        cli_json_end(&j);
-    } else {
-        const char *x = along_omega ? "omega" : "b";
-        const double x0 = along_omega ? co.first.omega_rad_s : co.first.b_n_s_per_m;
-        const double x1 = along_omega ? co.last.omega_rad_s : co.last.b_n_s_per_m;
-        fprintf(s, "k_c(%s): %ld points from %s = %.10g (%s, k_c = %.6g N/m) to %.10g (%s, "
-                   "k_c = %.6g N/m)%s%s\n",
-                x, co.n, x, x0, event_name(&co, co.first.event), co.first.k_c_n_per_m, x1,
-                event_name(&co, co.last.event), co.last.k_c_n_per_m, out_path ? " -> " : "",
-                out_path ? out_path : "");
-        if (co.first.event == VF_KC_EV_ONSET)
-            fprintf(s, "  the curve starts where k_c falls to 0%s%s; the locomotion onset is "
-                       "%.10g rad/s\n",
-                    co.first.status == VF_OK ? "" : ", below it undecided: ",
-                    co.first.status == VF_OK ? "" : vf_status_message(co.first.status), onset);
-        if (co.first.event == VF_KC_EV_INF || co.last.event == VF_KC_EV_INF)
-            fprintf(s, "  the curve ends where k_c becomes infinite (attached up to 1e9 N/m)\n");
-        for (long i = 0; i < co.nfold; ++i)
-            fprintf(s, "  the boundary folds at %s = %.10g (k_c = %.6g N/m): a band of detaching k "
-                       "closes there and k_c jumps; k just above the band stays attached\n",
-                    x, co.fold_x[i], co.fold_k[i]);
-        if (co.last.event == VF_KC_EV_ZERO)
-            fprintf(s, "  k_c falls to 0 just past the last point: no stiffness stays attached "
-                       "beyond it\n");
-        if (st != VF_OK)
-            fprintf(s, "  the curve stopped: %s (%s)\n", vf_status_message(st), vf_status_str(st));
+    return -1;
+}
+
+/* Prints the curve's summary (its ends, the model) as one JSON object on stdout. */
+static void kc_curve_json(const curve_out *co, vf_status st, double onset, double lift,
+                          const char *out_path, const vf_params *p)
+{
+    cli_json j;
+    cli_json_begin(&j, stdout);
+    cli_json_str(&j, "status", vf_status_str(st));
+    cli_json_str(&j, "along", co->along_omega ? "omega" : "b");
+    cli_json_int(&j, "points", co->n);
+    cli_json_str(&j, "first_event", event_name(co, co->first.event));
+    cli_json_str(&j, "first_status", vf_status_str(co->first.status));
+    cli_json_num(&j, "first_omega_rad_s", co->first.omega_rad_s);
+    cli_json_num(&j, "first_b_n_s_per_m", co->first.b_n_s_per_m);
+    cli_json_num(&j, "first_k_c_n_per_m", co->first.k_c_n_per_m);
+    cli_json_str(&j, "last_event", event_name(co, co->last.event));
+    cli_json_str(&j, "last_status", vf_status_str(co->last.status));
+    cli_json_num(&j, "last_omega_rad_s", co->last.omega_rad_s);
+    cli_json_num(&j, "last_b_n_s_per_m", co->last.b_n_s_per_m);
+    cli_json_num(&j, "last_k_c_n_per_m", co->last.k_c_n_per_m);
+    cli_json_num(&j, "omega_onset_rad_s", onset);
+    cli_json_num(&j, "omega_liftoff_rad_s", lift);
+    cli_json_str(&j, "out", out_path);
+    cli_json_model(&j, p);
+    cli_json_end(&j);
+}
+
+/* Prints the curve's summary as text to s: its ends, folds and why it stopped. */
+static void kc_curve_print(FILE *s, const curve_out *co, vf_status st, double onset,
+                           const char *out_path)
+{
+    const int along_omega = co->along_omega;
+    const char *x = along_omega ? "omega" : "b";
+    const double x0 = along_omega ? co->first.omega_rad_s : co->first.b_n_s_per_m;
+    const double x1 = along_omega ? co->last.omega_rad_s : co->last.b_n_s_per_m;
+    fprintf(s, "k_c(%s): %ld points from %s = %.10g (%s, k_c = %.6g N/m) to %.10g (%s, "
+               "k_c = %.6g N/m)%s%s\n",
+            x, co->n, x, x0, event_name(co, co->first.event), co->first.k_c_n_per_m, x1,
+            event_name(co, co->last.event), co->last.k_c_n_per_m, out_path ? " -> " : "",
+            out_path ? out_path : "");
+    if (co->first.event == VF_KC_EV_ONSET)
+        fprintf(s, "  the curve starts where k_c falls to 0%s%s; the locomotion onset is "
+                   "%.10g rad/s\n",
+                co->first.status == VF_OK ? "" : ", below it undecided: ",
+                co->first.status == VF_OK ? "" : vf_status_message(co->first.status), onset);
+    if (co->first.event == VF_KC_EV_INF || co->last.event == VF_KC_EV_INF)
+        fprintf(s, "  the curve ends where k_c becomes infinite (attached up to 1e9 N/m)\n");
+    for (long i = 0; i < co->nfold; ++i)
+        fprintf(s, "  the boundary folds at %s = %.10g (k_c = %.6g N/m): a band of detaching k "
+                   "closes there and k_c jumps; k just above the band stays attached\n",
+                x, co->fold_x[i], co->fold_k[i]);
+    if (co->last.event == VF_KC_EV_ZERO)
+        fprintf(s, "  k_c falls to 0 just past the last point: no stiffness stays attached "
+                   "beyond it\n");
+    if (st != VF_OK)
+        fprintf(s, "  the curve stopped: %s (%s)\n", vf_status_message(st), vf_status_str(st));
+}
+
+/* Traces k_c over the range to the CSV (stdout or --out), then prints its summary. */
+static int kc_curve_run(cli_params *cp, const kc_range *r, int json, const char *out_path)
+{
+    const int along_omega = strcmp(r->flag, "omega-range") == 0;
+    vf_steady_workspace *ws = vf_steady_workspace_new();
+    if (!ws) {
+        cli_error("kc: out of memory");
+        return EXIT_RUNTIME;
     }
+    vf_params *p = &cp->p;
+    const double onset = vf_steady_onset_rad_s(ws, p), lift = vf_omega_liftoff_rad_s(p);
+    double lo, hi;
+    int rc = kc_curve_ends(r, along_omega, onset, lift, &lo, &hi);
+    const char *out_arg = out_path; /* as given, for messages */
+    cli_out af;
+    memset(&af, 0, sizeof af);
+    if (rc == 0 && out_path) {
+        rc = kc_curve_open(&af, out_path);
+        if (rc == 0 && af.t.kind == CLI_TARGET_STDOUT)
+            out_path = NULL; /* --out -: the summary goes to stderr */
+    }
+    if (rc != 0) {
+        vf_steady_workspace_free(ws);
+        return rc;
+    }
+    curve_out co;
+    memset(&co, 0, sizeof co);
+    co.f = af.f ? af.f : stdout;
+    co.hi_liftoff = r->hi_liftoff;
+    co.along_omega = along_omega;
+    kc_curve_header(&co, p, lo, hi, onset, lift);
+    vf_steady_options o;
+    vf_steady_options_default(&o);
+    const vf_status st = vf_kc_curve(ws, p, &o, along_omega ? VF_KC_ALONG_OMEGA : VF_KC_ALONG_B,
+                                     lo, hi, curve_row, &co);
+    vf_steady_workspace_free(ws);
+    rc = kc_curve_finish(&af, &co, st, r, out_arg);
+    if (rc >= 0)
+        return rc;
+    if (json && out_path)
+        kc_curve_json(&co, st, onset, lift, out_path, p);
+    else
+        kc_curve_print(out_path ? stdout : stderr, &co, st, onset, out_path);
     return cli_exit_for(st);
 }
 
@@ -456,68 +501,106 @@ static int kc_flag(void *user, int code, const char *arg, double v)
 
 static int kc_force_run(cli_params *cp, double force, double max_ripple, int json);
 
-int cmd_kc(int argc, char **argv)
+/* kc --force: checks what goes with it, then the permissible k for that force. */
+static int kc_force_mode(cli_params *cp, const kc_args *k, int json)
 {
-    cli_params cp;
-    cli_params_init(&cp);
-    int json = 0;
-    kc_args k = {.force = NAN, .max_ripple = NAN};
-    const int r = cli_parse(&kc_cmd, argc, argv, &cp, &json, kc_flag, &k);
-    if (r != CLI_PARSE_OK)
-        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
-    kc_range range = k.range;
-    const int have_range = k.have_range;
-    const char *out_path = k.out_path;
-    if (!isnan(k.max_ripple) && isnan(k.force)) {
-        cli_error("--max-ripple: only with --force (the ripple at the speed for that force)");
+    if (k->have_range || k->out_path) {
+        cli_error("--force: not with --omega-range, --b-range or --out");
         return EXIT_BAD_INPUT;
     }
-    if (!isnan(k.force)) {
-        if (have_range || out_path) {
-            cli_error("--force: not with --omega-range, --b-range or --out");
-            return EXIT_BAD_INPUT;
-        }
-        if (cp.layer[CLI_LAYER_FLAGS][VF_PARAM_OMEGA].level >= 0) {
-            cli_error("--force: cannot be given together with --omega (the speed is what it "
-                      "finds for each k)");
-            return EXIT_BAD_INPUT;
-        }
-        if (cli_params_finish(&cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k) &
-                                       ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
-            cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_b)) != 0 ||
-            cli_require_friction(&cp) != 0)
-            return EXIT_BAD_INPUT;
-        return kc_force_run(&cp, k.force, k.max_ripple, json);
-    }
-    if (out_path && !have_range) {
-        cli_error("--out: only with --omega-range or --b-range (a single k_c prints to stdout)");
+    if (cp->layer[CLI_LAYER_FLAGS][VF_PARAM_OMEGA].level >= 0) {
+        cli_error("--force: cannot be given together with --omega (the speed is what it "
+                  "finds for each k)");
         return EXIT_BAD_INPUT;
     }
-    if (have_range) {
-        const int along_omega = strcmp(range.flag, "omega-range") == 0;
-        const vf_param_field swept = along_omega ? VF_PARAM_OMEGA : VF_PARAM_b;
-        if (cp.layer[CLI_LAYER_FLAGS][swept].level >= 0) {
-            cli_error("--%s: cannot be given together with --%s", range.flag,
-                      along_omega ? "omega" : "b");
-            return EXIT_BAD_INPUT;
-        }
-        const unsigned mask = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k) & ~VF_PARAM_BIT(swept);
-        if (cli_params_finish(&cp, mask) != 0 ||
-            cli_params_require(&cp, VF_PARAM_BIT(along_omega ? VF_PARAM_b : VF_PARAM_OMEGA)) != 0 ||
-            cli_require_friction(&cp) != 0)
-            return EXIT_BAD_INPUT;
-        if (json && !out_path) {
-            cli_error("--json: with --%s the curve's CSV goes to stdout; give --out FILE.csv "
-                      "for the JSON summary on stdout",
-                      range.flag);
-            return EXIT_BAD_INPUT;
-        }
-        return kc_curve_run(&cp, &range, json, out_path);
+    if (cli_params_finish(cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k) &
+                                  ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
+        cli_params_require(cp, VF_PARAM_BIT(VF_PARAM_b)) != 0 ||
+        cli_require_friction(cp) != 0)
+        return EXIT_BAD_INPUT;
+    return kc_force_run(cp, k->force, k->max_ripple, json);
+}
+
+/* kc --omega-range / --b-range: checks what goes with it, then traces the curve. */
+static int kc_range_mode(cli_params *cp, const kc_args *k, int json)
+{
+    const kc_range *range = &k->range;
+    const int along_omega = strcmp(range->flag, "omega-range") == 0;
+    const vf_param_field swept = along_omega ? VF_PARAM_OMEGA : VF_PARAM_b;
+    if (cp->layer[CLI_LAYER_FLAGS][swept].level >= 0) {
+        cli_error("--%s: cannot be given together with --%s", range->flag,
+                  along_omega ? "omega" : "b");
+        return EXIT_BAD_INPUT;
     }
+    const unsigned mask = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k) & ~VF_PARAM_BIT(swept);
+    if (cli_params_finish(cp, mask) != 0 ||
+        cli_params_require(cp, VF_PARAM_BIT(along_omega ? VF_PARAM_b : VF_PARAM_OMEGA)) != 0 ||
+        cli_require_friction(cp) != 0)
+        return EXIT_BAD_INPUT;
+    if (json && !k->out_path) {
+        cli_error("--json: with --%s the curve's CSV goes to stdout; give --out FILE.csv "
+                  "for the JSON summary on stdout",
+                  range->flag);
+        return EXIT_BAD_INPUT;
+    }
+    return kc_curve_run(cp, range, json, k->out_path);
+}
+
+/* Prints one k_c, the state at it and the onset as one JSON object. */
+static void kc_single_json(const cli_params *cp, vf_status st, const vf_kc *kc, double onset)
+{
+    cli_json j;
+    cli_json_begin(&j, stdout);
+    cli_json_str(&j, "status", vf_status_str(st));
+    cli_json_num(&j, "k_c_n_per_m", kc->k_c_n_per_m);
+    /* JSON has no infinity: k_c is null then, and this says why */
+    cli_json_bool(&j, "k_c_unbounded", st == VF_OK && isinf(kc->k_c_n_per_m));
+    cli_json_str(&j, "beyond_k_c", st == VF_OK && isinf(kc->k_c_n_per_m) ? "" : vf_status_str(kc->beyond));
+    cli_json_num(&j, "omega_rad_s", cp->p.omega_rad_s);
+    cli_json_num(&j, "b_n_s_per_m", cp->p.b_n_s_per_m);
+    cli_json_num(&j, "omega_onset_rad_s", onset);
+    if (st == VF_OK) {
+        cli_json_num(&j, "x1_at_k_c_m", kc->at_kc.x1_m);
+        cli_json_num(&j, "force_mean_at_k_c_n", kc->at_kc.force_mean_n);
+        cli_json_num(&j, "force_min_at_k_c_n", kc->at_kc.force_min_n);
+        cli_json_num(&j, "force_max_at_k_c_n", kc->at_kc.force_max_n);
+        cli_json_str(&j, "cycle_shape_at_k_c", kc->at_kc.cycle_shape);
+    }
+    cli_json_model(&j, &cp->p);
+    cli_json_end(&j);
+}
+
+/* Prints one k_c (or that it is unbounded, or why there is none) as text. */
+static void kc_single_print(const vf_params *p, vf_status st, const vf_kc *kc, double onset)
+{
+    if (st == VF_OK && isinf(kc->k_c_n_per_m)) {
+        printf("no finite k_c at omega = %g rad/s (%.6g rpm), b = %g N s/m: the push stays "
+               "attached (certified) from soft springs up to 1e9 N/m, the search's ceiling\n",
+               p->omega_rad_s, cli_rpm(p->omega_rad_s), p->b_n_s_per_m);
+        printf("  permissible range: every k the search tried; at the stiffest: x1 = %.3e m, mean "
+               "force %.6g N, cycle %s\n",
+               kc->at_kc.x1_m, kc->at_kc.force_mean_n, kc->at_kc.cycle_shape);
+    } else if (st == VF_OK) {
+        printf("k_c = %.10g N/m at omega = %g rad/s (%.6g rpm), b = %g N s/m\n", kc->k_c_n_per_m,
+               p->omega_rad_s, cli_rpm(p->omega_rad_s), p->b_n_s_per_m);
+        printf("  permissible range 0 < k < k_c; just above k_c: %s\n",
+               vf_status_message(kc->beyond));
+        printf("  at k_c: x1 = %.3e m, mean force %.6g N, cycle %s\n", kc->at_kc.x1_m,
+               kc->at_kc.force_mean_n, kc->at_kc.cycle_shape);
+    } else {
+        printf("no k_c: %s (%s)\n", vf_status_message(st), vf_status_str(st));
+        if (st == VF_ERR_BELOW_ONSET)
+            printf("  net locomotion starts at %.10g rad/s\n", onset);
+    }
+}
+
+/* kc at one speed and damping: checks the parameters, computes k_c and prints it. */
+static int kc_single_run(cli_params *cp, int json)
+{
     const unsigned mask = VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_k);
-    if (cli_params_finish(&cp, mask) != 0 ||
-        cli_params_require(&cp, VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
-        cli_require_friction(&cp) != 0)
+    if (cli_params_finish(cp, mask) != 0 ||
+        cli_params_require(cp, VF_PARAM_BIT(VF_PARAM_b) | VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
+        cli_require_friction(cp) != 0)
         return EXIT_BAD_INPUT;
     vf_steady_workspace *ws = vf_steady_workspace_new();
     if (!ws) {
@@ -527,50 +610,39 @@ int cmd_kc(int argc, char **argv)
     vf_steady_options o;
     vf_steady_options_default(&o);
     vf_kc kc;
-    const vf_status st = vf_kc_compute(ws, &cp.p, &o, &kc);
-    const double onset = vf_steady_onset_rad_s(ws, &cp.p);
+    const vf_status st = vf_kc_compute(ws, &cp->p, &o, &kc);
+    const double onset = vf_steady_onset_rad_s(ws, &cp->p);
     vf_steady_workspace_free(ws);
-    cp.p.k_n_per_m = NAN; /* not an input: the model record says so */
-    if (json) {
-        cli_json j;
-        cli_json_begin(&j, stdout);
-        cli_json_str(&j, "status", vf_status_str(st));
-        cli_json_num(&j, "k_c_n_per_m", kc.k_c_n_per_m);
-        /* JSON has no infinity: k_c is null then, and this says why */
-        cli_json_bool(&j, "k_c_unbounded", st == VF_OK && isinf(kc.k_c_n_per_m));
-        cli_json_str(&j, "beyond_k_c", st == VF_OK && isinf(kc.k_c_n_per_m) ? "" : vf_status_str(kc.beyond));
-        cli_json_num(&j, "omega_rad_s", cp.p.omega_rad_s);
-        cli_json_num(&j, "b_n_s_per_m", cp.p.b_n_s_per_m);
-        cli_json_num(&j, "omega_onset_rad_s", onset);
-        if (st == VF_OK) {
-            cli_json_num(&j, "x1_at_k_c_m", kc.at_kc.x1_m);
-            cli_json_num(&j, "force_mean_at_k_c_n", kc.at_kc.force_mean_n);
-            cli_json_num(&j, "force_min_at_k_c_n", kc.at_kc.force_min_n);
-            cli_json_num(&j, "force_max_at_k_c_n", kc.at_kc.force_max_n);
-            cli_json_str(&j, "cycle_shape_at_k_c", kc.at_kc.cycle_shape);
-        }
-        cli_json_model(&j, &cp.p);
-        cli_json_end(&j);
-    } else if (st == VF_OK && isinf(kc.k_c_n_per_m)) {
-        printf("no finite k_c at omega = %g rad/s (%.6g rpm), b = %g N s/m: the push stays "
-               "attached (certified) from soft springs up to 1e9 N/m, the search's ceiling\n",
-               cp.p.omega_rad_s, cli_rpm(cp.p.omega_rad_s), cp.p.b_n_s_per_m);
-        printf("  permissible range: every k the search tried; at the stiffest: x1 = %.3e m, mean "
-               "force %.6g N, cycle %s\n",
-               kc.at_kc.x1_m, kc.at_kc.force_mean_n, kc.at_kc.cycle_shape);
-    } else if (st == VF_OK) {
-        printf("k_c = %.10g N/m at omega = %g rad/s (%.6g rpm), b = %g N s/m\n", kc.k_c_n_per_m,
-               cp.p.omega_rad_s, cli_rpm(cp.p.omega_rad_s), cp.p.b_n_s_per_m);
-        printf("  permissible range 0 < k < k_c; just above k_c: %s\n",
-               vf_status_message(kc.beyond));
-        printf("  at k_c: x1 = %.3e m, mean force %.6g N, cycle %s\n", kc.at_kc.x1_m,
-               kc.at_kc.force_mean_n, kc.at_kc.cycle_shape);
-    } else {
-        printf("no k_c: %s (%s)\n", vf_status_message(st), vf_status_str(st));
-        if (st == VF_ERR_BELOW_ONSET)
-            printf("  net locomotion starts at %.10g rad/s\n", onset);
-    }
+    cp->p.k_n_per_m = NAN; /* not an input: the model record says so */
+    if (json)
+        kc_single_json(cp, st, &kc, onset);
+    else
+        kc_single_print(&cp->p, st, &kc, onset);
     return cli_exit_for(st);
+}
+
+int cmd_kc(int argc, char **argv)
+{
+    cli_params cp;
+    cli_params_init(&cp);
+    int json = 0;
+    kc_args k = {.force = NAN, .max_ripple = NAN};
+    const int r = cli_parse(&kc_cmd, argc, argv, &cp, &json, kc_flag, &k);
+    if (r != CLI_PARSE_OK)
+        return r == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    if (!isnan(k.max_ripple) && isnan(k.force)) {
+        cli_error("--max-ripple: only with --force (the ripple at the speed for that force)");
+        return EXIT_BAD_INPUT;
+    }
+    if (!isnan(k.force))
+        return kc_force_mode(&cp, &k, json);
+    if (k.out_path && !k.have_range) {
+        cli_error("--out: only with --omega-range or --b-range (a single k_c prints to stdout)");
+        return EXIT_BAD_INPUT;
+    }
+    if (k.have_range)
+        return kc_range_mode(&cp, &k, json);
+    return kc_single_run(&cp, json);
 }
 
 int cmd_omega(int argc, char **argv)

@@ -112,6 +112,200 @@ static long compare_chain(long first_row, const buf *file, const vf_text *tool)
     return differ;
 }
 
+/* One verification: the file, what is read from it and what recomputes it. */
+typedef struct {
+    const char *path;
+    int fd;
+    sweep_reader r;
+    sweep_header h;
+    int have_header;
+    vf_study *s;
+    vf_steady_workspace *ws;
+    buf chain;   /* the rows of the chain being read, as the file has them */
+    vf_text tool; /* the same chain as the tool computes it */
+    char why[1200];
+} verifier;
+
+/* What the pass over the rows found. */
+typedef struct {
+    long first, last, R; /* the file's rows: first..last, R of them */
+    sweep_sum sum;
+    long bad_rows, differ, recomputed, chains;
+} verify_tally;
+
+/* Reports a failed read of the file: EXIT_RUNTIME. */
+static int verify_read_error(const verifier *v)
+{
+    cli_error_io("verify: cannot read '%s': %s", v->path, strerror(v->r.err));
+    return EXIT_RUNTIME;
+}
+
+/* Reports a failed allocation (or chain computation): EXIT_RUNTIME. */
+static int verify_nomem(void)
+{
+    cli_error_io("verify: out of memory");
+    return EXIT_RUNTIME;
+}
+
+/* Opens the file, sets up its reader, study and workspace: 0, or EXIT_RUNTIME (nothing held). */
+static int verify_open(verifier *v, const char *path, struct stat *st)
+{
+    memset(v, 0, sizeof *v);
+    v->path = path;
+    v->fd = open(path, O_RDONLY | O_NOCTTY | O_CLOEXEC);
+    if (v->fd < 0 || fstat(v->fd, st) != 0) {
+        cli_error_io("verify: cannot open '%s': %s", path, strerror(errno));
+        if (v->fd >= 0)
+            close(v->fd);
+        return EXIT_RUNTIME;
+    }
+    sweep_reader_fd(&v->r, v->fd);
+    v->s = calloc(1, sizeof *v->s);
+    v->ws = vf_steady_workspace_new();
+    return 0;
+}
+
+/* Frees what verify_open and the header set up and closes the file. */
+static void verify_close(verifier *v)
+{
+    free(v->chain.data);
+    vf_text_free(&v->tool);
+    vf_steady_workspace_free(v->ws);
+    if (v->have_header)
+        sweep_header_free(&v->h);
+    sweep_reader_free(&v->r);
+    vf_study_free(v->s);
+    close(v->fd);
+}
+
+/* Reads the header and rebuilds its study: -1 to go on, else the exit code. */
+static int verify_header(verifier *v, const struct stat *st)
+{
+    if (S_ISDIR(st->st_mode)) {
+        cli_error("verify: '%s' is a folder, not a sweep file", v->path);
+        return EXIT_BAD_INPUT;
+    }
+    if (sweep_header_read(&v->r, v->path, &v->h, v->why, sizeof v->why) != 0) {
+        const int io = v->r.err && v->r.err != EFBIG;
+        if (io)
+            cli_error_io("verify: %s", v->why);
+        else
+            cli_error("verify: %s", v->why);
+        return io ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+    }
+    v->have_header = 1;
+    const int hs = sweep_header_study(&v->h, v->s, v->why, sizeof v->why);
+    if (hs != 0) {
+        printf("%s: does not verify: %s\n", v->path, v->why);
+        if (hs == -1)
+            cli_error("verify: '%s': %s", v->path, v->why);
+        return hs == -1 ? EXIT_BAD_INPUT : EXIT_NOT_OK;
+    }
+    return -1;
+}
+
+/* Recomputes chain ci (read whole into v->chain) and compares it row by row: 0 or EXIT_RUNTIME. */
+static int verify_chain(verifier *v, long ci, verify_tally *t)
+{
+    const long L = v->s->chain_length;
+    v->tool.len = 0;
+    if (vf_study_run_chain(v->s, ci, v->ws, &v->tool) != VF_OK)
+        return verify_nomem();
+    t->differ += compare_chain(ci * L, &v->chain, &v->tool);
+    t->recomputed += L;
+    ++t->chains;
+    v->chain.len = 0;
+    return 0;
+}
+
+/* Checks and sums every row, recomputes the sampled chains: -1 to go on, else the exit code. */
+static int verify_rows(verifier *v, long sample, verify_tally *t)
+{
+    const long L = v->s->chain_length, first = t->first, last = t->last, R = t->R;
+    const long N = (sample < 0 || sample > R) ? R : sample;
+    /* the chain of each sampled row is recomputed */
+    long k = 0, next_chain = N > 0 ? first / L : -1;
+    const char *line;
+    ssize_t l;
+    for (long idx = first; idx <= last; ++idx) {
+        if ((l = sweep_getline(&v->r, &line)) < 0)
+            return verify_read_error(v);
+        if (l == 0 || strncmp(line, SWEEP_END_PREFIX, strlen(SWEEP_END_PREFIX)) == 0) {
+            printf("%s: does not verify: it ends before its row %ld\n", v->path, idx);
+            return EXIT_NOT_OK;
+        }
+        if (sweep_row_check(line, (size_t)l, idx, v->h.fields, v->why, sizeof v->why) != 0) {
+            if (t->bad_rows++ < 20)
+                printf("%s\n", v->why);
+        }
+        sweep_sum_row(&t->sum, line, (size_t)l);
+        const long ci = idx / L;
+        if (ci != next_chain)
+            continue;
+        if (buf_add(&v->chain, line, (size_t)l) != 0)
+            return verify_nomem();
+        if ((idx + 1) % L != 0 && idx != last)
+            continue;
+        /* the chain is read whole: compute it */
+        if (verify_chain(v, ci, t) != 0)
+            return EXIT_RUNTIME;
+        /* the next sample in a later chain */
+        while (k < N && sample_row(k, N, first, R) / L <= ci)
+            ++k;
+        next_chain = k < N ? sample_row(k, N, first, R) / L : -1;
+    }
+    return -1;
+}
+
+/* Checks the end line and what follows it, then prints the verdict: the exit code. */
+static int verify_end(verifier *v, const verify_tally *t)
+{
+    const char *line;
+    ssize_t l;
+    if ((l = sweep_getline(&v->r, &line)) < 0)
+        return verify_read_error(v);
+    long ea, eb;
+    unsigned long long he;
+    const char *end_problem = NULL;
+    if (l == 0 || sweep_end_parse(line, (size_t)l, &ea, &eb, &he) != 0)
+        end_problem = "it has no end line after its last row (an unfinished or cut file)";
+    else if (ea != t->first || eb != t->last || he != t->sum.file)
+        end_problem = "its rows do not match the checksum of its end line (changed after they "
+                      "were written)";
+    else if ((l = sweep_getline(&v->r, &line)) != 0)
+        end_problem = l < 0 ? NULL : "it goes on after its end line";
+    if (l < 0)
+        return verify_read_error(v);
+    const int ok = !end_problem && t->bad_rows == 0 && t->differ == 0;
+    printf("%s: %s: %ld rows (%ld..%ld)%s%s; %ld rows recomputed in %ld chains, %ld differ\n",
+           v->path, ok ? "verified" : "does not verify", t->R, t->first, t->last,
+           end_problem ? ", " : ", checksum ok", end_problem ? end_problem : "", t->recomputed,
+           t->chains, t->differ);
+    if (t->bad_rows)
+        printf("%s: %ld rows are not well formed\n", v->path, t->bad_rows);
+    return ok ? 0 : EXIT_NOT_OK;
+}
+
+/* Verifies an open file: header, rows, the sampled chains and the end line. The exit code. */
+static int verify_file(verifier *v, const struct stat *st, long sample)
+{
+    if (!v->s || !v->ws)
+        return verify_nomem();
+    int rc = verify_header(v, st);
+    if (rc >= 0)
+        return rc;
+    verify_tally t;
+    memset(&t, 0, sizeof t);
+    t.first = v->h.first_row;
+    t.last = v->h.last_row;
+    t.R = t.last - t.first + 1;
+    sweep_sum_init(&t.sum, v->h.study_id, t.first, v->s->chain_length);
+    rc = verify_rows(v, sample, &t);
+    if (rc >= 0)
+        return rc;
+    return verify_end(v, &t);
+}
+
 int cmd_verify(int argc, char **argv)
 {
     long sample = 20;
@@ -125,131 +319,12 @@ int cmd_verify(int argc, char **argv)
         cli_error("verify: usage: vibroforce verify FILE.csv [--sample N]");
         return EXIT_BAD_INPUT;
     }
-    const char *path = argv[optind];
-    const int fd = open(path, O_RDONLY | O_NOCTTY | O_CLOEXEC);
+    verifier v;
     struct stat st;
-    if (fd < 0 || fstat(fd, &st) != 0) {
-        cli_error_io("verify: cannot open '%s': %s", path, strerror(errno));
-        if (fd >= 0)
-            close(fd);
-        return EXIT_RUNTIME;
-    }
-    sweep_reader r;
-    sweep_reader_fd(&r, fd);
-    sweep_header h;
-    vf_study *s = calloc(1, sizeof *s);
-    vf_steady_workspace *ws = vf_steady_workspace_new();
-    buf chain = {NULL, 0, 0};
-    vf_text tool = {NULL, 0, 0};
-    char why[1200];
-    int rc = EXIT_BAD_INPUT, have_header = 0;
-    if (!s || !ws) {
-        cli_error_io("verify: out of memory");
-        rc = EXIT_RUNTIME;
-        goto done;
-    }
-    if (S_ISDIR(st.st_mode)) {
-        cli_error("verify: '%s' is a folder, not a sweep file", path);
-        goto done;
-    }
-    if (sweep_header_read(&r, path, &h, why, sizeof why) != 0) {
-        const int io = r.err && r.err != EFBIG;
-        if (io)
-            cli_error_io("verify: %s", why);
-        else
-            cli_error("verify: %s", why);
-        rc = io ? EXIT_RUNTIME : EXIT_BAD_INPUT;
-        goto done;
-    }
-    have_header = 1;
-    const int hs = sweep_header_study(&h, s, why, sizeof why);
-    if (hs != 0) {
-        printf("%s: does not verify: %s\n", path, why);
-        if (hs == -1)
-            cli_error("verify: '%s': %s", path, why);
-        rc = hs == -1 ? EXIT_BAD_INPUT : EXIT_NOT_OK;
-        goto done;
-    }
-    const long L = s->chain_length, first = h.first_row, last = h.last_row;
-    const long R = last - first + 1;
-    const long N = (sample < 0 || sample > R) ? R : sample;
-    /* the chain of each sampled row is recomputed */
-    long k = 0, next_chain = N > 0 ? first / L : -1;
-    sweep_sum sum;
-    sweep_sum_init(&sum, h.study_id, first, L);
-    long bad_rows = 0, differ = 0, recomputed = 0, chains = 0;
-    const char *line;
-    ssize_t l;
-    for (long idx = first; idx <= last; ++idx) {
-        if ((l = sweep_getline(&r, &line)) < 0)
-            goto read_error;
-        if (l == 0 || strncmp(line, SWEEP_END_PREFIX, strlen(SWEEP_END_PREFIX)) == 0) {
-            printf("%s: does not verify: it ends before its row %ld\n", path, idx);
-            rc = EXIT_NOT_OK;
-            goto done;
-        }
-        if (sweep_row_check(line, (size_t)l, idx, h.fields, why, sizeof why) != 0) {
-            if (bad_rows++ < 20)
-                printf("%s\n", why);
-        }
-        sweep_sum_row(&sum, line, (size_t)l);
-        const long ci = idx / L;
-        if (ci != next_chain)
-            continue;
-        if (buf_add(&chain, line, (size_t)l) != 0)
-            goto nomem;
-        if ((idx + 1) % L != 0 && idx != last)
-            continue;
-        /* the chain is read whole: compute it */
-        tool.len = 0;
-        if (vf_study_run_chain(s, ci, ws, &tool) != VF_OK)
-            goto nomem;
-        differ += compare_chain(ci * L, &chain, &tool);
-        recomputed += L;
-        ++chains;
-        chain.len = 0;
-        /* the next sample in a later chain */
-        while (k < N && sample_row(k, N, first, R) / L <= ci)
-            ++k;
-        next_chain = k < N ? sample_row(k, N, first, R) / L : -1;
-    }
-    if ((l = sweep_getline(&r, &line)) < 0)
-        goto read_error;
-    long ea, eb;
-    unsigned long long he;
-    const char *end_problem = NULL;
-    if (l == 0 || sweep_end_parse(line, (size_t)l, &ea, &eb, &he) != 0)
-        end_problem = "it has no end line after its last row (an unfinished or cut file)";
-    else if (ea != first || eb != last || he != sum.file)
-        end_problem = "its rows do not match the checksum of its end line (changed after they "
-                      "were written)";
-    else if ((l = sweep_getline(&r, &line)) != 0)
-        end_problem = l < 0 ? NULL : "it goes on after its end line";
-    if (l < 0)
-        goto read_error;
-    const int ok = !end_problem && bad_rows == 0 && differ == 0;
-    printf("%s: %s: %ld rows (%ld..%ld)%s%s; %ld rows recomputed in %ld chains, %ld differ\n", path,
-           ok ? "verified" : "does not verify", R, first, last, end_problem ? ", " : ", checksum ok",
-           end_problem ? end_problem : "", recomputed, chains, differ);
-    if (bad_rows)
-        printf("%s: %ld rows are not well formed\n", path, bad_rows);
-    rc = ok ? 0 : EXIT_NOT_OK;
-    goto done;
-read_error:
-    cli_error_io("verify: cannot read '%s': %s", path, strerror(r.err));
-    rc = EXIT_RUNTIME;
-    goto done;
-nomem:
-    cli_error_io("verify: out of memory");
-    rc = EXIT_RUNTIME;
-done:
-    free(chain.data);
-    vf_text_free(&tool);
-    vf_steady_workspace_free(ws);
-    if (have_header)
-        sweep_header_free(&h);
-    sweep_reader_free(&r);
-    vf_study_free(s);
-    close(fd);
+    const int orc = verify_open(&v, argv[optind], &st);
+    if (orc != 0)
+        return orc;
+    const int rc = verify_file(&v, &st, sample);
+    verify_close(&v);
     return rc;
 }
