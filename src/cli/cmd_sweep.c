@@ -31,9 +31,8 @@ enum {
     OPT_H0
 };
 
-/* --points FILE.csv into s: 0, or the exit code (message printed, naming
- * the file, line and column) */
-static int read_points(const char *path, vf_study *s)
+/* Opens the --points file as a stream; 0 with *out, or the exit code after the message. */
+static int points_open(const char *path, FILE **out)
 {
     struct stat st;
     int kind;
@@ -52,6 +51,104 @@ static int read_points(const char *path, vf_study *s)
         cli_error_io("--points: %s: %s", path, strerror(errno));
         return EXIT_RUNTIME;
     }
+    *out = f;
+    return 0;
+}
+
+/* The line of column names (line `lineno`) into s->pcol and s->npcols; 0 or the exit code. */
+static int points_columns(char *line, const char *path, long lineno, vf_study *s)
+{
+    int col = 0, rc = 0;
+    char *p = line;
+    for (;;) {
+        char *e = p + strcspn(p, ",");
+        const char save = *e;
+        *e = '\0';
+        while (*p == ' ')
+            ++p;
+        for (char *t = e; t > p && t[-1] == ' ';)
+            *--t = '\0';
+        const int a = vf_study_axis_from_name(p);
+        if (a < 0 || a >= VF_AX_FORCE || col >= VF_AX_COUNT) {
+            cli_error("%s:%ld: column %d: '%.60s' is not a model parameter (columns are "
+                      "named like the flags: k, omega, mu, mu-forward, m, ...)",
+                      path, lineno, col + 1, p);
+            rc = EXIT_BAD_INPUT;
+            break;
+        }
+        for (int k = 0; k < col; ++k)
+            if (s->pcol[k] == a) {
+                cli_error("%s:%ld: column %d: '%s' is column %d too", path, lineno,
+                          col + 1, p, k + 1);
+                rc = EXIT_BAD_INPUT;
+            }
+        if (rc)
+            break;
+        s->pcol[col++] = a;
+        if (save != ',')
+            break;
+        p = e + 1;
+    }
+    s->npcols = col;
+    return rc;
+}
+
+/* Room in s->pts for one more row (up to 2.5e6 values in all); 0 or the exit code. */
+static int points_grow(vf_study *s, long *cap, const char *path, long lineno)
+{
+    if (s->npts < *cap)
+        return 0;
+    *cap = *cap ? 2 * *cap : 1024;
+    if ((double)*cap * s->npcols > 2.5e6)
+        *cap = (long)(2.5e6 / s->npcols) + 1;
+    double *np = realloc(s->pts, (size_t)*cap * (size_t)s->npcols * sizeof *np);
+    if (!np || s->npts >= *cap) {
+        cli_error(np ? "%s:%ld: more than 2.5e6 values: a sweep file's header holds them all"
+                     : "%s:%ld: out of memory",
+                  path, lineno);
+        if (np)
+            s->pts = np;
+        return np ? EXIT_BAD_INPUT : EXIT_RUNTIME;
+    }
+    s->pts = np;
+    return 0;
+}
+
+/* One row of numbers (line `lineno`) into point s->npts; 0 or the exit code. */
+static int points_row(char *p, const char *path, long lineno, vf_study *s)
+{
+    for (int col = 0; col < s->npcols; ++col) {
+        const size_t w = strcspn(p, ",");
+        const char save = p[w];
+        p[w] = '\0';
+        char why[200];
+        double v;
+        if (cli_parse_double(p, &v, why, sizeof why) != 0) {
+            cli_error("%s:%ld: column %d (%s): '%.40s' %s", path, lineno, col + 1,
+                      vf_study_axis_name(s->pcol[col]), p,
+                      p[0] ? "is not a finite number" : "is empty");
+            return EXIT_BAD_INPUT;
+        }
+        s->pts[s->npts * s->npcols + col] = v;
+        if (col + 1 < s->npcols && save != ',') {
+            cli_error("%s:%ld: column %d (%s) is missing: the row has %d of %d columns", path,
+                      lineno, col + 2, vf_study_axis_name(s->pcol[col + 1]), col + 1,
+                      s->npcols);
+            return EXIT_BAD_INPUT;
+        }
+        if (col + 1 == s->npcols && save == ',') {
+            cli_error("%s:%ld: column %d: more cells than the %d columns", path, lineno,
+                      col + 2, s->npcols);
+            return EXIT_BAD_INPUT;
+        }
+        p += w + 1;
+    }
+    return 0;
+}
+
+/* Reads the lines (comments, the column line, then the rows) into s; 0 or the exit code. */
+static int points_lines(FILE *f, const char *path, vf_study *s)
+{
     char line[65536];
     long lineno = 0, cap = 0;
     int rc = 0, have_cols = 0;
@@ -66,108 +163,52 @@ static int read_points(const char *path, vf_study *s)
         line[l] = '\0';
         if (line[0] == '#' || line[0] == '\0')
             continue;
-        int col = 0;
-        char *p = line;
         if (!have_cols) {
-            for (;;) {
-                char *e = p + strcspn(p, ",");
-                const char save = *e;
-                *e = '\0';
-                while (*p == ' ')
-                    ++p;
-                for (char *t = e; t > p && t[-1] == ' ';)
-                    *--t = '\0';
-                const int a = vf_study_axis_from_name(p);
-                if (a < 0 || a >= VF_AX_FORCE || col >= VF_AX_COUNT) {
-                    cli_error("%s:%ld: column %d: '%.60s' is not a model parameter (columns are "
-                              "named like the flags: k, omega, mu, mu-forward, m, ...)",
-                              path, lineno, col + 1, p);
-                    rc = EXIT_BAD_INPUT;
-                    break;
-                }
-                for (int k = 0; k < col; ++k)
-                    if (s->pcol[k] == a) {
-                        cli_error("%s:%ld: column %d: '%s' is column %d too", path, lineno,
-                                  col + 1, p, k + 1);
-                        rc = EXIT_BAD_INPUT;
-                    }
-                if (rc)
-                    break;
-                s->pcol[col++] = a;
-                if (save != ',')
-                    break;
-                p = e + 1;
-            }
-            s->npcols = col;
+            rc = points_columns(line, path, lineno, s);
             have_cols = 1;
             continue;
         }
-        if (s->npts >= cap) {
-            cap = cap ? 2 * cap : 1024;
-            if ((double)cap * s->npcols > 2.5e6)
-                cap = (long)(2.5e6 / s->npcols) + 1;
-            double *np = realloc(s->pts, (size_t)cap * (size_t)s->npcols * sizeof *np);
-            if (!np || s->npts >= cap) {
-                cli_error(np ? "%s:%ld: more than 2.5e6 values: a sweep file's header holds them all"
-                             : "%s:%ld: out of memory",
-                          path, lineno);
-                if (np)
-                    s->pts = np;
-                rc = np ? EXIT_BAD_INPUT : EXIT_RUNTIME;
-                break;
-            }
-            s->pts = np;
-        }
-        for (col = 0; col < s->npcols; ++col) {
-            const size_t w = strcspn(p, ",");
-            const char save = p[w];
-            p[w] = '\0';
-            char why[200];
-            double v;
-            if (cli_parse_double(p, &v, why, sizeof why) != 0) {
-                cli_error("%s:%ld: column %d (%s): '%.40s' %s", path, lineno, col + 1,
-                          vf_study_axis_name(s->pcol[col]), p,
-                          p[0] ? "is not a finite number" : "is empty");
-                rc = EXIT_BAD_INPUT;
-                break;
-            }
-            s->pts[s->npts * s->npcols + col] = v;
-            if (col + 1 < s->npcols && save != ',') {
-                cli_error("%s:%ld: column %d (%s) is missing: the row has %d of %d columns", path,
-                          lineno, col + 2, vf_study_axis_name(s->pcol[col + 1]), col + 1,
-                          s->npcols);
-                rc = EXIT_BAD_INPUT;
-                break;
-            }
-            if (col + 1 == s->npcols && save == ',') {
-                cli_error("%s:%ld: column %d: more cells than the %d columns", path, lineno,
-                          col + 2, s->npcols);
-                rc = EXIT_BAD_INPUT;
-                break;
-            }
-            p += w + 1;
-        }
+        rc = points_grow(s, &cap, path, lineno);
+        if (!rc)
+            rc = points_row(line, path, lineno, s);
         if (!rc)
             ++s->npts;
     }
+    return rc;
+}
+
+/* The points read: at least one, and a path that a header can name; 0 or the exit code. */
+static int points_check(const char *path, vf_study *s)
+{
+    if (!s->npts) {
+        cli_error("%s: no points (a line of column names, then one row per point)", path);
+        return EXIT_BAD_INPUT;
+    }
+    char why[200];
+    if (cli_text_check(path, 1024, why, sizeof why) != 0) {
+        cli_error("--points: %s", why);
+        return EXIT_BAD_INPUT;
+    }
+    snprintf(s->psource, sizeof s->psource, "points file %s", path);
+    return 0;
+}
+
+/* --points FILE.csv into s: 0, or the exit code (message printed, naming
+ * the file, line and column) */
+static int read_points(const char *path, vf_study *s)
+{
+    FILE *f;
+    int rc = points_open(path, &f);
+    if (rc)
+        return rc;
+    rc = points_lines(f, path, s);
     if (!rc && ferror(f)) {
         cli_error_io("--points: %s: %s", path, strerror(errno));
         rc = EXIT_RUNTIME;
     }
     fclose(f);
-    if (!rc && !s->npts) {
-        cli_error("%s: no points (a line of column names, then one row per point)", path);
-        rc = EXIT_BAD_INPUT;
-    }
-    if (!rc) {
-        char why[200];
-        if (cli_text_check(path, 1024, why, sizeof why) != 0) {
-            cli_error("--points: %s", why);
-            rc = EXIT_BAD_INPUT;
-        } else {
-            snprintf(s->psource, sizeof s->psource, "points file %s", path);
-        }
-    }
+    if (!rc)
+        rc = points_check(path, s);
     if (rc) {
         free(s->pts);
         s->pts = NULL;
@@ -431,6 +472,210 @@ static int sweep_flag(void *user, int code, const char *arg, double v)
     }
 }
 
+/* The study's defaults before any file or flag: solver, design, planar geometry and name. */
+static void study_defaults(vf_study *s)
+{
+    vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    vf_planar_default(&s->planar);
+    s->design.force_tol_n = -1.0; /* 1 % of each force unless set */
+    snprintf(s->name, sizeof s->name, "cli");
+}
+
+/* Loads the --study file: its sections and its model sections; 0 or -1 after the message. */
+static int load_study_file(const char *study_path, study_load *L)
+{
+    const char *grid_keys[VF_AX_COUNT + 1];
+    for (int a = 0; a < VF_AX_COUNT; ++a)
+        grid_keys[a] = vf_study_axis_name(a);
+    grid_keys[VF_AX_COUNT] = NULL;
+    const cli_ini_section secs[] = {
+        {"study", study_keys},           {"grid", grid_keys},
+        {"solver", solver_keys},         {"design", cli_design_keys},
+        {"planar", planar_keys},         cli_param_sections[0],
+        cli_param_sections[1],           cli_param_sections[2]};
+    char err[1024];
+    const int r = cli_ini_load("study file", study_path, secs, 8, study_key, L, err, sizeof err);
+    if (r != 0) {
+        cli_ini_report(r, err);
+        return -1;
+    }
+    return 0;
+}
+
+/* The model and study from --params, then --study, then the flags; 0 or -1 after the message. */
+static int load_files(const char *study_path, cli_params *cp, study_load *L)
+{
+    /* the model: defaults, --params, the study file's model sections, flags */
+    if (cp->params_path) {
+        const char *pp = cp->params_path;
+        cp->params_path = NULL;
+        char err[1024];
+        cp->ini_layer = CLI_LAYER_PARAMS;
+        const int r = cli_ini_load("params file", pp, cli_param_sections, 3, cli_params_ini_key,
+                                   cp, err, sizeof err);
+        if (r != 0) {
+            cli_ini_report(r, err);
+            return -1;
+        }
+    }
+    cp->ini_layer = CLI_LAYER_STUDY;
+    if (study_path && load_study_file(study_path, L) != 0)
+        return -1;
+    if (cli_params_load(cp) != 0)
+        return -1;
+    L->s->params = cp->p;
+    return 0;
+}
+
+/* --name and --quantity over the study file's (a quantity is required); 0 or -1 */
+static int apply_name_quantity(const sweep_args *A, study_load *L)
+{
+    vf_study *s = L->s;
+    if (A->name) {
+        char why[200];
+        if (cli_text_check(A->name, sizeof s->name, why, sizeof why) != 0) {
+            cli_error("--name: %s", why);
+            return -1;
+        }
+        snprintf(s->name, sizeof s->name, "%s", A->name);
+    }
+    if (A->quantity_text) {
+        if (vf_quantity_parse(A->quantity_text, &s->quantity) != 0) {
+            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design, locomotion, planar",
+                      A->quantity_text);
+            return -1;
+        }
+        L->quantity_set = 1;
+        snprintf(L->quantity_origin, sizeof L->quantity_origin, "--quantity");
+    }
+    if (!L->quantity_set) {
+        cli_error("sweep: missing --quantity (or [study] quantity in --study)");
+        return -1;
+    }
+    return 0;
+}
+
+/* --phase, --l and --h0 into the planar geometry, over the study file's [planar]. */
+static void apply_planar_flags(const sweep_args *A, study_load *L)
+{
+    static const char *const keys[3] = {"phase", "l", "h0"};
+    for (int k = 0; k < 3; ++k)
+        if (A->planar_set[k]) {
+            char err[200];
+            char origin[16];
+            snprintf(origin, sizeof origin, "--%s", keys[k]);
+            if (!L->planar_where[0])
+                snprintf(L->planar_where, sizeof L->planar_where, "%s", origin);
+            planar_set(L, keys[k], A->planar_v[k], origin, err, sizeof err);
+        }
+}
+
+/* The planar geometry and [design] only for the quantities that use them; 0 or -1 */
+static int check_sections_used(const study_load *L)
+{
+    const vf_study *s = L->s;
+    if (L->planar_where[0] && s->quantity != VF_Q_PLANAR) {
+        cli_error("%s: the planar geometry applies to quantity planar only, and this study's is "
+                  "%s (%s)",
+                  L->planar_where, vf_quantity_str(s->quantity), L->quantity_origin);
+        return -1;
+    }
+    if (L->design_where[0] && s->quantity != VF_Q_DESIGN) {
+        cli_error("%s: [design] applies to quantity design only, and this study's is %s (%s)",
+                  L->design_where, vf_quantity_str(s->quantity), L->quantity_origin);
+        return -1;
+    }
+    return 0;
+}
+
+/* The grid flags over the study file's [grid], noting each origin; 0 or -1 after the message. */
+static int apply_axis_flags(const sweep_args *A, study_load *L)
+{
+    vf_study *s = L->s;
+    for (int a = 0; a < VF_AX_COUNT; ++a) {
+        if (!A->axis_text[a])
+            continue;
+        vf_error err;
+        if (vf_axis_parse(A->axis_text[a], &s->axis[a], &err) != VF_OK) {
+            cli_error("--%s: %s", vf_study_axis_name(a), err.message);
+            return -1;
+        }
+        s->axis_set[a] = 1;
+        snprintf(L->axis_origin[a], sizeof L->axis_origin[a], "--%s", vf_study_axis_name(a));
+    }
+    return 0;
+}
+
+/* A bad planar geometry field, blamed where it was given; 0, or -1 after the message. */
+static int check_planar_origins(const study_load *L)
+{
+    /* the planar geometry, each field blamed where it was given (the
+     * study's own check would name it as a flag) */
+    const vf_study *s = L->s;
+    if (s->quantity == VF_Q_PLANAR && s->axis_set[VF_AX_OMEGA_D] && s->axis_set[VF_AX_OMEGA_E]) {
+        vf_error pe;
+        if (vf_study_planar_check(s, &pe) != VF_OK && pe.kind == VF_INPUT_PLANAR &&
+            pe.id >= VF_PLANAR_L && pe.id <= VF_PLANAR_PHASE && L->planar_origin[pe.id][0]) {
+            cli_error("%s: %s", L->planar_origin[pe.id], pe.message);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The study's own check (an axis blamed where it was given), then --shard; 0 or -1 */
+static int check_study(study_load *L, const sweep_run_options *ro)
+{
+    vf_study *s = L->s;
+    vf_error err;
+    if (vf_study_check(s, &err) != VF_OK) {
+        const int bad = err.id;
+        if (err.kind == VF_INPUT_AXIS && s->axis_set[bad])
+            cli_error("%s: %s", L->axis_origin[bad], err.message);
+        else if (err.kind == VF_INPUT_AXIS)
+            cli_error("--%s: %s", err.name, err.message);
+        else
+            cli_error("sweep: %s", err.message);
+        return -1;
+    }
+    if (ro->shard_n > s->chains) {
+        cli_error("--shard: %ld parts for a study of %ld chains", ro->shard_n, s->chains);
+        return -1;
+    }
+    return 0;
+}
+
+/* After the flags are parsed: builds the study, checks it and runs it; the exit code. */
+static int sweep_study(const sweep_args *A, cli_params *cp, study_load *L)
+{
+    vf_study *s = L->s;
+    int rc = EXIT_BAD_INPUT;
+    sweep_run_options ro = A->ro;
+    if (!ro.out) {
+        cli_error("sweep: missing required flag --out FILE.csv");
+        return rc;
+    }
+    if (load_files(A->study_path, cp, L) != 0 || apply_name_quantity(A, L) != 0)
+        return rc;
+    apply_planar_flags(A, L);
+    if (check_sections_used(L) != 0 || apply_axis_flags(A, L) != 0)
+        return rc;
+    if (A->points_path && (rc = read_points(A->points_path, s)) != 0)
+        return rc;
+    /* unchanged from before the split: once --points is read rc is 0, and a
+     * geometry error here returns it */
+    if (check_planar_origins(L) != 0)
+        return rc;
+    if (check_study(L, &ro) != 0)
+        return EXIT_BAD_INPUT;
+    if (ro.threads == 0) {
+        const long nc = sysconf(_SC_NPROCESSORS_ONLN);
+        ro.threads = nc > 0 ? (int)nc : 1;
+    }
+    return sweep_run(s, &ro);
+}
+
 int cmd_sweep(int argc, char **argv)
 {
     build_flags();
@@ -445,148 +690,14 @@ int cmd_sweep(int argc, char **argv)
         cli_error("sweep: out of memory");
         return EXIT_RUNTIME;
     }
-    vf_steady_options_default(&s->opts);
-    vf_design_problem_default(&s->design);
-    vf_planar_default(&s->planar);
-    s->design.force_tol_n = -1.0; /* 1 % of each force unless set */
-    snprintf(s->name, sizeof s->name, "cli");
+    study_defaults(s);
     sweep_args A = {.ro = {NULL, 0, 0, 0, 1, 1}};
-    int rc = EXIT_BAD_INPUT, json = 0;
+    int rc, json = 0;
     const int pr = cli_parse(&sweep_cmd, argc, argv, &cp, &json, sweep_flag, &A);
-    if (pr != CLI_PARSE_OK) {
+    if (pr != CLI_PARSE_OK)
         rc = pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
-        goto done;
-    }
-    const char *study_path = A.study_path, **axis_text = A.axis_text,
-               *quantity_text = A.quantity_text, *name = A.name, *points_path = A.points_path;
-    sweep_run_options ro = A.ro;
-    if (!ro.out) {
-        cli_error("sweep: missing required flag --out FILE.csv");
-        goto done;
-    }
-    /* the model: defaults, --params, the study file's model sections, flags */
-    if (cp.params_path) {
-        const char *pp = cp.params_path;
-        cp.params_path = NULL;
-        char err[1024];
-        cp.ini_layer = CLI_LAYER_PARAMS;
-        const int r = cli_ini_load("params file", pp, cli_param_sections, 3, cli_params_ini_key,
-                                   &cp, err, sizeof err);
-        if (r != 0) {
-            cli_ini_report(r, err);
-            goto done;
-        }
-    }
-    cp.ini_layer = CLI_LAYER_STUDY;
-    if (study_path) {
-        const char *grid_keys[VF_AX_COUNT + 1];
-        for (int a = 0; a < VF_AX_COUNT; ++a)
-            grid_keys[a] = vf_study_axis_name(a);
-        grid_keys[VF_AX_COUNT] = NULL;
-        const cli_ini_section secs[] = {
-            {"study", study_keys},           {"grid", grid_keys},
-            {"solver", solver_keys},         {"design", cli_design_keys},
-            {"planar", planar_keys},         cli_param_sections[0],
-            cli_param_sections[1],           cli_param_sections[2]};
-        char err[1024];
-        const int r = cli_ini_load("study file", study_path, secs, 8, study_key, &L, err, sizeof err);
-        if (r != 0) {
-            cli_ini_report(r, err);
-            goto done;
-        }
-    }
-    if (cli_params_load(&cp) != 0)
-        goto done;
-    s->params = cp.p;
-    if (name) {
-        char why[200];
-        if (cli_text_check(name, sizeof s->name, why, sizeof why) != 0) {
-            cli_error("--name: %s", why);
-            goto done;
-        }
-        snprintf(s->name, sizeof s->name, "%s", name);
-    }
-    if (quantity_text) {
-        if (vf_quantity_parse(quantity_text, &s->quantity) != 0) {
-            cli_error("--quantity: '%s' is not one of steady, kc, omega, onset, design, locomotion, planar",
-                      quantity_text);
-            goto done;
-        }
-        L.quantity_set = 1;
-        snprintf(L.quantity_origin, sizeof L.quantity_origin, "--quantity");
-    }
-    if (!L.quantity_set) {
-        cli_error("sweep: missing --quantity (or [study] quantity in --study)");
-        goto done;
-    }
-    {
-        static const char *const keys[3] = {"phase", "l", "h0"};
-        for (int k = 0; k < 3; ++k)
-            if (A.planar_set[k]) {
-                char err[200];
-                char origin[16];
-                snprintf(origin, sizeof origin, "--%s", keys[k]);
-                if (!L.planar_where[0])
-                    snprintf(L.planar_where, sizeof L.planar_where, "%s", origin);
-                planar_set(&L, keys[k], A.planar_v[k], origin, err, sizeof err);
-            }
-    }
-    if (L.planar_where[0] && s->quantity != VF_Q_PLANAR) {
-        cli_error("%s: the planar geometry applies to quantity planar only, and this study's is "
-                  "%s (%s)",
-                  L.planar_where, vf_quantity_str(s->quantity), L.quantity_origin);
-        goto done;
-    }
-    if (L.design_where[0] && s->quantity != VF_Q_DESIGN) {
-        cli_error("%s: [design] applies to quantity design only, and this study's is %s (%s)",
-                  L.design_where, vf_quantity_str(s->quantity), L.quantity_origin);
-        goto done;
-    }
-    for (int a = 0; a < VF_AX_COUNT; ++a) {
-        if (!axis_text[a])
-            continue;
-        vf_error err;
-        if (vf_axis_parse(axis_text[a], &s->axis[a], &err) != VF_OK) {
-            cli_error("--%s: %s", vf_study_axis_name(a), err.message);
-            goto done;
-        }
-        s->axis_set[a] = 1;
-        snprintf(L.axis_origin[a], sizeof L.axis_origin[a], "--%s", vf_study_axis_name(a));
-    }
-    if (points_path && (rc = read_points(points_path, s)) != 0)
-        goto done;
-    /* the planar geometry, each field blamed where it was given (the
-     * study's own check would name it as a flag) */
-    if (s->quantity == VF_Q_PLANAR && s->axis_set[VF_AX_OMEGA_D] && s->axis_set[VF_AX_OMEGA_E]) {
-        vf_error pe;
-        if (vf_study_planar_check(s, &pe) != VF_OK && pe.kind == VF_INPUT_PLANAR &&
-            pe.id >= VF_PLANAR_L && pe.id <= VF_PLANAR_PHASE && L.planar_origin[pe.id][0]) {
-            cli_error("%s: %s", L.planar_origin[pe.id], pe.message);
-            goto done;
-        }
-    }
-    rc = EXIT_BAD_INPUT;
-    vf_error err;
-    if (vf_study_check(s, &err) != VF_OK) {
-        const int bad = err.id;
-        if (err.kind == VF_INPUT_AXIS && s->axis_set[bad])
-            cli_error("%s: %s", L.axis_origin[bad], err.message);
-        else if (err.kind == VF_INPUT_AXIS)
-            cli_error("--%s: %s", err.name, err.message);
-        else
-            cli_error("sweep: %s", err.message);
-        goto done;
-    }
-    if (ro.shard_n > s->chains) {
-        cli_error("--shard: %ld parts for a study of %ld chains", ro.shard_n, s->chains);
-        goto done;
-    }
-    if (ro.threads == 0) {
-        const long nc = sysconf(_SC_NPROCESSORS_ONLN);
-        ro.threads = nc > 0 ? (int)nc : 1;
-    }
-    rc = sweep_run(s, &ro);
-done:
+    else
+        rc = sweep_study(&A, &cp, &L);
     vf_study_free(s);
     return rc;
 }

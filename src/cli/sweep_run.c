@@ -172,12 +172,10 @@ static void wait_a_little(pool *P)
     pthread_cond_timedwait(&P->done, &P->m, &ts);
 }
 
-/* Computes chains start..c1-1 into k in order; see the top of the file. */
-static void run_chains(const vf_study *s, long start, long c1, int threads, int progress,
-                       sink *k, run_result *res)
+/* The pool for chains start..c1-1 and the threads' handles in *th_out; NULL if out of memory. */
+static pool *pool_new(const vf_study *s, unsigned long long id, long start, long c1,
+                      int threads, pthread_t **th_out)
 {
-    memset(res, 0, sizeof *res);
-    res->next_write = start;
     pool *P = calloc(1, sizeof *P);
     pthread_t *th = calloc((size_t)threads, sizeof *th);
     if (P)
@@ -189,25 +187,49 @@ static void run_chains(const vf_study *s, long start, long c1, int threads, int 
             free(P->slots);
         free(P);
         free(th);
-        res->outcome = RUN_NOMEM;
-        return;
+        return NULL;
     }
     P->s = s;
-    P->id = k->id;
+    P->id = id;
     P->c1 = c1;
     P->next_take = P->next_write = start;
     pthread_mutex_init(&P->m, NULL);
     pthread_cond_init(&P->work, NULL);
     pthread_cond_init(&P->done, NULL);
+    *th_out = th;
+    return P;
+}
 
+/* Joins the workers, then frees the pool, its slots and the threads' handles. */
+static void pool_free(pool *P, pthread_t *th, int started)
+{
+    for (int i = 0; i < started; ++i)
+        pthread_join(th[i], NULL);
+    free(th);
+    for (long i = 0; i < P->window; ++i)
+        vf_text_free(&P->slots[i].text);
+    free(P->slots);
+    pthread_mutex_destroy(&P->m);
+    pthread_cond_destroy(&P->work);
+    pthread_cond_destroy(&P->done);
+    free(P);
+}
+
+/* Clears the signal flags and catches SIGINT and SIGTERM, keeping the old actions. */
+static void catch_signals(struct sigaction *old_int, struct sigaction *old_term)
+{
     got_signal = signal_count = 0;
-    struct sigaction sa, old_int, old_term;
+    struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGINT, &sa, old_int);
+    sigaction(SIGTERM, &sa, old_term);
+}
 
+/* Starts up to `threads` workers; how many started (the first failure's error in *thread_err). */
+static int start_workers(pool *P, pthread_t *th, int threads, int *thread_err)
+{
     int started = 0;
     for (int i = 0; i < threads; ++i) {
         pthread_mutex_lock(&P->m);
@@ -221,14 +243,28 @@ static void run_chains(const vf_study *s, long start, long c1, int threads, int 
         pthread_mutex_lock(&P->m);
         P->running--;
         pthread_mutex_unlock(&P->m);
-        res->thread_err = e;
+        *thread_err = e;
         break;
     }
-    if (started > 0 && started < threads && progress)
-        cli_warn("sweep: %d of %d worker threads started (%s)", started, threads,
-                 strerror(res->thread_err));
+    return started;
+}
+
+/* The progress line on stderr: rows written of total_rows, the rate and the ETA. */
+static void show_progress(long done_rows, long total_rows, double t, double t0)
+{
+    const double rate = done_rows / (t - t0);
+    fprintf(stderr, "\r%ld/%ld points (%.1f%%), %.0f points/s, ETA %.0f s   ", done_rows,
+            total_rows, 100.0 * done_rows / (total_rows ? total_rows : 1), rate,
+            rate > 0 ? (total_rows - done_rows) / rate : 0.0);
+}
+
+/* Writes finished chains in order until done or stopped; ends with P->m held; 1: a write failed */
+static int write_chains(pool *P, const vf_study *s, sink *k, long start, int started,
+                        int progress, double *deadline)
+{
+    const long c1 = P->c1;
     const double t0 = now_s();
-    double last = t0, deadline = 0.0;
+    double last = t0;
     int write_failed = 0;
     const long total_rows = (c1 - start) * s->chain_length;
 
@@ -257,22 +293,24 @@ static void run_chains(const vf_study *s, long start, long c1, int threads, int 
             pthread_cond_broadcast(&P->work);
         }
         const double t = now_s();
-        if (P->stop && deadline == 0.0)
-            deadline = t + GRACE_S;
+        if (P->stop && *deadline == 0.0)
+            *deadline = t + GRACE_S;
         if (P->stop && P->next_write >= P->next_take)
             break; /* nothing in flight at this position */
-        if (P->stop && (signal_count >= 2 || t >= deadline))
+        if (P->stop && (signal_count >= 2 || t >= *deadline))
             break; /* the chains in flight had their time */
         wait_a_little(P);
         if (progress && t - last > 0.25) {
             last = t;
-            const long done_rows = (P->next_write - start) * s->chain_length;
-            const double rate = done_rows / (t - t0);
-            fprintf(stderr, "\r%ld/%ld points (%.1f%%), %.0f points/s, ETA %.0f s   ", done_rows,
-                    total_rows, 100.0 * done_rows / (total_rows ? total_rows : 1), rate,
-                    rate > 0 ? (total_rows - done_rows) / rate : 0.0);
+            show_progress((P->next_write - start) * s->chain_length, total_rows, t, t0);
         }
     }
+    return write_failed;
+}
+
+/* Stops the hand-out and waits (P->m held) for the workers until deadline; 1 if one still runs */
+static int stop_workers(pool *P, double deadline)
+{
     P->stop = 1;
     pthread_cond_broadcast(&P->work);
     /* the workers have nothing left to take; one inside a chain gets until
@@ -281,7 +319,49 @@ static void run_chains(const vf_study *s, long start, long c1, int threads, int 
         deadline = now_s() + GRACE_S;
     while (P->running > 0 && signal_count < 2 && now_s() < deadline)
         wait_a_little(P);
-    res->stuck = P->running > 0;
+    return P->running > 0;
+}
+
+/* How a run ended (RUN_*), from what the writer and the workers saw. */
+static int run_outcome(int started, int write_failed, int all_written, int failed)
+{
+    if (started == 0)
+        return RUN_THREADS;
+    else if (write_failed)
+        return RUN_WRITE;
+    else if (all_written)
+        return RUN_DONE;
+    else if (failed)
+        return RUN_NOMEM;
+    else if (got_signal)
+        return RUN_SIGNAL;
+    else
+        return RUN_STOPPED;
+}
+
+/* Computes chains start..c1-1 into k in order; see the top of the file. */
+static void run_chains(const vf_study *s, long start, long c1, int threads, int progress,
+                       sink *k, run_result *res)
+{
+    memset(res, 0, sizeof *res);
+    res->next_write = start;
+    pthread_t *th = NULL;
+    pool *P = pool_new(s, k->id, start, c1, threads, &th);
+    if (!P) {
+        res->outcome = RUN_NOMEM;
+        return;
+    }
+
+    struct sigaction old_int, old_term;
+    catch_signals(&old_int, &old_term);
+
+    const int started = start_workers(P, th, threads, &res->thread_err);
+    if (started > 0 && started < threads && progress)
+        cli_warn("sweep: %d of %d worker threads started (%s)", started, threads,
+                 strerror(res->thread_err));
+    double deadline = 0.0;
+    const int write_failed = write_chains(P, s, k, start, started, progress, &deadline);
+    res->stuck = stop_workers(P, deadline);
     res->next_write = P->next_write;
     const int failed = P->failed;
     pthread_mutex_unlock(&P->m);
@@ -290,30 +370,10 @@ static void run_chains(const vf_study *s, long start, long c1, int threads, int 
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
     res->sig = got_signal;
-    if (started == 0)
-        res->outcome = RUN_THREADS;
-    else if (write_failed)
-        res->outcome = RUN_WRITE;
-    else if (res->next_write == c1)
-        res->outcome = RUN_DONE;
-    else if (failed)
-        res->outcome = RUN_NOMEM;
-    else if (got_signal)
-        res->outcome = RUN_SIGNAL;
-    else
-        res->outcome = RUN_STOPPED;
+    res->outcome = run_outcome(started, write_failed, res->next_write == c1, failed);
     if (res->stuck)
         return; /* P, th and the study stay in use by the stuck workers */
-    for (int i = 0; i < started; ++i)
-        pthread_join(th[i], NULL);
-    free(th);
-    for (long i = 0; i < P->window; ++i)
-        vf_text_free(&P->slots[i].text);
-    free(P->slots);
-    pthread_mutex_destroy(&P->m);
-    pthread_cond_destroy(&P->work);
-    pthread_cond_destroy(&P->done);
-    free(P);
+    pool_free(P, th, started);
 }
 
 /* The one-line message and the exit code of a run that did not complete:
@@ -520,154 +580,225 @@ static int open_sums(const char *sums, int create, int *fd)
     return 0;
 }
 
-static int run_file(const vf_study *s, const sweep_run_options *o, const char *target,
-                    const char *header, size_t hl, long c0, long c1)
+/* A run to a file, shared by run_file's steps: the study and options, the
+ * two file names and descriptors, and where the run stands. */
+typedef struct {
+    const vf_study *s;
+    const sweep_run_options *o;
+    const char *target, *header;
+    size_t hl;
+    long c0, c1, L;
+    unsigned long long id;
+    char *partial, *sums; /* "<target>.partial", "<target>.partial.sums" */
+    int fd, sfd;          /* -1 when not open */
+    int fresh;            /* the partial file was created by this run and holds no rows */
+    int start_fresh;      /* the partial file is to be started over from its header */
+    int complete;         /* the partial file already holds every chain */
+    long start;           /* the first chain to compute */
+    double t0;            /* when the computing began */
+    sink k;
+    run_result r;
+} file_run;
+
+/* Allocates F's partial and records file names; 0, or the exit code after the message. */
+static int file_names(file_run *F)
 {
-    const size_t tl = strlen(target) + sizeof ".partial.sums";
-    char *partial = malloc(tl), *sums = malloc(tl);
-    int fd = -1, sfd = -1, fresh = 0, rc;
-    if (!partial || !sums) {
-        free(partial);
-        free(sums);
+    const size_t tl = strlen(F->target) + sizeof ".partial.sums";
+    F->partial = malloc(tl);
+    F->sums = malloc(tl);
+    if (!F->partial || !F->sums) {
+        free(F->partial);
+        free(F->sums);
         cli_error_io("sweep: out of memory");
         return EXIT_RUNTIME;
     }
-    snprintf(partial, tl, "%s.partial", target);
-    snprintf(sums, tl, "%s.partial.sums", target);
-    const long L = s->chain_length;
-    const unsigned long long id = vf_study_id(s);
-    sink k = {-1, -1, partial, sums, id, sweep_file_seed(id), 0, partial};
-    run_result r = {RUN_DONE, c1, 0, 0, 0};
-    long start = c0;
-    int complete = 0, start_fresh = 0;
-    if ((rc = open_partial(partial, &fd, &fresh)) != 0)
-        goto out;
-    if ((rc = open_sums(sums, fresh, &sfd)) != 0)
-        goto out;
-    start_fresh = fresh;
-    if (!fresh) {
-        sweep_reader rr, sr;
-        sweep_reader_fd(&rr, fd);
-        sweep_reader_fd(&sr, sfd);
-        sweep_scan sc;
-        int e = 0;
-        const int r = sweep_scan_partial(&rr, sfd >= 0 ? &sr : NULL, header, hl, id, c0, c1, L,
-                                         &sc, &e);
-        sweep_reader_free(&rr);
-        sweep_reader_free(&sr);
-        if (r != 0) {
-            cli_error_io("sweep: cannot read '%s': %s", partial, strerror(e));
-            rc = EXIT_RUNTIME;
-            goto out;
-        }
-        if (!o->resume && (sc.state == SWEEP_SCAN_OTHER || sc.past_header)) {
-            cli_error("sweep: '%s' exists (an interrupted run): continue it with --resume or "
-                      "delete it and '%s'",
-                      partial, sums);
-            rc = EXIT_BAD_INPUT;
-            goto out;
-        }
-        if (sc.state == SWEEP_SCAN_OTHER) {
-            cli_error("sweep: refusing to resume: '%s' is not a partial run of this study (its "
-                      "header differs: another study, grid, model, solver or vibroforce version)",
-                      partial);
-            rc = EXIT_BAD_INPUT;
-            goto out;
-        }
-        if (sc.state == SWEEP_SCAN_FRESH || !sc.past_header) {
-            start_fresh = 1; /* empty, a torn header or the header alone */
-        } else {
-            if (sc.damage[0])
-                cli_warn("sweep: '%s': %s; recomputing from row %ld", partial, sc.damage,
-                         (c0 + sc.chains) * L);
-            if (ftruncate(fd, (off_t)sc.keep) != 0 || lseek(fd, 0, SEEK_END) < 0) {
-                cli_error_io("sweep: cannot truncate '%s': %s", partial, strerror(errno));
-                rc = EXIT_RUNTIME;
-                goto out;
-            }
-            if (sfd < 0 && (rc = open_sums(sums, 1, &sfd)) != 0)
-                goto out;
-            if (ftruncate(sfd, (off_t)sc.chains * SWEEP_SUM_RECORD) != 0 ||
-                lseek(sfd, 0, SEEK_END) < 0) {
-                cli_error_io("sweep: cannot truncate '%s': %s", sums, strerror(errno));
-                rc = EXIT_RUNTIME;
-                goto out;
-            }
-            start = c0 + sc.chains;
-            k.h = sc.h;
-            complete = sc.complete;
-            if (!o->quiet && isatty(2))
-                fprintf(stderr, "resuming '%s' at row %ld of %ld\n", partial, start * L, c1 * L);
-        }
+    snprintf(F->partial, tl, "%s.partial", F->target);
+    snprintf(F->sums, tl, "%s.partial.sums", F->target);
+    return 0;
+}
+
+/* Resumes after the chains sc keeps: truncates both files there; 0 or the exit code. */
+static int file_keep_chains(file_run *F, const sweep_scan *sc)
+{
+    int rc;
+    if (sc->damage[0])
+        cli_warn("sweep: '%s': %s; recomputing from row %ld", F->partial, sc->damage,
+                 (F->c0 + sc->chains) * F->L);
+    if (ftruncate(F->fd, (off_t)sc->keep) != 0 || lseek(F->fd, 0, SEEK_END) < 0) {
+        cli_error_io("sweep: cannot truncate '%s': %s", F->partial, strerror(errno));
+        return EXIT_RUNTIME;
     }
-    if (start_fresh) {
-        if (sfd < 0 && (rc = open_sums(sums, 1, &sfd)) != 0)
-            goto out;
-        if (ftruncate(fd, 0) != 0 || ftruncate(sfd, 0) != 0 || lseek(fd, 0, SEEK_SET) < 0 ||
-            lseek(sfd, 0, SEEK_SET) < 0 || cli_write_all(fd, header, hl) != 0) {
-            cli_error_io("sweep: writing '%s' failed: %s", partial, strerror(errno));
-            rc = EXIT_RUNTIME;
-            goto out;
-        }
+    if (F->sfd < 0 && (rc = open_sums(F->sums, 1, &F->sfd)) != 0)
+        return rc;
+    if (ftruncate(F->sfd, (off_t)sc->chains * SWEEP_SUM_RECORD) != 0 ||
+        lseek(F->sfd, 0, SEEK_END) < 0) {
+        cli_error_io("sweep: cannot truncate '%s': %s", F->sums, strerror(errno));
+        return EXIT_RUNTIME;
     }
-    k.fd = fd;
-    k.sums_fd = sfd;
-    const double t0 = now_s();
-    if (!complete && start < c1) {
-        run_chains(s, start, c1, o->threads, !o->quiet && isatty(2), &k, &r);
-        if (r.next_write > start)
-            fresh = 0; /* rows to keep */
+    F->start = F->c0 + sc->chains;
+    F->k.h = sc->h;
+    F->complete = sc->complete;
+    if (!F->o->quiet && isatty(2))
+        fprintf(stderr, "resuming '%s' at row %ld of %ld\n", F->partial, F->start * F->L,
+                F->c1 * F->L);
+    return 0;
+}
+
+/* Scans the partial file found: refuses it, keeps its chains or starts over; 0 or exit code */
+static int file_resume(file_run *F)
+{
+    sweep_reader rr, sr;
+    sweep_reader_fd(&rr, F->fd);
+    sweep_reader_fd(&sr, F->sfd);
+    sweep_scan sc;
+    int e = 0;
+    const int r = sweep_scan_partial(&rr, F->sfd >= 0 ? &sr : NULL, F->header, F->hl, F->id,
+                                     F->c0, F->c1, F->L, &sc, &e);
+    sweep_reader_free(&rr);
+    sweep_reader_free(&sr);
+    if (r != 0) {
+        cli_error_io("sweep: cannot read '%s': %s", F->partial, strerror(e));
+        return EXIT_RUNTIME;
     }
-    if (r.outcome == RUN_DONE) {
+    if (!F->o->resume && (sc.state == SWEEP_SCAN_OTHER || sc.past_header)) {
+        cli_error("sweep: '%s' exists (an interrupted run): continue it with --resume or "
+                  "delete it and '%s'",
+                  F->partial, F->sums);
+        return EXIT_BAD_INPUT;
+    }
+    if (sc.state == SWEEP_SCAN_OTHER) {
+        cli_error("sweep: refusing to resume: '%s' is not a partial run of this study (its "
+                  "header differs: another study, grid, model, solver or vibroforce version)",
+                  F->partial);
+        return EXIT_BAD_INPUT;
+    }
+    if (sc.state == SWEEP_SCAN_FRESH || !sc.past_header) {
+        F->start_fresh = 1; /* empty, a torn header or the header alone */
+        return 0;
+    }
+    return file_keep_chains(F, &sc);
+}
+
+/* Empties both files and writes the header into the partial file; 0 or the exit code. */
+static int file_start_over(file_run *F)
+{
+    int rc;
+    if (F->sfd < 0 && (rc = open_sums(F->sums, 1, &F->sfd)) != 0)
+        return rc;
+    if (ftruncate(F->fd, 0) != 0 || ftruncate(F->sfd, 0) != 0 || lseek(F->fd, 0, SEEK_SET) < 0 ||
+        lseek(F->sfd, 0, SEEK_SET) < 0 || cli_write_all(F->fd, F->header, F->hl) != 0) {
+        cli_error_io("sweep: writing '%s' failed: %s", F->partial, strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    return 0;
+}
+
+/* Opens and locks the partial file and the records, resumes or starts over; 0 or exit code */
+static int file_open(file_run *F)
+{
+    int rc;
+    if ((rc = open_partial(F->partial, &F->fd, &F->fresh)) != 0)
+        return rc;
+    if ((rc = open_sums(F->sums, F->fresh, &F->sfd)) != 0)
+        return rc;
+    F->start_fresh = F->fresh;
+    if (!F->fresh && (rc = file_resume(F)) != 0)
+        return rc;
+    if (F->start_fresh && (rc = file_start_over(F)) != 0)
+        return rc;
+    return 0;
+}
+
+/* Computes the chains left, then appends the end line and syncs (or, if stopped, syncs both) */
+static void file_compute(file_run *F)
+{
+    F->k.fd = F->fd;
+    F->k.sums_fd = F->sfd;
+    F->t0 = now_s();
+    if (!F->complete && F->start < F->c1) {
+        run_chains(F->s, F->start, F->c1, F->o->threads, !F->o->quiet && isatty(2), &F->k,
+                   &F->r);
+        if (F->r.next_write > F->start)
+            F->fresh = 0; /* rows to keep */
+    }
+    if (F->r.outcome == RUN_DONE) {
         char end[128];
-        const size_t el = sweep_end_line(end, sizeof end, c0 * L, c1 * L - 1, k.h);
-        if (cli_write_all(fd, end, el) != 0 || fsync(fd) != 0) {
-            r.outcome = RUN_WRITE;
-            k.err = errno;
-            k.failed = partial;
+        const size_t el = sweep_end_line(end, sizeof end, F->c0 * F->L, F->c1 * F->L - 1, F->k.h);
+        if (cli_write_all(F->fd, end, el) != 0 || fsync(F->fd) != 0) {
+            F->r.outcome = RUN_WRITE;
+            F->k.err = errno;
+            F->k.failed = F->partial;
         }
-    } else if (fsync(fd) != 0 || fsync(sfd) != 0) {
-        cli_warn("sweep: cannot sync '%s': %s", partial, strerror(errno));
+    } else if (fsync(F->fd) != 0 || fsync(F->sfd) != 0) {
+        cli_warn("sweep: cannot sync '%s': %s", F->partial, strerror(errno));
     }
-    if (r.outcome != RUN_DONE) {
-        rc = report_stop(&r, &k, c0, c1, L, partial);
-        goto out;
-    }
+}
+
+/* Commits a complete run: drops the records, renames onto the target, syncs; 0 or exit code */
+static int file_commit(file_run *F)
+{
     /* complete: the records go first, so that a crash before the rename
      * leaves a partial file that --resume finds complete by its end line */
-    close(sfd);
-    sfd = -1;
-    unlink(sums);
-    if (rename(partial, target) != 0) {
-        cli_error_io("sweep: cannot rename '%s' to '%s': %s", partial, target, strerror(errno));
-        rc = EXIT_RUNTIME;
-        goto out;
+    close(F->sfd);
+    F->sfd = -1;
+    unlink(F->sums);
+    if (rename(F->partial, F->target) != 0) {
+        cli_error_io("sweep: cannot rename '%s' to '%s': %s", F->partial, F->target,
+                     strerror(errno));
+        return EXIT_RUNTIME;
     }
-    cli_fsync_parent(target);
-    if (close(fd) != 0) {
-        fd = -1;
-        cli_error_io("sweep: closing '%s' failed: %s", target, strerror(errno));
-        rc = EXIT_RUNTIME;
-        goto out;
+    cli_fsync_parent(F->target);
+    if (close(F->fd) != 0) {
+        F->fd = -1;
+        cli_error_io("sweep: closing '%s' failed: %s", F->target, strerror(errno));
+        return EXIT_RUNTIME;
     }
-    fd = -1;
-    if (!o->quiet && isatty(2))
-        fprintf(stderr, "%ld rows in %.2f s -> %s\n", (c1 - start) * L, now_s() - t0, target);
-    rc = 0;
-out:
+    F->fd = -1;
+    if (!F->o->quiet && isatty(2))
+        fprintf(stderr, "%ld rows in %.2f s -> %s\n", (F->c1 - F->start) * F->L, now_s() - F->t0,
+                F->target);
+    return 0;
+}
+
+/* Closes what is open and frees the names; after a failure before any row, removes the files. */
+static void file_close(file_run *F, int rc)
+{
     /* a failure before any row: nothing to resume, nothing left behind */
-    if (rc != 0 && fd >= 0 && fresh) {
-        unlink(partial);
-        if (sfd >= 0)
-            unlink(sums);
+    if (rc != 0 && F->fd >= 0 && F->fresh) {
+        unlink(F->partial);
+        if (F->sfd >= 0)
+            unlink(F->sums);
     }
-    if (fd >= 0)
-        close(fd);
-    if (sfd >= 0)
-        close(sfd);
-    free(partial);
-    free(sums);
-    return finish(&r, rc);
+    if (F->fd >= 0)
+        close(F->fd);
+    if (F->sfd >= 0)
+        close(F->sfd);
+    free(F->partial);
+    free(F->sums);
+}
+
+/* Runs chains c0..c1-1 to `target` by way of its partial file; see the top of the file. */
+static int run_file(const vf_study *s, const sweep_run_options *o, const char *target,
+                    const char *header, size_t hl, long c0, long c1)
+{
+    file_run F = {.s = s, .o = o, .target = target, .header = header, .hl = hl,
+                  .c0 = c0, .c1 = c1, .L = s->chain_length, .id = vf_study_id(s),
+                  .fd = -1, .sfd = -1};
+    if (file_names(&F) != 0)
+        return EXIT_RUNTIME;
+    F.k = (sink){-1, -1, F.partial, F.sums, F.id, sweep_file_seed(F.id), 0, F.partial};
+    F.r = (run_result){RUN_DONE, c1, 0, 0, 0};
+    F.start = c0;
+    int rc = file_open(&F);
+    if (rc == 0) {
+        file_compute(&F);
+        if (F.r.outcome != RUN_DONE)
+            rc = report_stop(&F.r, &F.k, c0, c1, F.L, F.partial);
+        else
+            rc = file_commit(&F);
+    }
+    file_close(&F, rc);
+    return finish(&F.r, rc);
 }
 
 int sweep_run(const vf_study *s, const sweep_run_options *o)
