@@ -145,6 +145,12 @@ rm -f "$T"/out.csv*
 "$V" sweep --quantity planar --omega-d 900,1000 --omega-e 900 --h0 1e308 --out "$T/out.csv" 2>"$T/stderr"
 [ $? = 2 ] && grep -q -- '--h0: contact point A lifts off at every speed' "$T/stderr" &&
     ! ls "$T"/out.csv* >/dev/null 2>&1 || { echo "FAIL: sweep planar --h0 1e308: $(cat "$T/stderr")"; fail=1; }
+# the same with a point file read first (it exited 0 there once)
+printf 'mu\n0.5\n0.6\n' >"$T/pts.csv"
+"$V" sweep --quantity planar --omega-d 100 --omega-e 110 --l -1 --points "$T/pts.csv" \
+    --out "$T/out.csv" 2>"$T/stderr"
+[ $? = 2 ] && grep -q -- '--l: must be > 0' "$T/stderr" && ! ls "$T"/out.csv* >/dev/null 2>&1 ||
+    { echo "FAIL: sweep planar --l -1 --points: $(cat "$T/stderr")"; fail=1; }
 printf '[study]\nquantity = planar\n[grid]\nomega-d = 900\nomega-e = 900\n[planar]\nmotor_y = -1\n' >"$T/g.ini"
 "$V" sweep --study "$T/g.ini" --out "$T/out.csv" 2>"$T/stderr"
 [ $? = 2 ] && grep -q -- 'g.ini:7: \[planar\] motor_y: must be > 0 m' "$T/stderr" ||

@@ -663,10 +663,8 @@ static int sweep_study(const sweep_args *A, cli_params *cp, study_load *L)
         return rc;
     if (A->points_path && (rc = read_points(A->points_path, s)) != 0)
         return rc;
-    /* unchanged from before the split: once --points is read rc is 0, and a
-     * geometry error here returns it */
     if (check_planar_origins(L) != 0)
-        return rc;
+        return EXIT_BAD_INPUT; /* (with --points read, rc was 0: it exited 0) */
     if (check_study(L, &ro) != 0)
         return EXIT_BAD_INPUT;
     if (ro.threads == 0) {
