@@ -862,70 +862,85 @@ static int report_morris(const uq_run *r)
     return 0;
 }
 
-int cmd_uq(int argc, char **argv)
+/* ---- the driver's steps ---------------------------------------------------- */
+
+/* a step's value for "settled: go on" */
+enum { UQ_GO_ON = -1 };
+
+/* what the command line and the study file settle for the run */
+typedef struct {
+    int json, mode, kc, d, want_kc;
+    long samples, per, npts, nboot, threads;
+    unsigned long long seed;
+    vf_sampling how;
+    sweep_run_options ro;
+    char desc[1400], shown[1400]; /* the uncertain inputs, for files and for people */
+} uq_plan;
+
+/* parses the command line into A, cp and P; UQ_GO_ON, or the exit code (0 after --help) */
+static int parse_uq_command(int argc, char **argv, cli_params *cp, uq_inputs *u, uq_load *L,
+                            uq_args *A, uq_plan *P)
 {
-    cli_params cp;
-    cli_params_init(&cp);
-    uq_inputs *u = calloc(1, sizeof *u);
-    vf_study *s = calloc(1, sizeof *s);
-    uq_load *L = calloc(1, sizeof *L);
-    rows_t R;
-    memset(&R, 0, sizeof R);
-    int rc = EXIT_BAD_INPUT, json = 0, mode = MODE_UQ;
-    if (!u || !s || !L) {
-        cli_error_io("uq: out of memory");
-        rc = EXIT_RUNTIME;
-        goto done;
-    }
     uq_inputs_init(u, VF_PARAM_PLATFORM | VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
                           VF_PARAM_BIT(VF_PARAM_OMEGA),
                    "the steady push against a wall does not depend on it");
-    L->cp = &cp;
+    L->cp = cp;
     L->u = u;
     snprintf(L->name, sizeof L->name, "uq");
-    uq_args A = {.u = u, .nboot = 500, .threads = 0, .kc = 1, .ro = {NULL, 0, 0, 0, 1, 1}};
-    const int pr = cli_parse(&uq_cmd, argc, argv, &cp, &json, uq_flag, &A);
-    if (pr != CLI_PARSE_OK) {
-        rc = pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
-        goto done;
-    }
-    const char *study_path = A.study_path, *design_path = A.design_path,
-               *samples_t = A.samples_t, *sampling_t = A.sampling_t, *seed_t = A.seed_t;
-    long samples = 4096, nboot = A.nboot, threads = A.threads;
-    const int kc = A.kc;
-    unsigned long long seed = 1;
-    vf_sampling how = VF_SAMPLING_SOBOL;
-    sweep_run_options ro = A.ro;
-    if (A.sobol && A.morris) {
+    *A = (uq_args){.u = u, .nboot = 500, .threads = 0, .kc = 1, .ro = {NULL, 0, 0, 0, 1, 1}};
+    const int pr = cli_parse(&uq_cmd, argc, argv, cp, &P->json, uq_flag, A);
+    if (pr != CLI_PARSE_OK)
+        return pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    P->nboot = A->nboot;
+    P->threads = A->threads;
+    P->kc = A->kc;
+    P->ro = A->ro;
+    if (A->sobol && A->morris) {
         cli_error("uq: --sobol and --morris are two different studies: give one");
-        goto done;
+        return EXIT_BAD_INPUT;
     }
-    mode = A.sobol ? MODE_SOBOL : A.morris ? MODE_MORRIS : MODE_UQ;
-    if (design_path && (rc = read_design(design_path, &cp)) != 0)
-        goto done;
-    rc = EXIT_BAD_INPUT;
-    if (study_path) {
+    P->mode = A->sobol ? MODE_SOBOL : A->morris ? MODE_MORRIS : MODE_UQ;
+    return UQ_GO_ON;
+}
+
+/* reads --design's k, b and omega, then the --study file; 0 or the exit code */
+static int load_design_and_study(const uq_args *A, cli_params *cp, uq_load *L)
+{
+    int rc;
+    if (A->design_path && (rc = read_design(A->design_path, cp)) != 0)
+        return rc;
+    if (A->study_path) {
         const cli_ini_section secs[] = {{"study", study_keys},     {"uq", uq_keys},
                                         {"uncertain", uq_uncertain_keys}, cli_param_sections[0],
                                         cli_param_sections[1],      cli_param_sections[2]};
         char err[1200];
-        cp.ini_layer = CLI_LAYER_STUDY;
-        const int r = cli_ini_load("study file", study_path, secs, 6, load_key, L, err, sizeof err);
+        cp->ini_layer = CLI_LAYER_STUDY;
+        const int r = cli_ini_load("study file", A->study_path, secs, 6, load_key, L, err,
+                                   sizeof err);
         if (r != 0) {
             cli_ini_report(r, err);
-            rc = r == CLI_INI_IO ? EXIT_RUNTIME : EXIT_BAD_INPUT;
-            goto done;
+            return r == CLI_INI_IO ? EXIT_RUNTIME : EXIT_BAD_INPUT;
         }
     }
+    return 0;
+}
+
+/* settles samples, sampling and seed (flags over [uq] over defaults); 0 or EXIT_BAD_INPUT */
+static int settle_sampling(const uq_args *A, const uq_load *L, uq_plan *P)
+{
+    const char *samples_t = A->samples_t, *sampling_t = A->sampling_t, *seed_t = A->seed_t;
+    P->samples = 4096;
+    P->seed = 1;
+    P->how = VF_SAMPLING_SOBOL;
     /* [uq] values, then the flags */
     const char *samples_src = samples_t ? "--samples" : L->samples_where;
     if (!samples_t && L->samples_v[0])
         samples_t = L->samples_v;
     if (samples_t) {
         char why[200];
-        if (cli_parse_long(samples_t, 1, 100000000L, &samples, why, sizeof why) != 0) {
+        if (cli_parse_long(samples_t, 1, 100000000L, &P->samples, why, sizeof why) != 0) {
             cli_error("%s: %s (at least 1 sample)", samples_src, why);
-            goto done;
+            return EXIT_BAD_INPUT;
         }
     }
     const char *sampling_src = sampling_t ? "--sampling" : L->sampling_where;
@@ -933,12 +948,12 @@ int cmd_uq(int argc, char **argv)
         sampling_t = L->sampling_v;
     if (sampling_t) {
         if (strcmp(sampling_t, "sobol") == 0)
-            how = VF_SAMPLING_SOBOL;
+            P->how = VF_SAMPLING_SOBOL;
         else if (strcmp(sampling_t, "mc") == 0)
-            how = VF_SAMPLING_MC;
+            P->how = VF_SAMPLING_MC;
         else {
             cli_error("%s: '%s' is not sobol or mc", sampling_src, sampling_t);
-            goto done;
+            return EXIT_BAD_INPUT;
         }
     }
     const char *seed_src = seed_t ? "--seed" : L->seed_where;
@@ -947,74 +962,80 @@ int cmd_uq(int argc, char **argv)
     if (seed_t) {
         char *e;
         errno = 0;
-        seed = strtoull(seed_t, &e, 10);
+        P->seed = strtoull(seed_t, &e, 10);
         if (e == seed_t || *e || errno || seed_t[0] == '-') {
             cli_error("%s: '%s' is not an integer in [0, 2^64)", seed_src, seed_t);
-            goto done;
+            return EXIT_BAD_INPUT;
         }
     }
-    if (how == VF_SAMPLING_SOBOL && samples > (1L << 31) / 32) {
+    if (P->how == VF_SAMPLING_SOBOL && P->samples > (1L << 31) / 32) {
         cli_error("%s: at most %ld Sobol' samples", samples_src, (1L << 31) / 32);
-        goto done;
+        return EXIT_BAD_INPUT;
     }
-    if (cli_params_load(&cp) != 0)
-        goto done;
+    return 0;
+}
+
+/* loads and checks the model and finishes the uncertain inputs; 0 or the exit code */
+static int settle_model(cli_params *cp, uq_inputs *u, uq_plan *P)
+{
+    if (cli_params_load(cp) != 0)
+        return EXIT_BAD_INPUT;
     /* k, b and omega are needed, as numbers or as distributions */
     const unsigned need = VF_PARAM_BIT(VF_PARAM_k) | VF_PARAM_BIT(VF_PARAM_b) |
                           VF_PARAM_BIT(VF_PARAM_OMEGA);
-    if (cli_params_require(&cp, need & ~uq_inputs_fields(u)) != 0)
-        goto done;
-    if (cli_params_check(&cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0)
-        goto done;
+    if (cli_params_require(cp, need & ~uq_inputs_fields(u)) != 0)
+        return EXIT_BAD_INPUT;
+    if (cli_params_check(cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0)
+        return EXIT_BAD_INPUT;
+    int rc;
     if ((rc = uq_inputs_finish(u)) != 0)
-        goto done;
-    rc = EXIT_BAD_INPUT;
+        return rc;
     if (u->cov_path) {
         char why[200];
         if (cli_text_check(u->cov_path, 1024, why, sizeof why) != 0) {
             cli_error("--covariance: %s", why);
-            goto done;
+            return EXIT_BAD_INPUT;
         }
     }
-    const int d = vf_uq_dim(&u->set);
-    if (mode == MODE_SOBOL && 2 * d > VF_SOBOL_MAX_DIM) {
-        cli_error("uq --sobol: %d uncertain parameters, at most %d", d, VF_SOBOL_MAX_DIM / 2);
-        goto done;
+    P->d = vf_uq_dim(&u->set);
+    if (P->mode == MODE_SOBOL && 2 * P->d > VF_SOBOL_MAX_DIM) {
+        cli_error("uq --sobol: %d uncertain parameters, at most %d", P->d, VF_SOBOL_MAX_DIM / 2);
+        return EXIT_BAD_INPUT;
     }
-    /* the points */
-    const long per = mode == MODE_SOBOL ? d + 2 : mode == MODE_MORRIS ? d + 1 : 1;
-    const long npts = samples * per;
-    if ((double)npts * d > 2.5e6 && ro.out) {
+    return 0;
+}
+
+/* counts the points, within what --out's header and a study hold; 0 or EXIT_BAD_INPUT */
+static int settle_points(uq_plan *P)
+{
+    const int d = P->d;
+    P->per = P->mode == MODE_SOBOL ? d + 2 : P->mode == MODE_MORRIS ? d + 1 : 1;
+    P->npts = P->samples * P->per;
+    if ((double)P->npts * d > 2.5e6 && P->ro.out) {
         cli_error("uq --out: %ld points of %d values do not fit a sweep file's header (at most "
                   "2.5e6 values); use fewer samples, or no --out",
-                  npts, d);
-        goto done;
+                  P->npts, d);
+        return EXIT_BAD_INPUT;
     }
-    if (npts > VF_GRID_MAX_POINTS) {
-        cli_error("uq: %ld points, more than %ld", npts, VF_GRID_MAX_POINTS);
-        goto done;
+    if (P->npts > VF_GRID_MAX_POINTS) {
+        cli_error("uq: %ld points, more than %ld", P->npts, VF_GRID_MAX_POINTS);
+        return EXIT_BAD_INPUT;
     }
-    vf_steady_options_default(&s->opts);
-    vf_design_problem_default(&s->design);
-    snprintf(s->name, sizeof s->name, "%s", L->name);
-    s->quantity = (mode == MODE_UQ && kc) ? VF_Q_UQ : VF_Q_STEADY;
-    s->params = cp.p;
-    s->npts = npts;
-    s->npcols = d;
-    for (int i = 0; i < d; ++i)
-        s->pcol[i] = u->set.id[i];
-    s->pts = malloc((size_t)npts * (size_t)d * sizeof *s->pts);
-    if (!s->pts) {
-        s->npts = 0;
-        cli_error_io("uq: out of memory for %ld points", npts);
-        rc = EXIT_RUNTIME;
-        goto done;
-    }
-    for (long j = 0; j < samples; ++j) {
-        double *row = s->pts + j * per * d;
-        if (mode == MODE_UQ) {
+    return 0;
+}
+
+/* fills every sample's points: one, A B AB_1..AB_d (--sobol) or d + 1 (--morris) */
+static void fill_points(double *pts, const uq_inputs *u, const uq_plan *P)
+{
+    const int d = P->d;
+    const long per = P->per;
+    const unsigned long long seed = P->seed;
+    const vf_sampling how = P->how;
+    for (long j = 0; j < P->samples; ++j) {
+        double *row = pts + j * per * d;
+        if (P->mode == MODE_UQ) {
             uq_point(u, how, seed, (uint64_t)j, row);
-        } else if (mode == MODE_SOBOL) {
+        } else if (P->mode == MODE_SOBOL) {
             double w[2 * VF_UQ_MAX_DIM], ab[VF_UQ_MAX_DIM];
             vf_sample_point(how, seed, (uint64_t)j, 2 * d, w);
             vf_uq_transform(&u->set, w, row);         /* A */
@@ -1032,86 +1053,154 @@ int cmd_uq(int argc, char **argv)
                 vf_uq_transform(&u->set, w + k * d, row + k * d);
         }
     }
-    char desc[1400], shown[1400];
-    uq_inputs_describe(u, desc, sizeof desc, 1);
-    uq_inputs_describe(u, shown, sizeof shown, 0);
+}
+
+/* sets up the study (model, columns, points, provenance) and checks it; 0 or the exit code */
+static int build_study(vf_study *s, const char *name, const vf_params *p, const uq_inputs *u,
+                       uq_plan *P)
+{
+    const int d = P->d;
+    vf_steady_options_default(&s->opts);
+    vf_design_problem_default(&s->design);
+    snprintf(s->name, sizeof s->name, "%s", name);
+    s->quantity = (P->mode == MODE_UQ && P->kc) ? VF_Q_UQ : VF_Q_STEADY;
+    s->params = *p;
+    s->npts = P->npts;
+    s->npcols = d;
+    for (int i = 0; i < d; ++i)
+        s->pcol[i] = u->set.id[i];
+    s->pts = malloc((size_t)P->npts * (size_t)d * sizeof *s->pts);
+    if (!s->pts) {
+        s->npts = 0;
+        cli_error_io("uq: out of memory for %ld points", P->npts);
+        return EXIT_RUNTIME;
+    }
+    fill_points(s->pts, u, P);
+    uq_inputs_describe(u, P->desc, sizeof P->desc, 1);
+    uq_inputs_describe(u, P->shown, sizeof P->shown, 0);
     snprintf(s->psource, sizeof s->psource, "uq%s %s seed=%llu samples=%ld: %s",
-             mode == MODE_SOBOL ? " --sobol (Saltelli: A, B, AB_1..AB_d per sample)"
-             : mode == MODE_MORRIS ? " --morris (trajectories of d + 1 points)"
-                                   : "",
-             how == VF_SAMPLING_SOBOL ? "sobol" : "mc", seed, samples, desc);
+             P->mode == MODE_SOBOL ? " --sobol (Saltelli: A, B, AB_1..AB_d per sample)"
+             : P->mode == MODE_MORRIS ? " --morris (trajectories of d + 1 points)"
+                                      : "",
+             P->how == VF_SAMPLING_SOBOL ? "sobol" : "mc", P->seed, P->samples, P->desc);
     vf_error err;
     const vf_status sc = vf_study_check(s, &err);
     if (sc != VF_OK) {
         if (sc == VF_ERR_NO_MEMORY) {
             cli_error_io("uq: out of memory");
-            rc = EXIT_RUNTIME;
-        } else {
-            cli_error("uq: %s%s%s", err.name, err.name[0] ? ": " : "", err.message);
+            return EXIT_RUNTIME;
         }
-        goto done;
+        cli_error("uq: %s%s%s", err.name, err.name[0] ? ": " : "", err.message);
+        return EXIT_BAD_INPUT;
     }
-    if (threads == 0) {
+    return 0;
+}
+
+/* --out: runs the study into its sweep file and reads the rows back; 0 or the exit code */
+static int run_to_file(const vf_study *s, uq_plan *P, rows_t *R)
+{
+    sweep_run_options *ro = &P->ro;
+    if (ro->shard_n > s->chains) {
+        cli_error("--shard: %ld parts for %ld points", ro->shard_n, s->chains);
+        return EXIT_BAD_INPUT;
+    }
+    cli_target t;
+    char terr[600];
+    const int tr = cli_target_resolve(ro->out, &t, terr, sizeof terr);
+    if (tr != 0) {
+        cli_error("%s", terr);
+        return tr;
+    }
+    const int stream = t.kind != CLI_TARGET_FILE;
+    char *final_path = t.path ? strdup(t.path) : NULL;
+    cli_target_free(&t);
+    if (stream) {
+        free(final_path);
+        cli_error("uq --out: '%s' is not a regular file: uq reads its summary back from "
+                  "the file (use sweep --points for a stream)",
+                  ro->out);
+        return EXIT_BAD_INPUT;
+    }
+    ro->threads = (int)P->threads;
+    int rc = sweep_run(s, ro);
+    if (rc == 0)
+        rc = read_rows(final_path ? final_path : ro->out, R, P->want_kc);
+    free(final_path);
+    return rc;
+}
+
+/* computes every row of the study into R, through --out or here; 0 or the exit code */
+static int run_study(const vf_study *s, const uq_inputs *u, uq_plan *P, rows_t *R)
+{
+    const int d = P->d;
+    if (P->threads == 0) {
         const long nc = sysconf(_SC_NPROCESSORS_ONLN);
-        threads = nc > 0 ? nc : 1;
+        P->threads = nc > 0 ? nc : 1;
     }
     int ncols = 4;
     for (int i = 0; i < d; ++i)
         ncols += !(u->set.id[i] == VF_AX_K || u->set.id[i] == VF_AX_B || u->set.id[i] == VF_AX_OMEGA);
-    if (rows_alloc(&R, npts, ncols) != 0) {
+    if (rows_alloc(R, P->npts, ncols) != 0) {
         cli_error_io("uq: out of memory");
-        rc = EXIT_RUNTIME;
+        return EXIT_RUNTIME;
+    }
+    P->want_kc = s->quantity == VF_Q_UQ;
+    if (P->ro.out)
+        return run_to_file(s, P, R);
+    if (P->ro.resume || P->ro.shard_n > 1) {
+        cli_error("uq: --resume and --shard need --out FILE.csv");
+        return EXIT_BAD_INPUT;
+    }
+    return compute_rows(s, (int)P->threads, R, P->want_kc, P->json);
+}
+
+/* reports the mode's study from its rows; the exit code */
+static int report_study(const uq_inputs *u, const vf_study *s, rows_t *R, const uq_plan *P)
+{
+    int ok_id = -1;
+    for (int i = 0; i < R->nstatus; ++i)
+        if (strcmp(R->status_name[i], "ok") == 0)
+            ok_id = i;
+    const long nok = ok_id >= 0 ? R->status_count[ok_id] : 0;
+    const uq_run run = {.u = u, .s = s, .R = R, .json = P->json, .want_kc = P->want_kc,
+                        .d = P->d, .ok_id = ok_id, .samples = P->samples, .per = P->per,
+                        .npts = P->npts, .nboot = P->nboot, .nok = nok, .seed = P->seed,
+                        .how = P->how, .desc = P->desc, .shown = P->shown};
+    return P->mode == MODE_UQ ? report_uq(&run) : P->mode == MODE_SOBOL ? report_sobol(&run)
+                                                                        : report_morris(&run);
+}
+
+int cmd_uq(int argc, char **argv)
+{
+    cli_params cp;
+    cli_params_init(&cp);
+    uq_inputs *u = calloc(1, sizeof *u);
+    vf_study *s = calloc(1, sizeof *s);
+    uq_load *L = calloc(1, sizeof *L);
+    rows_t R;
+    memset(&R, 0, sizeof R);
+    uq_args A;
+    uq_plan P = {.json = 0, .mode = MODE_UQ};
+    int rc = EXIT_RUNTIME;
+    if (!u || !s || !L) {
+        cli_error_io("uq: out of memory");
         goto done;
     }
-    const int want_kc = s->quantity == VF_Q_UQ;
-    if (ro.out) {
-        if (ro.shard_n > s->chains) {
-            cli_error("--shard: %ld parts for %ld points", ro.shard_n, s->chains);
-            goto done;
-        }
-        cli_target t;
-        char terr[600];
-        const int tr = cli_target_resolve(ro.out, &t, terr, sizeof terr);
-        if (tr != 0) {
-            cli_error("%s", terr);
-            rc = tr;
-            goto done;
-        }
-        const int stream = t.kind != CLI_TARGET_FILE;
-        char *final_path = t.path ? strdup(t.path) : NULL;
-        cli_target_free(&t);
-        if (stream) {
-            free(final_path);
-            cli_error("uq --out: '%s' is not a regular file: uq reads its summary back from "
-                      "the file (use sweep --points for a stream)",
-                      ro.out);
-            goto done;
-        }
-        ro.threads = (int)threads;
-        rc = sweep_run(s, &ro);
-        if (rc == 0)
-            rc = read_rows(final_path ? final_path : ro.out, &R, want_kc);
-        free(final_path);
-        if (rc != 0)
-            goto done;
-    } else {
-        if (ro.resume || ro.shard_n > 1) {
-            cli_error("uq: --resume and --shard need --out FILE.csv");
-            goto done;
-        }
-        if ((rc = compute_rows(s, (int)threads, &R, want_kc, json)) != 0)
-            goto done;
-    }
-    rc = 0;
-    int ok_id = -1;
-    for (int i = 0; i < R.nstatus; ++i)
-        if (strcmp(R.status_name[i], "ok") == 0)
-            ok_id = i;
-    const long nok = ok_id >= 0 ? R.status_count[ok_id] : 0;
-    const uq_run run = {u, s, &R, json, want_kc, d, ok_id, samples, per, npts, nboot,
-                        nok, seed, how, desc, shown};
-    rc = mode == MODE_UQ ? report_uq(&run) : mode == MODE_SOBOL ? report_sobol(&run)
-                                                                : report_morris(&run);
+    if ((rc = parse_uq_command(argc, argv, &cp, u, L, &A, &P)) != UQ_GO_ON)
+        goto done;
+    if ((rc = load_design_and_study(&A, &cp, L)) != 0)
+        goto done;
+    if ((rc = settle_sampling(&A, L, &P)) != 0)
+        goto done;
+    if ((rc = settle_model(&cp, u, &P)) != 0)
+        goto done;
+    if ((rc = settle_points(&P)) != 0)
+        goto done;
+    if ((rc = build_study(s, L->name, &cp.p, u, &P)) != 0)
+        goto done;
+    if ((rc = run_study(s, u, &P, &R)) != 0)
+        goto done;
+    rc = report_study(u, s, &R, &P);
 done:
     rows_free(&R);
     vf_study_free(s);
