@@ -80,6 +80,8 @@ struct vf_steady_workspace {
     vf_tinyn *tiny_kc; /* the k_c boundary system (inverse.c) */
     double onset_key[4]; /* the friction law of the cached onset */
     double onset_ratio;  /* its drive ratio A / W (vf_steady_onset_rad_s) */
+    double queried_key[4]; /* the law of the last bounded onset query */
+    int have_queried;
     soft_table soft_own;                /* the last law asked */
     soft_table soft_canon[SOFT_CANON];  /* canonical laws, slot = grid index mod SOFT_CANON */
 };
@@ -175,14 +177,21 @@ static int onset_cached(const vf_steady_workspace *ws, const vf_params *p)
 }
 
 /* p's speed at or below its onset: the verdict of !(omega >
- * vf_steady_onset_rad_s), but where the onset is not cached, only as much
- * of its search as the verdict needs (vf_onset_above, at the canonical
- * platform's speed of the same drive ratio); cached if it was found */
+ * vf_steady_onset_rad_s). For a law seen for the first time, only as much
+ * of the onset's search as the verdict needs (vf_onset_above, at the
+ * canonical platform's speed of the same drive ratio), cached if it found
+ * the onset itself; a law asked twice in a row (a sweep) gets its onset
+ * computed and cached, so that precheck rejects its points below the
+ * onset before solving. Both give the same verdict (test_onset), so what
+ * the workspace was asked before changes the cost, never the answer. */
 static int at_or_below_onset(vf_steady_workspace *ws, const vf_params *p)
 {
-    if (!onset_cached(ws, p)) {
-        double key[4];
-        friction_key(p, key);
+    double key[4];
+    friction_key(p, key);
+    const int again = ws->have_queried && memcmp(key, ws->queried_key, sizeof key) == 0;
+    if (!onset_cached(ws, p) && !again) {
+        memcpy(ws->queried_key, key, sizeof key);
+        ws->have_queried = 1;
         vf_params c;
         onset_platform(key, &c);
         const double rho = vf_drive_amplitude_n(p) / vf_weight_n(p);
