@@ -120,8 +120,6 @@ static const char known_data_cols[] =
     "force_max_n, force_mean_sd_n, force_min_sd_n, force_max_sd_n, k_c_n_per_m, "
     "k_c_sd_n_per_m; SI units";
 
-/* an input file (out_file.h: a regular file, recorded as an input), or
- * NULL after printing why: an I/O failure or bad input (cli.h) */
 /* a column of a simulate --out trace other than t_s and force_n */
 static int sim_column(const char *name)
 {
@@ -137,6 +135,8 @@ static int sim_column(const char *name)
     return 0;
 }
 
+/* an input file (out_file.h: a regular file, recorded as an input), or
+ * NULL after printing why: an I/O failure or bad input (cli.h) */
 static FILE *open_input(const char *flag, const char *what, const char *path)
 {
     struct stat st;
@@ -158,26 +158,11 @@ static FILE *open_input(const char *flag, const char *what, const char *path)
     return f;
 }
 
-/* reads a run table; 0, -1 bad input, -2 I/O (after printing the error) */
-static int read_data(const char *path, run_list *l)
+/* a run table's header line: each column's role and each role's column
+ * (-1 if absent), with the columns a table needs; 0, or -1 after printing why */
+static int data_header_roles(const char *path, long ln, char **cell, int ncol, int *role,
+                             int *col_of)
 {
-    FILE *f = open_input("--data", "run table", path);
-    if (!f)
-        return -1;
-    char line[4096];
-    long ln = 0;
-    int role[MAX_COLS], ncol, rc = -1;
-    char *cell[MAX_COLS];
-    if (!next_line(f, line, sizeof line, &ln)) {
-        cli_error("%s: empty: a header line and one row per run are needed", path);
-        goto done;
-    }
-    ncol = split(line, cell);
-    if (ncol < 0) {
-        cli_error("%s:%ld: more than %d columns", path, ln, MAX_COLS);
-        goto done;
-    }
-    int col_of[C_NROLES];
     for (int r = 0; r < C_NROLES; ++r)
         col_of[r] = -1;
     for (int c = 0; c < ncol; ++c) {
@@ -188,137 +173,204 @@ static int read_data(const char *path, run_list *l)
         if (role[c] < 0) {
             cli_error("%s:%ld: column %d: unknown column '%s' (known: %s)", path, ln, c + 1,
                       cell[c], known_data_cols);
-            goto done;
+            return -1;
         }
         if (col_of[role[c]] >= 0) {
             cli_error("%s:%ld: column %d: '%s' given twice", path, ln, c + 1, cell[c]);
-            goto done;
+            return -1;
         }
         col_of[role[c]] = c;
     }
     if (col_of[C_OMEGA] < 0) {
         cli_error("%s:%ld: missing column omega_rad_s", path, ln);
-        goto done;
+        return -1;
     }
     if (col_of[C_VAL + VF_FIT_MEAN] < 0 && col_of[C_VAL + VF_FIT_KC] < 0) {
         cli_error("%s:%ld: missing column force_mean_n (or k_c_n_per_m for critical stiffness "
                   "observations)",
                   path, ln);
-        goto done;
+        return -1;
     }
     for (int q = 0; q < VF_FIT_NQ; ++q)
         if (col_of[C_SD + q] >= 0 && col_of[C_VAL + q] < 0) {
             cli_error("%s:%ld: column %s without column %s", path, ln, data_cols[C_SD + q],
                       data_cols[C_VAL + q]);
-            goto done;
+            return -1;
         }
+    return 0;
+}
+
+/* a row's cells as values by role (NaN where a cell is empty), each parsed
+ * and checked for its sign; 0, or -1 after printing why */
+static int data_row_values(const char *path, long ln, char **cell, int ncol, const int *role,
+                           double *v)
+{
+    for (int k = 0; k < C_NROLES; ++k)
+        v[k] = NAN;
+    for (int c = 0; c < ncol; ++c) {
+        if (!cell[c][0]) {
+            if (role[c] == C_OMEGA) {
+                cli_error("%s:%ld: column %d (omega_rad_s): empty", path, ln, c + 1);
+                return -1;
+            }
+            continue; /* not measured / not given */
+        }
+        char why[300];
+        if (cli_parse_double(cell[c], &v[role[c]], why, sizeof why) != 0) {
+            cli_error("%s:%ld: column %d (%s): %s", path, ln, c + 1, data_cols[role[c]], why);
+            return -1;
+        }
+        const double x = v[role[c]];
+        const int positive = role[c] == C_OMEGA || role[c] == C_K || role[c] >= C_SD ||
+                             role[c] == C_VAL + VF_FIT_KC || role[c] == C_VAL + VF_FIT_MEAN;
+        if (positive && !(x > 0.0)) {
+            cli_error("%s:%ld: column %d (%s): %s must be > 0, got %s", path, ln, c + 1,
+                      data_cols[role[c]], role[c] >= C_SD ? "an sd" : "the value", cell[c]);
+            return -1;
+        }
+        if (!positive && !(x >= 0.0)) {
+            cli_error("%s:%ld: column %d (%s): must be >= 0, got %s", path, ln, c + 1,
+                      data_cols[role[c]], cell[c]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* fills the run from a row's values by role, refusing an sd without its
+ * value; 0, or -1 after printing why */
+static int data_row_fill(const char *path, long ln, const double *v, vf_fit_run *r)
+{
+    r->omega_rad_s = v[C_OMEGA];
+    r->k_n_per_m = v[C_K];
+    r->b_n_s_per_m = v[C_B];
+    r->object_mass_kg = v[C_MO];
+    for (int q = 0; q < VF_FIT_NQ; ++q) {
+        r->value[q] = v[C_VAL + q];
+        r->sd[q] = v[C_SD + q];
+        if (isnan(r->value[q]) && !isnan(r->sd[q])) {
+            cli_error("%s:%ld: %s without %s", path, ln, data_cols[C_SD + q],
+                      data_cols[C_VAL + q]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* the run's kind: a push (force_mean_n) or a k_c observation (k_c_n_per_m,
+ * without k_n_per_m, force_min_n, force_max_n); 0, or -1 after printing why */
+static int data_row_kind(const char *path, long ln, const int *col_of, vf_fit_run *r)
+{
+    const int has_f = !isnan(r->value[VF_FIT_MEAN]), has_kc = !isnan(r->value[VF_FIT_KC]);
+    if (has_f == has_kc) {
+        cli_error("%s:%ld: a run gives force_mean_n (a push) or k_c_n_per_m (a critical "
+                  "stiffness), %s",
+                  path, ln, has_f ? "not both" : "and this one gives neither");
+        return -1;
+    }
+    if (has_kc) {
+        r->kind = VF_FIT_RUN_KC;
+        if (!isnan(r->k_n_per_m)) {
+            cli_error("%s:%ld: column %d (k_n_per_m): a k_c observation measures the "
+                      "stiffness: leave k_n_per_m empty",
+                      path, ln, col_of[C_K] + 1);
+            return -1;
+        }
+        if (!isnan(r->value[VF_FIT_MIN]) || !isnan(r->value[VF_FIT_MAX])) {
+            cli_error("%s:%ld: a k_c observation has no force_min_n / force_max_n", path, ln);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* a push's min <= mean <= max, up to the noise: 3 combined sd, or 1 % of
+ * the mean where a value has no sd (independent estimates of a push of
+ * small ripple may cross within their noise); 0, or -1 after printing why */
+static int data_row_order(const char *path, long ln, const vf_fit_run *r)
+{
+    static const int lo_q[3] = {VF_FIT_MIN, VF_FIT_MEAN, VF_FIT_MIN};
+    static const int hi_q[3] = {VF_FIT_MEAN, VF_FIT_MAX, VF_FIT_MAX};
+    const int has_f = !isnan(r->value[VF_FIT_MEAN]);
+    for (int pr = 0; has_f && pr < 3; ++pr) {
+        const int a = lo_q[pr], b = hi_q[pr];
+        if (isnan(r->value[a]) || isnan(r->value[b]))
+            continue;
+        const double tol = !isnan(r->sd[a]) && !isnan(r->sd[b])
+                               ? 3.0 * hypot(r->sd[a], r->sd[b])
+                               : 0.01 * r->value[VF_FIT_MEAN];
+        if (r->value[a] - r->value[b] > tol) {
+            cli_error("%s:%ld: %s %g N is above %s %g N by more than %s: not one push's "
+                      "forces",
+                      path, ln, data_cols[C_VAL + a], r->value[a], data_cols[C_VAL + b],
+                      r->value[b],
+                      !isnan(r->sd[a]) && !isnan(r->sd[b]) ? "3 combined sd"
+                                                           : "1 % of the mean");
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* one row of a run table (line ln, split here) as a new run of l, checked
+ * as a run; 0, or -1 after printing why */
+static int read_data_row(const char *path, long ln, char *line, int ncol, const int *role,
+                         const int *col_of, run_list *l)
+{
+    char *cell[MAX_COLS];
+    const int n = split(line, cell);
+    if (n != ncol) {
+        cli_error("%s:%ld: %d cells, the header has %d", path, ln, n < 0 ? MAX_COLS : n, ncol);
+        return -1;
+    }
+    char origin[320];
+    snprintf(origin, sizeof origin, "%.300s:%ld", path, ln);
+    vf_fit_run *r = add_run(l, origin);
+    if (!r) {
+        cli_error("out of memory reading %s", path);
+        return -1;
+    }
+    double v[C_NROLES];
+    if (data_row_values(path, ln, cell, ncol, role, v) != 0 ||
+        data_row_fill(path, ln, v, r) != 0 || data_row_kind(path, ln, col_of, r) != 0 ||
+        data_row_order(path, ln, r) != 0)
+        return -1;
+    if (vf_fit_run_detached(r)) {
+        cli_error("%s:%ld: the measured minimum force %g N is indistinguishable from 0 (%s): "
+                  "the manipulator lets go or pushes in impacts, which no steady push "
+                  "describes; the run is refused (remove it)",
+                  path, ln, r->value[VF_FIT_MIN],
+                  isnan(r->sd[VF_FIT_MIN]) ? "below 1 % of the mean" : "within 3 sd of 0");
+        return -1;
+    }
+    return 0;
+}
+
+/* reads a run table; 0, -1 bad input, -2 I/O (after printing the error) */
+static int read_data(const char *path, run_list *l)
+{
+    FILE *f = open_input("--data", "run table", path);
+    if (!f)
+        return -1;
+    char line[4096];
+    long ln = 0;
+    int role[MAX_COLS], col_of[C_NROLES], ncol, rc = -1;
+    char *cell[MAX_COLS];
+    if (!next_line(f, line, sizeof line, &ln)) {
+        cli_error("%s: empty: a header line and one row per run are needed", path);
+        goto done;
+    }
+    ncol = split(line, cell);
+    if (ncol < 0) {
+        cli_error("%s:%ld: more than %d columns", path, ln, MAX_COLS);
+        goto done;
+    }
+    if (data_header_roles(path, ln, cell, ncol, role, col_of) != 0)
+        goto done;
     long rows = 0;
     while (next_line(f, line, sizeof line, &ln)) {
-        const int n = split(line, cell);
-        if (n != ncol) {
-            cli_error("%s:%ld: %d cells, the header has %d", path, ln, n < 0 ? MAX_COLS : n, ncol);
+        if (read_data_row(path, ln, line, ncol, role, col_of, l) != 0)
             goto done;
-        }
-        char origin[320];
-        snprintf(origin, sizeof origin, "%.300s:%ld", path, ln);
-        vf_fit_run *r = add_run(l, origin);
-        if (!r) {
-            cli_error("out of memory reading %s", path);
-            goto done;
-        }
-        double v[C_NROLES];
-        for (int k = 0; k < C_NROLES; ++k)
-            v[k] = NAN;
-        for (int c = 0; c < ncol; ++c) {
-            if (!cell[c][0]) {
-                if (role[c] == C_OMEGA) {
-                    cli_error("%s:%ld: column %d (omega_rad_s): empty", path, ln, c + 1);
-                    goto done;
-                }
-                continue; /* not measured / not given */
-            }
-            char why[300];
-            if (cli_parse_double(cell[c], &v[role[c]], why, sizeof why) != 0) {
-                cli_error("%s:%ld: column %d (%s): %s", path, ln, c + 1, data_cols[role[c]], why);
-                goto done;
-            }
-            const double x = v[role[c]];
-            const int positive = role[c] == C_OMEGA || role[c] == C_K || role[c] >= C_SD ||
-                                 role[c] == C_VAL + VF_FIT_KC || role[c] == C_VAL + VF_FIT_MEAN;
-            if (positive && !(x > 0.0)) {
-                cli_error("%s:%ld: column %d (%s): %s must be > 0, got %s", path, ln, c + 1,
-                          data_cols[role[c]], role[c] >= C_SD ? "an sd" : "the value", cell[c]);
-                goto done;
-            }
-            if (!positive && !(x >= 0.0)) {
-                cli_error("%s:%ld: column %d (%s): must be >= 0, got %s", path, ln, c + 1,
-                          data_cols[role[c]], cell[c]);
-                goto done;
-            }
-        }
-        r->omega_rad_s = v[C_OMEGA];
-        r->k_n_per_m = v[C_K];
-        r->b_n_s_per_m = v[C_B];
-        r->object_mass_kg = v[C_MO];
-        for (int q = 0; q < VF_FIT_NQ; ++q) {
-            r->value[q] = v[C_VAL + q];
-            r->sd[q] = v[C_SD + q];
-            if (isnan(r->value[q]) && !isnan(r->sd[q])) {
-                cli_error("%s:%ld: %s without %s", path, ln, data_cols[C_SD + q],
-                          data_cols[C_VAL + q]);
-                goto done;
-            }
-        }
-        const int has_f = !isnan(r->value[VF_FIT_MEAN]), has_kc = !isnan(r->value[VF_FIT_KC]);
-        if (has_f == has_kc) {
-            cli_error("%s:%ld: a run gives force_mean_n (a push) or k_c_n_per_m (a critical "
-                      "stiffness), %s",
-                      path, ln, has_f ? "not both" : "and this one gives neither");
-            goto done;
-        }
-        if (has_kc) {
-            r->kind = VF_FIT_RUN_KC;
-            if (!isnan(r->k_n_per_m)) {
-                cli_error("%s:%ld: column %d (k_n_per_m): a k_c observation measures the "
-                          "stiffness: leave k_n_per_m empty",
-                          path, ln, col_of[C_K] + 1);
-                goto done;
-            }
-            if (!isnan(r->value[VF_FIT_MIN]) || !isnan(r->value[VF_FIT_MAX])) {
-                cli_error("%s:%ld: a k_c observation has no force_min_n / force_max_n", path, ln);
-                goto done;
-            }
-        }
-        /* min <= mean <= max, up to the noise: 3 combined sd, or 1 % of
-         * the mean where a value has no sd (independent estimates of a
-         * push of small ripple may cross within their noise) */
-        static const int lo_q[3] = {VF_FIT_MIN, VF_FIT_MEAN, VF_FIT_MIN};
-        static const int hi_q[3] = {VF_FIT_MEAN, VF_FIT_MAX, VF_FIT_MAX};
-        for (int pr = 0; has_f && pr < 3; ++pr) {
-            const int a = lo_q[pr], b = hi_q[pr];
-            if (isnan(r->value[a]) || isnan(r->value[b]))
-                continue;
-            const double tol = !isnan(r->sd[a]) && !isnan(r->sd[b])
-                                   ? 3.0 * hypot(r->sd[a], r->sd[b])
-                                   : 0.01 * r->value[VF_FIT_MEAN];
-            if (r->value[a] - r->value[b] > tol) {
-                cli_error("%s:%ld: %s %g N is above %s %g N by more than %s: not one push's "
-                          "forces",
-                          path, ln, data_cols[C_VAL + a], r->value[a], data_cols[C_VAL + b],
-                          r->value[b],
-                          !isnan(r->sd[a]) && !isnan(r->sd[b]) ? "3 combined sd"
-                                                               : "1 % of the mean");
-                goto done;
-            }
-        }
-        if (vf_fit_run_detached(r)) {
-            cli_error("%s:%ld: the measured minimum force %g N is indistinguishable from 0 (%s): "
-                      "the manipulator lets go or pushes in impacts, which no steady push "
-                      "describes; the run is refused (remove it)",
-                      path, ln, r->value[VF_FIT_MIN],
-                      isnan(r->sd[VF_FIT_MIN]) ? "below 1 % of the mean" : "within 3 sd of 0");
-            goto done;
-        }
         ++rows;
     }
     if (ferror(f)) {
@@ -341,7 +393,6 @@ typedef struct {
     double omega, k, b;
 } trace_spec;
 
-/* reads a force log and reduces it to one run; 0, -1 bad input, -2 I/O */
 /* A value a vibroforce trace records in its '#' header lines (simulate
  * writes " omega_rad_s=... k_n_per_m=... b_n_s_per_m=..."; key is " name="),
  * NaN if none; the file is left where it was. */
@@ -386,12 +437,10 @@ static int trace_manipulator(const trace_spec *ts, FILE *f, const char *key, con
     return 0;
 }
 
-static int read_trace(const trace_spec *ts, run_list *l, int *json)
+/* checks the trace's header against --omega and takes its manipulator into
+ * tk, tb (trace_manipulator); 0, or -1 after printing why */
+static int trace_header_checks(const trace_spec *ts, FILE *f, double *tk, double *tb)
 {
-    (void)json;
-    FILE *f = open_input("--trace", "force log", ts->path);
-    if (!f)
-        return -1;
     /* a trace that says at which speed it was made must be cut at that one:
      * at another the fold smears the waveform and the fit is wrong */
     const double hw = header_value(f, " omega_rad_s=");
@@ -399,108 +448,148 @@ static int read_trace(const trace_spec *ts, run_list *l, int *json)
         cli_error("%s: its header says omega_rad_s=%.17g, not --omega %.17g: the cycles would "
                   "be cut at the wrong period",
                   ts->path, hw, ts->omega);
-        fclose(f);
         return -1;
     }
-    double tk, tb;
-    if (trace_manipulator(ts, f, " k_n_per_m=", "k", ts->k, &tk) != 0 ||
-        trace_manipulator(ts, f, " b_n_s_per_m=", "b", ts->b, &tb) != 0) {
-        fclose(f);
+    if (trace_manipulator(ts, f, " k_n_per_m=", "k", ts->k, tk) != 0 ||
+        trace_manipulator(ts, f, " b_n_s_per_m=", "b", ts->b, tb) != 0)
         return -1;
-    }
+    return 0;
+}
+
+/* the log's header line: the column count and the columns of t_s (ct) and
+ * force_n (cf), given as -1; 0, or -1 after printing why */
+static int trace_columns(const trace_spec *ts, FILE *f, long *ln, int *ct, int *cf, int *ncol)
+{
     char line[1024];
-    long ln = 0, n = 0, cap = 0;
-    double *t = NULL, *F = NULL;
     char *cell[MAX_COLS];
-    int rc = -1, ct = -1, cf = -1, ncol = 0;
-    long *lines = NULL;
-    if (!next_line(f, line, sizeof line, &ln)) {
+    if (!next_line(f, line, sizeof line, ln)) {
         cli_error("%s: empty: a header t_s,force_n and samples are needed", ts->path);
-        goto done;
+        return -1;
     }
-    ncol = split(line, cell);
-    for (int c = 0; c < ncol; ++c) {
-        if (strcmp(cell[c], "t_s") == 0 && ct < 0)
-            ct = c;
-        else if (strcmp(cell[c], "force_n") == 0 && cf < 0)
-            cf = c;
+    *ncol = split(line, cell);
+    for (int c = 0; c < *ncol; ++c) {
+        if (strcmp(cell[c], "t_s") == 0 && *ct < 0)
+            *ct = c;
+        else if (strcmp(cell[c], "force_n") == 0 && *cf < 0)
+            *cf = c;
         else if (sim_column(cell[c]))
             continue; /* a simulate --out trace: the model's own log */
         else {
             cli_error("%s:%ld: column %d: unknown column '%s' (a trace has t_s and force_n, SI "
                       "units, and may have the other columns of a simulate --out trace)",
-                      ts->path, ln, c + 1, cell[c]);
-            goto done;
+                      ts->path, *ln, c + 1, cell[c]);
+            return -1;
         }
     }
-    if (ct < 0 || cf < 0) {
-        cli_error("%s:%ld: missing column %s", ts->path, ln, ct < 0 ? "t_s" : "force_n");
-        goto done;
+    if (*ct < 0 || *cf < 0) {
+        cli_error("%s:%ld: missing column %s", ts->path, *ln, *ct < 0 ? "t_s" : "force_n");
+        return -1;
     }
-    while (next_line(f, line, sizeof line, &ln)) {
-        const int nc = split(line, cell);
-        if (nc != ncol) {
-            cli_error("%s:%ld: %d cells, the header has %d", ts->path, ln, nc < 0 ? MAX_COLS : nc,
-                      ncol);
-            goto done;
+    return 0;
+}
+
+/* a force log's samples: the times, the forces and the line of each */
+typedef struct {
+    double *t, *F;
+    long *lines;
+    long n, cap;
+} trace_samples;
+
+/* doubles the room for samples; 0, or -2 after printing "out of memory" */
+static int grow_samples(const trace_spec *ts, trace_samples *s)
+{
+    s->cap = s->cap ? 2 * s->cap : 4096;
+    double *a = realloc(s->t, sizeof *a * (size_t)s->cap),
+           *b = realloc(s->F, sizeof *b * (size_t)s->cap);
+    long *c = realloc(s->lines, sizeof *c * (size_t)s->cap);
+    if (a)
+        s->t = a;
+    if (b)
+        s->F = b;
+    if (c)
+        s->lines = c;
+    if (!a || !b || !c) {
+        cli_error("out of memory reading %s", ts->path);
+        return -2;
+    }
+    return 0;
+}
+
+/* one sample line (line ln, split here) appended to s: a time given again
+ * is dropped, one going back refused; 0, -1 bad input, -2 I/O */
+static int trace_sample_row(const trace_spec *ts, long ln, char *line, int ncol, int ct, int cf,
+                            trace_samples *s)
+{
+    char *cell[MAX_COLS];
+    const int nc = split(line, cell);
+    if (nc != ncol) {
+        cli_error("%s:%ld: %d cells, the header has %d", ts->path, ln, nc < 0 ? MAX_COLS : nc,
+                  ncol);
+        return -1;
+    }
+    if (s->n == s->cap && grow_samples(ts, s) != 0)
+        return -2;
+    double *t = s->t, *F = s->F;
+    const long n = s->n;
+    char why[300];
+    for (int k = 0; k < 2; ++k) {
+        const int c = k ? cf : ct;
+        double *dst = k ? &F[n] : &t[n];
+        if (cli_parse_double(cell[c], dst, why, sizeof why) != 0) {
+            cli_error("%s:%ld: column %d (%s): %s", ts->path, ln, c + 1, k ? "force_n" : "t_s",
+                      why);
+            return -1;
         }
-        if (n == cap) {
-            cap = cap ? 2 * cap : 4096;
-            double *a = realloc(t, sizeof *a * (size_t)cap), *b = realloc(F, sizeof *b * (size_t)cap);
-            long *c = realloc(lines, sizeof *c * (size_t)cap);
-            if (a)
-                t = a;
-            if (b)
-                F = b;
-            if (c)
-                lines = c;
-            if (!a || !b || !c) {
-                cli_error("out of memory reading %s", ts->path);
-                rc = -2;
-                goto done;
-            }
-        }
-        char why[300];
-        for (int k = 0; k < 2; ++k) {
-            const int c = k ? cf : ct;
-            double *dst = k ? &F[n] : &t[n];
-            if (cli_parse_double(cell[c], dst, why, sizeof why) != 0) {
-                cli_error("%s:%ld: column %d (%s): %s", ts->path, ln, c + 1, k ? "force_n" : "t_s",
-                          why);
-                goto done;
-            }
-        }
-        if (n && t[n] == t[n - 1])
-            continue; /* a time given twice (simulate writes an event row where
-                         it falls on a sample): the first row stands */
-        if (n && !(t[n] > t[n - 1])) {
-            cli_error("%s:%ld: column %d (t_s): %.17g is not after %.17g on line %ld: time must "
-                      "increase",
-                      ts->path, ln, ct + 1, t[n], t[n - 1], lines[n - 1]);
-            goto done;
-        }
-        lines[n++] = ln;
+    }
+    if (n && t[n] == t[n - 1])
+        return 0; /* a time given twice (simulate writes an event row where
+                     it falls on a sample): the first row stands */
+    if (n && !(t[n] > t[n - 1])) {
+        cli_error("%s:%ld: column %d (t_s): %.17g is not after %.17g on line %ld: time must "
+                  "increase",
+                  ts->path, ln, ct + 1, t[n], t[n - 1], s->lines[n - 1]);
+        return -1;
+    }
+    s->lines[s->n++] = ln;
+    return 0;
+}
+
+/* the samples after the log's header line; 0, -1 bad input, -2 I/O */
+static int read_trace_samples(const trace_spec *ts, FILE *f, long *ln, int ncol, int ct, int cf,
+                              trace_samples *s)
+{
+    char line[1024];
+    while (next_line(f, line, sizeof line, ln)) {
+        const int e = trace_sample_row(ts, *ln, line, ncol, ct, cf, s);
+        if (e != 0)
+            return e;
     }
     if (ferror(f)) {
         cli_error("%s: read error", ts->path);
-        rc = -2;
-        goto done;
+        return -2;
     }
+    return 0;
+}
+
+/* the samples cut into cycles (vf_trace_analyze) and reduced to a new run
+ * of l with the manipulator tk, tb; 0, -1 bad input, -2 I/O */
+static int trace_to_run(const trace_spec *ts, const trace_samples *s, double tk, double tb,
+                        run_list *l)
+{
     vf_trace_options o;
     vf_trace_options_default(&o);
     vf_trace_stats st;
     vf_error e;
-    if (vf_trace_analyze(t, F, n, ts->omega, &o, &st, &e) != VF_OK) {
+    if (vf_trace_analyze(s->t, s->F, s->n, ts->omega, &o, &st, &e) != VF_OK) {
         cli_error("%s: %s", ts->path, e.message);
-        goto done;
+        return -1;
     }
     char origin[320];
     snprintf(origin, sizeof origin, "trace %.300s", ts->path);
     vf_fit_run *r = add_run(l, origin);
     if (!r) {
         cli_error("out of memory");
-        rc = -2;
-        goto done;
+        return -2;
     }
     l->trace[l->n - 1] = st;
     r->omega_rad_s = ts->omega;
@@ -517,14 +606,35 @@ static int read_trace(const trace_spec *ts, run_list *l, int *json)
                   "the manipulator lets go or pushes in impacts, which no steady push describes; "
                   "the trace is refused",
                   ts->path, st.wave_min_n);
-        goto done;
+        return -1;
     }
-    rc = 0;
-done:
+    return 0;
+}
+
+/* reads a force log and reduces it to one run; 0, -1 bad input, -2 I/O */
+static int read_trace(const trace_spec *ts, run_list *l, int *json)
+{
+    (void)json;
+    FILE *f = open_input("--trace", "force log", ts->path);
+    if (!f)
+        return -1;
+    double tk, tb;
+    if (trace_header_checks(ts, f, &tk, &tb) != 0) {
+        fclose(f);
+        return -1;
+    }
+    trace_samples s = {0};
+    long ln = 0;
+    int ct = -1, cf = -1, ncol = 0;
+    int rc = trace_columns(ts, f, &ln, &ct, &cf, &ncol);
+    if (rc == 0)
+        rc = read_trace_samples(ts, f, &ln, ncol, ct, cf, &s);
+    if (rc == 0)
+        rc = trace_to_run(ts, &s, tk, tb, l);
     fclose(f);
-    free(t);
-    free(F);
-    free(lines);
+    free(s.t);
+    free(s.F);
+    free(s.lines);
     return rc;
 }
 
@@ -777,16 +887,12 @@ static int write_plot(const char *dir, const vf_fit_result *res, const run_list 
 
 /* ---- printing ---------------------------------------------------------------- */
 
-static void print_json(const vf_fit_result *res, const run_list *l, const vf_fit_run_result *rr,
-                       const vf_fit_options *o)
+/* "parameter_order" and the blocks of values, start values and standard
+ * errors by parameter name */
+static void json_parameters(cli_json *j, const vf_fit_result *res)
 {
-    static const char *const solver[] = {"sparse_schur", "sparse_normal_cholesky", "dense_qr"};
-    cli_json j;
-    cli_json_begin(&j, stdout);
-    cli_json_str(&j, "status", vf_status_str(res->status));
-    cli_json_str(&j, "message", res->message);
     const int P = res->nparams;
-    cli_json_key(&j, "parameter_order");
+    cli_json_key(j, "parameter_order");
     fputc('[', stdout);
     for (int i = 0; i < P; ++i)
         printf("%s\"%s\"", i ? ", " : "", res->name[i]);
@@ -794,17 +900,23 @@ static void print_json(const vf_fit_result *res, const run_list *l, const vf_fit
     const char *blocks[3] = {"parameters", "start", "standard_errors"};
     const double *vals[3] = {res->value, res->start, res->standard_error};
     for (int b = 0; b < 3; ++b) {
-        cli_json_key(&j, blocks[b]);
+        cli_json_key(j, blocks[b]);
         cli_json m;
         cli_json_begin(&m, stdout);
         for (int i = 0; i < P; ++i)
             cli_json_num(&m, res->name[i], vals[b][i]);
         fputc('}', stdout);
     }
+}
+
+/* the correlation and covariance matrices, rows of P, null where not finite */
+static void json_matrices(cli_json *j, const vf_fit_result *res)
+{
+    const int P = res->nparams;
     const char *mats[2] = {"correlation", "covariance"};
     const double *mv[2] = {res->correlation, res->covariance};
     for (int b = 0; b < 2; ++b) {
-        cli_json_key(&j, mats[b]);
+        cli_json_key(j, mats[b]);
         fputc('[', stdout);
         for (int r = 0; r < P; ++r) {
             fputs(r ? ", [" : "[", stdout);
@@ -819,79 +931,123 @@ static void print_json(const vf_fit_result *res, const run_list *l, const vf_fit
         }
         fputc(']', stdout);
     }
-    cli_json_key(&j, "unidentifiable");
+}
+
+/* "unidentifiable": the names of the parameters the data cannot separate */
+static void json_unidentifiable(cli_json *j, const vf_fit_result *res)
+{
+    cli_json_key(j, "unidentifiable");
     fputc('[', stdout);
-    for (int i = 0, k = 0; i < P; ++i)
+    for (int i = 0, k = 0; i < res->nparams; ++i)
         if (res->unidentifiable & (1u << i))
             printf("%s\"%s\"", k++ ? ", " : "", res->name[i]);
     fputc(']', stdout);
-    cli_json_num(&j, "chi2", res->chi2);
-    cli_json_int(&j, "dof", res->dof);
-    cli_json_int(&j, "measurements", res->measurements);
-    cli_json_num(&j, "reduced_chi2", res->reduced_chi2);
-    cli_json_bool(&j, "sd_given", res->sd_given);
-    cli_json_num(&j, "sd_assumed_n", res->sd_assumed_n);
-    cli_json_num(&j, "sd_estimated_n", res->sd_estimated_n);
-    cli_json_num(&j, "condition_index", res->condition_index);
-    cli_json_int(&j, "iterations", res->iterations);
-    cli_json_int(&j, "shape_restarts", res->shape_restarts);
-    cli_json_num(&j, "initial_cost", res->initial_cost);
-    cli_json_num(&j, "final_cost", res->final_cost);
-    cli_json_num(&j, "max_cycle_residual", res->max_cycle_residual);
-    cli_json_int(&j, "runs_not_certified", res->runs_not_certified);
-    cli_json_str(&j, "linear_solver", solver[o->linear_solver]);
-    cli_json_key(&j, "runs");
-    fputc('[', stdout);
-    for (long i = 0; i < l->n; ++i) {
-        const vf_fit_run *r = &l->run[i];
-        cli_json e;
-        if (i)
-            fputs(", ", stdout);
-        cli_json_begin(&e, stdout);
-        cli_json_str(&e, "source", l->origin[i]);
-        cli_json_str(&e, "kind", kind_name(r));
-        cli_json_num(&e, "omega_rad_s", r->omega_rad_s);
-        /* a k_c run's stiffness is what it measured */
-        cli_json_num(&e, "k_n_per_m", r->kind == VF_FIT_RUN_KC ? NAN
-                                      : isnan(r->k_n_per_m)    ? res->fitted.k_n_per_m
-                                                               : r->k_n_per_m);
-        cli_json_num(&e, "b_n_s_per_m", isnan(r->b_n_s_per_m) ? res->fitted.b_n_s_per_m
-                                                               : r->b_n_s_per_m);
-        const char *sub[4] = {"measured", "sd", "predicted", "residual"};
-        for (int s = 0; s < 4; ++s) {
-            cli_json_key(&e, sub[s]);
-            cli_json m;
-            cli_json_begin(&m, stdout);
-            for (int q = 0; q < VF_FIT_NQ; ++q) {
-                if (isnan(r->value[q]))
-                    continue;
-                const double x = s == 0 ? r->value[q]
-                                 : s == 1 ? used_sd(res, r, q)
-                                 : s == 2 ? rr[i].predicted[q]
-                                          : rr[i].residual[q];
-                cli_json_num(&m, qcol[q], x);
-            }
-            fputc('}', stdout);
-        }
-        cli_json_str(&e, "status", vf_status_str(rr[i].status));
-        cli_json_str(&e, "start_status", vf_status_str(rr[i].start_status));
-        cli_json_str(&e, "cycle_shape", rr[i].cycle_shape);
-        if (l->trace[i].samples) {
-            const vf_trace_stats *t = &l->trace[i];
-            cli_json_int(&e, "samples", t->samples);
-            cli_json_num(&e, "sample_rate_hz", t->sample_rate_hz);
-            cli_json_int(&e, "cycles_total", t->cycles_total);
-            cli_json_int(&e, "cycles_used", t->cycles_used);
-            cli_json_num(&e, "t_steady_s", t->t_steady_s);
-            cli_json_num(&e, "cycle_mean_sd_n", t->cycle_mean_sd_n);
-            cli_json_num(&e, "cycle_min_n", t->cycle_min_n);
-            cli_json_num(&e, "cycle_min_sd_n", t->cycle_min_sd_n);
-            cli_json_num(&e, "cycle_max_n", t->cycle_max_n);
-            cli_json_num(&e, "cycle_max_sd_n", t->cycle_max_sd_n);
-            cli_json_num(&e, "noise_sd_n", t->noise_sd_n);
+}
+
+/* the fit's figures: chi2, dof, weights, condition index, iterations,
+ * costs, runs not certified, the linear solver */
+static void json_fit_figures(cli_json *j, const vf_fit_result *res, const vf_fit_options *o)
+{
+    static const char *const solver[] = {"sparse_schur", "sparse_normal_cholesky", "dense_qr"};
+    cli_json_num(j, "chi2", res->chi2);
+    cli_json_int(j, "dof", res->dof);
+    cli_json_int(j, "measurements", res->measurements);
+    cli_json_num(j, "reduced_chi2", res->reduced_chi2);
+    cli_json_bool(j, "sd_given", res->sd_given);
+    cli_json_num(j, "sd_assumed_n", res->sd_assumed_n);
+    cli_json_num(j, "sd_estimated_n", res->sd_estimated_n);
+    cli_json_num(j, "condition_index", res->condition_index);
+    cli_json_int(j, "iterations", res->iterations);
+    cli_json_int(j, "shape_restarts", res->shape_restarts);
+    cli_json_num(j, "initial_cost", res->initial_cost);
+    cli_json_num(j, "final_cost", res->final_cost);
+    cli_json_num(j, "max_cycle_residual", res->max_cycle_residual);
+    cli_json_int(j, "runs_not_certified", res->runs_not_certified);
+    cli_json_str(j, "linear_solver", solver[o->linear_solver]);
+}
+
+/* a run's "measured", "sd", "predicted" and "residual", each by quantity */
+static void json_run_values(cli_json *e, const vf_fit_result *res, const vf_fit_run *r,
+                            const vf_fit_run_result *rri)
+{
+    const char *sub[4] = {"measured", "sd", "predicted", "residual"};
+    for (int s = 0; s < 4; ++s) {
+        cli_json_key(e, sub[s]);
+        cli_json m;
+        cli_json_begin(&m, stdout);
+        for (int q = 0; q < VF_FIT_NQ; ++q) {
+            if (isnan(r->value[q]))
+                continue;
+            const double x = s == 0 ? r->value[q]
+                             : s == 1 ? used_sd(res, r, q)
+                             : s == 2 ? rri->predicted[q]
+                                      : rri->residual[q];
+            cli_json_num(&m, qcol[q], x);
         }
         fputc('}', stdout);
     }
+}
+
+/* what a trace run's log gave: samples, cycles, spread and noise */
+static void json_trace_stats(cli_json *e, const vf_trace_stats *t)
+{
+    cli_json_int(e, "samples", t->samples);
+    cli_json_num(e, "sample_rate_hz", t->sample_rate_hz);
+    cli_json_int(e, "cycles_total", t->cycles_total);
+    cli_json_int(e, "cycles_used", t->cycles_used);
+    cli_json_num(e, "t_steady_s", t->t_steady_s);
+    cli_json_num(e, "cycle_mean_sd_n", t->cycle_mean_sd_n);
+    cli_json_num(e, "cycle_min_n", t->cycle_min_n);
+    cli_json_num(e, "cycle_min_sd_n", t->cycle_min_sd_n);
+    cli_json_num(e, "cycle_max_n", t->cycle_max_n);
+    cli_json_num(e, "cycle_max_sd_n", t->cycle_max_sd_n);
+    cli_json_num(e, "noise_sd_n", t->noise_sd_n);
+}
+
+/* run i as one object of "runs" */
+static void json_run(const vf_fit_result *res, const run_list *l, const vf_fit_run_result *rr,
+                     long i)
+{
+    const vf_fit_run *r = &l->run[i];
+    cli_json e;
+    if (i)
+        fputs(", ", stdout);
+    cli_json_begin(&e, stdout);
+    cli_json_str(&e, "source", l->origin[i]);
+    cli_json_str(&e, "kind", kind_name(r));
+    cli_json_num(&e, "omega_rad_s", r->omega_rad_s);
+    /* a k_c run's stiffness is what it measured */
+    cli_json_num(&e, "k_n_per_m", r->kind == VF_FIT_RUN_KC ? NAN
+                                  : isnan(r->k_n_per_m)    ? res->fitted.k_n_per_m
+                                                           : r->k_n_per_m);
+    cli_json_num(&e, "b_n_s_per_m", isnan(r->b_n_s_per_m) ? res->fitted.b_n_s_per_m
+                                                           : r->b_n_s_per_m);
+    json_run_values(&e, res, r, &rr[i]);
+    cli_json_str(&e, "status", vf_status_str(rr[i].status));
+    cli_json_str(&e, "start_status", vf_status_str(rr[i].start_status));
+    cli_json_str(&e, "cycle_shape", rr[i].cycle_shape);
+    if (l->trace[i].samples)
+        json_trace_stats(&e, &l->trace[i]);
+    fputc('}', stdout);
+}
+
+/* the result as `--json`: the parameters, the matrices, the fit's figures,
+ * every run and the fitted model */
+static void print_json(const vf_fit_result *res, const run_list *l, const vf_fit_run_result *rr,
+                       const vf_fit_options *o)
+{
+    cli_json j;
+    cli_json_begin(&j, stdout);
+    cli_json_str(&j, "status", vf_status_str(res->status));
+    cli_json_str(&j, "message", res->message);
+    json_parameters(&j, res);
+    json_matrices(&j, res);
+    json_unidentifiable(&j, res);
+    json_fit_figures(&j, res, o);
+    cli_json_key(&j, "runs");
+    fputc('[', stdout);
+    for (long i = 0; i < l->n; ++i)
+        json_run(res, l, rr, i);
     fputc(']', stdout);
     cli_json_model(&j, &res->fitted);
     cli_json_end(&j);
@@ -1043,37 +1199,42 @@ typedef struct {
     int ntr;
 } fit_args;
 
+/* a model flag: --omega, --k, --b after a --trace are that log's; fit_flag's
+ * 0, -1 after printing why, or 1 (recorded as usual) */
+static int fit_param_flag(fit_args *A, vf_param_field f, const char *arg, double v)
+{
+    const int tr_flag = f == VF_PARAM_OMEGA || f == VF_PARAM_k || f == VF_PARAM_b;
+    if (tr_flag && A->ntr > 0) {
+        /* a trace group's own speed and manipulator */
+        trace_spec *t = &A->traces[A->ntr - 1];
+        double *dst = f == VF_PARAM_OMEGA ? &t->omega : f == VF_PARAM_k ? &t->k : &t->b;
+        const char *flag = vf_param_name(f);
+        if (!isnan(*dst)) {
+            cli_error("--%s given twice for --trace %s", flag, t->path);
+            return -1;
+        }
+        if (!(v > 0.0) && !(f == VF_PARAM_b && v == 0.0)) {
+            cli_error("--%s: must be %s 0 (for --trace %s), got %s", flag,
+                      f == VF_PARAM_b ? ">=" : ">", t->path, arg);
+            return -1;
+        }
+        *dst = v;
+        return 0;
+    }
+    if (f == VF_PARAM_OMEGA) {
+        cli_error("fit: --omega gives a trace's motor speed and goes after its --trace; a "
+                  "run table gives omega_rad_s per run");
+        return -1;
+    }
+    return 1; /* a model parameter: recorded as usual */
+}
+
 static int fit_flag(void *user, int code, const char *arg, double v)
 {
     fit_args *A = user;
     long n;
-    if (code >= CLI_CODE_PARAM) {
-        const vf_param_field f = (vf_param_field)(code - CLI_CODE_PARAM);
-        const int tr_flag = f == VF_PARAM_OMEGA || f == VF_PARAM_k || f == VF_PARAM_b;
-        if (tr_flag && A->ntr > 0) {
-            /* a trace group's own speed and manipulator */
-            trace_spec *t = &A->traces[A->ntr - 1];
-            double *dst = f == VF_PARAM_OMEGA ? &t->omega : f == VF_PARAM_k ? &t->k : &t->b;
-            const char *flag = vf_param_name(f);
-            if (!isnan(*dst)) {
-                cli_error("--%s given twice for --trace %s", flag, t->path);
-                return -1;
-            }
-            if (!(v > 0.0) && !(f == VF_PARAM_b && v == 0.0)) {
-                cli_error("--%s: must be %s 0 (for --trace %s), got %s", flag,
-                          f == VF_PARAM_b ? ">=" : ">", t->path, arg);
-                return -1;
-            }
-            *dst = v;
-            return 0;
-        }
-        if (f == VF_PARAM_OMEGA) {
-            cli_error("fit: --omega gives a trace's motor speed and goes after its --trace; a "
-                      "run table gives omega_rad_s per run");
-            return -1;
-        }
-        return 1; /* a model parameter: recorded as usual */
-    }
+    if (code >= CLI_CODE_PARAM)
+        return fit_param_flag(A, (vf_param_field)(code - CLI_CODE_PARAM), arg, v);
     switch (code) {
     case OPT_FIT:
         return parse_fit(arg, A->q, &A->np);
@@ -1143,6 +1304,140 @@ static int fit_flag(void *user, int code, const char *arg, double v)
     }
 }
 
+/* cmd_fit's value for "the options are settled: read the runs" */
+enum { FIT_GO = -1 };
+
+/* parses and checks the flags, the runs asked for, the solver and the
+ * model; FIT_GO, or the exit code (0 after --help) */
+static int fit_options(int argc, char **argv, cli_params *cp, fit_args *A, int *json)
+{
+    const int pr = cli_parse(&fit_cmd, argc, argv, cp, json, fit_flag, A);
+    if (pr != CLI_PARSE_OK)
+        return pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    if (!A->np) {
+        cli_error("fit: --fit NAME,... is required (which parameters to fit)");
+        return EXIT_BAD_INPUT;
+    }
+    if (!A->ndata && !A->ntr) {
+        cli_error("fit: no runs: give --data FILE or --trace LOG --omega W");
+        return EXIT_BAD_INPUT;
+    }
+    for (int i = 0; i < A->ntr; ++i)
+        if (isnan(A->traces[i].omega)) {
+            cli_error("--trace %s: missing --omega (the motor speed of that log, rad/s)",
+                      A->traces[i].path);
+            return EXIT_BAD_INPUT;
+        }
+    if (!vf_fit_solver_available()) {
+        cli_error("fit: the sparse solver (Ceres with SuiteSparse, the plugin "
+                  "libvibroforce-ceres.so beside libvibroforce) is not available");
+        return EXIT_RUNTIME;
+    }
+    if (cli_params_finish(cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
+        cli_require_friction(cp) != 0)
+        return EXIT_BAD_INPUT;
+    return FIT_GO;
+}
+
+/* reads every --data table, then every --trace log, into l; 0 or the exit code */
+static int read_runs(const fit_args *A, run_list *l, int *json)
+{
+    for (int i = 0; i < A->ndata; ++i) {
+        const int e = read_data(A->data[i], l);
+        if (e)
+            return e == -2 ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+    }
+    for (int i = 0; i < A->ntr; ++i) {
+        const int e = read_trace(&A->traces[i], l, json);
+        if (e)
+            return e == -2 ? EXIT_RUNTIME : EXIT_BAD_INPUT;
+    }
+    return 0;
+}
+
+/* a bad --out (a folder, an input, nowhere to write) is refused before the
+ * fit; 0 or the exit code */
+static int check_out_path(const char *out_path)
+{
+    cli_target t;
+    char err[PATH_MAX + 200];
+    const int trc = cli_target_resolve(out_path, &t, err, sizeof err);
+    if (trc != 0) {
+        if (trc == EXIT_RUNTIME)
+            cli_error_io("fit: --out: %s", err);
+        else
+            cli_error("fit: --out: %s", err);
+        return trc;
+    }
+    cli_target_free(&t);
+    return 0;
+}
+
+/* a run at or above lift-off is bad input when no fitted parameter moves
+ * lift-off (M, m, r, g): names its row; 0, or -1 after printing why */
+static int check_liftoff(const vf_params *p, const fit_args *A, const run_list *l)
+{
+    const unsigned moves = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
+                           VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_g);
+    unsigned fitted = 0;
+    for (int j = 0; j < A->np; ++j)
+        fitted |= A->q[j].fields;
+    const double lift = vf_omega_liftoff_rad_s(p);
+    for (long i = 0; !(fitted & moves) && i < l->n; ++i)
+        if (!(l->run[i].omega_rad_s < lift)) {
+            cli_error("%s: omega_rad_s %.10g is at or above lift-off (omega_liftoff = %.10g "
+                      "rad/s): the platform would hop, and no fitted parameter moves it",
+                      l->origin[i], l->run[i].omega_rad_s, lift);
+            return -1;
+        }
+    return 0;
+}
+
+/* a fit that could not run: prints why, naming the row of a run the
+ * library names; FIT_GO if it ran, else the exit code */
+static int solve_failure(vf_status st, const vf_fit_result *res, const run_list *l)
+{
+    if (st == VF_ERR_INVALID_INPUT) {
+        long run = 0;
+        if (sscanf(res->message, "run %ld:", &run) == 1 && run >= 1 && run <= l->n)
+            cli_error("fit: %s (run %ld is %s)", res->message, run, l->origin[run - 1]);
+        else
+            cli_error("fit: %s", res->message);
+        return EXIT_BAD_INPUT;
+    }
+    if (st == VF_ERR_NO_MEMORY) {
+        cli_error("fit: %s", res->message[0] ? res->message : "out of memory");
+        return EXIT_RUNTIME;
+    }
+    return FIT_GO;
+}
+
+/* prints the result, then writes the --plot figure and the --out params
+ * file (an ok fit only, and not after a failed figure); the exit code */
+static int report_fit(vf_status st, const vf_fit_result *res, const run_list *l,
+                      const vf_fit_run_result *rr, const cli_params *cp, const fit_args *A,
+                      int json)
+{
+    if (json)
+        print_json(res, l, rr, A->fo);
+    else
+        print_text(res, l, rr);
+    int rc = cli_exit_for(st);
+    if (A->plot_dir && st != VF_ERR_FIT_START && write_plot(A->plot_dir, res, l, rr) != 0)
+        rc = EXIT_RUNTIME;
+    if (A->out_path && rc == EXIT_RUNTIME) {
+        cli_error("fit: %s not written: the figure failed", A->out_path); /* no file on failure */
+    } else if (A->out_path) {
+        if (st == VF_OK) {
+            if (write_params(A->out_path, res, cp, A->q, A->np, l->n) != 0)
+                rc = EXIT_RUNTIME;
+        } else {
+            cli_error("fit: %s not written: the fit is %s", A->out_path, vf_status_str(st));
+        }
+    }
+    return rc;
+}
+
 int cmd_fit(int argc, char **argv)
 {
     cli_params cp;
@@ -1150,131 +1445,40 @@ int cmd_fit(int argc, char **argv)
     vf_fit_options fo;
     vf_fit_options_default(&fo);
     vf_fit_param q[VF_FIT_MAX_PARAMS];
-    int json = 0, rc = EXIT_BAD_INPUT;
+    int json = 0, rc;
     run_list l = {0};
     vf_fit_run_result *rr = NULL;
     static fit_args A;
     memset(&A, 0, sizeof A);
     A.fo = &fo;
     A.q = q;
-    const int pr = cli_parse(&fit_cmd, argc, argv, &cp, &json, fit_flag, &A);
-    if (pr != CLI_PARSE_OK) {
-        rc = pr == CLI_PARSE_HELP ? 0 : EXIT_BAD_INPUT;
+    rc = fit_options(argc, argv, &cp, &A, &json);
+    if (rc != FIT_GO)
         goto done;
-    }
-    const int np = A.np, ndata = A.ndata, ntr = A.ntr;
-    const char *out_path = A.out_path, *plot_dir = A.plot_dir;
-    const char *const *data = A.data;
-    const trace_spec *traces = A.traces;
-    if (!np) {
-        cli_error("fit: --fit NAME,... is required (which parameters to fit)");
+    rc = read_runs(&A, &l, &json);
+    if (rc != 0)
         goto done;
-    }
-    if (!ndata && !ntr) {
-        cli_error("fit: no runs: give --data FILE or --trace LOG --omega W");
-        goto done;
-    }
-    for (int i = 0; i < ntr; ++i)
-        if (isnan(traces[i].omega)) {
-            cli_error("--trace %s: missing --omega (the motor speed of that log, rad/s)",
-                      traces[i].path);
-            goto done;
-        }
-    if (!vf_fit_solver_available()) {
-        cli_error("fit: the sparse solver (Ceres with SuiteSparse, the plugin "
-                  "libvibroforce-ceres.so beside libvibroforce) is not available");
-        rc = EXIT_RUNTIME;
-        goto done;
-    }
-    if (cli_params_finish(&cp, VF_PARAM_ALL & ~VF_PARAM_BIT(VF_PARAM_OMEGA)) != 0 ||
-        cli_require_friction(&cp) != 0)
-        goto done;
-    for (int i = 0; i < ndata; ++i) {
-        const int e = read_data(data[i], &l);
-        if (e) {
-            rc = e == -2 ? EXIT_RUNTIME : EXIT_BAD_INPUT;
-            goto done;
-        }
-    }
-    for (int i = 0; i < ntr; ++i) {
-        const int e = read_trace(&traces[i], &l, &json);
-        if (e) {
-            rc = e == -2 ? EXIT_RUNTIME : EXIT_BAD_INPUT;
-            goto done;
-        }
-    }
     rr = calloc((size_t)l.n, sizeof *rr);
     if (!rr) {
         cli_error("out of memory");
         rc = EXIT_RUNTIME;
         goto done;
     }
-    if (out_path) {
-        /* a bad --out (a folder, an input, nowhere to write) is refused
-         * before the fit */
-        cli_target t;
-        char err[PATH_MAX + 200];
-        const int trc = cli_target_resolve(out_path, &t, err, sizeof err);
-        if (trc != 0) {
-            if (trc == EXIT_RUNTIME)
-                cli_error_io("fit: --out: %s", err);
-            else
-                cli_error("fit: --out: %s", err);
-            rc = trc;
+    if (A.out_path) {
+        rc = check_out_path(A.out_path);
+        if (rc != 0)
             goto done;
-        }
-        cli_target_free(&t);
     }
-    /* a run at or above lift-off is bad input when no fitted parameter
-     * moves lift-off (M, m, r, g): name its row */
-    {
-        const unsigned moves = VF_PARAM_BIT(VF_PARAM_M) | VF_PARAM_BIT(VF_PARAM_m) |
-                               VF_PARAM_BIT(VF_PARAM_r) | VF_PARAM_BIT(VF_PARAM_g);
-        unsigned fitted = 0;
-        for (int j = 0; j < np; ++j)
-            fitted |= q[j].fields;
-        const double lift = vf_omega_liftoff_rad_s(&cp.p);
-        for (long i = 0; !(fitted & moves) && i < l.n; ++i)
-            if (!(l.run[i].omega_rad_s < lift)) {
-                cli_error("%s: omega_rad_s %.10g is at or above lift-off (omega_liftoff = %.10g "
-                          "rad/s): the platform would hop, and no fitted parameter moves it",
-                          l.origin[i], l.run[i].omega_rad_s, lift);
-                goto done;
-            }
+    if (check_liftoff(&cp.p, &A, &l) != 0) {
+        rc = EXIT_BAD_INPUT;
+        goto done;
     }
     vf_fit_result res;
-    const vf_status st = vf_fit_solve(&cp.p, l.run, l.n, q, np, &fo, &res, rr);
-    if (st == VF_ERR_INVALID_INPUT) {
-        /* name the row of a run the library names */
-        long run = 0;
-        if (sscanf(res.message, "run %ld:", &run) == 1 && run >= 1 && run <= l.n)
-            cli_error("fit: %s (run %ld is %s)", res.message, run, l.origin[run - 1]);
-        else
-            cli_error("fit: %s", res.message);
+    const vf_status st = vf_fit_solve(&cp.p, l.run, l.n, q, A.np, &fo, &res, rr);
+    rc = solve_failure(st, &res, &l);
+    if (rc != FIT_GO)
         goto done;
-    }
-    if (st == VF_ERR_NO_MEMORY) {
-        cli_error("fit: %s", res.message[0] ? res.message : "out of memory");
-        rc = EXIT_RUNTIME;
-        goto done;
-    }
-    if (json)
-        print_json(&res, &l, rr, &fo);
-    else
-        print_text(&res, &l, rr);
-    rc = cli_exit_for(st);
-    if (plot_dir && st != VF_ERR_FIT_START && write_plot(plot_dir, &res, &l, rr) != 0)
-        rc = EXIT_RUNTIME;
-    if (out_path && rc == EXIT_RUNTIME) {
-        cli_error("fit: %s not written: the figure failed", out_path); /* no file on failure */
-    } else if (out_path) {
-        if (st == VF_OK) {
-            if (write_params(out_path, &res, &cp, q, np, l.n) != 0)
-                rc = EXIT_RUNTIME;
-        } else {
-            cli_error("fit: %s not written: the fit is %s", out_path, vf_status_str(st));
-        }
-    }
+    rc = report_fit(st, &res, &l, rr, &cp, &A, json);
 done:
     free(l.run);
     free(l.origin);

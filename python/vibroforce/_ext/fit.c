@@ -99,6 +99,153 @@ static PyObject *f64_of(const double *v, long n, long stride, long m)
     return a;
 }
 
+/* the fitted parameters from [(name, lo, hi), ...] into fp, their count in
+ * *np_; -1 with TypeError or ValueError */
+static int fit_params(PyObject *plist, vf_fit_param *fp, Py_ssize_t *np_)
+{
+    PyObject *seq = PySequence_Fast(plist, "fit: parameters must be a sequence");
+    if (!seq)
+        return -1;
+    *np_ = PySequence_Fast_GET_SIZE(seq);
+    if (*np_ < 1 || *np_ > VF_FIT_MAX_PARAMS) {
+        Py_DECREF(seq);
+        PyErr_Format(PyExc_ValueError, "fit: between 1 and %d parameters, got %zd",
+                     VF_FIT_MAX_PARAMS, *np_);
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < *np_; ++i) {
+        const char *name;
+        double lo, hi;
+        vf_error e;
+        if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, i), "sdd", &name, &lo, &hi)) {
+            Py_DECREF(seq);
+            return -1;
+        }
+        if (vf_fit_param_from_name(name, &fp[i], &e) != VF_OK) {
+            Py_DECREF(seq);
+            PyErr_Format(PyExc_ValueError, "fit: %s", e.message);
+            return -1;
+        }
+        fp[i].lo = lo;
+        fp[i].hi = hi;
+    }
+    Py_DECREF(seq);
+    return 0;
+}
+
+/* the solver's options: the defaults, and each argument that is given */
+static void fit_options(vf_fit_options *o, int maxit, int solver, int threads, double maxcond,
+                        int cov)
+{
+    vf_fit_options_default(o);
+    if (maxit > 0)
+        o->max_iterations = maxit;
+    o->linear_solver = (vf_fit_linear_solver)solver;
+    o->threads = threads;
+    if (maxcond > 0)
+        o->max_condition = maxcond;
+    o->covariance = cov;
+}
+
+/* "parameter_order": the fitted parameters' names as a tuple */
+static PyObject *parameter_names(const vf_fit_result *res)
+{
+    const int P = res->nparams;
+    PyObject *names = PyTuple_New(P);
+    for (int i = 0; names && i < P; ++i)
+        PyTuple_SET_ITEM(names, i, PyUnicode_FromString(res->name[i]));
+    return names;
+}
+
+/* "unidentifiable": the names of the parameters the data cannot separate */
+static PyObject *unidentifiable_names(const vf_fit_result *res)
+{
+    const int P = res->nparams;
+    PyObject *unid = PyList_New(0);
+    for (int i = 0; unid && i < P; ++i)
+        if (res->unidentifiable & (1u << i)) {
+            PyObject *s = PyUnicode_FromString(res->name[i]);
+            PyList_Append(unid, s);
+            Py_XDECREF(s);
+        }
+    return unid;
+}
+
+/* sets rd's per-run lists: "status", "start_status", "cycle_shape", "kind" */
+static void set_run_labels(PyObject *rd, const vf_fit_run *runs, long nruns,
+                           const vf_fit_run_result *rr)
+{
+    PyObject *status = PyList_New(nruns), *sstatus = PyList_New(nruns),
+             *shape = PyList_New(nruns), *kind = PyList_New(nruns);
+    for (long i = 0; status && sstatus && shape && kind && i < nruns; ++i) {
+        PyList_SET_ITEM(status, i, PyUnicode_FromString(vf_status_str(rr[i].status)));
+        PyList_SET_ITEM(sstatus, i, PyUnicode_FromString(vf_status_str(rr[i].start_status)));
+        PyList_SET_ITEM(shape, i, PyUnicode_FromString(rr[i].cycle_shape));
+        PyList_SET_ITEM(kind, i, PyUnicode_FromString(runs[i].kind == VF_FIT_RUN_KC ? "k_c"
+                                                                                  : "force"));
+    }
+    PyDict_SetItemString(rd, "status", status);
+    PyDict_SetItemString(rd, "start_status", sstatus);
+    PyDict_SetItemString(rd, "cycle_shape", shape);
+    PyDict_SetItemString(rd, "kind", kind);
+    Py_XDECREF(status);
+    Py_XDECREF(sstatus);
+    Py_XDECREF(shape);
+    Py_XDECREF(kind);
+}
+
+/* sets rd's per-run arrays "predicted_Q" and "residual_Q" for every quantity Q */
+static void set_run_predictions(PyObject *rd, long nruns, const vf_fit_run_result *rr)
+{
+    for (int q = 0; q < VF_FIT_NQ; ++q) {
+        char key[64];
+        double *pv, *rv;
+        PyObject *pa = vf_py_new_f64(nruns, &pv), *ra = vf_py_new_f64(nruns, &rv);
+        for (long i = 0; pa && ra && i < nruns; ++i) {
+            pv[i] = rr[i].predicted[q];
+            rv[i] = rr[i].residual[q];
+        }
+        snprintf(key, sizeof key, "predicted_%s", qname[q]);
+        vf_py_set(rd, key, pa);
+        snprintf(key, sizeof key, "residual_%s", qname[q]);
+        vf_py_set(rd, key, ra);
+    }
+}
+
+/* "runs": the per-run lists and arrays, NULL if the dict cannot be made */
+static PyObject *run_dict(const vf_fit_run *runs, long nruns, const vf_fit_run_result *rr)
+{
+    PyObject *rd = PyDict_New();
+    if (rd) {
+        set_run_labels(rd, runs, nruns, rr);
+        set_run_predictions(rd, nruns, rr);
+    }
+    return rd;
+}
+
+/* the result dict under the keys of `vibroforce fit --json`; it takes the
+ * references of names, unid and rd */
+static PyObject *result_dict(vf_status st, const vf_fit_result *res, PyObject *names,
+                             PyObject *unid, PyObject *rd)
+{
+    const int P = res->nparams;
+    return Py_BuildValue(
+        "{s:s,s:s,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:d,s:l,s:l,s:d,s:O,s:d,s:d,s:d,s:i,s:i,s:d,s:d,"
+        "s:d,s:l,s:N,s:N}",
+        "status", vf_status_str(st), "message", res->message, "parameter_order", names,
+        "parameters", f64_of(res->value, 0, 0, P), "start", f64_of(res->start, 0, 0, P),
+        "standard_errors", f64_of(res->standard_error, 0, 0, P), "correlation",
+        f64_of(res->correlation, P, VF_FIT_MAX_PARAMS, P), "covariance",
+        f64_of(res->covariance, P, VF_FIT_MAX_PARAMS, P), "unidentifiable", unid, "chi2",
+        res->chi2, "dof", res->dof, "measurements", res->measurements, "reduced_chi2",
+        res->reduced_chi2, "sd_given", res->sd_given ? Py_True : Py_False, "sd_assumed_n",
+        res->sd_assumed_n, "sd_estimated_n", res->sd_estimated_n, "condition_index",
+        res->condition_index, "iterations", res->iterations, "shape_restarts",
+        res->shape_restarts, "initial_cost", res->initial_cost, "final_cost", res->final_cost,
+        "max_cycle_residual", res->max_cycle_residual, "runs_not_certified",
+        res->runs_not_certified, "runs", rd, "fitted", vf_py_params_tuple(&res->fitted));
+}
+
 /* fit(values, run_columns, [(name, lo, hi), ...], (max_iterations,
  * linear_solver, threads, max_condition, covariance)) -> dict */
 PyObject *vf_py_fit(PyObject *self, PyObject *args)
@@ -118,46 +265,15 @@ PyObject *vf_py_fit(PyObject *self, PyObject *args)
     if (vf_py_params(vals, &start) != 0)
         return NULL;
     vf_fit_param fp[VF_FIT_MAX_PARAMS];
-    PyObject *seq = PySequence_Fast(plist, "fit: parameters must be a sequence");
-    if (!seq)
+    Py_ssize_t np_;
+    if (fit_params(plist, fp, &np_) != 0)
         return NULL;
-    const Py_ssize_t np_ = PySequence_Fast_GET_SIZE(seq);
-    if (np_ < 1 || np_ > VF_FIT_MAX_PARAMS) {
-        Py_DECREF(seq);
-        PyErr_Format(PyExc_ValueError, "fit: between 1 and %d parameters, got %zd",
-                     VF_FIT_MAX_PARAMS, np_);
-        return NULL;
-    }
-    for (Py_ssize_t i = 0; i < np_; ++i) {
-        const char *name;
-        double lo, hi;
-        vf_error e;
-        if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, i), "sdd", &name, &lo, &hi)) {
-            Py_DECREF(seq);
-            return NULL;
-        }
-        if (vf_fit_param_from_name(name, &fp[i], &e) != VF_OK) {
-            Py_DECREF(seq);
-            PyErr_Format(PyExc_ValueError, "fit: %s", e.message);
-            return NULL;
-        }
-        fp[i].lo = lo;
-        fp[i].hi = hi;
-    }
-    Py_DECREF(seq);
     vf_fit_run *runs;
     long nruns;
     if (make_runs(cols, &runs, &nruns) != 0)
         return NULL;
     vf_fit_options o;
-    vf_fit_options_default(&o);
-    if (maxit > 0)
-        o.max_iterations = maxit;
-    o.linear_solver = (vf_fit_linear_solver)solver;
-    o.threads = threads;
-    if (maxcond > 0)
-        o.max_condition = maxcond;
-    o.covariance = cov;
+    fit_options(&o, maxit, solver, threads, maxcond, cov);
     vf_fit_result *res = calloc(1, sizeof *res);
     vf_fit_run_result *rr = calloc(nruns > 0 ? (size_t)nruns : 1, sizeof *rr);
     if (!res || !rr) {
@@ -179,66 +295,10 @@ PyObject *vf_py_fit(PyObject *self, PyObject *args)
         PyErr_NoMemory();
         goto done;
     }
-    const int P = res->nparams;
-    PyObject *names = PyTuple_New(P);
-    for (int i = 0; names && i < P; ++i)
-        PyTuple_SET_ITEM(names, i, PyUnicode_FromString(res->name[i]));
-    PyObject *unid = PyList_New(0);
-    for (int i = 0; unid && i < P; ++i)
-        if (res->unidentifiable & (1u << i)) {
-            PyObject *s = PyUnicode_FromString(res->name[i]);
-            PyList_Append(unid, s);
-            Py_XDECREF(s);
-        }
-    /* per run */
-    PyObject *rd = PyDict_New();
-    if (rd) {
-        PyObject *status = PyList_New(nruns), *sstatus = PyList_New(nruns),
-                 *shape = PyList_New(nruns), *kind = PyList_New(nruns);
-        for (long i = 0; status && sstatus && shape && kind && i < nruns; ++i) {
-            PyList_SET_ITEM(status, i, PyUnicode_FromString(vf_status_str(rr[i].status)));
-            PyList_SET_ITEM(sstatus, i, PyUnicode_FromString(vf_status_str(rr[i].start_status)));
-            PyList_SET_ITEM(shape, i, PyUnicode_FromString(rr[i].cycle_shape));
-            PyList_SET_ITEM(kind, i, PyUnicode_FromString(runs[i].kind == VF_FIT_RUN_KC ? "k_c"
-                                                                                      : "force"));
-        }
-        PyDict_SetItemString(rd, "status", status);
-        PyDict_SetItemString(rd, "start_status", sstatus);
-        PyDict_SetItemString(rd, "cycle_shape", shape);
-        PyDict_SetItemString(rd, "kind", kind);
-        Py_XDECREF(status);
-        Py_XDECREF(sstatus);
-        Py_XDECREF(shape);
-        Py_XDECREF(kind);
-        for (int q = 0; q < VF_FIT_NQ; ++q) {
-            char key[64];
-            double *pv, *rv;
-            PyObject *pa = vf_py_new_f64(nruns, &pv), *ra = vf_py_new_f64(nruns, &rv);
-            for (long i = 0; pa && ra && i < nruns; ++i) {
-                pv[i] = rr[i].predicted[q];
-                rv[i] = rr[i].residual[q];
-            }
-            snprintf(key, sizeof key, "predicted_%s", qname[q]);
-            vf_py_set(rd, key, pa);
-            snprintf(key, sizeof key, "residual_%s", qname[q]);
-            vf_py_set(rd, key, ra);
-        }
-    }
-    d = Py_BuildValue(
-        "{s:s,s:s,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:d,s:l,s:l,s:d,s:O,s:d,s:d,s:d,s:i,s:i,s:d,s:d,"
-        "s:d,s:l,s:N,s:N}",
-        "status", vf_status_str(st), "message", res->message, "parameter_order", names,
-        "parameters", f64_of(res->value, 0, 0, P), "start", f64_of(res->start, 0, 0, P),
-        "standard_errors", f64_of(res->standard_error, 0, 0, P), "correlation",
-        f64_of(res->correlation, P, VF_FIT_MAX_PARAMS, P), "covariance",
-        f64_of(res->covariance, P, VF_FIT_MAX_PARAMS, P), "unidentifiable", unid, "chi2",
-        res->chi2, "dof", res->dof, "measurements", res->measurements, "reduced_chi2",
-        res->reduced_chi2, "sd_given", res->sd_given ? Py_True : Py_False, "sd_assumed_n",
-        res->sd_assumed_n, "sd_estimated_n", res->sd_estimated_n, "condition_index",
-        res->condition_index, "iterations", res->iterations, "shape_restarts",
-        res->shape_restarts, "initial_cost", res->initial_cost, "final_cost", res->final_cost,
-        "max_cycle_residual", res->max_cycle_residual, "runs_not_certified",
-        res->runs_not_certified, "runs", rd, "fitted", vf_py_params_tuple(&res->fitted));
+    PyObject *names = parameter_names(res);
+    PyObject *unid = unidentifiable_names(res);
+    PyObject *rd = run_dict(runs, nruns, rr);
+    d = result_dict(st, res, names, unid, rd);
 done:
     free(res);
     free(rr);

@@ -119,46 +119,23 @@ fail:
     return NULL;
 }
 
-/* simulate(values, target, gap, cycles, tail_cycles, samples_per_cycle,
- * trace) -> (summary dict, trace dict or None) */
-PyObject *vf_py_simulate(PyObject *self, PyObject *args)
+/* the run's options: the defaults with the arguments of simulate() */
+static void sim_options(vf_sim_options *o, int target, double gap, long cycles, long tail,
+                        int spc)
 {
-    (void)self;
-    PyObject *vals;
-    int target, spc, want_trace;
-    double gap;
-    long cycles, tail;
-    if (!PyArg_ParseTuple(args, "Oidllip", &vals, &target, &gap, &cycles, &tail, &spc,
-                          &want_trace))
-        return NULL;
-    vf_params p;
-    if (vf_py_params(vals, &p) != 0)
-        return NULL;
-    vf_sim_options o;
-    vf_sim_options_default(&o);
-    o.target = (vf_target)target;
-    o.gap_m = gap;
-    o.cycles = cycles;
-    o.tail_cycles = tail;
-    o.samples_per_cycle = spc;
-    trace_buf t;
-    memset(&t, 0, sizeof t);
-    vf_sim_summary s;
-    vf_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = vf_simulate(&p, &o, want_trace ? on_row : NULL, &t, &s);
-    Py_END_ALLOW_THREADS
-    if (t.oom) {
-        trace_free(&t);
-        return PyErr_NoMemory();
-    }
-    PyObject *sum = PyDict_New(), *tr = NULL;
-    if (!sum)
-        goto fail;
-    const int ok = st == VF_OK;
+    vf_sim_options_default(o);
+    o->target = (vf_target)target;
+    o->gap_m = gap;
+    o->cycles = cycles;
+    o->tail_cycles = tail;
+    o->samples_per_cycle = spc;
+}
+
+/* sets the summary's numbers in sum (NaN and None where the run failed,
+ * ok == 0); -1 with the error */
+static int set_summary_values(PyObject *sum, int ok, const vf_sim_summary *s)
+{
     const double nan = NAN;
-    if (PyDict_SetItemString(sum, "status", PyUnicode_FromString(vf_status_str(st))) != 0)
-        goto fail;
 #define NUM(key, v)                                                                      \
     do {                                                                                 \
         PyObject *o_ = PyFloat_FromDouble(ok ? (double)(v) : nan);                       \
@@ -177,42 +154,95 @@ PyObject *vf_py_simulate(PyObject *self, PyObject *args)
         }                                                                                \
         Py_DECREF(o_);                                                                   \
     } while (0)
-    NUM("force_mean_n", s.force_mean_n);
-    NUM("force_min_n", s.force_min_n);
-    NUM("force_max_n", s.force_max_n);
-    INT("contact_losses", s.contact_losses);
-    INT("cycles", s.cycles);
-    INT("events", s.events);
-    INT("tail_cycles", s.tail_cycles);
-    INT("contacts_made", s.contacts_made);
-    NUM("impacts_per_s", s.impacts_per_s);
-    NUM("drift_per_cycle_m", s.drift_per_cycle_m);
-    NUM("speed_m_s", s.speed_m_s);
-    INT("separations", s.separations);
-    INT("tail_separations", s.tail_separations);
-    INT("tail_contacts_made", s.tail_contacts_made);
-    INT("tail_attached", s.tail_attached);
-    NUM("x_platform_end_m", s.x_platform_end_m);
-    NUM("force_peak_n", s.force_peak_n);
-    NUM("t_peak_s", s.t_peak_s);
-    NUM("t_end_s", s.t_end_s);
-    /* the run's settings, as the CLI's JSON records them */
-    {
-        const char *tn = o.target == VF_TARGET_WALL ? "wall"
-                         : o.target == VF_TARGET_OBJECT ? "object" : "none";
-        PyObject *t_ = PyUnicode_FromString(tn), *g_ = PyFloat_FromDouble(o.gap_m),
-                 *n_ = PyLong_FromLong((long)o.samples_per_cycle);
-        const int bad = !t_ || !g_ || !n_ || PyDict_SetItemString(sum, "target", t_) != 0 ||
-                        PyDict_SetItemString(sum, "gap_m", g_) != 0 ||
-                        PyDict_SetItemString(sum, "samples_per_cycle", n_) != 0;
-        Py_XDECREF(t_);
-        Py_XDECREF(g_);
-        Py_XDECREF(n_);
-        if (bad)
-            goto fail;
-    }
+    NUM("force_mean_n", s->force_mean_n);
+    NUM("force_min_n", s->force_min_n);
+    NUM("force_max_n", s->force_max_n);
+    INT("contact_losses", s->contact_losses);
+    INT("cycles", s->cycles);
+    INT("events", s->events);
+    INT("tail_cycles", s->tail_cycles);
+    INT("contacts_made", s->contacts_made);
+    NUM("impacts_per_s", s->impacts_per_s);
+    NUM("drift_per_cycle_m", s->drift_per_cycle_m);
+    NUM("speed_m_s", s->speed_m_s);
+    INT("separations", s->separations);
+    INT("tail_separations", s->tail_separations);
+    INT("tail_contacts_made", s->tail_contacts_made);
+    INT("tail_attached", s->tail_attached);
+    NUM("x_platform_end_m", s->x_platform_end_m);
+    NUM("force_peak_n", s->force_peak_n);
+    NUM("t_peak_s", s->t_peak_s);
+    NUM("t_end_s", s->t_end_s);
 #undef NUM
 #undef INT
+    return 0;
+fail:
+    return -1;
+}
+
+/* sets the run's settings in sum, as the CLI's JSON records them; -1 with the error */
+static int set_run_settings(PyObject *sum, const vf_sim_options *o)
+{
+    const char *tn = o->target == VF_TARGET_WALL ? "wall"
+                     : o->target == VF_TARGET_OBJECT ? "object" : "none";
+    PyObject *t_ = PyUnicode_FromString(tn), *g_ = PyFloat_FromDouble(o->gap_m),
+             *n_ = PyLong_FromLong((long)o->samples_per_cycle);
+    const int bad = !t_ || !g_ || !n_ || PyDict_SetItemString(sum, "target", t_) != 0 ||
+                    PyDict_SetItemString(sum, "gap_m", g_) != 0 ||
+                    PyDict_SetItemString(sum, "samples_per_cycle", n_) != 0;
+    Py_XDECREF(t_);
+    Py_XDECREF(g_);
+    Py_XDECREF(n_);
+    return bad ? -1 : 0;
+}
+
+/* the summary dict: the status, the summary's numbers and the run's
+ * settings; NULL with the error */
+static PyObject *summary_dict(vf_status st, const vf_sim_summary *s, const vf_sim_options *o)
+{
+    PyObject *sum = PyDict_New();
+    if (!sum)
+        return NULL;
+    const int ok = st == VF_OK;
+    if (PyDict_SetItemString(sum, "status", PyUnicode_FromString(vf_status_str(st))) != 0 ||
+        set_summary_values(sum, ok, s) != 0 || set_run_settings(sum, o) != 0) {
+        Py_DECREF(sum);
+        return NULL;
+    }
+    return sum;
+}
+
+/* simulate(values, target, gap, cycles, tail_cycles, samples_per_cycle,
+ * trace) -> (summary dict, trace dict or None) */
+PyObject *vf_py_simulate(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *vals;
+    int target, spc, want_trace;
+    double gap;
+    long cycles, tail;
+    if (!PyArg_ParseTuple(args, "Oidllip", &vals, &target, &gap, &cycles, &tail, &spc,
+                          &want_trace))
+        return NULL;
+    vf_params p;
+    if (vf_py_params(vals, &p) != 0)
+        return NULL;
+    vf_sim_options o;
+    sim_options(&o, target, gap, cycles, tail, spc);
+    trace_buf t;
+    memset(&t, 0, sizeof t);
+    vf_sim_summary s;
+    vf_status st;
+    Py_BEGIN_ALLOW_THREADS
+    st = vf_simulate(&p, &o, want_trace ? on_row : NULL, &t, &s);
+    Py_END_ALLOW_THREADS
+    if (t.oom) {
+        trace_free(&t);
+        return PyErr_NoMemory();
+    }
+    PyObject *sum = summary_dict(st, &s, &o), *tr = NULL;
+    if (!sum)
+        goto fail;
     if (want_trace) {
         tr = trace_dict(&t);
         if (!tr)
