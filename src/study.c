@@ -217,11 +217,13 @@ static vf_status check_points(const vf_study *s, check_ctx *k, int *bad, char *e
             }
             k->in_points[a] = 1;
         }
+        /* an axis may share a field with a column only if it is more
+         * specific (it then wins at every point, fold_axes) */
         for (int a = 0; a < VF_AX_COUNT; ++a) {
             int la, lb;
             const unsigned fa = axis_fields(a, &la);
             for (int c = 0; c < s->npcols && s->axis_set[a] && fa; ++c)
-                if (axis_fields(s->pcol[c], &lb) & fa) {
+                if ((axis_fields(s->pcol[c], &lb) & fa) && !(la > lb)) {
                     *bad = a;
                     vf_msg(err, n, "names a field that the points' column %s gives too",
                            vf_study_axis_name(s->pcol[c]));
@@ -309,17 +311,30 @@ static vf_status fold_axes(vf_study *s, const check_ctx *k, double *total, char 
         s->order[s->naxes++] = a;
     }
     s->nown = k->nown;
+    /* a single value is the model's, unless a less specific axis or point
+     * column of several values sets one of its fields: then it stays an
+     * axis (a column of one value), applied after that one at every point,
+     * so that the more specific setting wins there too */
+    int kept[VF_AX_COUNT] = {0};
     for (int level = 0; level <= 2; ++level)
         for (int a = 0; a < VF_AX_FORCE; ++a) {
             int lv;
-            if (!s->axis_set[a] || k->is_own[a] || s->axis[a].n != 1 || !axis_fields(a, &lv) ||
-                lv != level)
+            const unsigned fields = axis_fields(a, &lv);
+            if (!s->axis_set[a] || k->is_own[a] || s->axis[a].n != 1 || !fields || lv != level)
+                continue;
+            for (int b = 0; b < VF_AX_FORCE && !kept[a]; ++b) {
+                int lb;
+                const unsigned fb = axis_fields(b, &lb);
+                const int many = (s->axis_set[b] && s->axis[b].n > 1) || k->in_points[b];
+                kept[a] = many && lb < lv && (fb & fields);
+            }
+            if (kept[a])
                 continue;
             const double v = vf_axis_value(&s->axis[a], 0);
             apply_axes(&s->params, &a, &v, 1);
         }
     for (int a = 0; a < VF_AX_FORCE; ++a)
-        if (s->axis_set[a] && !k->is_own[a] && s->axis[a].n > 1)
+        if (s->axis_set[a] && !k->is_own[a] && (s->axis[a].n > 1 || kept[a]))
             s->order[s->naxes++] = a;
     *total = 1.0;
     for (int i = 0; i < s->naxes; ++i)

@@ -171,10 +171,27 @@ static void test_study_rejects(void **st)
     vf_study_set_axis(s, VF_AX_ALIAS + 1, "0.3,0.35", &err);
     vf_study_set_axis(s, VF_PARAM_MU_SF, "0.45", &err);
     assert_int_equal(vf_study_check(s, &err), VF_OK);
-    /* internals (study_def.h): a single value becomes the model's */
-    assert_true(s->params.mu_static_forward == 0.45);
-    assert_int_equal(s->naxes, 4); /* k, omega, b, mu-forward */
+    /* internals (study_def.h): the single value stays an axis, applied
+     * after mu-forward at every point, so that it wins there (folded into
+     * the model, mu-forward's values would replace it) */
+    assert_int_equal(s->naxes, 5); /* k, omega, b, mu-static-forward, mu-forward */
     assert_int_equal(vf_study_points(s), 36);
+    {
+        vf_steady_workspace *ws = vf_steady_workspace_new();
+        vf_text t = {0};
+        assert_int_equal(vf_study_run_chain(s, 0, ws, &t), VF_OK);
+        /* k = 50, omega = 1000, b = 0.01, then mu_static_forward, mu_forward */
+        assert_true(strncmp(t.data, "0,50,0.01,1000,0.45000000000000001,0.29999999999999999,", 55) == 0);
+        vf_text_free(&t);
+        vf_steady_workspace_free(ws);
+    }
+    /* a single value with no broader axis of several values is the model's */
+    vf_study_free(s);
+    s = make_study();
+    vf_study_set_axis(s, VF_PARAM_MU_SF, "0.55", &err);
+    assert_int_equal(vf_study_check(s, &err), VF_OK);
+    assert_true(s->params.mu_static_forward == 0.55);
+    assert_int_equal(s->naxes, 3);
     vf_study_free(s);
     s = make_study();
     vf_study_set_axis(s, VF_AX_K, "lin:1:2:100000", &err);

@@ -96,7 +96,7 @@ expect 2 "^vibroforce: $T/p3.csv:1: column 2: 'omegaa' is not a model parameter"
 expect 2 "^vibroforce: $T/p4.csv:2: column 3: more cells" -- "${S[@]}" --points "$T/p4.csv"
 expect 2 "^vibroforce: $T/p5.csv:2: column 2 \(omega\): '' is empty" -- "${S[@]}" --points "$T/p5.csv"
 expect 2 "^vibroforce: --omega: has 2 values, and a study of points" -- "${S[@]}" --points "$T/ok.csv" --omega 1000,1100
-expect 2 "^vibroforce: --mu-forward: names a field that the points' column mu gives too" -- "${S[@]}" --points "$T/ok.csv" --omega 1050 --mu-forward 0.3
+expect 2 "^vibroforce: --mu: names a field that the points' column mu gives too" -- "${S[@]}" --points "$T/ok.csv" --omega 1050 --mu 0.3
 # design --robust
 D=(design --force 0.03 --robust --mu uniform:0.45:0.55 --robust-samples 8 --starts 1)
 n=$((n + 1))
@@ -129,6 +129,23 @@ check "cmp -s '$T/h1' '$T/h2' && grep -q -- '--covariance FILE' '$T/h1' && grep 
 check "grep -q -- '--robust ' '$T/h1' && grep -q -- '--p-attached P' '$T/h1' && grep -q -- '--check-samples N' '$T/h1'" "design -h lacks --robust and its settings"
 "$V" sweep -h >"$T/h1"
 check "grep -q -- '--points FILE.csv' '$T/h1'" "sweep -h lacks --points"
+
+# the most specific setting wins against a grid or a distribution of a
+# broader one too: each row is what steady gives with both settings
+fcol() { grep -v '^#' "$1" | awk -F, -v r="$2" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "force_mean_n") c = i } NR == r + 2 { print $c }'; }
+"$V" sweep --quantity steady --k 150 --b 0.01 --omega 1000 --mu-backward lin:0.5:0.6:2 \
+    --mu-static-backward 0.7 --quiet --out "$T/spec.csv"
+one=$("$V" steady --k 150 --b 0.01 --omega 1000 --mu-backward 0.6 --mu-static-backward 0.7 --json | jnum force_mean_n)
+check "[ \"\$(fcol '$T/spec.csv' 1)\" = '$one' ]" "sweep: --mu-static-backward 0.7 lost to the --mu-backward grid"
+"$V" uq --k 150 --b 0.01 --omega 1000 --mu-backward uniform:0.5:0.6 --mu-static-backward 0.7 \
+    --samples 4 --no-kc --quiet --out "$T/specu.csv" >/dev/null
+mb=$(grep -v '^#' "$T/specu.csv" | sed -n 3p | cut -d, -f6)
+one=$("$V" steady --k 150 --b 0.01 --omega 1000 --mu-backward "$mb" --mu-static-backward 0.7 --json | jnum force_mean_n)
+check "[ -n '$mb' ] && [ \"\$(fcol '$T/specu.csv' 1)\" = '$one' ]" "uq: --mu-static-backward 0.7 lost to the --mu-backward distribution"
+"$V" sweep --quantity kc --omega 1000 --b 0.01 --mu-backward lin:0.3:0.7:3 --mu-static-backward 0.2 \
+    --out "$T/bad.csv" 2>/dev/null
+rc=$?
+check "[ $rc = 2 ] && [ ! -e '$T/bad.csv' ]" "sweep: kinetic above the more specific static coefficient is not refused"
 
 # the result does not depend on the threads; the file is the sweep's
 "$V" uq "${A[@]}" --samples 300 --threads 1 --json >"$T/j1" 2>&1

@@ -12,6 +12,7 @@
 #include "ini_file.h"
 #include "design_opts.h"
 #include "out_file.h"
+#include "sweep_file.h"
 #include "sweep_run.h"
 
 enum {
@@ -628,6 +629,14 @@ static int check_planar_origins(const study_load *L)
 static int check_study(study_load *L, const sweep_run_options *ro)
 {
     vf_study *s = L->s;
+    int layer[VF_AX_COUNT];
+    for (int a = 0; a < VF_AX_COUNT; ++a)
+        layer[a] = strncmp(L->axis_origin[a], "--", 2) == 0 ? CLI_LAYER_FLAGS : CLI_LAYER_STUDY;
+    int from[VF_AX_COUNT];
+    sweep_study_keep_specific(s, L->cp, layer, from);
+    for (int a = 0; a < VF_AX_COUNT; ++a)
+        if (from[a] >= 0) /* an axis made from the model: blamed where that was given */
+            snprintf(L->axis_origin[a], sizeof L->axis_origin[a], "%s", L->cp->origin[from[a]]);
     vf_error err;
     if (vf_study_check(s, &err) != VF_OK) {
         const int bad = err.id;

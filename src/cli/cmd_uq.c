@@ -1056,9 +1056,10 @@ static void fill_points(double *pts, const uq_inputs *u, const uq_plan *P)
 }
 
 /* sets up the study (model, columns, points, provenance) and checks it; 0 or the exit code */
-static int build_study(vf_study *s, const char *name, const vf_params *p, const uq_inputs *u,
+static int build_study(vf_study *s, const char *name, const cli_params *cp, const uq_inputs *u,
                        uq_plan *P)
 {
+    const vf_params *p = &cp->p;
     const int d = P->d;
     vf_steady_options_default(&s->opts);
     vf_design_problem_default(&s->design);
@@ -1083,6 +1084,16 @@ static int build_study(vf_study *s, const char *name, const vf_params *p, const 
              : P->mode == MODE_MORRIS ? " --morris (trajectories of d + 1 points)"
                                       : "",
              P->how == VF_SAMPLING_SOBOL ? "sobol" : "mc", P->seed, P->samples, P->desc);
+    /* a model value more specific than a distribution naming its field
+     * wins at every sample, as a single-valued axis */
+    int layer[VF_AX_COUNT], from[VF_AX_COUNT];
+    for (int a = 0; a < VF_AX_COUNT; ++a)
+        layer[a] = CLI_LAYER_PARAMS;
+    for (int i = 0; i < d; ++i) /* the covariance's block (after the u->n) is a flag's */
+        layer[u->set.id[i]] = i >= u->n || strncmp(u->origin[i], "--", 2) == 0
+                                  ? CLI_LAYER_FLAGS
+                                  : CLI_LAYER_STUDY;
+    sweep_study_keep_specific(s, cp, layer, from);
     vf_error err;
     const vf_status sc = vf_study_check(s, &err);
     if (sc != VF_OK) {
@@ -1196,7 +1207,7 @@ int cmd_uq(int argc, char **argv)
         goto done;
     if ((rc = settle_points(&P)) != 0)
         goto done;
-    if ((rc = build_study(s, L->name, &cp.p, u, &P)) != 0)
+    if ((rc = build_study(s, L->name, &cp, u, &P)) != 0)
         goto done;
     if ((rc = run_study(s, u, &P, &R)) != 0)
         goto done;

@@ -882,6 +882,46 @@ static int parse_line(vf_study *s, const char *a, const char *z, int *have_q, ch
     return -1;
 }
 
+int sweep_study_keep_specific(vf_study *s, const cli_params *cp, const int layer[VF_AX_COUNT],
+                              int from[VF_AX_COUNT])
+{
+    int in_points[VF_AX_COUNT] = {0}, made = 0;
+    for (int a = 0; a < VF_AX_COUNT; ++a)
+        from[a] = -1;
+    for (int c = 0; c < s->npcols && s->npts > 0; ++c)
+        if (s->pcol[c] >= 0 && s->pcol[c] < VF_AX_COUNT)
+            in_points[s->pcol[c]] = 1;
+    for (int f = 0; f < VF_PARAM_COUNT; ++f) {
+        if (!cp->set[f])
+            continue;
+        int L = CLI_NLAYERS - 1; /* the layer whose setting gave f */
+        while (L >= 0 && cp->layer[L][f].level < 0)
+            --L;
+        if (L < 0)
+            continue;
+        const cli_setting *st = &cp->layer[L][f];
+        const int a = vf_study_axis_from_name(st->name);
+        if (a < 0 || s->axis_set[a] || in_points[a])
+            continue;
+        int covered = 0;
+        for (int b = 0; b < VF_AX_FORCE && !covered; ++b) {
+            const int many = (s->axis_set[b] && s->axis[b].n > 1) || in_points[b];
+            const vf_param_alias *al =
+                b >= VF_AX_ALIAS ? &vf_param_aliases[b - VF_AX_ALIAS] : NULL;
+            const unsigned fb = al ? al->fields : (b < VF_PARAM_COUNT ? VF_PARAM_BIT(b) : 0u);
+            const int lb = al ? al->level : 2;
+            covered = many && lb < st->level && (fb & VF_PARAM_BIT(f)) && L >= layer[b];
+        }
+        if (!covered)
+            continue;
+        vf_axis_single(&s->axis[a], st->value);
+        s->axis_set[a] = 1;
+        from[a] = f;
+        ++made;
+    }
+    return made;
+}
+
 int sweep_header_study(const sweep_header *h, vf_study *s, char *why, size_t n)
 {
     memset(s, 0, sizeof *s);

@@ -22,6 +22,7 @@
 #include <sys/types.h>
 
 #include "../study_def.h" /* the command reads a study's fields */
+#include "cli.h"
 
 #define SWEEP_SHARD_PREFIX "# shard: "
 #define SWEEP_END_PREFIX "# end: "
@@ -126,5 +127,17 @@ int sweep_scan_partial(sweep_reader *rows, sweep_reader *sums, const char *heade
  * study of points gets its points malloc'ed: vf_study_free_points(s)
  * after, whatever the result. */
 int sweep_header_study(const sweep_header *h, vf_study *s, char *why, size_t n);
+
+/* The most specific setting wins, also between the model (cp: --params,
+ * a study file's model sections, flags) and the settings of several
+ * values (grid axes and point columns): a model value given more
+ * specifically than such a setting that names one of its fields, from the
+ * same layer or a later one (cli.h: flags over files), becomes a
+ * single-valued axis of its own name, which vf_study_check keeps and
+ * applies after that setting at every point. layer[a] is the layer of
+ * axis or point column a (CLI_LAYER_*); from[a] gets the field whose
+ * setting made axis a, -1 for the others. Returns how many it made. */
+int sweep_study_keep_specific(vf_study *s, const cli_params *cp, const int layer[VF_AX_COUNT],
+                              int from[VF_AX_COUNT]);
 
 #endif
