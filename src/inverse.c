@@ -38,6 +38,7 @@
 #include <string.h>
 
 #include "../solvers/lsq.h"
+#include "cycle.h"
 #include "root1d.h"
 #include "steady_eqs.h"
 #include "vibroforce/phase.h"
@@ -316,8 +317,31 @@ static vf_status kc_search_run(kc_search *ks, vf_kc *out)
     return out->status = VF_OK;
 }
 
+/* what a failed k_c leaves (README: errors and outputs): no certified
+ * state, and no check beyond a k_c that was not found */
+static vf_status kc_done(vf_kc *out, double omega)
+{
+    if (out->status != VF_OK) {
+        vf_steady_clear(&out->at_kc, omega);
+        out->at_kc.status = out->status;
+        if (out->beyond == VF_OK)
+            out->beyond = out->status;
+    }
+    return out->status;
+}
+
+static vf_status kc_compute_from(vf_steady_workspace *ws, const vf_params *p0,
+                                 const vf_steady_options *o, const vf_kc *near, vf_kc *out);
+
 vf_status vf_kc_compute_from(vf_steady_workspace *ws, const vf_params *p0,
                              const vf_steady_options *o, const vf_kc *near, vf_kc *out)
+{
+    out->status = kc_compute_from(ws, p0, o, near, out);
+    return kc_done(out, p0->omega_rad_s);
+}
+
+static vf_status kc_compute_from(vf_steady_workspace *ws, const vf_params *p0,
+                                 const vf_steady_options *o, const vf_kc *near, vf_kc *out)
 {
     memset(out, 0, sizeof *out);
     out->k_c_n_per_m = NAN;
@@ -394,8 +418,18 @@ vf_status vf_kc_compute(vf_steady_workspace *ws, const vf_params *p,
     return vf_kc_compute_from(ws, p, o, NULL, out);
 }
 
+static vf_status kc_from_state(vf_steady_workspace *ws, const vf_params *p,
+                               const vf_steady_options *o, const vf_steady *ok, vf_kc *out);
+
 vf_status vf_kc_from_state(vf_steady_workspace *ws, const vf_params *p,
                            const vf_steady_options *o, const vf_steady *ok, vf_kc *out)
+{
+    out->status = kc_from_state(ws, p, o, ok, out);
+    return kc_done(out, p->omega_rad_s);
+}
+
+static vf_status kc_from_state(vf_steady_workspace *ws, const vf_params *p,
+                               const vf_steady_options *o, const vf_steady *ok, vf_kc *out)
 {
     memset(out, 0, sizeof *out);
     out->k_c_n_per_m = NAN;
@@ -583,9 +617,23 @@ vf_status vf_omega_scan_compute(vf_steady_workspace *ws, const vf_params *p,
     return VF_OK;
 }
 
+static vf_status omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
+                                 const vf_steady_options *o, double F, vf_omega_result *out);
+
 vf_status vf_omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
                              const vf_steady_options *o, double F,
                              vf_omega_result *out)
+{
+    out->status = omega_for_force(ws, scan, o, F, out);
+    if (out->status != VF_OK) { /* no state is a result (README: errors and outputs) */
+        vf_steady_clear(&out->state, out->omega_rad_s);
+        out->state.status = out->status;
+    }
+    return out->status;
+}
+
+static vf_status omega_for_force(vf_steady_workspace *ws, const vf_omega_scan *scan,
+                                 const vf_steady_options *o, double F, vf_omega_result *out)
 {
     memset(out, 0, sizeof *out);
     out->omega_rad_s = NAN;

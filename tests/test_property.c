@@ -351,6 +351,10 @@ static void test_outputs_after_failure(void **st)
         assert_true(krc != VF_OK);
         assert_int_equal(kc.status, krc);
         assert_true(isnan(kc.k_c_n_per_m));
+        /* the nested state says it is not a result, and so does beyond */
+        assert_int_equal(kc.at_kc.status, krc);
+        assert_true(isnan(kc.at_kc.force_mean_n) && isnan(kc.at_kc.x1_m));
+        assert_int_equal(kc.beyond, krc);
     }
 
     vf_planar pl;

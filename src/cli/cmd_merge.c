@@ -166,8 +166,9 @@ int cmd_merge(int argc, char **argv)
             goto done;
         rc = EXIT_BAD_INPUT;
         if (i > 0 && (P[i].h.len != P[0].h.len || memcmp(P[i].h.text, P[0].h.text, P[0].h.len))) {
-            cli_error("merge: '%s' and '%s' come from different studies (%.28s vs %.28s)",
-                      P[0].path, P[i].path, id_of(&P[0].h), id_of(&P[i].h));
+            const char *a = id_of(&P[0].h), *b = id_of(&P[i].h);
+            cli_error("merge: '%s' and '%s' come from different studies (%.*s vs %.*s)",
+                      P[0].path, P[i].path, (int)strcspn(a, "\n"), a, (int)strcspn(b, "\n"), b);
             goto done;
         }
     }

@@ -66,11 +66,14 @@ static int make_runs(PyObject *cols, vf_fit_run **runs, long *nruns)
             }
         }
         if (vf_fit_run_detached(q)) {
-            PyErr_Format(PyExc_ValueError,
-                         "run %ld: the measured minimum force %g N is indistinguishable from 0: "
-                         "the manipulator lets go or pushes in impacts, which no steady push "
-                         "describes; the run is refused (remove it)",
-                         (long)i, q->value[VF_FIT_MIN]);
+            /* PyErr_Format has no %g: the number is formatted here */
+            char why[320];
+            snprintf(why, sizeof why,
+                     "run %ld: the measured minimum force %g N is indistinguishable from 0: "
+                     "the manipulator lets go or pushes in impacts, which no steady push "
+                     "describes; the run is refused (remove it)",
+                     (long)i, q->value[VF_FIT_MIN]);
+            PyErr_SetString(PyExc_ValueError, why);
             goto bad;
         }
     }

@@ -204,8 +204,10 @@ static PyObject *summary_dict(vf_status st, const vf_sim_summary *s, const vf_si
     if (!sum)
         return NULL;
     const int ok = st == VF_OK;
-    if (PyDict_SetItemString(sum, "status", PyUnicode_FromString(vf_status_str(st))) != 0 ||
-        set_summary_values(sum, ok, s) != 0 || set_run_settings(sum, o) != 0) {
+    PyObject *status = PyUnicode_FromString(vf_status_str(st)); /* the dict takes its own */
+    const int bad = !status || PyDict_SetItemString(sum, "status", status) != 0;
+    Py_XDECREF(status);
+    if (bad || set_summary_values(sum, ok, s) != 0 || set_run_settings(sum, o) != 0) {
         Py_DECREF(sum);
         return NULL;
     }
