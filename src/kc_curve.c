@@ -452,7 +452,6 @@ vf_status vf_kc_curve(vf_steady_workspace *ws, const vf_params *p0, const vf_ste
     return rc;
 }
 
-/* traces from u = 0 to 1 into c->pts */
 /* v at k0 and the unit tangent from a second k_c close by (further on if
  * it cannot be decided there) */
 static vf_status start_tangent(curve *c, double u, const vf_kc *k0, double *v, double *tu,
@@ -497,40 +496,168 @@ static vf_status jump(curve *c, double *u, vf_kc *k)
     return k->status != VF_OK ? k->status : VF_ERR_NOT_CONVERGED;
 }
 
-static vf_status trace(curve *c, double onset)
+/* where the trace stands: the last point, its tangent, the next step */
+typedef struct {
+    double u, v;       /* the last point */
+    double tu, tv;     /* the unit tangent there */
+    double ds;         /* the next step */
+    vf_kc k0;          /* k_c from vf_kc at the start, or past a jump */
+    char shape[8 * VF_CYCLE_MAX_PHASES]; /* the last point's cycle_shape */
+} walk;
+
+/* the last point: no finite k_c at (u, v) (attached up to 1e9 N/m, as
+ * vf_kc), st the state at the largest k tried */
+static vf_status end_inf(curve *c, double u, double v, const vf_steady *st, double ds)
 {
-    vf_status rc;
+    vf_kc_point pt;
+    fill_point(c, u, v, st, ds, VF_KC_EV_INF, &pt);
+    pt.k_c_n_per_m = INFINITY;
+    return emit(c, &pt) ? VF_ERR_NO_MEMORY : VF_OK;
+}
+
+/* a point from vf_kc (w->k0 at w->u, w->v) that the trace goes on from,
+ * event ev, status why: kept, its shape and state the last, the step
+ * reset; 0, or -1 out of memory */
+static int restart_at(curve *c, walk *w, vf_kc_event ev, vf_status why)
+{
+    vf_kc_point pt;
+    fill_point(c, w->u, w->v, &w->k0.at_kc, 0.0, ev, &pt);
+    pt.status = why;
+    if (emit(c, &pt))
+        return -1;
+    memcpy(w->shape, w->k0.at_kc.cycle_shape, sizeof w->shape);
+    c->last = w->k0.at_kc;
+    w->ds = 0.01;
+    return 0;
+}
+
+/* the first point (at lo, or at the push onset) and its tangent */
+static vf_status trace_start(curve *c, double onset, walk *w)
+{
     const int below = !c->rev && c->axis == VF_KC_ALONG_OMEGA && c->lo <= onset;
-    vf_kc k0;
-    double u;
     vf_kc_event ev;
     vf_status below_why;
-    rc = first_point(c, below ? u_of(c, onset) : 0.0, below ? VF_ERR_BELOW_ONSET : VF_OK, &k0,
-                     &u, &ev, &below_why);
+    vf_status rc = first_point(c, below ? u_of(c, onset) : 0.0,
+                               below ? VF_ERR_BELOW_ONSET : VF_OK, &w->k0, &w->u, &ev,
+                               &below_why);
     if (rc != VF_OK)
         return rc;
-    double v, tu, tv;
-    rc = start_tangent(c, u, &k0, &v, &tu, &tv);
+    rc = start_tangent(c, w->u, &w->k0, &w->v, &w->tu, &w->tv);
     if (rc != VF_OK)
         return rc;
+    return restart_at(c, w, ev, below_why) ? VF_ERR_NO_MEMORY : VF_OK;
+}
+
+/* the boundary turns back (the tip of a band of detaching k above the
+ * permissible range): k_c jumps past it, and the trace goes on from
+ * there; 1 if it ends instead (*rc its status) */
+static int jump_fold(curve *c, walk *w, const vf_steady *keep, vf_status *rc)
+{
+    c->pts[c->npts - 1].event = VF_KC_EV_FOLD; /* the last point is the tip */
+    vf_status jr = jump(c, &w->u, &w->k0);
+    if (jr != VF_OK) {
+        if (jr == VF_KC_JUMP_INF)
+            *rc = end_inf(c, w->u, K_INF_DECADES / DECADES, &w->k0.at_kc, 0.0);
+        else
+            *rc = stop_at(c, w->u, w->v, keep, w->ds, jr);
+        return 1;
+    }
+    jr = start_tangent(c, w->u, &w->k0, &w->v, &w->tu, &w->tv);
+    if (jr != VF_OK) {
+        *rc = stop_at(c, w->u, w->v, keep, w->ds, jr);
+        return 1;
+    }
+    if (restart_at(c, w, VF_KC_EV_JUMP, VF_OK)) {
+        *rc = VF_ERR_NO_MEMORY;
+        return 1;
+    }
+    return 0;
+}
+
+/* the corrector found no point a step on (c->last back at keep): the
+ * dive to k = 0, a shorter step, or the jump past a fold; 1 if the trace
+ * ends (*rc its status) */
+static int step_failed(curve *c, walk *w, const vf_steady *keep, vf_status *rc)
+{
+    c->last = *keep;
+    /* the corrector fails where the curve dives to k = 0 */
+    if ((w->tv < -0.5 || none_permissible(c->why)) && dive_to_zero(c, w->u, w->v, rc))
+        return 1;
+    c->last = *keep;
+    w->ds *= 0.5;
+    if (w->ds < 1e-6 && w->tv > 0.5)
+        return jump_fold(c, w, keep, rc);
+    if (w->ds < 1e-7) {
+        *rc = stop_at(c, w->u, w->v, keep, w->ds, c->why);
+        return 1;
+    }
+    return 0;
+}
+
+/* the step reached u = 1: the last point, at hi exactly */
+static vf_status end_at_hi(curve *c, const walk *w, const vf_steady *keep)
+{
+    vf_kc near = {VF_OK, pow(10.0, DECADES * w->v), VF_OK, *keep, NAN};
+    vf_kc kh;
+    if (!kc_point(c, 1.0, &near, &kh)) {
+        c->last = *keep;
+        vf_status rc = VF_OK;
+        if ((none_permissible(kh.status) || undecided(kh.status)) &&
+            dive_to_zero(c, w->u, w->v, &rc))
+            return rc;
+        return stop_at(c, w->u, w->v, keep, w->ds, kh.status);
+    }
     vf_kc_point pt;
-    fill_point(c, u, v, &k0.at_kc, 0.0, ev, &pt);
-    pt.status = below_why;
+    fill_point(c, 1.0, log10(kh.k_c_n_per_m) / DECADES, &kh.at_kc, w->ds, VF_KC_EV_END, &pt);
+    return emit(c, &pt) ? VF_ERR_NO_MEMORY : VF_OK;
+}
+
+/* the corrected point (u1, v1), state st: kept and stepped to, the next
+ * step longer where the curve hardly turned, or (c->last back at keep)
+ * retried with half the step where it turned too much; 0, or -1 out of
+ * memory */
+static int advance(curve *c, walk *w, double u1, double v1, const vf_steady *st,
+                   const vf_steady *keep)
+{
+    double t1u = u1 - w->u, t1v = v1 - w->v;
+    const double tn = hypot(t1u, t1v);
+    t1u /= tn;
+    t1v /= tn;
+    const double turn = acos(fmin(1.0, w->tu * t1u + w->tv * t1v));
+    if (turn > 0.3 && w->ds > 1e-6) {
+        /* turned too much for one step: retry from here with less */
+        c->last = *keep;
+        w->ds *= 0.5;
+        return 0;
+    }
+    const int changed = strcmp(w->shape, st->cycle_shape) != 0;
+    memcpy(w->shape, st->cycle_shape, sizeof w->shape);
+    vf_kc_point pt;
+    fill_point(c, u1, v1, st, w->ds, changed ? VF_KC_EV_SHAPE : VF_KC_EV_NONE, &pt);
     if (emit(c, &pt))
-        return VF_ERR_NO_MEMORY;
-    char shape[sizeof k0.at_kc.cycle_shape];
-    memcpy(shape, k0.at_kc.cycle_shape, sizeof shape);
-    c->last = k0.at_kc;
-    double ds = 0.01;
+        return -1;
+    w->u = u1;
+    w->v = v1;
+    w->tu = t1u;
+    w->tv = t1v;
+    if (turn < 0.08)
+        w->ds = fmin(1.5 * w->ds, DS_MAX);
+    return 0;
+}
+
+/* traces from u = 0 to 1 into c->pts */
+static vf_status trace(curve *c, double onset)
+{
+    walk w;
+    vf_status rc = trace_start(c, onset, &w);
+    if (rc != VF_OK)
+        return rc;
     for (long step = 0; step < 100000; ++step) {
-        if (DECADES * v > K_INF_DECADES) {
-            /* as vf_kc: attached up to 1e9 N/m is no finite k_c */
-            fill_point(c, u, v, &c->last, ds, VF_KC_EV_INF, &pt);
-            pt.k_c_n_per_m = INFINITY;
-            return emit(c, &pt) ? VF_ERR_NO_MEMORY : VF_OK;
-        }
+        /* as vf_kc: attached up to 1e9 N/m is no finite k_c */
+        if (DECADES * w.v > K_INF_DECADES)
+            return end_inf(c, w.u, w.v, &c->last, w.ds);
         /* the normal, towards the detached side (larger k) */
-        double nu = -tv, nv = tu;
+        double nu = -w.tv, nv = w.tu;
         if (nv < 0.0) {
             nu = -nu;
             nv = -nv;
@@ -538,79 +665,16 @@ static vf_status trace(curve *c, double onset)
         double u1, v1;
         vf_steady st;
         const vf_steady keep = c->last;
-        if (!correct(c, u + ds * tu, v + ds * tv, nu, nv, ds, &u1, &v1, &st) || !(u1 > u)) {
-            c->last = keep;
-            /* the corrector fails where the curve dives to k = 0 */
-            if ((tv < -0.5 || none_permissible(c->why)) && dive_to_zero(c, u, v, &rc))
+        if (!correct(c, w.u + w.ds * w.tu, w.v + w.ds * w.tv, nu, nv, w.ds, &u1, &v1, &st) ||
+            !(u1 > w.u)) {
+            if (step_failed(c, &w, &keep, &rc))
                 return rc;
-            c->last = keep;
-            ds *= 0.5;
-            if (ds < 1e-6 && tv > 0.5) {
-                /* the boundary turns back (the tip of a band of detaching k
-                 * above the permissible range): k_c jumps past it */
-                c->pts[c->npts - 1].event = VF_KC_EV_FOLD; /* the last point is the tip */
-                rc = jump(c, &u, &k0);
-                if (rc != VF_OK) {
-                    if (rc == VF_KC_JUMP_INF) {
-                        fill_point(c, u, K_INF_DECADES / DECADES, &k0.at_kc, 0.0,
-                                   VF_KC_EV_INF, &pt);
-                        pt.k_c_n_per_m = INFINITY;
-                        return emit(c, &pt) ? VF_ERR_NO_MEMORY : VF_OK;
-                    }
-                    return stop_at(c, u, v, &keep, ds, rc);
-                }
-                rc = start_tangent(c, u, &k0, &v, &tu, &tv);
-                if (rc != VF_OK)
-                    return stop_at(c, u, v, &keep, ds, rc);
-                fill_point(c, u, v, &k0.at_kc, 0.0, VF_KC_EV_JUMP, &pt);
-                if (emit(c, &pt))
-                    return VF_ERR_NO_MEMORY;
-                memcpy(shape, k0.at_kc.cycle_shape, sizeof shape);
-                c->last = k0.at_kc;
-                ds = 0.01;
-                continue;
-            }
-            if (ds < 1e-7)
-                return stop_at(c, u, v, &keep, ds, c->why);
             continue;
         }
-        if (u1 >= 1.0) {
-            /* the last point, at hi exactly */
-            vf_kc near = {VF_OK, pow(10.0, DECADES * v), VF_OK, keep, NAN};
-            vf_kc kh;
-            if (!kc_point(c, 1.0, &near, &kh)) {
-                c->last = keep;
-                if ((none_permissible(kh.status) || undecided(kh.status)) &&
-                    dive_to_zero(c, u, v, &rc))
-                    return rc;
-                return stop_at(c, u, v, &keep, ds, kh.status);
-            }
-            fill_point(c, 1.0, log10(kh.k_c_n_per_m) / DECADES, &kh.at_kc, ds, VF_KC_EV_END,
-                       &pt);
-            return emit(c, &pt) ? VF_ERR_NO_MEMORY : VF_OK;
-        }
-        double t1u = u1 - u, t1v = v1 - v;
-        const double tn = hypot(t1u, t1v);
-        t1u /= tn;
-        t1v /= tn;
-        const double turn = acos(fmin(1.0, tu * t1u + tv * t1v));
-        if (turn > 0.3 && ds > 1e-6) {
-            /* turned too much for one step: retry from here with less */
-            c->last = keep;
-            ds *= 0.5;
-            continue;
-        }
-        const int changed = strcmp(shape, st.cycle_shape) != 0;
-        memcpy(shape, st.cycle_shape, sizeof shape);
-        fill_point(c, u1, v1, &st, ds, changed ? VF_KC_EV_SHAPE : VF_KC_EV_NONE, &pt);
-        if (emit(c, &pt))
+        if (u1 >= 1.0)
+            return end_at_hi(c, &w, &keep);
+        if (advance(c, &w, u1, v1, &st, &keep))
             return VF_ERR_NO_MEMORY;
-        u = u1;
-        v = v1;
-        tu = t1u;
-        tv = t1v;
-        if (turn < 0.08)
-            ds = fmin(1.5 * ds, DS_MAX);
     }
     return VF_ERR_NOT_CONVERGED;
 }

@@ -870,18 +870,9 @@ static int slide_straight(sim *s, double tau_end, int *why, vf_status *rc)
     return 1;
 }
 
-/* Integrates the slide from s->tau to tau_end or to an event: the body at
- * rest (SLIP_STOP) or point *point at rest while the body still moves at
- * more than POINT_REL of the velocity scale (SLIP_POINT). Both are CVODE
- * roots of speed - v_stop; from there the speed falls linearly to 0 (at
- * d speed / dt of the right side), and the state is carried there by the
- * Taylor step of first order in the velocity (second in the position). */
-static vf_status slide(sim *s, double tau_end, int *why, int *point)
+/* CVODE restarted from the current state at s->tau, to stop at tau_end */
+static vf_status slide_init(sim *s, double tau_end)
 {
-    *why = SLIP_END;
-    vf_status src;
-    if (straight(s) && slide_straight(s, tau_end, why, &src))
-        return src;
     double *y = N_VGetArrayPointer(s->y);
     y[0] = s->xi[0];
     y[1] = s->xi[1];
@@ -894,35 +885,147 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
         CVodeSetStopTime(s->cv, tau_end) != CV_SUCCESS ||
         CVodeSetMaxStep(s->cv, s->Tmin / 8.0) != CV_SUCCESS)
         return VF_ERR_NOT_CONVERGED;
+    return VF_OK;
+}
+
+/* CVODE failed (flag < 0) at state y: VF_OK with *slow the point that has
+ * in effect come to rest and *t the time of CVODE's last step, else the
+ * failure's status */
+static vf_status slow_point(const sim *s, int flag, const double *y, double v_point, sunrealtype *t,
+                            int *slow)
+{
+    DBG("cvode flag %d at tau %.15g y %g %g %g\n", flag, *t, y[0], y[1], y[2]);
+    if (flag != CV_ERR_FAILURE && flag != CV_CONV_FAILURE)
+        return flag == CV_TOO_MUCH_WORK ? VF_ERR_BUDGET : VF_ERR_NOT_CONVERGED;
+    /* CVODE stops at the last step it took; where a point's
+     * velocity is within SLOW_REL of 0 there, its friction's
+     * direction turns faster than any step resolves (the point has
+     * in effect come to rest): that point's event */
+    double umin = INFINITY;
+    for (int i = 0; i < 3; ++i) {
+        double u[2];
+        point_velocity(s, y, i, u);
+        const double un = hypot(u[0], u[1]);
+        if (un < umin) {
+            umin = un;
+            *slow = i;
+        }
+    }
+    if (!(umin <= SLOW_REL * s->m.v_scale) || !(speed(s, y) > v_point))
+        return VF_ERR_NOT_CONVERGED;
+    CVodeGetCurrentTime(s->cv, t);
+    return VF_OK;
+}
+
+/* CVODE returned roots at state y: *ev the event (3 the body, i point i;
+ * left as it is if none) and *slow the point found at rest at a minimum
+ * of its speed; 1 if the integration is to restart from here (a point's
+ * speed minimum away from rest) */
+static int root_event(const sim *s, const double *y, double v_point, int *ev, int *slow)
+{
+    int found[NROOTS];
+    CVodeGetRootInfo(s->cv, found);
+    int restart = 0;
+    if (found[0])
+        *ev = 3;
+    else
+        for (int i = 0; i < 3 && *ev < 0; ++i) {
+            double u[2];
+            point_velocity(s, y, i, u);
+            const double un = hypot(u[0], u[1]);
+            if (found[1 + i] && speed(s, y) > v_point)
+                *ev = i;
+            else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale && speed(s, y) > v_point)
+                *ev = i, *slow = i;
+            else if (found[4 + i] && un <= s->v_stop && speed(s, y) > 10.0 * s->v_stop)
+                *ev = i, *slow = i; /* a slow turn about a point at rest */
+            else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale)
+                *ev = 3; /* the whole body within POINT_REL of rest */
+            else if (found[4 + i])
+                restart = 1;
+        }
+    /* a restart while another point sits at rest (below v_stop)
+     * on a moving body: that point's event, so that its pivot is
+     * decided (sliding on with a point at rest, its friction's
+     * direction is rounding, and the others' speed minima come
+     * back at every step) */
+    for (int i = 0; i < 3 && *ev < 0 && restart; ++i) {
+        double u[2];
+        point_velocity(s, y, i, u);
+        if (hypot(u[0], u[1]) <= s->v_stop && speed(s, y) > 10.0 * s->v_stop)
+            *ev = i, *slow = i;
+    }
+    return restart;
+}
+
+/* the time from state y (right side f0) to rest in event ev (3 the body, i
+ * point i), the speed falling linearly; 0 if it does not fall, or for a
+ * point found slow */
+static double time_to_rest(const sim *s, const double *y, const double *f0, int ev, int slow)
+{
+    if (ev == 3) {
+        const double sp = speed(s, y), sd = dotM(s, y, f0) / (s->m.M * sp);
+        return sd < 0.0 ? sp / -sd : 0.0;
+    }
+    double u[2], du[2];
+    point_velocity(s, y, ev, u);
+    point_velocity(s, f0, ev, du);
+    const double un = hypot(u[0], u[1]);
+    const double ur = (u[0] * du[0] + u[1] * du[1]) / un;
+    return ur < 0.0 && slow < 0 ? un / -ur : 0.0;
+}
+
+/* from event ev at t (state y) to rest, by the Taylor step of first order
+ * in the velocity (second in the position), no later than tau_end; *why
+ * SLIP_STOP, or SLIP_POINT with *point */
+static void carry_to_rest(sim *s, const double *y, double t, double tau_end, int ev, int slow,
+                          int *why, int *point)
+{
+    double f0[6];
+    rhs6(s, t, y, f0, NULL);
+    const double dt = fmin(time_to_rest(s, y, f0, ev, slow), tau_end - s->tau);
+    const double c = cos(y[5]), sn = sin(y[5]);
+    s->X = y[3] + dt * (c * (y[0] + 0.5 * dt * f0[0]) - sn * (y[1] + 0.5 * dt * f0[1]));
+    s->Y = y[4] + dt * (sn * (y[0] + 0.5 * dt * f0[0]) + c * (y[1] + 0.5 * dt * f0[1]));
+    s->psi = y[5] + dt * (y[2] + 0.5 * dt * f0[2]) / s->m.ell;
+    s->tau += dt;
+    if (ev == 3) {
+        s->xi[0] = s->xi[1] = s->xi[2] = 0.0;
+        *why = SLIP_STOP;
+    } else {
+        for (int j = 0; j < 3; ++j)
+            s->xi[j] = y[j] + dt * f0[j];
+        *why = SLIP_POINT;
+        *point = ev;
+    }
+}
+
+/* Integrates the slide from s->tau to tau_end or to an event: the body at
+ * rest (SLIP_STOP) or point *point at rest while the body still moves at
+ * more than POINT_REL of the velocity scale (SLIP_POINT). Both are CVODE
+ * roots of speed - v_stop; from there the speed falls linearly to 0 (at
+ * d speed / dt of the right side), and the state is carried there by the
+ * Taylor step of first order in the velocity (second in the position). */
+static vf_status slide(sim *s, double tau_end, int *why, int *point)
+{
+    *why = SLIP_END;
+    vf_status src;
+    if (straight(s) && slide_straight(s, tau_end, why, &src))
+        return src;
+    if (slide_init(s, tau_end) != VF_OK)
+        return VF_ERR_NOT_CONVERGED;
     const double v_point = POINT_REL * s->m.v_scale;
     for (;;) {
         if (++s->work > s->o->max_steps_per_cycle)
             return VF_ERR_BUDGET;
         sunrealtype t = s->tau;
         const int flag = CVode(s->cv, tau_end, s->y, &t, CV_ONE_STEP);
-        y = N_VGetArrayPointer(s->y);
+        const double *y = N_VGetArrayPointer(s->y);
         int slow = -1; /* a point all but at rest where CVODE gave up */
         if (flag < 0) {
-            DBG("cvode flag %d at tau %.15g y %g %g %g\n", flag, t, y[0], y[1], y[2]);
-            if (flag != CV_ERR_FAILURE && flag != CV_CONV_FAILURE)
-                return flag == CV_TOO_MUCH_WORK ? VF_ERR_BUDGET : VF_ERR_NOT_CONVERGED;
-            /* CVODE stops at the last step it took; where a point's
-             * velocity is within SLOW_REL of 0 there, its friction's
-             * direction turns faster than any step resolves (the point has
-             * in effect come to rest): that point's event */
-            double umin = INFINITY;
-            for (int i = 0; i < 3; ++i) {
-                double u[2];
-                point_velocity(s, y, i, u);
-                const double un = hypot(u[0], u[1]);
-                if (un < umin) {
-                    umin = un;
-                    slow = i;
-                }
-            }
-            if (!(umin <= SLOW_REL * s->m.v_scale) || !(speed(s, y) > v_point))
-                return VF_ERR_NOT_CONVERGED;
-            CVodeGetCurrentTime(s->cv, &t);
+            const vf_status frc = slow_point(s, flag, y, v_point, &t, &slow);
+            if (frc != VF_OK)
+                return frc;
         }
         vf_status rc = samples(s, t, 1, NULL);
         if (rc != VF_OK)
@@ -930,39 +1033,7 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
         s->tau = t;
         int ev = slow; /* 3 the body, i a point */
         if (flag == CV_ROOT_RETURN) {
-            int found[NROOTS];
-            CVodeGetRootInfo(s->cv, found);
-            int restart = 0;
-            if (found[0])
-                ev = 3;
-            else
-                for (int i = 0; i < 3 && ev < 0; ++i) {
-                    double u[2];
-                    point_velocity(s, y, i, u);
-                    const double un = hypot(u[0], u[1]);
-                    if (found[1 + i] && speed(s, y) > v_point)
-                        ev = i;
-                    else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale &&
-                             speed(s, y) > v_point)
-                        ev = i, slow = i;
-                    else if (found[4 + i] && un <= s->v_stop && speed(s, y) > 10.0 * s->v_stop)
-                        ev = i, slow = i; /* a slow turn about a point at rest */
-                    else if (found[4 + i] && un <= SLOW_REL * s->m.v_scale)
-                        ev = 3; /* the whole body within POINT_REL of rest */
-                    else if (found[4 + i])
-                        restart = 1;
-                }
-            /* a restart while another point sits at rest (below v_stop)
-             * on a moving body: that point's event, so that its pivot is
-             * decided (sliding on with a point at rest, its friction's
-             * direction is rounding, and the others' speed minima come
-             * back at every step) */
-            for (int i = 0; i < 3 && ev < 0 && restart; ++i) {
-                double u[2];
-                point_velocity(s, y, i, u);
-                if (hypot(u[0], u[1]) <= s->v_stop && speed(s, y) > 10.0 * s->v_stop)
-                    ev = i, slow = i;
-            }
+            const int restart = root_event(s, y, v_point, &ev, &slow);
             /* a point slower than v_stop on a body slower than v_point:
              * the body's own stop is a few 1e-16 s away; go on to it */
             if (ev < 0 && restart && t < tau_end) {
@@ -979,35 +1050,7 @@ static vf_status slide(sim *s, double tau_end, int *why, int *point)
         s->psi = y[5];
         if (ev < 0)
             return VF_OK; /* the cycle's end */
-        double f0[6];
-        rhs6(s, t, y, f0, NULL);
-        double dt;
-        if (ev == 3) {
-            const double sp = speed(s, y), sd = dotM(s, y, f0) / (s->m.M * sp);
-            dt = sd < 0.0 ? sp / -sd : 0.0;
-        } else {
-            double u[2], du[2];
-            point_velocity(s, y, ev, u);
-            point_velocity(s, f0, ev, du);
-            const double un = hypot(u[0], u[1]);
-            const double ur = (u[0] * du[0] + u[1] * du[1]) / un;
-            dt = ur < 0.0 && slow < 0 ? un / -ur : 0.0;
-        }
-        dt = fmin(dt, tau_end - s->tau);
-        const double c = cos(y[5]), sn = sin(y[5]);
-        s->X = y[3] + dt * (c * (y[0] + 0.5 * dt * f0[0]) - sn * (y[1] + 0.5 * dt * f0[1]));
-        s->Y = y[4] + dt * (sn * (y[0] + 0.5 * dt * f0[0]) + c * (y[1] + 0.5 * dt * f0[1]));
-        s->psi = y[5] + dt * (y[2] + 0.5 * dt * f0[2]) / s->m.ell;
-        s->tau += dt;
-        if (ev == 3) {
-            s->xi[0] = s->xi[1] = s->xi[2] = 0.0;
-            *why = SLIP_STOP;
-        } else {
-            for (int j = 0; j < 3; ++j)
-                s->xi[j] = y[j] + dt * f0[j];
-            *why = SLIP_POINT;
-            *point = ev;
-        }
+        carry_to_rest(s, y, t, tau_end, ev, slow, why, point);
         return VF_OK;
     }
 }
