@@ -29,6 +29,7 @@
 #include "internal.h"
 #include "vibroforce/flexure.h"
 #include "vibroforce/inverse.h"
+#include "vibroforce/study.h" /* vf_study_axis_fields */
 
 #define NV 5
 #define PENALTY 10.0 /* constraint value of a point without any steady state */
@@ -227,18 +228,13 @@ static void sample_params(const vf_design_robust *R, long j, vf_params *q)
 {
     for (int level = 0; level <= 2; ++level)
         for (int i = 0; i < R->d; ++i) {
-            const int id = R->id[i];
             const double v = R->x[j * R->d + i];
-            if (id < VF_PARAM_COUNT) {
-                if (level == 2)
-                    vf_param_set(q, (vf_param_field)id, v);
-                continue;
-            }
-            const vf_param_alias *a = &vf_param_aliases[id - VF_PARAM_COUNT];
-            if (a->level != level)
+            int lv;
+            const unsigned fields = vf_study_axis_fields(R->id[i], &lv);
+            if (lv != level)
                 continue;
             for (int f = 0; f < VF_PARAM_COUNT; ++f)
-                if (a->fields & VF_PARAM_BIT(f))
+                if (fields & VF_PARAM_BIT(f))
                     vf_param_set(q, (vf_param_field)f, v);
         }
 }

@@ -75,7 +75,7 @@ int vf_study_axis_from_name(const char *name)
 }
 
 /* the model fields an axis sets and how specifically (params.h) */
-static unsigned axis_fields(int a, int *level)
+unsigned vf_study_axis_fields(int a, int *level)
 {
     if (a >= 0 && a < VF_PARAM_COUNT) {
         *level = 2;
@@ -136,7 +136,7 @@ static void apply_axes(vf_params *p, const int *axes, const double *value, int n
         level[f] = -1;
     for (int k = 0; k < n; ++k) {
         int lv;
-        const unsigned fields = axis_fields(axes[k], &lv);
+        const unsigned fields = vf_study_axis_fields(axes[k], &lv);
         for (int f = 0; f < VF_PARAM_COUNT; ++f)
             if ((fields & VF_PARAM_BIT(f)) && lv >= level[f]) {
                 vf_param_set(p, (vf_param_field)f, value[k]);
@@ -151,7 +151,7 @@ static int axis_of_field(const int *axes, int n, int f)
     int best = -1, best_level = -1;
     for (int k = 0; k < n; ++k) {
         int lv;
-        if ((axis_fields(axes[k], &lv) & VF_PARAM_BIT(f)) && lv >= best_level) {
+        if ((vf_study_axis_fields(axes[k], &lv) & VF_PARAM_BIT(f)) && lv >= best_level) {
             best = axes[k];
             best_level = lv;
         }
@@ -175,7 +175,7 @@ static vf_status check_axes_used(const vf_study *s, const check_ctx *k, int *bad
         if (!s->axis_set[a] || k->is_own[a])
             continue;
         int lv;
-        const unsigned fields = axis_fields(a, &lv);
+        const unsigned fields = vf_study_axis_fields(a, &lv);
         if (!(fields & k->usable)) {
             *bad = a;
             char names[300] = "";
@@ -205,7 +205,7 @@ static vf_status check_points(const vf_study *s, check_ctx *k, int *bad, char *e
         for (int c = 0; c < s->npcols; ++c) {
             const int a = s->pcol[c];
             int lv;
-            if (a < 0 || a >= VF_AX_FORCE || !(axis_fields(a, &lv) & k->usable) ||
+            if (a < 0 || a >= VF_AX_FORCE || !(vf_study_axis_fields(a, &lv) & k->usable) ||
                 k->in_points[a]) {
                 *bad = a >= 0 && a < VF_AX_COUNT ? a : -1;
                 vf_msg(err, n, "%s is %s", a >= 0 && a < VF_AX_COUNT ? vf_study_axis_name(a) : "?",
@@ -221,9 +221,9 @@ static vf_status check_points(const vf_study *s, check_ctx *k, int *bad, char *e
          * specific (it then wins at every point, fold_axes) */
         for (int a = 0; a < VF_AX_COUNT; ++a) {
             int la, lb;
-            const unsigned fa = axis_fields(a, &la);
+            const unsigned fa = vf_study_axis_fields(a, &la);
             for (int c = 0; c < s->npcols && s->axis_set[a] && fa; ++c)
-                if ((axis_fields(s->pcol[c], &lb) & fa) && !(la > lb)) {
+                if ((vf_study_axis_fields(s->pcol[c], &lb) & fa) && !(la > lb)) {
                     *bad = a;
                     vf_msg(err, n, "names a field that the points' column %s gives too",
                            vf_study_axis_name(s->pcol[c]));
@@ -249,12 +249,12 @@ static vf_status check_same_field(const vf_study *s, const check_ctx *k, int *ba
 {
     for (int a = 0; a < VF_AX_COUNT; ++a) {
         int la;
-        const unsigned fa = axis_fields(a, &la);
+        const unsigned fa = vf_study_axis_fields(a, &la);
         if (!(s->axis_set[a] || k->in_points[a]) || !fa)
             continue;
         for (int b = a + 1; b < VF_AX_COUNT; ++b) {
             int lb;
-            const unsigned fb = axis_fields(b, &lb);
+            const unsigned fb = vf_study_axis_fields(b, &lb);
             if (!(s->axis_set[b] || k->in_points[b]) || lb != la || !(fa & fb))
                 continue;
             int f = 0;
@@ -319,12 +319,12 @@ static vf_status fold_axes(vf_study *s, const check_ctx *k, double *total, char 
     for (int level = 0; level <= 2; ++level)
         for (int a = 0; a < VF_AX_FORCE; ++a) {
             int lv;
-            const unsigned fields = axis_fields(a, &lv);
+            const unsigned fields = vf_study_axis_fields(a, &lv);
             if (!s->axis_set[a] || k->is_own[a] || s->axis[a].n != 1 || !fields || lv != level)
                 continue;
             for (int b = 0; b < VF_AX_FORCE && !kept[a]; ++b) {
                 int lb;
-                const unsigned fb = axis_fields(b, &lb);
+                const unsigned fb = vf_study_axis_fields(b, &lb);
                 const int many = (s->axis_set[b] && s->axis[b].n > 1) || k->in_points[b];
                 kept[a] = many && lb < lv && (fb & fields);
             }
@@ -406,7 +406,7 @@ static vf_status check_corners(const vf_study *s, const check_ctx *k, int *bad, 
     if (s->npts > 0)
         for (int c = 0; c < s->npcols; ++c) {
             int lv;
-            mask &= ~axis_fields(s->pcol[c], &lv);
+            mask &= ~vf_study_axis_fields(s->pcol[c], &lv);
         }
     const long corners = nm < 20 ? 1L << nm : 1L << 20;
     for (long c = 0; c < corners; ++c) {

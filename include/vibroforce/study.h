@@ -133,6 +133,11 @@ VF_API const char *vf_study_axis_name(int axis);
 VF_API int vf_study_axis_from_name(const char *name);
 /* Its CSV column: "k_n_per_m", "mu_forward", "force_target_n"... */
 VF_API const char *vf_study_axis_column(int axis);
+/* The model fields an axis sets (a VF_PARAM_BIT mask; 0 for the force,
+ * the margin and the planar axes) and its specificity in *level: 2 a
+ * field's own name, else its shorthand's (params.h, vf_param_alias), -1
+ * for none. Where two settings name one field the more specific wins. */
+VF_API unsigned vf_study_axis_fields(int axis, int *level);
 
 /* Completes and validates a study: axes the quantity does not use are an
  * error, missing ones take the parameter's value, every value must be in

@@ -906,10 +906,8 @@ int sweep_study_keep_specific(vf_study *s, const cli_params *cp, const int layer
         int covered = 0;
         for (int b = 0; b < VF_AX_FORCE && !covered; ++b) {
             const int many = (s->axis_set[b] && s->axis[b].n > 1) || in_points[b];
-            const vf_param_alias *al =
-                b >= VF_AX_ALIAS ? &vf_param_aliases[b - VF_AX_ALIAS] : NULL;
-            const unsigned fb = al ? al->fields : (b < VF_PARAM_COUNT ? VF_PARAM_BIT(b) : 0u);
-            const int lb = al ? al->level : 2;
+            int lb;
+            const unsigned fb = vf_study_axis_fields(b, &lb);
             covered = many && lb < st->level && (fb & VF_PARAM_BIT(f)) && L >= layer[b];
         }
         if (!covered)

@@ -39,20 +39,10 @@ int uq_axis_of_flag(const char *name)
     return a >= 0 && a < VF_AX_FORCE ? a : -1;
 }
 
-static unsigned axis_fields(int a, int *level)
-{
-    if (a >= 0 && a < VF_PARAM_COUNT) {
-        *level = 2;
-        return VF_PARAM_BIT(a);
-    }
-    *level = vf_param_aliases[a - VF_AX_ALIAS].level;
-    return vf_param_aliases[a - VF_AX_ALIAS].fields;
-}
-
 static int add(uq_inputs *u, int axis, const char *spec, const char *origin, char *err, size_t n)
 {
     int lv;
-    if (!(axis_fields(axis, &lv) & u->allowed)) {
+    if (!(vf_study_axis_fields(axis, &lv) & u->allowed)) {
         snprintf(err, n, "%s cannot be uncertain here: %s", vf_study_axis_name(axis), u->why_not);
         return -1;
     }
@@ -175,7 +165,7 @@ static int cov_line(uq_inputs *u, fit_cov *c, char *s, char *err, size_t n)
                          t);
                 return -1;
             }
-            if (!(axis_fields(a, &lv) & u->allowed)) {
+            if (!(vf_study_axis_fields(a, &lv) & u->allowed)) {
                 snprintf(err, n, "column %d: %s cannot be uncertain here: %s",
                          vcol + (int)(t - val), t, u->why_not);
                 return -1;
@@ -324,7 +314,7 @@ int uq_inputs_finish(uq_inputs *u)
     for (int i = 0; i < d; ++i)
         for (int j = i + 1; j < d; ++j) {
             int li, lj;
-            const unsigned fi = axis_fields(u->set.id[i], &li), fj = axis_fields(u->set.id[j], &lj);
+            const unsigned fi = vf_study_axis_fields(u->set.id[i], &li), fj = vf_study_axis_fields(u->set.id[j], &lj);
             if (li == lj && (fi & fj)) {
                 cli_error("%s: %s and %s name the same coefficient with the same specificity: "
                           "give the coefficient on its own",
