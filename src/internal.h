@@ -27,12 +27,17 @@ struct vf_signal;
 void vf_signal_mode_basis_dq(const struct vf_signal *s, double tau_s, double ec, double es,
                              double *dec, double *des);
 
+struct vf_params;
+
+/* the drift per cycle below which the free platform does not walk
+ * (locomotion.c: its direction; onset.c: the onset's search) */
+double vf_drift_rounding_m(const struct vf_params *p);
+
 /* whether omega_rad_s > the forward onset (onset.c): the verdict of
  * vf_onset_compute (*above), reached with only as much of its search as
  * it needs; *out as vf_onset_compute's where the onset was found, else
  * with omega_onset NaN. Not an installed call: the steady solve's
  * below-onset check for a friction law it has not seen. */
-struct vf_params;
 struct vf_onset;
 vf_status vf_onset_above(const struct vf_params *p, double object_mass_kg, double omega_rad_s,
                          int *above, struct vf_onset *out);

@@ -72,6 +72,12 @@ static int on_row(void *user, const vf_sim_row *r)
     return 0;
 }
 
+/* a slip moves the platform by ~ 2 m r / M: 1e-12 of that is rounding */
+double vf_drift_rounding_m(const vf_params *p)
+{
+    return 1e-12 * 2.0 * p->m_kg * p->r_m / p->M_kg;
+}
+
 vf_status vf_locomotion_compute(const vf_params *p, double MO, vf_locomotion *out)
 {
     memset(out, 0, sizeof *out);
@@ -104,8 +110,7 @@ vf_status vf_locomotion_compute(const vf_params *p, double MO, vf_locomotion *ou
         return out->status = VF_ERR_NOT_CONVERGED;
     out->drift_per_cycle_m = w.drift;
     out->speed_m_s = w.drift * q.omega_rad_s / VF_TWO_PI;
-    /* a slip moves the platform by ~ 2 m r / M: 1e-12 of that is rounding */
-    const double tol = 1e-12 * 2.0 * q.m_kg * q.r_m / q.M_kg;
+    const double tol = vf_drift_rounding_m(&q);
     out->direction = w.drift > tol ? 1 : (w.drift < -tol ? -1 : 0);
     /* the cycle from its first slip after a stick (else its first slip) */
     const int n = w.nlast;

@@ -111,7 +111,7 @@ static double reverse_margin(double rho, void *user)
 }
 
 /* the single-coefficient onset: where the slips merge. With a finite
- * `query` (a speed), only whether query is above it, as in onset_drift:
+ * `query` (a speed), only whether query is above it, as in onset_forward:
  * the scan stops at the first grid ratio that decides, and only the cell
  * that holds query is refined (*side, *out as there). */
 static vf_status onset_merge(const vf_params *p, double MO, double query, vf_onset *out,
@@ -210,7 +210,7 @@ static double forward_drift(double w, void *user)
     vf_params q = *c->p;
     q.omega_rad_s = w;
     vf_locomotion l;
-    const double tol = 1e-12 * 2.0 * q.m_kg * q.r_m / q.M_kg;
+    const double tol = vf_drift_rounding_m(&q);
     if (vf_locomotion_compute(&q, c->MO, &l) != VF_OK)
         return -tol;
     return l.drift_per_cycle_m - tol;
